@@ -1,0 +1,172 @@
+//! The drawing: curves of point-normal pairs with their settings.
+//!
+//! This is the document that files store, the CLI refines and renders, and the
+//! editor edits. It holds no view state (camera, selection, hover): that lives
+//! in the editor. Keys of a file that this crate does not know are kept in
+//! `extra` and written back.
+
+use serde_json::{Map, Value};
+
+use crate::geom::{self, GeomError, Pnp, Scheme};
+
+/// How many levels a curve is refined by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Levels {
+    /// Chosen from the zoom: refine until segments are about half a pixel long
+    /// (see [`Levels::resolve`]). The default.
+    #[default]
+    Auto,
+    /// Exactly this many levels.
+    Fixed(u32),
+}
+
+impl Levels {
+    /// The deepest level [`Levels::Auto`] ever picks.
+    pub const AUTO_MAX: u32 = 12;
+
+    /// The number of levels to use for a polygon of `pnps`, drawn at
+    /// `pixels_per_unit` screen pixels per canvas unit.
+    ///
+    /// `Auto` halves the longest control edge until it is below half a pixel:
+    /// refinement shrinks edges by about ½ per level (paper, Lemma 3.1). It
+    /// never exceeds [`Levels::AUTO_MAX`], and never lets the refined polygon
+    /// exceed `budget` pairs (at least one level is kept where possible).
+    #[must_use]
+    pub fn resolve(
+        self,
+        pnps: &[Pnp],
+        closed: bool,
+        scheme: Scheme,
+        pixels_per_unit: f64,
+        budget: usize,
+    ) -> u32 {
+        match self {
+            Self::Fixed(levels) => levels,
+            Self::Auto => {
+                let edge_px = pnps
+                    .windows(2)
+                    .map(|w| w[0].p.distance(w[1].p))
+                    .chain(closed.then(|| match (pnps.first(), pnps.last()) {
+                        (Some(a), Some(b)) => a.p.distance(b.p),
+                        _ => 0.0,
+                    }))
+                    .fold(0.0_f64, f64::max)
+                    * pixels_per_unit;
+                let mut levels = 0;
+                let mut len = edge_px;
+                while len.is_finite() && len > 0.5 && levels < Self::AUTO_MAX {
+                    if levels >= 1
+                        && geom::refined_len(pnps.len(), closed, scheme, levels + 1) > budget
+                    {
+                        break;
+                    }
+                    len *= 0.5;
+                    levels += 1;
+                }
+                levels
+            }
+        }
+    }
+}
+
+/// One control polygon with its settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curve {
+    /// A display name; may be empty.
+    pub name: String,
+    /// Whether the polygon is closed (its last pair joins its first).
+    pub closed: bool,
+    /// The control pairs, in canvas coordinates, with unit normals.
+    pub pnps: Vec<Pnp>,
+    /// The modified scheme the curve is drawn with (MLR or M4Pt); its linear
+    /// twin ([`Scheme::twin`]) is the comparison curve.
+    pub scheme: Scheme,
+    /// The refinement depth.
+    pub levels: Levels,
+    /// Keys of this curve's file object that this crate does not interpret.
+    pub extra: Map<String, Value>,
+}
+
+impl Curve {
+    /// A curve with default settings: MLR with `m = 3`, automatic levels.
+    #[must_use]
+    pub fn new(closed: bool, pnps: Vec<Pnp>) -> Self {
+        Self {
+            name: String::new(),
+            closed,
+            pnps,
+            scheme: Scheme::Mlr { m: 3 },
+            levels: Levels::Auto,
+            extra: Map::new(),
+        }
+    }
+
+    /// The curve refined by its own scheme (or by its linear twin when
+    /// `linear`) for `levels` levels.
+    ///
+    /// # Errors
+    /// Whatever [`geom::refine`] returns.
+    pub fn refine(&self, linear: bool, levels: u32) -> Result<Vec<Pnp>, GeomError> {
+        let scheme = if linear {
+            self.scheme.twin()
+        } else {
+            self.scheme
+        };
+        geom::refine(&self.pnps, self.closed, scheme, levels)
+    }
+}
+
+/// A whole drawing: several curves.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Drawing {
+    /// The curves, in drawing order.
+    pub curves: Vec<Curve>,
+    /// Top-level keys of the file that this crate does not interpret.
+    pub extra: Map<String, Value>,
+}
+
+impl Drawing {
+    /// Whether every coordinate of every curve is finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        self.curves
+            .iter()
+            .all(|c| c.pnps.iter().all(Pnp::is_finite))
+    }
+
+    /// The bounding box `(min, max)` of all control points, or `None` for a
+    /// drawing without points.
+    #[must_use]
+    pub fn bounds(&self) -> Option<(geom::DVec2, geom::DVec2)> {
+        let mut points = self.curves.iter().flat_map(|c| c.pnps.iter().map(|q| q.p));
+        let first = points.next()?;
+        Some(points.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p))))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::DVec2;
+
+    #[test]
+    fn auto_levels_follow_the_zoom_and_the_budget() {
+        let pnps: Vec<Pnp> = (0..4)
+            .map(|i| Pnp {
+                p: DVec2::new(i as f64 * 10.0, 0.0),
+                n: DVec2::Y,
+            })
+            .collect();
+        let scheme = Scheme::Mlr { m: 3 };
+        // 10 units at 1 px/unit: 10 → 5 → 2.5 → 1.25 → 0.625 → 0.3125: 5 levels.
+        assert_eq!(Levels::Auto.resolve(&pnps, false, scheme, 1.0, 1 << 20), 5);
+        // Zooming in by 4 needs two more.
+        assert_eq!(Levels::Auto.resolve(&pnps, false, scheme, 4.0, 1 << 20), 7);
+        // The budget caps it.
+        let capped = Levels::Auto.resolve(&pnps, false, scheme, 4.0, 100);
+        assert!(geom::refined_len(4, false, scheme, capped) <= 100);
+        assert!(capped >= 1);
+        assert_eq!(Levels::Fixed(2).resolve(&pnps, false, scheme, 4.0, 10), 2);
+        assert_eq!(Levels::Auto.resolve(&pnps, false, scheme, f64::NAN, 10), 0);
+    }
+}

@@ -1,0 +1,74 @@
+//! The one error type of [`crate::geom`].
+
+use thiserror::Error;
+
+/// Everything that can go wrong in the geometry core.
+///
+/// Each variant says which functions return it. Indices are 0-based.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum GeomError {
+    /// A coordinate of a point or a normal is NaN or infinite
+    /// ([`Pnp::new`](super::Pnp::new), [`refine`](super::refine),
+    /// [`naive_normals`](super::naive_normals)).
+    #[error("non-finite number in pair {index}")]
+    NonFinite {
+        /// Index of the offending pair or point (0 for a lone [`Pnp::new`](super::Pnp::new)).
+        index: usize,
+    },
+    /// A normal has zero length, so it has no direction
+    /// ([`Pnp::new`](super::Pnp::new), [`refine`](super::refine)).
+    #[error("zero normal in pair {index}")]
+    ZeroNormal {
+        /// Index of the offending pair (0 for a lone [`Pnp::new`](super::Pnp::new)).
+        index: usize,
+    },
+    /// The two normals are opposite (θ = π), where the circle average and the
+    /// geodesic average are undefined
+    /// ([`circle_average`](super::circle_average),
+    /// [`geodesic_average`](super::geodesic_average)).
+    #[error("opposite normals (θ = π): the circle average is undefined")]
+    OppositeNormals,
+    /// Opposite normals met during [`refine`](super::refine).
+    ///
+    /// `level` is 1 for the first refinement of the control pairs. `index` is
+    /// the position, in that level's input, of the first pair of the offending
+    /// edge (`index` to `index + 1`, cyclically for a closed polygon). For MLR
+    /// with `m ≥ 2`, `step` is the smoothing step (0 is the midpoint insertion,
+    /// and for `step ≥ 1` the index counts the intermediate pairs of that step).
+    #[error("opposite normals (θ = π) at level {level}, step {step}, between pairs {index} and {next}", next = index + 1)]
+    RefineOppositeNormals {
+        /// Refinement level, starting at 1.
+        level: u32,
+        /// Smoothing step within the level (0 for the midpoint/4-point step).
+        step: u32,
+        /// Index of the first pair of the offending edge in that step's input.
+        index: usize,
+    },
+    /// A polygon edge has zero length, so it has no normal
+    /// ([`naive_normals`](super::naive_normals)).
+    #[error("zero-length edge between points {index} and {next}", next = index + 1)]
+    ZeroLengthEdge {
+        /// Index of the edge's first point (the last edge of a closed polygon
+        /// runs from `len − 1` to 0, and `next` is then shown as `len`).
+        index: usize,
+    },
+    /// The polygon folds back by exactly 180° at a vertex, so the two edge
+    /// normals there are opposite ([`naive_normals`](super::naive_normals)).
+    #[error("the polygon folds back by 180° at point {index}")]
+    FoldBack {
+        /// Index of the vertex.
+        index: usize,
+    },
+    /// MLR or LLR with `m = 0` ([`refine`](super::refine)).
+    #[error("the Lane–Riesenfeld degree m must be at least 1")]
+    InvalidDegree,
+    /// The refined polygon would exceed [`MAX_REFINED_PAIRS`](super::MAX_REFINED_PAIRS)
+    /// ([`refine`](super::refine)).
+    #[error("refining would produce {requested} pairs, more than the limit of {limit}")]
+    TooManyPairs {
+        /// How many pairs the refinement would produce (saturating).
+        requested: usize,
+        /// The limit, [`MAX_REFINED_PAIRS`](super::MAX_REFINED_PAIRS).
+        limit: usize,
+    },
+}

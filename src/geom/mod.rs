@@ -1,0 +1,33 @@
+//! Pure geometry of point-normal pairs: no GUI, no I/O.
+//!
+//! Everything here works on [`glam::DVec2`] in `f64`, in whatever coordinate
+//! space the caller's data lives in (the editor calls it *canvas* space).
+//! Orientation conventions, used throughout:
+//!
+//! * `a × b = a.x·b.y − a.y·b.x` (glam's `perp_dot`), positive when `b` is
+//!   counter-clockwise from `a`;
+//! * `R(α)` rotates a vector counter-clockwise by `α`;
+//! * `σ(n₀, n₁) = atan2(n₀ × n₁, n₀ · n₁) ∈ (−π, π]` is the signed angle from
+//!   `n₀` to `n₁`, and `θ = |σ|` is the paper's angle between the normals.
+//!
+//! The modules, one concept each:
+//!
+//! * [`pnp`]: the point-normal pair [`Pnp`];
+//! * [`average`]: the circle average `P₀ ⊙_ω P₁`, the geodesic average of
+//!   normals, and the linear average used by the linear twins;
+//! * [`naive`]: the paper's naive initial normals (section 3.3);
+//! * [`scheme`]: the subdivision schemes MLR, M4Pt, LLR and L4Pt, and [`refine`];
+//! * [`error`]: the typed error [`GeomError`].
+
+pub mod average;
+pub mod error;
+pub mod naive;
+pub mod pnp;
+pub mod scheme;
+
+pub use average::{circle_average, geodesic_average, linear_average};
+pub use error::GeomError;
+pub use glam::DVec2;
+pub use naive::naive_normals;
+pub use pnp::Pnp;
+pub use scheme::{MAX_REFINED_PAIRS, Scheme, refine, refined_len};

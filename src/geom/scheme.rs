@@ -1,0 +1,579 @@
+//! The subdivision schemes: the modified Lane–Riesenfeld algorithm (MLR), the
+//! modified 4-point scheme (M4Pt), and their linear twins LLR and L4Pt.
+//!
+//! # One level of each scheme
+//!
+//! Write `⊙` for the circle average (modified schemes) or the linear average
+//! (linear twins, see [`linear_average`](super::linear_average)); the two
+//! families run the very same code with the average swapped.
+//!
+//! **MLR / LLR of degree `m ≥ 1`** (the paper's Algorithm 1). From the pairs
+//! `Pᵢ` of one level:
+//!
+//! ```text
+//! Q⁰₂ᵢ = Pᵢ,   Q⁰₂ᵢ₊₁ = Pᵢ ⊙_½ Pᵢ₊₁                (midpoint insertion)
+//! Qᵏᵢ  = Qᵏ⁻¹ᵢ ⊙_½ Qᵏ⁻¹ᵢ₊₁,   k = 1, …, m − 1      (smoothing steps)
+//! ```
+//!
+//! and the next level is `Qᵐ⁻¹`. LLR of degree `m` is the uniform B-spline of
+//! degree `m`; `m = 1` keeps the polygon, `m = 3` is the cubic B-spline.
+//!
+//! **M4Pt / L4Pt** (Algorithm 2):
+//!
+//! ```text
+//! P'₂ᵢ = Pᵢ,   P'₂ᵢ₊₁ = (Pᵢ ⊙_{−⅛} Pᵢ₋₁) ⊙_½ (Pᵢ₊₁ ⊙_{−⅛} Pᵢ₊₂)
+//! ```
+//!
+//! With the linear average this is the classic 4-point scheme with weights
+//! `(−1/16, 9/16, 9/16, −1/16)`.
+//!
+//! # Closed and open polygons
+//!
+//! A closed polygon of `n` pairs is periodic (indices mod `n`) and has `n`
+//! edges; each level doubles it to `2n` pairs. Under MLR the smoothing steps
+//! shift the parametrisation by half an edge each, so the first refined pair is
+//! not the first control pair; the curve is the same.
+//!
+//! The paper treats bi-infinite data only. For an **open** polygon of `n ≥ 2`
+//! pairs this crate uses the following rule, which keeps both ends and never
+//! leaves a circle:
+//!
+//! * **MLR/LLR:** before every smoothing step the end pairs are repeated, so
+//!   the step keeps `Q₀` and `Q_last` and averages every neighbouring couple in
+//!   between. A level maps `n` pairs to `2n − 1 + (m − 1)`. The first and last
+//!   refined pairs are always `P₀` and `Pₙ₋₁`, so the limit curve starts at the
+//!   first control point and ends at the last, tangent to the first and last
+//!   edge's arc. Every new pair is a circle average of pairs, so data sampled
+//!   from a circle stays on it, for every `m`.
+//! * **M4Pt/L4Pt:** each level adds a ghost pair beyond each end,
+//!   `P₋₁ = P₀ ⊙_{−1} P₁` and `Pₙ = Pₙ₋₁ ⊙_{−1} Pₙ₋₂`: the neighbour reflected
+//!   through the end pair along their circle (for the linear twin,
+//!   `2P₀ − P₁`). Ghosts of circle data lie on that circle. A level maps `n`
+//!   pairs to `2n − 1`, and the scheme interpolates, so the ends stay.
+//!
+//! Fewer than two pairs cannot be refined: they come back unchanged (but
+//! validated and normalised).
+//!
+//! # Cost and limits
+//!
+//! [`refine`] allocates the output once; [`refined_len`] predicts its length.
+//! Outputs above [`MAX_REFINED_PAIRS`] are refused with
+//! [`GeomError::TooManyPairs`] instead of exhausting memory.
+
+use std::fmt;
+
+use super::average::{
+    circle_half_with, circle_minus_eighth_with, circle_minus_one_with, geodesic_with,
+    rotation_between,
+};
+use super::pnp::validated;
+use super::{GeomError, Pnp};
+
+/// The largest refined polygon [`refine`] will build: 2²⁶ pairs (2 GiB).
+pub const MAX_REFINED_PAIRS: usize = 1 << 26;
+
+/// A subdivision scheme for point-normal pairs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum Scheme {
+    /// The modified Lane–Riesenfeld algorithm of degree `m ≥ 1` (circle average).
+    Mlr {
+        /// Degree: 1 inserts arc midpoints, each further step smooths once.
+        m: u32,
+    },
+    /// The modified 4-point scheme (circle average), interpolating.
+    M4pt,
+    /// The linear Lane–Riesenfeld algorithm of degree `m ≥ 1`: the uniform
+    /// B-spline of degree `m`.
+    Llr {
+        /// Degree of the B-spline.
+        m: u32,
+    },
+    /// The linear 4-point scheme of Dyn, Levin and Gregory, weights
+    /// `(−1/16, 9/16, 9/16, −1/16)`.
+    L4pt,
+}
+
+impl Scheme {
+    /// The scheme with the same structure and the other average: MLR ↔ LLR
+    /// (same `m`) and M4Pt ↔ L4Pt.
+    ///
+    /// ```
+    /// use pnp_sketch::geom::Scheme;
+    /// assert_eq!(Scheme::Mlr { m: 3 }.twin(), Scheme::Llr { m: 3 });
+    /// assert_eq!(Scheme::L4pt.twin(), Scheme::M4pt);
+    /// ```
+    #[must_use]
+    pub fn twin(self) -> Self {
+        match self {
+            Self::Mlr { m } => Self::Llr { m },
+            Self::Llr { m } => Self::Mlr { m },
+            Self::M4pt => Self::L4pt,
+            Self::L4pt => Self::M4pt,
+        }
+    }
+
+    /// Whether this is a linear twin (LLR or L4Pt).
+    #[must_use]
+    pub fn is_linear(self) -> bool {
+        matches!(self, Self::Llr { .. } | Self::L4pt)
+    }
+
+    /// The lowercase name used by the file format and the CLI:
+    /// `mlr`, `m4pt`, `llr` or `l4pt`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Mlr { .. } => "mlr",
+            Self::M4pt => "m4pt",
+            Self::Llr { .. } => "llr",
+            Self::L4pt => "l4pt",
+        }
+    }
+
+    /// The degree `m` of a Lane–Riesenfeld scheme, `None` for the 4-point ones.
+    #[must_use]
+    pub fn degree(self) -> Option<u32> {
+        match self {
+            Self::Mlr { m } | Self::Llr { m } => Some(m),
+            Self::M4pt | Self::L4pt => None,
+        }
+    }
+}
+
+impl fmt::Display for Scheme {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Mlr { m } => write!(f, "MLR m={m}"),
+            Self::M4pt => f.write_str("M4Pt"),
+            Self::Llr { m } => write!(f, "LLR m={m}"),
+            Self::L4pt => f.write_str("L4Pt"),
+        }
+    }
+}
+
+/// The number of pairs [`refine`] returns for `n` control pairs (saturating at
+/// `usize::MAX`).
+///
+/// ```
+/// use pnp_sketch::geom::{refined_len, Scheme};
+/// assert_eq!(refined_len(5, true, Scheme::Mlr { m: 3 }, 2), 20);
+/// assert_eq!(refined_len(5, false, Scheme::M4pt, 2), 17);
+/// assert_eq!(refined_len(5, false, Scheme::Mlr { m: 3 }, 1), 11);
+/// ```
+#[must_use]
+pub fn refined_len(n: usize, closed: bool, scheme: Scheme, levels: u32) -> usize {
+    if n < 2 {
+        return n;
+    }
+    let extra = match (closed, scheme.degree()) {
+        (true, _) => None,
+        (false, Some(m)) => Some(m.saturating_sub(1) as usize),
+        (false, None) => Some(0),
+    };
+    let mut len = n;
+    for _ in 0..levels {
+        len = match extra {
+            None => len.saturating_mul(2),
+            Some(extra) => len
+                .saturating_mul(2)
+                .saturating_sub(1)
+                .saturating_add(extra),
+        };
+        if len == usize::MAX {
+            break;
+        }
+    }
+    len
+}
+
+/// Refines the polygon `pnps` by `levels` levels of `scheme`.
+///
+/// The normals are normalised first. See the [module documentation](self)
+/// for the schemes and the rule at the ends of an open polygon.
+///
+/// ```
+/// use pnp_sketch::geom::{refine, DVec2, Pnp, Scheme};
+/// // Six pairs on a circle of radius 2, with radial normals.
+/// let circle: Vec<Pnp> = (0..6)
+///     .map(|i| {
+///         let n = DVec2::from_angle(i as f64 * std::f64::consts::TAU / 6.0);
+///         Pnp::new(2.0 * n, n)
+///     })
+///     .collect::<Result<_, _>>()?;
+/// for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt] {
+///     let fine = refine(&circle, true, scheme, 4)?;
+///     assert_eq!(fine.len(), 6 * 16);
+///     // Circles are reproduced.
+///     assert!(fine.iter().all(|q| (q.p.length() - 2.0).abs() < 1e-12));
+/// }
+/// # Ok::<(), pnp_sketch::geom::GeomError>(())
+/// ```
+///
+/// # Errors
+/// * [`GeomError::NonFinite`] or [`GeomError::ZeroNormal`] for a bad input
+///   pair, with its index;
+/// * [`GeomError::InvalidDegree`] for `m = 0`;
+/// * [`GeomError::TooManyPairs`] when the output would exceed
+///   [`MAX_REFINED_PAIRS`];
+/// * [`GeomError::RefineOppositeNormals`] where a circle average meets
+///   opposite normals, with the level, step and index. The linear twins never
+///   return it.
+pub fn refine(
+    pnps: &[Pnp],
+    closed: bool,
+    scheme: Scheme,
+    levels: u32,
+) -> Result<Vec<Pnp>, GeomError> {
+    if scheme.degree() == Some(0) {
+        return Err(GeomError::InvalidDegree);
+    }
+    let mut cur = validated(pnps)?;
+    let total = refined_len(cur.len(), closed, scheme, levels);
+    if total > MAX_REFINED_PAIRS {
+        return Err(GeomError::TooManyPairs {
+            requested: total,
+            limit: MAX_REFINED_PAIRS,
+        });
+    }
+    if cur.len() < 2 || levels == 0 {
+        return Ok(cur);
+    }
+    cur.reserve(total - cur.len());
+    let mut next = Vec::with_capacity(total);
+    for level in 1..=levels {
+        let result = match scheme {
+            Scheme::Mlr { m } => lane_riesenfeld_level::<Circle>(&cur, closed, m, &mut next),
+            Scheme::Llr { m } => lane_riesenfeld_level::<Linear>(&cur, closed, m, &mut next),
+            Scheme::M4pt => four_point_level::<Circle>(&cur, closed, &mut next),
+            Scheme::L4pt => four_point_level::<Linear>(&cur, closed, &mut next),
+        };
+        result.map_err(|(step, index)| GeomError::RefineOppositeNormals { level, step, index })?;
+        std::mem::swap(&mut cur, &mut next);
+    }
+    Ok(cur)
+}
+
+/// The binary averages a scheme is built from; `None` means opposite normals.
+trait Average {
+    /// `a ⊙_½ b`.
+    fn half(a: &Pnp, b: &Pnp) -> Option<Pnp>;
+    /// `a ⊙_{−⅛} b`.
+    fn minus_eighth(a: &Pnp, b: &Pnp) -> Option<Pnp>;
+    /// `a ⊙_{−1} b`, the ghost beyond `a`.
+    fn minus_one(a: &Pnp, b: &Pnp) -> Option<Pnp>;
+}
+
+/// The circle average.
+struct Circle;
+
+impl Average for Circle {
+    #[inline]
+    fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
+        rotation_between(a.n, b.n).map(|e| circle_half_with(a, b, e))
+    }
+    #[inline]
+    fn minus_eighth(a: &Pnp, b: &Pnp) -> Option<Pnp> {
+        rotation_between(a.n, b.n).map(|e| circle_minus_eighth_with(a, b, e))
+    }
+    #[inline]
+    fn minus_one(a: &Pnp, b: &Pnp) -> Option<Pnp> {
+        rotation_between(a.n, b.n).map(|e| circle_minus_one_with(a, b, e))
+    }
+}
+
+/// The linear average, with geodesic (or first-pair) normals.
+struct Linear;
+
+impl Linear {
+    #[inline]
+    fn normal(a: &Pnp, b: &Pnp, w: f64) -> glam::DVec2 {
+        match rotation_between(a.n, b.n) {
+            Some(e) => geodesic_with(a.n, b.n, w, e),
+            None => a.n,
+        }
+    }
+}
+
+impl Average for Linear {
+    #[inline]
+    fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
+        Some(Pnp {
+            p: (a.p + b.p) * 0.5,
+            n: Self::normal(a, b, 0.5),
+        })
+    }
+    #[inline]
+    fn minus_eighth(a: &Pnp, b: &Pnp) -> Option<Pnp> {
+        Some(Pnp {
+            p: 1.125 * a.p - 0.125 * b.p,
+            n: Self::normal(a, b, -0.125),
+        })
+    }
+    #[inline]
+    fn minus_one(a: &Pnp, b: &Pnp) -> Option<Pnp> {
+        Some(Pnp {
+            p: 2.0 * a.p - b.p,
+            n: Self::normal(a, b, -1.0),
+        })
+    }
+}
+
+/// A failed average: (step, index in that step's input).
+type StepError = (u32, usize);
+
+/// One level of MLR/LLR from `src` (at least 2 pairs) into `out`.
+fn lane_riesenfeld_level<A: Average>(
+    src: &[Pnp],
+    closed: bool,
+    m: u32,
+    out: &mut Vec<Pnp>,
+) -> Result<(), StepError> {
+    let n = src.len();
+    out.clear();
+    // Midpoint insertion.
+    let edges = if closed { n } else { n - 1 };
+    for i in 0..edges {
+        let a = &src[i];
+        let b = &src[if i + 1 == n { 0 } else { i + 1 }];
+        out.push(*a);
+        out.push(A::half(a, b).ok_or((0, i))?);
+    }
+    if !closed {
+        out.push(src[n - 1]);
+    }
+    // Smoothing steps.
+    for step in 1..m {
+        let len = out.len();
+        if closed {
+            let first = out[0];
+            for i in 0..len - 1 {
+                out[i] = A::half(&out[i], &out[i + 1]).ok_or((step, i))?;
+            }
+            out[len - 1] = A::half(&out[len - 1], &first).ok_or((step, len - 1))?;
+        } else {
+            // Ends repeated: keep Q₀ and Q_last, average the couples between.
+            let last = out[len - 1];
+            for i in (1..len).rev() {
+                out[i] = A::half(&out[i - 1], &out[i]).ok_or((step, i - 1))?;
+            }
+            out.push(last);
+        }
+    }
+    Ok(())
+}
+
+/// One level of M4Pt/L4Pt from `src` (at least 2 pairs) into `out`.
+fn four_point_level<A: Average>(
+    src: &[Pnp],
+    closed: bool,
+    out: &mut Vec<Pnp>,
+) -> Result<(), StepError> {
+    let n = src.len();
+    out.clear();
+    let (ghost_before, ghost_after) = if closed {
+        (src[n - 1], src[0])
+    } else {
+        (
+            A::minus_one(&src[0], &src[1]).ok_or((0, 0))?,
+            A::minus_one(&src[n - 1], &src[n - 2]).ok_or((0, n - 2))?,
+        )
+    };
+    // P_k for k ∈ [−1, n + 1], cyclic when closed, with ghosts when open.
+    let at = |k: isize| -> Pnp {
+        if k < 0 {
+            ghost_before
+        } else if (k as usize) < n {
+            src[k as usize]
+        } else if closed {
+            src[k as usize - n]
+        } else {
+            ghost_after
+        }
+    };
+    let edges = if closed { n } else { n - 1 };
+    for i in 0..edges {
+        let k = i as isize;
+        let (p_prev, p_i, p_next, p_next2) = (at(k - 1), at(k), at(k + 1), at(k + 2));
+        out.push(p_i);
+        let left = A::minus_eighth(&p_i, &p_prev).ok_or((0, i))?;
+        let right = A::minus_eighth(&p_next, &p_next2).ok_or((0, i))?;
+        out.push(A::half(&left, &right).ok_or((0, i))?);
+    }
+    if !closed {
+        out.push(src[n - 1]);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec2;
+    use std::f64::consts::TAU;
+
+    fn circle(k: usize, radius: f64, from: f64, to: f64) -> Vec<Pnp> {
+        (0..k)
+            .map(|i| {
+                let t = from + (to - from) * i as f64 / (k - 1) as f64;
+                let n = DVec2::from_angle(t);
+                Pnp {
+                    p: radius * n + DVec2::new(1.0, -2.0),
+                    n,
+                }
+            })
+            .collect()
+    }
+
+    fn on_circle(q: &[Pnp], radius: f64) -> bool {
+        q.iter().all(|q| {
+            let r = q.p - DVec2::new(1.0, -2.0);
+            (r.length() - radius).abs() < 1e-12 && (q.n - r.normalize()).length() < 1e-12
+        })
+    }
+
+    #[test]
+    fn lengths_match_refined_len() {
+        let data = circle(7, 1.0, 0.0, 3.0);
+        for closed in [false, true] {
+            for scheme in [
+                Scheme::Mlr { m: 1 },
+                Scheme::Mlr { m: 4 },
+                Scheme::M4pt,
+                Scheme::Llr { m: 2 },
+                Scheme::L4pt,
+            ] {
+                for levels in 0..4 {
+                    let out = refine(&data, closed, scheme, levels).unwrap();
+                    assert_eq!(out.len(), refined_len(7, closed, scheme, levels));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn open_ends_are_kept_and_arcs_reproduced() {
+        let data = circle(5, 3.0, 0.2, 2.5);
+        for scheme in [
+            Scheme::Mlr { m: 1 },
+            Scheme::Mlr { m: 2 },
+            Scheme::Mlr { m: 5 },
+            Scheme::M4pt,
+        ] {
+            let out = refine(&data, false, scheme, 5).unwrap();
+            // The ends are the (normalised) end pairs, bit for bit.
+            let first = Pnp::new(data[0].p, data[0].n).unwrap();
+            let last = Pnp::new(data[4].p, data[4].n).unwrap();
+            assert_eq!(out[0], first, "{scheme}");
+            assert_eq!(out[out.len() - 1], last, "{scheme}");
+            assert!(on_circle(&out, 3.0), "{scheme}");
+        }
+    }
+
+    #[test]
+    fn closed_circles_reproduced() {
+        let data: Vec<Pnp> = circle(9, 2.0, 0.0, TAU)[..8].to_vec();
+        for m in 1..=6 {
+            assert!(on_circle(
+                &refine(&data, true, Scheme::Mlr { m }, 4).unwrap(),
+                2.0
+            ));
+        }
+        assert!(on_circle(
+            &refine(&data, true, Scheme::M4pt, 4).unwrap(),
+            2.0
+        ));
+    }
+
+    #[test]
+    fn two_pair_polygons() {
+        let data = circle(2, 1.0, 0.0, 1.0);
+        for closed in [false, true] {
+            for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::L4pt] {
+                let out = refine(&data, closed, scheme, 3).unwrap();
+                assert!(out.iter().all(Pnp::is_finite));
+            }
+        }
+        assert!(on_circle(
+            &refine(&data, false, Scheme::M4pt, 3).unwrap(),
+            1.0
+        ));
+    }
+
+    #[test]
+    fn errors() {
+        let data = circle(4, 1.0, 0.0, 1.0);
+        assert_eq!(
+            refine(&data, true, Scheme::Mlr { m: 0 }, 1),
+            Err(GeomError::InvalidDegree)
+        );
+        let mut bad = data.clone();
+        bad[2].n = DVec2::ZERO;
+        assert_eq!(
+            refine(&bad, true, Scheme::M4pt, 1),
+            Err(GeomError::ZeroNormal { index: 2 })
+        );
+        bad[2].n = DVec2::new(f64::NAN, 1.0);
+        assert_eq!(
+            refine(&bad, true, Scheme::M4pt, 1),
+            Err(GeomError::NonFinite { index: 2 })
+        );
+        assert!(matches!(
+            refine(&data, true, Scheme::Mlr { m: 1 }, 40),
+            Err(GeomError::TooManyPairs { .. })
+        ));
+        // Opposite normals on edge 1 → 2.
+        let mut opp = data.clone();
+        opp[2].n = -opp[1].n;
+        assert_eq!(
+            refine(&opp, false, Scheme::Mlr { m: 3 }, 2),
+            Err(GeomError::RefineOppositeNormals {
+                level: 1,
+                step: 0,
+                index: 1
+            })
+        );
+        assert!(refine(&opp, false, Scheme::Llr { m: 3 }, 2).is_ok());
+        assert!(refine(&opp, false, Scheme::L4pt, 2).is_ok());
+        assert!(matches!(
+            refine(&opp, false, Scheme::M4pt, 2),
+            Err(GeomError::RefineOppositeNormals { level: 1, .. })
+        ));
+    }
+
+    #[test]
+    fn linear_points_ignore_normals() {
+        let pts = [
+            DVec2::ZERO,
+            DVec2::new(1.0, 2.0),
+            DVec2::new(3.0, 1.0),
+            DVec2::new(4.0, -1.0),
+        ];
+        let with = |angles: [f64; 4]| -> Vec<DVec2> {
+            let data: Vec<Pnp> = pts
+                .iter()
+                .zip(angles)
+                .map(|(&p, a)| Pnp {
+                    p,
+                    n: DVec2::from_angle(a),
+                })
+                .collect();
+            refine(&data, false, Scheme::L4pt, 3)
+                .unwrap()
+                .iter()
+                .map(|q| q.p)
+                .collect()
+        };
+        assert_eq!(with([0.0, 1.0, 2.0, 3.0]), with([3.0, -1.0, 0.5, 0.0]));
+    }
+
+    #[test]
+    fn l4pt_weights() {
+        let pts = [0.0, 1.0, 5.0, 2.0].map(|y| Pnp {
+            p: DVec2::new(0.0, y),
+            n: DVec2::X,
+        });
+        let out = refine(&pts, true, Scheme::L4pt, 1).unwrap();
+        // Edge 1 → 2: −1/16·0 + 9/16·1 + 9/16·5 − 1/16·2.
+        assert_eq!(out[3].p.y, (9.0 + 45.0 - 2.0) / 16.0);
+    }
+}
