@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# The real-window test: the release editor in a real X window (Xvfb), driven
+# by xdotool like a user.
+#
+# 1. open a copy of an example drawing;
+# 2. drag its first control point by (DX, DY) screen pixels;
+# 3. press Ctrl+S, which saves the open file in format v1;
+# 4. assert that the saved point moved by the dragged amount in canvas units,
+#    and that nothing else moved;
+# 5. take a screenshot and check that it is not blank.
+#
+# The editor prints its screen-from-canvas mapping when PNP_SKETCH_TRACE=1,
+# which is how this script finds the point on screen and converts pixels to
+# canvas units. Artifacts (screenshot, log, saved file) go to ci-artifacts/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+
+bash scripts/install-xvfb-deps.sh
+cargo build --release --bin pnp-sketch
+
+artifacts="$root/ci-artifacts"
+mkdir -p "$artifacts"
+work=$(mktemp -d)
+app_pid=""
+xvfb_pid=""
+cleanup() {
+  [ -n "$app_pid" ] && kill "$app_pid" 2>/dev/null || true
+  [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+cp assets/example.json "$work/drawing.json"
+
+display=":$((90 + RANDOM % 100))"
+Xvfb "$display" -screen 0 1280x860x24 -nolisten tcp >"$work/xvfb.log" 2>&1 &
+xvfb_pid=$!
+export DISPLAY="$display"
+unset WAYLAND_DISPLAY
+export XDG_RUNTIME_DIR="$work/xdg"
+mkdir -m 0700 "$XDG_RUNTIME_DIR"
+for _ in $(seq 50); do xdotool getdisplaygeometry >/dev/null 2>&1 && break; sleep 0.1; done
+
+# A fresh, private storage folder, so that no persisted view from another run
+# changes what the window shows.
+export HOME="$work/home"
+mkdir -p "$HOME"
+PNP_SKETCH_TRACE=1 "$root/target/release/pnp-sketch" "$work/drawing.json" >"$work/app.log" 2>&1 &
+app_pid=$!
+
+wid=""
+for _ in $(seq 100); do
+  wid=$(xdotool search --onlyvisible --name "pnp-sketch" 2>/dev/null | head -n1 || true)
+  [ -n "$wid" ] && break
+  sleep 0.1
+done
+if [ -z "$wid" ]; then
+  echo "real-window-test: FAILED: no window titled pnp-sketch appeared" >&2
+  cat "$work/app.log" >&2
+  exit 1
+fi
+# Wait until the editor has drawn a frame and reported its view.
+for _ in $(seq 100); do grep -q '^trace screen_from_canvas' "$work/app.log" && break; sleep 0.1; done
+sleep 0.5
+eval "$(xdotool getwindowgeometry --shell "$wid")"   # X, Y, WIDTH, HEIGHT
+
+dx=60
+dy=-40
+read -r start_x start_y < <(python3 - "$work/drawing.json" "$work/app.log" "$X" "$Y" <<'PY'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+x, y = doc["curves"][0]["points"][0]
+line = [l for l in open(sys.argv[2]) if l.startswith("trace screen_from_canvas")][-1]
+ax, bx, ay, by = (float(v) for v in line.split()[2:6])
+print(round(int(sys.argv[3]) + ax * x + bx), round(int(sys.argv[4]) + ay * y + by))
+PY
+)
+echo "real-window-test: window $wid at $X,$Y (${WIDTH}x${HEIGHT}); dragging from $start_x,$start_y by $dx,$dy"
+
+xdotool mousemove "$start_x" "$start_y"
+sleep 0.3
+xdotool mousedown 1
+sleep 0.2
+for i in $(seq 1 10); do
+  xdotool mousemove "$((start_x + dx * i / 10))" "$((start_y + dy * i / 10))"
+  sleep 0.05
+done
+sleep 0.2
+xdotool mouseup 1
+sleep 0.3
+before=$(stat -c %Y.%s "$work/drawing.json")
+xdotool key --window "$wid" ctrl+s
+for _ in $(seq 50); do [ "$(stat -c %Y.%s "$work/drawing.json")" != "$before" ] && break; sleep 0.1; done
+sleep 0.3
+import -window root "$artifacts/real-window.png"
+cp "$work/drawing.json" "$artifacts/real-window-saved.json"
+cp "$work/app.log" "$artifacts/real-window-app.log"
+
+python3 - assets/example.json "$work/drawing.json" "$work/app.log" "$dx" "$dy" <<'PY'
+import json, math, sys
+old = json.load(open(sys.argv[1]))
+new = json.load(open(sys.argv[2]))
+line = [l for l in open(sys.argv[3]) if l.startswith("trace screen_from_canvas")][-1]
+ax, bx, ay, by = (float(v) for v in line.split()[2:6])
+dx, dy = float(sys.argv[4]), float(sys.argv[5])
+assert new.get("version") == 1, "saved file is not format v1"
+(x0, y0), (x1, y1) = old["curves"][0]["points"][0], new["curves"][0]["points"][0]
+want = (dx / ax, dy / ay)
+got = (x1 - x0, y1 - y0)
+tol = 1.5 / abs(ax)  # a pixel and a half, in canvas units
+print(f"real-window-test: moved by {got}, dragged {want} (canvas units), tolerance {tol:.4g}")
+assert math.dist(got, want) <= tol, f"point moved by {got}, expected {want}"
+for c_old, c_new in zip(old["curves"], new["curves"]):
+    pts_old, pts_new = c_old["points"], c_new["points"]
+    assert len(pts_old) == len(pts_new), "a curve changed its number of points"
+moved = [(ci, i) for ci, (co, cn) in enumerate(zip(old["curves"], new["curves"]))
+         for i, (p, q) in enumerate(zip(co["points"], cn["points"])) if math.dist(p, q) > 1e-9]
+assert moved == [(0, 0)], f"unexpected points moved: {moved}"
+PY
+
+colours=$(identify -format '%k' "$artifacts/real-window.png")
+echo "real-window-test: screenshot has $colours colours"
+if [ "$colours" -lt 16 ]; then
+  echo "real-window-test: FAILED: screenshot looks blank ($colours colours)" >&2
+  exit 1
+fi
+echo "real-window-test: ok"
