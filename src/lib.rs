@@ -22,5 +22,8 @@
 //! # Ok::<(), pnp_sketch::geom::GeomError>(())
 //! ```
 
+#[cfg(feature = "gui")]
+pub mod app;
 pub mod doc;
+pub mod format;
 pub mod geom;

@@ -1,0 +1,475 @@
+//! File format v1: JSON. See `docs/file-format.md` for the specification.
+
+use serde_json::{Number, Value};
+
+use super::error::{LoadError, LoadProblem, Location};
+use crate::doc::{Curve, Drawing, Levels};
+use crate::geom::{DVec2, GeomError, Pnp, Scheme, naive_normals};
+
+/// The format version this module reads and writes.
+pub const VERSION: u64 = 1;
+
+/// The largest `m` a file may give for MLR.
+pub const MAX_M: u32 = 8;
+
+/// Curve keys this module interprets; all others go to [`Curve::extra`].
+pub(crate) const CURVE_KEYS: [&str; 7] = [
+    "name", "closed", "scheme", "m", "levels", "points", "normals",
+];
+
+/// Top-level keys this module interprets; all others go to [`Drawing::extra`].
+pub(crate) const TOP_KEYS: [&str; 2] = ["version", "curves"];
+
+/// How far `|n|²` may be from 1 for a normal to be kept bit for bit instead of
+/// normalised again. Normals made by [`Pnp::new`] are within a few ulps of
+/// unit length, so a saved drawing loads back exactly.
+const UNIT_TOLERANCE: f64 = 1e-12;
+
+/// Parses a v1 JSON document. `source` names the file in error messages.
+///
+/// Normals are normalised; missing normals are filled in with the naive
+/// normals of [`naive_normals`]. Keys this crate does not interpret are kept in
+/// [`Drawing::extra`] and [`Curve::extra`].
+///
+/// ```
+/// let d = pnp_sketch::format::from_json_str(
+///     r#"{"version": 1, "curves": [{"closed": false, "points": [[0, 0], [1, 0]]}]}"#,
+///     "example.json",
+/// )?;
+/// assert_eq!(d.curves[0].pnps[1].n, pnp_sketch::geom::DVec2::new(0.0, -1.0));
+/// # Ok::<(), pnp_sketch::format::LoadError>(())
+/// ```
+///
+/// # Errors
+/// A [`LoadError`] naming `source` and, where they apply, the line and column
+/// (malformed JSON, numbers out of range) or the curve and point.
+pub fn from_json_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
+    let value: Value = serde_json::from_str(text).map_err(|e| syntax_error(&e, source))?;
+    from_json_value(value, source)
+}
+
+/// Converts a serde_json error to a [`LoadError`] with its line and column.
+fn syntax_error(e: &serde_json::Error, source: &str) -> LoadError {
+    let full = e.to_string();
+    let suffix = format!(" at line {} column {}", e.line(), e.column());
+    let message = full.strip_suffix(&suffix).unwrap_or(&full);
+    let problem = if message == "number out of range" {
+        LoadProblem::NumberOutOfRange
+    } else {
+        LoadProblem::Syntax(message.to_owned())
+    };
+    let location = if e.line() == 0 {
+        Location::FILE
+    } else {
+        Location::text(e.line(), e.column())
+    };
+    LoadError::new(source, location, problem)
+}
+
+/// Interprets an already parsed v1 document (the second half of
+/// [`from_json_str`]).
+///
+/// # Errors
+/// As [`from_json_str`], except that there is no line and column.
+pub fn from_json_value(value: Value, source: &str) -> Result<Drawing, LoadError> {
+    let err = |location, problem| LoadError::new(source, location, problem);
+    let Value::Object(mut top) = value else {
+        return Err(err(
+            Location::FILE,
+            LoadProblem::Invalid(
+                "the document must be a JSON object with \"version\" and \"curves\"".into(),
+            ),
+        ));
+    };
+    match top.shift_remove("version") {
+        None => return Err(err(Location::FILE, LoadProblem::MissingVersion)),
+        Some(Value::Number(n)) if n.as_f64() == Some(VERSION as f64) => {}
+        Some(other) => {
+            return Err(err(
+                Location::FILE,
+                LoadProblem::UnknownVersion(other.to_string()),
+            ));
+        }
+    }
+    let curves = match top.shift_remove("curves") {
+        Some(Value::Array(curves)) => curves,
+        None => {
+            return Err(err(
+                Location::FILE,
+                LoadProblem::Invalid("missing \"curves\" (an array of curves)".into()),
+            ));
+        }
+        Some(_) => {
+            return Err(err(
+                Location::FILE,
+                LoadProblem::Invalid("\"curves\" must be an array of curves".into()),
+            ));
+        }
+    };
+    let curves = curves
+        .into_iter()
+        .enumerate()
+        .map(|(i, c)| curve_from_value(c, i).map_err(|(loc, problem)| err(loc, problem)))
+        .collect::<Result<_, _>>()?;
+    Ok(Drawing { curves, extra: top })
+}
+
+type Failure = (Location, LoadProblem);
+
+fn invalid(location: Location, message: impl Into<String>) -> Failure {
+    (location, LoadProblem::Invalid(message.into()))
+}
+
+fn curve_from_value(value: Value, ci: usize) -> Result<Curve, Failure> {
+    let here = Location::curve(ci);
+    let Value::Object(mut obj) = value else {
+        return Err(invalid(here, "a curve must be a JSON object"));
+    };
+    let name = match obj.shift_remove("name") {
+        None | Some(Value::Null) => String::new(),
+        Some(Value::String(s)) => s,
+        Some(_) => return Err(invalid(here, "\"name\" must be a string")),
+    };
+    let closed = match obj.shift_remove("closed") {
+        None | Some(Value::Null) => false,
+        Some(Value::Bool(b)) => b,
+        Some(_) => return Err(invalid(here, "\"closed\" must be true or false")),
+    };
+    let m = match obj.shift_remove("m") {
+        None | Some(Value::Null) => None,
+        Some(v) => match v.as_u64() {
+            Some(m @ 1..=8) => Some(m as u32),
+            _ => {
+                return Err(invalid(
+                    here,
+                    format!("\"m\" must be an integer from 1 to {MAX_M}"),
+                ));
+            }
+        },
+    };
+    let scheme = match obj.shift_remove("scheme") {
+        None | Some(Value::Null) => Scheme::Mlr { m: m.unwrap_or(3) },
+        Some(Value::String(s)) => match s.as_str() {
+            "mlr" => Scheme::Mlr { m: m.unwrap_or(3) },
+            "m4pt" if m.is_some() => {
+                return Err(invalid(
+                    here,
+                    "\"m\" applies only to the scheme \"mlr\", not \"m4pt\"",
+                ));
+            }
+            "m4pt" => Scheme::M4pt,
+            "llr" | "l4pt" => {
+                return Err(invalid(
+                    here,
+                    format!(
+                        "\"scheme\" \"{s}\" is a linear twin; give \"mlr\" or \"m4pt\" (the twin is drawn for comparison)"
+                    ),
+                ));
+            }
+            _ => return Err(invalid(here, "\"scheme\" must be \"mlr\" or \"m4pt\"")),
+        },
+        Some(_) => return Err(invalid(here, "\"scheme\" must be \"mlr\" or \"m4pt\"")),
+    };
+    let levels = match obj.shift_remove("levels") {
+        None | Some(Value::Null) => Levels::Auto,
+        Some(Value::String(s)) if s == "auto" => Levels::Auto,
+        Some(v) => match v.as_u64().and_then(|l| u32::try_from(l).ok()) {
+            Some(l) => Levels::Fixed(l),
+            None => {
+                return Err(invalid(
+                    here,
+                    "\"levels\" must be \"auto\" or a non-negative integer",
+                ));
+            }
+        },
+    };
+    let points = match obj.shift_remove("points") {
+        Some(Value::Array(points)) => points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| vec2(p, Location::point(ci, i), "points"))
+            .collect::<Result<Vec<_>, _>>()?,
+        None => return Err(invalid(here, "missing \"points\" (an array of [x, y])")),
+        Some(_) => return Err(invalid(here, "\"points\" must be an array of [x, y]")),
+    };
+    let normals = match obj.shift_remove("normals") {
+        None | Some(Value::Null) => None,
+        Some(Value::Array(normals)) => Some(
+            normals
+                .iter()
+                .enumerate()
+                .map(|(i, n)| vec2(n, Location::point(ci, i), "normals"))
+                .collect::<Result<Vec<_>, _>>()?,
+        ),
+        Some(_) => return Err(invalid(here, "\"normals\" must be an array of [nx, ny]")),
+    };
+    let pnps = pairs(&points, normals.as_deref(), closed, ci)?;
+    Ok(Curve {
+        name,
+        closed,
+        pnps,
+        scheme,
+        levels,
+        extra: obj,
+    })
+}
+
+fn vec2(value: &Value, at: Location, key: &str) -> Result<DVec2, Failure> {
+    let what = if key == "points" {
+        "[x, y]"
+    } else {
+        "[nx, ny]"
+    };
+    match value {
+        Value::Array(xy) if xy.len() == 2 => match (xy[0].as_f64(), xy[1].as_f64()) {
+            (Some(x), Some(y)) => Ok(DVec2::new(x, y)),
+            _ => Err(invalid(
+                at,
+                format!("an entry of \"{key}\" must be {what}, two numbers"),
+            )),
+        },
+        _ => Err(invalid(
+            at,
+            format!("an entry of \"{key}\" must be {what}, two numbers"),
+        )),
+    }
+}
+
+/// A unit normal from a given one: kept bit for bit when already unit (to
+/// [`UNIT_TOLERANCE`]), normalised otherwise.
+pub(crate) fn unit_normal(n: DVec2) -> Result<DVec2, LoadProblem> {
+    if !n.is_finite() {
+        return Err(LoadProblem::NonFinite);
+    }
+    if (n.length_squared() - 1.0).abs() <= UNIT_TOLERANCE {
+        return Ok(n);
+    }
+    match Pnp::new(DVec2::ZERO, n) {
+        Ok(q) => Ok(q.n),
+        Err(GeomError::NonFinite { .. }) => Err(LoadProblem::NonFinite),
+        Err(_) => Err(LoadProblem::ZeroNormal),
+    }
+}
+
+/// Builds the pairs of curve `ci` from its points and (optional) normals:
+/// the shared second half of the JSON and OBJ loaders. Errors carry the curve
+/// and point only; the caller may add a line.
+pub(crate) fn pairs(
+    points: &[DVec2],
+    normals: Option<&[DVec2]>,
+    closed: bool,
+    ci: usize,
+) -> Result<Vec<Pnp>, Failure> {
+    if let Some(i) = points.iter().position(|p| !p.is_finite()) {
+        return Err((Location::point(ci, i), LoadProblem::NonFinite));
+    }
+    let naive;
+    let normals = match normals {
+        Some(normals) => {
+            if normals.len() != points.len() {
+                return Err((
+                    Location::curve(ci),
+                    LoadProblem::LengthMismatch {
+                        points: points.len(),
+                        normals: normals.len(),
+                    },
+                ));
+            }
+            normals
+        }
+        None => {
+            naive =
+                naive_normals(points, closed).map_err(|e| naive_failure(e, ci, points.len()))?;
+            naive.as_slice()
+        }
+    };
+    points
+        .iter()
+        .zip(normals)
+        .enumerate()
+        .map(|(i, (&p, &n))| {
+            unit_normal(n)
+                .map(|n| Pnp { p, n })
+                .map_err(|problem| (Location::point(ci, i), problem))
+        })
+        .collect()
+}
+
+fn naive_failure(e: GeomError, ci: usize, len: usize) -> Failure {
+    match e {
+        GeomError::ZeroLengthEdge { index } => (
+            Location::point(ci, index),
+            LoadProblem::ZeroLengthEdge {
+                next: (index + 1) % len.max(1),
+            },
+        ),
+        GeomError::FoldBack { index } => (Location::point(ci, index), LoadProblem::FoldBack),
+        GeomError::NonFinite { index } => (Location::point(ci, index), LoadProblem::NonFinite),
+        other => (Location::curve(ci), LoadProblem::Invalid(other.to_string())),
+    }
+}
+
+/// Writes `drawing` as a pretty v1 JSON document ending in a newline.
+///
+/// Numbers are written so that they read back to the same `f64`, bit for bit
+/// (shortest round-trip form). Each `[x, y]` sits on one line. Keys of
+/// `extra` that collide with interpreted keys are skipped. A non-finite
+/// coordinate (which JSON cannot hold) is written as `null`, which
+/// [`from_json_str`] rejects; [`save_path_atomic`](super::save_path_atomic)
+/// refuses such drawings up front.
+#[must_use]
+pub fn to_json_string(drawing: &Drawing) -> String {
+    let mut out = String::new();
+    out.push_str("{\n  \"version\": 1,\n  \"curves\": [");
+    for (i, curve) in drawing.curves.iter().enumerate() {
+        out.push_str(if i == 0 { "\n" } else { ",\n" });
+        write_curve(&mut out, curve);
+    }
+    out.push_str(if drawing.curves.is_empty() {
+        "]"
+    } else {
+        "\n  ]"
+    });
+    for (key, value) in &drawing.extra {
+        if TOP_KEYS.contains(&key.as_str()) {
+            continue;
+        }
+        out.push_str(",\n  ");
+        write_string(&mut out, key);
+        out.push_str(": ");
+        write_value(&mut out, value, 1);
+    }
+    out.push_str("\n}\n");
+    out
+}
+
+fn write_curve(out: &mut String, curve: &Curve) {
+    out.push_str("    {\n");
+    let mut fields: Vec<(String, String)> = Vec::new();
+    let mut scalar = |key: &str, value: Value| {
+        let mut s = String::new();
+        write_value(&mut s, &value, 3);
+        fields.push((key.to_owned(), s));
+    };
+    if !curve.name.is_empty() {
+        scalar("name", Value::String(curve.name.clone()));
+    }
+    scalar("closed", Value::Bool(curve.closed));
+    scalar("scheme", Value::String(curve.scheme.name().to_owned()));
+    if let Some(m) = curve.scheme.degree() {
+        scalar("m", Value::from(m));
+    }
+    scalar(
+        "levels",
+        match curve.levels {
+            Levels::Auto => Value::String("auto".into()),
+            Levels::Fixed(l) => Value::from(l),
+        },
+    );
+    fields.push(("points".into(), vec_list(curve.pnps.iter().map(|q| q.p))));
+    fields.push(("normals".into(), vec_list(curve.pnps.iter().map(|q| q.n))));
+    for (key, value) in &curve.extra {
+        if CURVE_KEYS.contains(&key.as_str()) {
+            continue;
+        }
+        let mut s = String::new();
+        write_value(&mut s, value, 3);
+        fields.push((key.clone(), s));
+    }
+    for (i, (key, value)) in fields.iter().enumerate() {
+        if i > 0 {
+            out.push_str(",\n");
+        }
+        out.push_str("      ");
+        write_string(out, key);
+        out.push_str(": ");
+        out.push_str(value);
+    }
+    out.push_str("\n    }");
+}
+
+/// `[[x, y], …]` with one pair per line, at the indentation of a curve key.
+fn vec_list(vs: impl ExactSizeIterator<Item = DVec2>) -> String {
+    if vs.len() == 0 {
+        return "[]".into();
+    }
+    let mut s = String::from("[\n");
+    for (i, v) in vs.enumerate() {
+        if i > 0 {
+            s.push_str(",\n");
+        }
+        s.push_str("        [");
+        write_f64(&mut s, v.x);
+        s.push_str(", ");
+        write_f64(&mut s, v.y);
+        s.push(']');
+    }
+    s.push_str("\n      ]");
+    s
+}
+
+/// The shortest decimal that reads back to `x` exactly (`1.0`, `0.1`,
+/// `1e300`), or `null` for NaN and infinities.
+pub(crate) fn write_f64(out: &mut String, x: f64) {
+    match Number::from_f64(x) {
+        Some(n) => out.push_str(&n.to_string()),
+        None => out.push_str("null"),
+    }
+}
+
+fn write_string(out: &mut String, s: &str) {
+    // Serialising a string cannot fail.
+    out.push_str(&serde_json::to_string(s).unwrap_or_else(|_| "\"\"".into()));
+}
+
+/// Pretty-prints any JSON value at `depth` (2 spaces per level); arrays of
+/// scalars stay on one line.
+fn write_value(out: &mut String, value: &Value, depth: usize) {
+    let pad = |out: &mut String, d: usize| {
+        for _ in 0..d {
+            out.push_str("  ");
+        }
+    };
+    match value {
+        Value::Null => out.push_str("null"),
+        Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
+        Value::Number(n) => out.push_str(&n.to_string()),
+        Value::String(s) => write_string(out, s),
+        Value::Array(items) if items.is_empty() => out.push_str("[]"),
+        Value::Array(items) if items.iter().all(|v| !v.is_array() && !v.is_object()) => {
+            out.push('[');
+            for (i, v) in items.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                write_value(out, v, depth + 1);
+            }
+            out.push(']');
+        }
+        Value::Array(items) => {
+            out.push('[');
+            for (i, v) in items.iter().enumerate() {
+                out.push_str(if i == 0 { "\n" } else { ",\n" });
+                pad(out, depth + 1);
+                write_value(out, v, depth + 1);
+            }
+            out.push('\n');
+            pad(out, depth);
+            out.push(']');
+        }
+        Value::Object(map) if map.is_empty() => out.push_str("{}"),
+        Value::Object(map) => {
+            out.push('{');
+            for (i, (k, v)) in map.iter().enumerate() {
+                out.push_str(if i == 0 { "\n" } else { ",\n" });
+                pad(out, depth + 1);
+                write_string(out, k);
+                out.push_str(": ");
+                write_value(out, v, depth + 1);
+            }
+            out.push('\n');
+            pad(out, depth);
+            out.push('}');
+        }
+    }
+}

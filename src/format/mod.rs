@@ -1,0 +1,218 @@
+//! Reading and writing drawings.
+//!
+//! * File format v1, JSON ([`from_json_str`], [`to_json_string`]); the
+//!   specification is `docs/file-format.md`.
+//! * OBJ-style point-normal text, `v x y` / `vn nx ny` ([`from_obj_str`],
+//!   [`to_obj_string`]).
+//! * The document embedded in an SVG exported by [`crate::render::render_svg`]
+//!   ([`from_svg_str`]).
+//! * Files: [`load_path`] picks the reader by extension, [`save_path_atomic`]
+//!   and [`write_atomic`] replace a file atomically (a crash leaves the old or
+//!   the new file, never a torn one).
+//!
+//! Every error is a [`LoadError`] or [`SaveError`] whose `Display` is one line
+//! naming the file and, where they apply, the line and column or the curve
+//! and point.
+
+mod error;
+mod json;
+mod obj;
+mod svg;
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+pub use error::{LoadError, LoadProblem, Location, SaveError, SaveProblem};
+pub use json::{MAX_M, VERSION, from_json_str, from_json_value, to_json_string};
+pub use obj::{from_obj_str, to_obj_string};
+pub use svg::{SVG_METADATA_ID, from_svg_str, xml_escape};
+
+use crate::doc::Drawing;
+
+/// The kinds of file [`load_path`] reads, chosen by extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// File format v1 (any extension not listed below, usually `.json`).
+    Json,
+    /// OBJ-style point-normal text (`.obj`, `.txt`).
+    Obj,
+    /// An SVG exported by pnp-sketch, read through its embedded document (`.svg`).
+    Svg,
+}
+
+impl FileKind {
+    /// The kind of `path`, by its extension (case-insensitive).
+    #[must_use]
+    pub fn of(path: &Path) -> Self {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("obj" | "txt") => Self::Obj,
+            Some("svg") => Self::Svg,
+            _ => Self::Json,
+        }
+    }
+}
+
+/// Parses `text` as a file of `kind`; `source` names it in errors.
+///
+/// # Errors
+/// Whatever the reader of that kind returns.
+pub fn from_str_kind(text: &str, kind: FileKind, source: &str) -> Result<Drawing, LoadError> {
+    match kind {
+        FileKind::Json => from_json_str(text, source),
+        FileKind::Obj => from_obj_str(text, source),
+        FileKind::Svg => from_svg_str(text, source),
+    }
+}
+
+/// Loads a drawing from `path`: OBJ-style text for `.obj`/`.txt`, the embedded
+/// document for `.svg`, file format v1 JSON otherwise.
+///
+/// # Errors
+/// A [`LoadError`] whose `file` is `path` as displayed: [`LoadProblem::Io`]
+/// for a missing or unreadable file (or one that is not UTF-8), and the
+/// reader's errors otherwise.
+pub fn load_path(path: &Path) -> Result<Drawing, LoadError> {
+    let source = path.display().to_string();
+    let bytes = fs::read(path)
+        .map_err(|e| LoadError::new(&source, Location::FILE, LoadProblem::Io(io_message(&e))))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        LoadError::new(
+            &source,
+            Location::FILE,
+            LoadProblem::Io(format!(
+                "not UTF-8 text (bad byte at offset {})",
+                e.utf8_error().valid_up_to()
+            )),
+        )
+    })?;
+    from_str_kind(&text, FileKind::of(path), &source)
+}
+
+/// The operating system's message without Rust's `(os error N)` suffix.
+fn io_message(e: &std::io::Error) -> String {
+    let s = e.to_string();
+    match s.rfind(" (os error ") {
+        Some(i) if s.ends_with(')') => s[..i].to_owned(),
+        _ => s,
+    }
+}
+
+/// Saves `drawing` to `path` as file format v1, atomically (see
+/// [`write_atomic`]).
+///
+/// # Errors
+/// [`SaveProblem::NonFinite`] (nothing is written) if a coordinate is NaN or
+/// infinite, and [`SaveProblem::Io`] if a step of the write fails; the file at
+/// `path` is then unchanged.
+pub fn save_path_atomic(path: &Path, drawing: &Drawing) -> Result<(), SaveError> {
+    for (curve, c) in drawing.curves.iter().enumerate() {
+        if let Some(index) = c.pnps.iter().position(|q| !q.is_finite()) {
+            return Err(SaveError {
+                file: path.display().to_string(),
+                problem: SaveProblem::NonFinite { curve, index },
+            });
+        }
+    }
+    write_atomic(path, to_json_string(drawing).as_bytes())
+}
+
+/// Replaces the file at `path` by `bytes` atomically: writes a temporary file
+/// in the same folder, fsyncs it, renames it over `path`, then fsyncs the
+/// folder. A crash at any moment leaves either the old file or the new one,
+/// complete. A symbolic link at `path` is followed (its target is replaced).
+/// An existing file's permissions are kept.
+///
+/// # Errors
+/// [`SaveProblem::Io`] naming the failed step; the temporary file is removed
+/// and `path` is unchanged.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SaveError> {
+    let fail = |problem| SaveError {
+        file: path.display().to_string(),
+        problem,
+    };
+    let io = |step: &'static str| {
+        move |e: std::io::Error| {
+            fail(SaveProblem::Io {
+                step,
+                message: io_message(&e),
+            })
+        }
+    };
+    // Follow a symbolic link, so that the link stays and its target changes.
+    let target: PathBuf = match fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => {
+            fs::canonicalize(path).map_err(io("resolving the symbolic link"))?
+        }
+        _ => path.to_path_buf(),
+    };
+    let Some(name) = target.file_name() else {
+        return Err(fail(SaveProblem::NotAFile));
+    };
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let permissions = fs::metadata(&target).ok().map(|m| m.permissions());
+
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let (tmp_path, mut file) = loop {
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let mut tmp_name = std::ffi::OsString::from(".");
+        tmp_name.push(name);
+        tmp_name.push(format!(".{}.{n}.tmp", std::process::id()));
+        let tmp_path = dir.join(tmp_name);
+        match fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp_path)
+        {
+            Ok(f) => break (tmp_path, f),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && n < 1_000_000 => {}
+            Err(e) => return Err(io("creating the temporary file")(e)),
+        }
+    };
+    let written = (|| {
+        file.write_all(bytes)
+            .map_err(io("writing the temporary file"))?;
+        if let Some(p) = permissions {
+            file.set_permissions(p)
+                .map_err(io("copying the file's permissions"))?;
+        }
+        file.sync_all().map_err(io("syncing the temporary file"))?;
+        drop(file);
+        fs::rename(&tmp_path, &target).map_err(io("renaming the temporary file"))
+    })();
+    if let Err(e) = written {
+        let _ = fs::remove_file(&tmp_path);
+        return Err(e);
+    }
+    sync_dir(&dir).map_err(io("syncing the folder"))
+}
+
+#[cfg(unix)]
+fn sync_dir(dir: &Path) -> std::io::Result<()> {
+    fs::File::open(dir)?.sync_all()
+}
+
+#[cfg(not(unix))]
+fn sync_dir(_dir: &Path) -> std::io::Result<()> {
+    // Windows cannot open a folder as a file; the rename is durable there
+    // once the file itself was synced.
+    Ok(())
+}
+
+/// Where the editor keeps its autosaved recovery copy:
+/// `<platform data dir>/pnp-sketch/recovery.json` (for example
+/// `~/.local/share/pnp-sketch/recovery.json` on Linux). `None` where the
+/// platform has no home folder.
+#[must_use]
+pub fn recovery_path() -> Option<PathBuf> {
+    directories::ProjectDirs::from("", "", "pnp-sketch")
+        .map(|dirs| dirs.data_dir().join("recovery.json"))
+}

@@ -1,0 +1,218 @@
+//! OBJ-style point-normal text, the plain exchange format of point-normal
+//! subdivision tools:
+//!
+//! ```text
+//! # comment
+//! o head
+//! v 0 0
+//! v 1 0
+//! v 1 1
+//! v 0 0
+//! vn -1 -1
+//! vn 1 -1
+//! vn 1 1
+//! vn -1 -1
+//! ```
+//!
+//! * A curve is its `v x y` lines followed by its `vn nx ny` lines, one per
+//!   point (a third coordinate, as 3D tools write it, is ignored).
+//! * Curves are separated by `o NAME` or `g NAME` lines (the name is the rest
+//!   of the line), or by a `v` line that follows `vn` lines. An `o`/`g` line
+//!   before the first `v` of a curve only names it.
+//! * No `vn` lines: the naive normals. Normals need not be unit length.
+//! * A curve whose last point repeats its first exactly is closed (the repeat
+//!   is dropped, and so is the repeated normal).
+//! * Blank lines, `#` comments and every other keyword (`l`, `f`, `s`, …) are
+//!   ignored.
+//!
+//! The scheme and levels are not stored; imported curves get the defaults of
+//! [`Curve::new`].
+
+use super::error::{LoadError, LoadProblem, Location};
+use super::json::{pairs, write_f64};
+use crate::doc::{Curve, Drawing};
+use crate::geom::DVec2;
+
+#[derive(Default)]
+struct Group {
+    name: String,
+    /// (point, 1-based line)
+    points: Vec<(DVec2, usize)>,
+    normals: Vec<(DVec2, usize)>,
+    line: usize,
+}
+
+/// Parses OBJ-style point-normal text (see the [module docs](self)).
+/// `source` names the file in error messages.
+///
+/// ```
+/// let d = pnp_sketch::format::from_obj_str("v 0 0\nv 1 0\nv 1 1\nv 0 0\n", "sq.obj")?;
+/// assert!(d.curves[0].closed);
+/// assert_eq!(d.curves[0].pnps.len(), 3);
+/// # Ok::<(), pnp_sketch::format::LoadError>(())
+/// ```
+///
+/// # Errors
+/// A [`LoadError`] naming `source`, the line, and the curve and point where
+/// they apply: a malformed `v`/`vn` line, a non-finite number, a zero normal,
+/// a `vn` count that is neither 0 nor the `v` count, naive-normal failures.
+pub fn from_obj_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
+    let err = |location, problem| LoadError::new(source, location, problem);
+    let mut groups: Vec<Group> = vec![Group {
+        line: 1,
+        ..Group::default()
+    }];
+    for (i, raw) in text.lines().enumerate() {
+        let line = i + 1;
+        let content = raw.trim();
+        if content.is_empty() || content.starts_with('#') {
+            continue;
+        }
+        let (keyword, rest) = content
+            .split_once(char::is_whitespace)
+            .unwrap_or((content, ""));
+        let rest = rest.trim();
+        let Some(current) = groups.last_mut() else {
+            continue;
+        };
+        match keyword {
+            "o" | "g" => {
+                if current.points.is_empty() && current.normals.is_empty() {
+                    current.name = rest.to_owned();
+                    current.line = line;
+                } else {
+                    groups.push(Group {
+                        name: rest.to_owned(),
+                        line,
+                        ..Group::default()
+                    });
+                }
+            }
+            "v" | "vn" => {
+                let v = parse_vec(rest).map_err(|problem| err(Location::line(line), problem))?;
+                if keyword == "v" {
+                    if !current.normals.is_empty() {
+                        groups.push(Group {
+                            line,
+                            ..Group::default()
+                        });
+                    }
+                    if let Some(g) = groups.last_mut() {
+                        g.points.push((v, line));
+                    }
+                } else {
+                    current.normals.push((v, line));
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut curves = Vec::new();
+    for group in groups {
+        if group.points.is_empty() && group.normals.is_empty() {
+            continue;
+        }
+        let ci = curves.len();
+        let mut points: Vec<DVec2> = group.points.iter().map(|&(p, _)| p).collect();
+        let mut normals: Vec<DVec2> = group.normals.iter().map(|&(n, _)| n).collect();
+        if !normals.is_empty() && normals.len() != points.len() {
+            return Err(err(
+                Location::curve(ci).at_line(group.line),
+                LoadProblem::LengthMismatch {
+                    points: points.len(),
+                    normals: normals.len(),
+                },
+            ));
+        }
+        let closed = points.len() >= 2 && points.first() == points.last();
+        if closed {
+            points.pop();
+            normals.pop();
+        }
+        let given = (!normals.is_empty()).then_some(normals.as_slice());
+        let pnps = pairs(&points, given, closed, ci).map_err(|(loc, problem)| {
+            // Point the reader at the line: the `vn` of a bad normal, the `v`
+            // of anything else.
+            let line = loc.index.and_then(|i| {
+                let list = if matches!(problem, LoadProblem::ZeroNormal) && given.is_some() {
+                    &group.normals
+                } else {
+                    &group.points
+                };
+                list.get(i).map(|&(_, l)| l)
+            });
+            err(loc.at_line(line.unwrap_or(group.line)), problem)
+        })?;
+        let mut curve = Curve::new(closed, pnps);
+        curve.name = group.name;
+        curves.push(curve);
+    }
+    Ok(Drawing {
+        curves,
+        ..Drawing::default()
+    })
+}
+
+/// Two (or three, the third ignored) finite numbers.
+fn parse_vec(rest: &str) -> Result<DVec2, LoadProblem> {
+    let numbers: Vec<&str> = rest.split_whitespace().collect();
+    if !(2..=3).contains(&numbers.len()) {
+        return Err(LoadProblem::Syntax(format!(
+            "expected two numbers, found {:?}",
+            rest
+        )));
+    }
+    let mut xy = [0.0; 2];
+    for (slot, s) in xy.iter_mut().zip(&numbers) {
+        let x: f64 = s
+            .parse()
+            .map_err(|_| LoadProblem::Syntax(format!("not a number: {s:?}")))?;
+        if !x.is_finite() {
+            return Err(LoadProblem::NonFinite);
+        }
+        *slot = x;
+    }
+    Ok(DVec2::new(xy[0], xy[1]))
+}
+
+/// Writes `drawing` as OBJ-style point-normal text (see the [module docs](self)):
+/// per curve an `o NAME` line (control characters in the name become spaces, and it is trimmed), its
+/// `v` lines and its `vn` lines, a closed curve repeating its first pair at
+/// the end. Empty curves are left out. Numbers round-trip bit for bit through
+/// [`from_obj_str`].
+#[must_use]
+pub fn to_obj_string(drawing: &Drawing) -> String {
+    let mut out = String::from(
+        "# pnp-sketch point-normal text: per curve, v x y lines then vn nx ny lines\n",
+    );
+    for curve in drawing.curves.iter().filter(|c| !c.pnps.is_empty()) {
+        let name: String = curve
+            .name
+            .chars()
+            .map(|c| if c.is_control() { ' ' } else { c })
+            .collect();
+        let name = name.trim();
+        out.push('o');
+        if !name.is_empty() {
+            out.push(' ');
+            out.push_str(name);
+        }
+        out.push('\n');
+        let repeat = curve.pnps.first().copied().filter(|_| curve.closed);
+        for q in curve.pnps.iter().chain(repeat.iter()) {
+            out.push_str("v ");
+            write_f64(&mut out, q.p.x);
+            out.push(' ');
+            write_f64(&mut out, q.p.y);
+            out.push('\n');
+        }
+        for q in curve.pnps.iter().chain(repeat.iter()) {
+            out.push_str("vn ");
+            write_f64(&mut out, q.n.x);
+            out.push(' ');
+            write_f64(&mut out, q.n.y);
+            out.push('\n');
+        }
+    }
+    out
+}
