@@ -150,6 +150,10 @@ pub enum LoadProblem {
     /// Naive normals: the polygon turns back by exactly 180° at this point.
     #[error("the polygon folds back by 180° here, so there is no naive normal")]
     FoldBack,
+    /// Naive normals: the computed normal is not a unit vector because the
+    /// coordinates are so large that the edge lengths overflow.
+    #[error("the naive normal overflows (the coordinates are too large)")]
+    NaiveNormalOverflow,
     /// An SVG without an embedded pnp-sketch document.
     #[error("no embedded pnp-sketch document (only SVGs exported by pnp-sketch can be opened)")]
     NoEmbeddedDocument,

@@ -263,6 +263,7 @@ pub(crate) fn pairs(
     if let Some(i) = points.iter().position(|p| !p.is_finite()) {
         return Err((Location::point(ci, i), LoadProblem::NonFinite));
     }
+    let given = normals.is_some();
     let naive;
     let normals = match normals {
         Some(normals) => {
@@ -288,6 +289,10 @@ pub(crate) fn pairs(
         .zip(normals)
         .enumerate()
         .map(|(i, (&p, &n))| {
+            // The naive normals are unit unless an edge length overflowed.
+            if !given && !(n.is_finite() && (n.length_squared() - 1.0).abs() <= 1e-6) {
+                return Err((Location::point(ci, i), LoadProblem::NaiveNormalOverflow));
+            }
             unit_normal(n)
                 .map(|n| Pnp { p, n })
                 .map_err(|problem| (Location::point(ci, i), problem))
