@@ -24,6 +24,8 @@
 
 #[cfg(feature = "gui")]
 pub mod app;
+#[cfg(feature = "gui")]
+pub mod app;
 pub mod doc;
 pub mod format;
 pub mod geom;

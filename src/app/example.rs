@@ -1,0 +1,158 @@
+//! The drawing the editor opens with when no file is given.
+
+use std::f64::consts::PI;
+
+use crate::doc::{Curve, Drawing};
+use crate::geom::{DVec2, Pnp, Scheme, naive_normals};
+
+/// Pairs on the circle of `center` and `radius` from angle `a0` to `a1`
+/// (radians, counter-clockwise), `count` of them, both ends excluded.
+fn arc(center: DVec2, radius: f64, a0: f64, a1: f64, count: usize) -> Vec<Pnp> {
+    (1..=count)
+        .map(|k| {
+            let a = a0 + (a1 - a0) * k as f64 / (count + 1) as f64;
+            let n = DVec2::from_angle(a);
+            Pnp {
+                p: center + radius * n,
+                n,
+            }
+        })
+        .collect()
+}
+
+/// A corner where two circles meet, with the normal halfway between theirs.
+fn corner(p: DVec2, c0: DVec2, c1: DVec2) -> Pnp {
+    let n = ((p - c0).normalize_or_zero() + (p - c1).normalize_or_zero()).normalize_or(DVec2::Y);
+    Pnp { p, n }
+}
+
+/// A Mickey-Mouse-like head: a head circle and two ears, outward normals,
+/// drawn with MLR m = 1 as in the paper's video.
+#[must_use]
+pub fn mickey() -> Curve {
+    let head = DVec2::ZERO;
+    let (r_head, r_ear) = (1.0, 0.5);
+    let ear_r = DVec2::new(0.9, 0.9);
+    let ear_l = DVec2::new(-0.9, 0.9);
+    // Where the right ear meets the head.
+    let d = ear_r.length();
+    let a = (d * d + r_head * r_head - r_ear * r_ear) / (2.0 * d);
+    let h = (r_head * r_head - a * a).max(0.0).sqrt();
+    let u = ear_r / d;
+    let v = u.perp();
+    let r_low = a * u - h * v; // lower right corner
+    let r_high = a * u + h * v; // upper right corner
+    let mirror = |p: DVec2| DVec2::new(-p.x, p.y);
+    let (l_high, l_low) = (mirror(r_high), mirror(r_low));
+    let ang = |p: DVec2, c: DVec2| (p - c).y.atan2((p - c).x);
+
+    let mut pnps = Vec::new();
+    // Bottom of the head, from the left ear round to the right ear.
+    pnps.push(corner(l_low, head, ear_l));
+    pnps.extend(arc(
+        head,
+        r_head,
+        ang(l_low, head),
+        ang(r_low, head) + 2.0 * PI,
+        9,
+    ));
+    pnps.push(corner(r_low, head, ear_r));
+    // The right ear, outside.
+    let (e0, e1) = (ang(r_low, ear_r), ang(r_high, ear_r));
+    pnps.extend(arc(
+        ear_r,
+        r_ear,
+        e0,
+        if e1 > e0 { e1 } else { e1 + 2.0 * PI },
+        6,
+    ));
+    pnps.push(corner(r_high, head, ear_r));
+    // The top of the head, between the ears.
+    pnps.extend(arc(head, r_head, ang(r_high, head), ang(l_high, head), 1));
+    pnps.push(corner(l_high, head, ear_l));
+    // The left ear.
+    let (e0, e1) = (ang(l_high, ear_l), ang(l_low, ear_l));
+    pnps.extend(arc(
+        ear_l,
+        r_ear,
+        e0,
+        if e1 > e0 { e1 } else { e1 + 2.0 * PI },
+        6,
+    ));
+    let mut curve = Curve::new(true, pnps);
+    curve.name = "Mickey (MLR m=1)".into();
+    curve.scheme = Scheme::Mlr { m: 1 };
+    curve
+}
+
+/// A closed polygon with very uneven edges and naive normals (after the
+/// paper's Figure 10), drawn with M4Pt.
+#[must_use]
+pub fn uneven() -> Curve {
+    let points: Vec<DVec2> = [
+        (0.0, 0.0),
+        (2.2, 0.0),
+        (2.4, 0.25),
+        (2.4, 1.9),
+        (2.15, 2.1),
+        (1.2, 1.2),
+        (0.25, 2.1),
+        (0.0, 1.85),
+    ]
+    .iter()
+    .map(|&(x, y)| DVec2::new(x + 1.9, y - 1.05))
+    .collect();
+    let normals = naive_normals(&points, true).unwrap_or_else(|_| vec![DVec2::Y; points.len()]);
+    let pnps = points
+        .iter()
+        .zip(normals)
+        .map(|(&p, n)| Pnp { p, n })
+        .collect();
+    let mut curve = Curve::new(true, pnps);
+    curve.name = "Uneven edges (M4Pt)".into();
+    curve.scheme = Scheme::M4pt;
+    curve
+}
+
+/// The drawing the editor opens without a file.
+#[must_use]
+pub fn example_drawing() -> Drawing {
+    built_in()
+}
+
+/// The built-in example: the Mickey head and the uneven polygon.
+#[must_use]
+pub fn built_in() -> Drawing {
+    let mut head = mickey();
+    for q in &mut head.pnps {
+        q.p.x -= 1.3;
+    }
+    Drawing {
+        curves: vec![head, uneven()],
+        ..Drawing::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_example_is_finite_and_refines() {
+        let d = built_in();
+        assert!(d.is_finite());
+        for c in &d.curves {
+            assert!(c.pnps.iter().all(|q| (q.n.length() - 1.0).abs() < 1e-12));
+            let r = c.refine(false, 4).unwrap();
+            assert!(r.iter().all(Pnp::is_finite));
+        }
+        // The head's pairs on the head circle keep to it under MLR m=1 away
+        // from the corners: its bottom point is at distance 1 from the centre.
+        let head = &d.curves[0];
+        let centre = DVec2::new(-1.3, 0.0);
+        let on_circle = head.pnps[1..10]
+            .iter()
+            .all(|q| ((q.p - centre).length() - 1.0).abs() < 1e-12);
+        assert!(on_circle);
+    }
+}

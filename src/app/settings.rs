@@ -1,0 +1,80 @@
+//! What the editor remembers between runs (through eframe's storage): view
+//! settings, panel state and recent files. Runtime state (camera, selection,
+//! drags, dialogs) lives elsewhere and is never persisted.
+
+use std::path::{Path, PathBuf};
+
+/// The key under which [`Settings`] are stored.
+pub const STORAGE_KEY: &str = "pnp-sketch/settings";
+
+/// How many recent files are kept.
+pub const MAX_RECENT: usize = 10;
+
+/// Persisted view settings and panel state.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// Draw the linear twin (LLR/L4Pt) over the modified curve, dashed.
+    pub show_linear: bool,
+    /// Modified on the left, linear on the right, one shared camera.
+    pub side_by_side: bool,
+    /// Draw the control polygons.
+    pub show_control_polygon: bool,
+    /// Draw the control normals (with their rotation handles).
+    pub show_control_normals: bool,
+    /// Draw the normals of the refined curve.
+    pub show_refined_normals: bool,
+    /// Draw a grid.
+    pub show_grid: bool,
+    /// Show the side panel (polygons, settings, inspector).
+    pub show_side_panel: bool,
+    /// Length of the control normals on screen, in points.
+    pub normal_length: f32,
+    /// Pick radius for points and handles, in screen points.
+    pub pick_radius: f32,
+    /// Recently opened or saved files, newest first.
+    pub recent_files: Vec<PathBuf>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            show_linear: true,
+            side_by_side: false,
+            show_control_polygon: true,
+            show_control_normals: true,
+            show_refined_normals: false,
+            show_grid: true,
+            show_side_panel: true,
+            normal_length: 34.0,
+            pick_radius: 10.0,
+            recent_files: Vec::new(),
+        }
+    }
+}
+
+impl Settings {
+    /// Puts `path` first in the recent files.
+    pub fn remember(&mut self, path: &Path) {
+        let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+        self.recent_files.retain(|p| p != &path);
+        self.recent_files.insert(0, path);
+        self.recent_files.truncate(MAX_RECENT);
+    }
+
+    /// The settings with every number forced into its sane range (a stored
+    /// file may hold anything).
+    #[must_use]
+    pub fn sanitized(mut self) -> Self {
+        if !self.normal_length.is_finite() {
+            self.normal_length = 34.0;
+        }
+        if !self.pick_radius.is_finite() {
+            self.pick_radius = 10.0;
+        }
+        self.normal_length = self.normal_length.clamp(8.0, 200.0);
+        self.pick_radius = self.pick_radius.clamp(3.0, 40.0);
+        self.recent_files.truncate(MAX_RECENT);
+        self
+    }
+}
