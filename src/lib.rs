@@ -24,8 +24,6 @@
 
 #[cfg(feature = "gui")]
 pub mod app;
-#[cfg(feature = "gui")]
-pub mod app;
 pub mod doc;
 pub mod format;
 pub mod geom;
