@@ -27,3 +27,4 @@ pub mod app;
 pub mod doc;
 pub mod format;
 pub mod geom;
+pub mod render;

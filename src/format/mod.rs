@@ -6,6 +6,7 @@
 //!   [`to_obj_string`]).
 //! * The document embedded in an SVG exported by [`crate::render::render_svg`]
 //!   ([`from_svg_str`]).
+//! * The CSV of refined pairs ([`to_csv_string`]).
 //! * Files: [`load_path`] picks the reader by extension, [`save_path_atomic`]
 //!   and [`write_atomic`] replace a file atomically (a crash leaves the old or
 //!   the new file, never a torn one).
@@ -14,6 +15,7 @@
 //! naming the file and, where they apply, the line and column or the curve
 //! and point.
 
+mod csv;
 mod error;
 mod json;
 mod obj;
@@ -24,6 +26,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
+pub use csv::{CSV_HEADER, to_csv_string};
 pub use error::{LoadError, LoadProblem, Location, SaveError, SaveProblem};
 pub use json::{MAX_M, VERSION, from_json_str, from_json_value, to_json_string};
 pub use obj::{from_obj_str, to_obj_string};

@@ -1,0 +1,302 @@
+//! The command line: `pnp-sketch [FILE]` opens the editor, `pnp-sketch refine`
+//! and `pnp-sketch render` work headless.
+//!
+//! Every failure is one line on standard error naming the file (and the curve
+//! and index where they apply), with exit status 1; usage errors exit with 2.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use pnp_sketch::doc::{Drawing, Levels};
+use pnp_sketch::format;
+use pnp_sketch::geom::Scheme;
+use pnp_sketch::render::{self, Layers, RenderOptions, Size};
+
+/// Sketch 2D curves from point-normal pairs (Lipovetsky & Dyn's circle-average
+/// subdivision schemes).
+#[derive(Debug, Parser)]
+#[command(name = "pnp-sketch", version, args_conflicts_with_subcommands = true)]
+pub struct Cli {
+    /// A drawing to open in the editor (file format v1 JSON, OBJ-style
+    /// `.obj`/`.txt`, or an SVG exported by pnp-sketch).
+    pub file: Option<PathBuf>,
+    /// A headless command; without one the editor starts.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The headless commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Refine every curve of FILE and write the refined pairs as CSV or JSON.
+    Refine(RefineArgs),
+    /// Render FILE to a PNG or SVG picture, as the editor's export does.
+    Render(RenderArgs),
+    /// Test helper: save two alternating drawings to FILE atomically, again
+    /// and again, until killed (or COUNT times).
+    #[command(hide = true)]
+    SaveLoop {
+        /// The file to overwrite.
+        file: PathBuf,
+        /// Stop after this many saves (default: never).
+        #[arg(long)]
+        count: Option<u64>,
+    },
+}
+
+/// The schemes `refine` can apply.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SchemeArg {
+    /// Modified Lane–Riesenfeld (circle average).
+    Mlr,
+    /// Modified 4-point (circle average).
+    M4pt,
+    /// Linear Lane–Riesenfeld (uniform B-spline of degree m).
+    Llr,
+    /// Linear 4-point (Dyn–Levin–Gregory).
+    L4pt,
+}
+
+/// The output formats of `refine`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OutputFormat {
+    /// `curve,index,x,y,nx,ny`, one row per refined pair.
+    Csv,
+    /// A file format v1 document holding the refined polygons.
+    Json,
+}
+
+/// Arguments of `refine`.
+#[derive(Debug, clap::Args)]
+pub struct RefineArgs {
+    /// The drawing to refine (v1 JSON, `.obj`/`.txt`, or `.svg` from pnp-sketch).
+    pub file: PathBuf,
+    /// The scheme, applied to every curve.
+    #[arg(long, value_enum)]
+    pub scheme: SchemeArg,
+    /// The degree of MLR/LLR (1 to 8).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=8))]
+    pub m: Option<u32>,
+    /// How many levels to refine by.
+    #[arg(long)]
+    pub levels: u32,
+    /// The output format (default: json if OUT ends in .json, csv otherwise).
+    #[arg(long, value_enum)]
+    pub format: Option<OutputFormat>,
+    /// Write here instead of to standard output (replaced atomically).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+/// Arguments of `render`.
+#[derive(Debug, clap::Args)]
+pub struct RenderArgs {
+    /// The drawing to render.
+    pub file: PathBuf,
+    /// The picture to write: `.png` or `.svg`.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Width in pixels (with only one of width and height, the other follows
+    /// the drawing's aspect ratio; with neither, 800 wide).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Height in pixels.
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Pixels per canvas unit (instead of --width/--height).
+    #[arg(long, conflicts_with_all = ["width", "height"])]
+    pub scale: Option<f64>,
+    /// Also draw the linear twin of each curve (dashed).
+    #[arg(long)]
+    pub linear: bool,
+    /// Also draw the control normals.
+    #[arg(long)]
+    pub normals: bool,
+    /// Also draw the normals of the refined curve.
+    #[arg(long)]
+    pub refined_normals: bool,
+    /// Leave out the modified curves.
+    #[arg(long)]
+    pub no_curve: bool,
+    /// Leave out the control polygons and points.
+    #[arg(long)]
+    pub no_polygon: bool,
+    /// Transparent background instead of white.
+    #[arg(long)]
+    pub transparent: bool,
+    /// Turn antialiasing off.
+    #[arg(long)]
+    pub no_antialias: bool,
+}
+
+impl RenderArgs {
+    /// The render options these arguments ask for.
+    #[must_use]
+    pub fn options(&self) -> RenderOptions {
+        RenderOptions {
+            size: match self.scale {
+                Some(s) => Size::Scale(s),
+                None => Size::from_dimensions(self.width, self.height),
+            },
+            transparent: self.transparent,
+            antialias: !self.no_antialias,
+            layers: Layers {
+                modified: !self.no_curve,
+                linear: self.linear,
+                control_polygon: !self.no_polygon,
+                control_normals: self.normals,
+                refined_normals: self.refined_normals,
+            },
+            ..RenderOptions::default()
+        }
+    }
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> ExitCode {
+    let result = match cli.command {
+        Some(Command::Refine(args)) => refine(&args),
+        Some(Command::Render(args)) => render_cmd(&args),
+        Some(Command::SaveLoop { file, count }) => save_loop(&file, count),
+        None => return crate::start_editor(cli.file),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(line) => {
+            // If even stderr is gone there is no one left to tell.
+            let _ = writeln!(std::io::stderr(), "pnp-sketch: {line}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn load(path: &Path) -> Result<Drawing, String> {
+    format::load_path(path).map_err(|e| e.to_string())
+}
+
+fn refine(args: &RefineArgs) -> Result<(), String> {
+    let scheme = match (args.scheme, args.m) {
+        (SchemeArg::Mlr, m) => Scheme::Mlr { m: m.unwrap_or(3) },
+        (SchemeArg::Llr, m) => Scheme::Llr { m: m.unwrap_or(3) },
+        (SchemeArg::M4pt, None) => Scheme::M4pt,
+        (SchemeArg::L4pt, None) => Scheme::L4pt,
+        (_, Some(_)) => return Err("--m applies only to --scheme mlr and llr".into()),
+    };
+    let source = args.file.display().to_string();
+    let mut drawing = load(&args.file)?;
+    for (ci, curve) in drawing.curves.iter_mut().enumerate() {
+        let refined = pnp_sketch::geom::refine(&curve.pnps, curve.closed, scheme, args.levels)
+            .map_err(|e| format!("{source}: curve {ci}: {e}"))?;
+        if let Some(i) = refined.iter().position(|q| !q.is_finite()) {
+            return Err(format!(
+                "{source}: curve {ci}: refinement overflowed to a non-finite number at refined pair {i} (the coordinates are too large)"
+            ));
+        }
+        curve.pnps = refined;
+        // The output is the refined polygon itself: an editor should show it
+        // as it is, and the file records how it was made.
+        curve.levels = Levels::Fixed(0);
+        let mut how = serde_json::Map::new();
+        how.insert("scheme".into(), scheme.name().into());
+        if let Some(m) = scheme.degree() {
+            how.insert("m".into(), m.into());
+        }
+        how.insert("levels".into(), args.levels.into());
+        curve.extra.insert("refined_by".into(), how.into());
+    }
+    let kind = args
+        .format
+        .or_else(|| args.output.as_deref().map(format_of))
+        .unwrap_or(OutputFormat::Csv);
+    let text = match kind {
+        OutputFormat::Csv => format::to_csv_string(&drawing),
+        OutputFormat::Json => format::to_json_string(&drawing),
+    };
+    write_output(args.output.as_deref(), text.as_bytes())
+}
+
+/// `json` for a `.json` path, `csv` otherwise.
+fn format_of(path: &Path) -> OutputFormat {
+    let json = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if json {
+        OutputFormat::Json
+    } else {
+        OutputFormat::Csv
+    }
+}
+
+fn write_output(path: Option<&Path>, bytes: &[u8]) -> Result<(), String> {
+    match path {
+        Some(path) => format::write_atomic(path, bytes).map_err(|e| e.to_string()),
+        None => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(bytes)
+                .and_then(|()| out.flush())
+                .map_err(|e| format!("standard output: {e}"))
+        }
+    }
+}
+
+fn render_cmd(args: &RenderArgs) -> Result<(), String> {
+    let drawing = load(&args.file)?;
+    let out = args.output.display().to_string();
+    let ext = args
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let scene = render::prepare(&drawing, &args.options()).map_err(|e| format!("{out}: {e}"))?;
+    for s in &scene.skipped {
+        let _ = writeln!(
+            std::io::stderr(),
+            "pnp-sketch: warning: {}: {s}",
+            args.file.display()
+        );
+    }
+    let bytes = match ext.as_deref() {
+        Some("png") => scene.to_png().map_err(|e| format!("{out}: {e}"))?,
+        Some("svg") => scene.to_svg(&drawing).into_bytes(),
+        _ => return Err(format!("{out}: the output must end in .png or .svg")),
+    };
+    write_output(Some(&args.output), &bytes)
+}
+
+/// Saves two different drawings to `file` in turn, atomically, forever (or
+/// `count` times). The atomic-save test kills this process mid-save.
+fn save_loop(file: &Path, count: Option<u64>) -> Result<(), String> {
+    let drawings = save_loop_drawings();
+    let mut i: u64 = 0;
+    while count.is_none_or(|c| i < c) {
+        format::save_path_atomic(file, &drawings[(i % 2) as usize]).map_err(|e| e.to_string())?;
+        i += 1;
+    }
+    Ok(())
+}
+
+/// The two documents of [`save_loop`]: "A" with 2000 points, "B" with 3000,
+/// large enough that a save takes a while and a kill lands mid-write.
+#[must_use]
+pub fn save_loop_drawings() -> [Drawing; 2] {
+    let make = |name: &str, n: usize| {
+        let pnps = (0..n)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / n as f64;
+                let n = pnp_sketch::geom::DVec2::from_angle(a);
+                pnp_sketch::geom::Pnp { p: n * 10.0, n }
+            })
+            .collect();
+        let mut c = pnp_sketch::doc::Curve::new(true, pnps);
+        c.name = name.into();
+        Drawing {
+            curves: vec![c],
+            ..Drawing::default()
+        }
+    };
+    [make("A", 2000), make("B", 3000)]
+}

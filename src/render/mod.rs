@@ -1,0 +1,568 @@
+//! Headless rendering of drawings: PNG on the CPU (tiny-skia) and SVG.
+//!
+//! Both go through one [`Scene`]: [`prepare`] fits a camera to the drawing,
+//! resolves each curve's levels for the output's pixels per canvas unit
+//! ([`Levels::resolve`](crate::doc::Levels::resolve)), refines the modified
+//! curve and its linear twin, and sets aside whatever cannot be drawn (a
+//! refinement error, a non-finite number) as a [`Skipped`] entry, so that no
+//! NaN ever reaches the painter and the rest of the drawing still shows.
+//! [`Scene::to_pixmap`], [`Scene::to_png`] and [`Scene::to_svg`] then paint
+//! it. The editor's export and `pnp-sketch render` call the same functions,
+//! so they draw the same picture.
+//!
+//! *Pixel* space is the output's: origin at the top-left corner, y down, one
+//! unit per pixel. *Canvas* space is the document's, y up.
+//!
+//! ```
+//! use pnp_sketch::render::{render_png, RenderOptions, Size};
+//! let drawing = pnp_sketch::format::from_json_str(
+//!     r#"{"version": 1, "curves": [{"closed": true, "points": [[0,0],[1,0],[1,1],[0,1]]}]}"#,
+//!     "square.json",
+//! )?;
+//! let options = RenderOptions { size: Size::Pixels { width: 64, height: 48 }, ..Default::default() };
+//! let png = render_png(&drawing, &options)?;
+//! assert_eq!(&png[1..4], b"PNG");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod raster;
+mod svg;
+
+use std::fmt;
+
+use rayon::prelude::*;
+use thiserror::Error;
+
+use crate::doc::Drawing;
+use crate::geom::{DVec2, GeomError, Pnp, Scheme};
+
+/// Which parts of the drawing are painted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layers {
+    /// The limit curve of each curve's own (modified) scheme, solid.
+    pub modified: bool,
+    /// The linear twin's curve (LLR or L4Pt), dashed.
+    pub linear: bool,
+    /// The control polygons with their points.
+    pub control_polygon: bool,
+    /// The control normals, as short strokes from the control points.
+    pub control_normals: bool,
+    /// The normals of the refined modified curve (thinned out to stay readable).
+    pub refined_normals: bool,
+}
+
+impl Default for Layers {
+    /// The modified curves and the control polygons.
+    fn default() -> Self {
+        Self {
+            modified: true,
+            linear: false,
+            control_polygon: true,
+            control_normals: false,
+            refined_normals: false,
+        }
+    }
+}
+
+/// The size of the output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Size {
+    /// Exactly this many pixels; the drawing is fitted inside, centred.
+    Pixels {
+        /// Width in pixels.
+        width: u32,
+        /// Height in pixels.
+        height: u32,
+    },
+    /// This width; the height follows the drawing's aspect ratio.
+    Width(u32),
+    /// This height; the width follows the drawing's aspect ratio.
+    Height(u32),
+    /// This many pixels per canvas unit; the picture is the drawing's box plus
+    /// the margin.
+    Scale(f64),
+}
+
+impl Size {
+    /// The size `pnp-sketch render --width W --height H` asks for: both given,
+    /// exactly; one given, the other from the aspect ratio; neither, 800 pixels
+    /// wide.
+    #[must_use]
+    pub fn from_dimensions(width: Option<u32>, height: Option<u32>) -> Self {
+        match (width, height) {
+            (Some(width), Some(height)) => Self::Pixels { width, height },
+            (Some(width), None) => Self::Width(width),
+            (None, Some(height)) => Self::Height(height),
+            (None, None) => Self::Width(800),
+        }
+    }
+}
+
+/// Everything that shapes the output.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderOptions {
+    /// The output size.
+    pub size: Size,
+    /// Transparent instead of white background.
+    pub transparent: bool,
+    /// Antialiased edges (PNG; SVG viewers decide for themselves, but the
+    /// SVG asks for crisp edges when this is off).
+    pub antialias: bool,
+    /// What to paint.
+    pub layers: Layers,
+    /// The empty border on each side, as a fraction of the output's width and
+    /// height (0 to 0.45).
+    pub margin: f64,
+    /// Multiplies every stroke width, point radius and normal length.
+    pub stroke_scale: f64,
+    /// The most pairs [`Levels::Auto`](crate::doc::Levels::Auto) may refine
+    /// a curve to.
+    pub auto_budget: usize,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            size: Size::Width(800),
+            transparent: false,
+            antialias: true,
+            layers: Layers::default(),
+            margin: 0.06,
+            stroke_scale: 1.0,
+            auto_budget: 1 << 17,
+        }
+    }
+}
+
+/// The largest output side, in pixels.
+pub const MAX_SIDE: u32 = 16_384;
+/// The largest output area, in pixels (256 MiB of RGBA).
+pub const MAX_AREA: u64 = 1 << 26;
+
+/// Why nothing could be rendered.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum RenderError {
+    /// A requested size is zero, or the scale is not a positive finite number.
+    #[error("invalid output size: {0}")]
+    InvalidSize(String),
+    /// The output would exceed [`MAX_SIDE`] or [`MAX_AREA`].
+    #[error(
+        "the picture would be {width}×{height} pixels, more than the limit of {MAX_SIDE} per side and {MAX_AREA} in all"
+    )]
+    TooLarge {
+        /// Width in pixels (saturating).
+        width: u64,
+        /// Height in pixels (saturating).
+        height: u64,
+    },
+    /// PNG encoding failed.
+    #[error("PNG encoding failed: {0}")]
+    Encode(String),
+}
+
+/// A part of the drawing that was left out of the picture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Skipped {
+    /// 0-based index of the curve.
+    pub curve: usize,
+    /// The layer left out: `None` for the whole curve (bad control data),
+    /// `Some(false)` for the modified curve, `Some(true)` for the linear twin.
+    pub linear: Option<bool>,
+    /// Why.
+    pub reason: SkipReason,
+}
+
+/// Why a part of the drawing was left out.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SkipReason {
+    /// Refinement failed (opposite normals, too many pairs, …).
+    Refine(GeomError),
+    /// A control pair or a refined pair is NaN or infinite (at this index).
+    NonFinite(usize),
+}
+
+impl fmt::Display for Skipped {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "curve {}", self.curve)?;
+        match self.linear {
+            None => {}
+            Some(false) => f.write_str(" (modified curve)")?,
+            Some(true) => f.write_str(" (linear twin)")?,
+        }
+        match &self.reason {
+            SkipReason::Refine(e) => write!(f, ": not drawn: {e}"),
+            SkipReason::NonFinite(i) => write!(f, ": not drawn: non-finite number at pair {i}"),
+        }
+    }
+}
+
+/// The map from canvas space to pixel space: a uniform scale, y flipped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// Output width in pixels.
+    pub width: u32,
+    /// Output height in pixels.
+    pub height: u32,
+    /// Pixels per canvas unit.
+    pub pixels_per_unit: f64,
+    /// The canvas point at the centre of the output.
+    pub center_canvas: DVec2,
+}
+
+impl Frame {
+    /// The pixel position of a canvas point.
+    #[must_use]
+    pub fn pixel_from_canvas(&self, pos_canvas: DVec2) -> DVec2 {
+        let d = (pos_canvas - self.center_canvas) * self.pixels_per_unit;
+        DVec2::new(
+            f64::from(self.width) * 0.5 + d.x,
+            f64::from(self.height) * 0.5 - d.y,
+        )
+    }
+
+    /// A canvas direction as a unit pixel direction.
+    #[must_use]
+    pub fn pixel_dir_from_canvas(dir_canvas: DVec2) -> DVec2 {
+        let d = dir_canvas.normalize_or_zero();
+        DVec2::new(d.x, -d.y)
+    }
+
+    /// The frame that shows the canvas box `bounds_canvas` at `size`, with a
+    /// margin of `margin` of the output on each side. A box of zero extent
+    /// (one point, or no points) is widened to a unit box.
+    ///
+    /// # Errors
+    /// [`RenderError::InvalidSize`] or [`RenderError::TooLarge`].
+    pub fn fit(
+        bounds_canvas: (DVec2, DVec2),
+        size: Size,
+        margin: f64,
+    ) -> Result<Self, RenderError> {
+        let (lo, hi) = bounds_canvas;
+        let margin = if margin.is_finite() {
+            margin.clamp(0.0, 0.45)
+        } else {
+            0.0
+        };
+        let inner = 1.0 - 2.0 * margin;
+        let mut extent = hi - lo;
+        if !extent.is_finite() {
+            return Err(RenderError::InvalidSize(
+                "the drawing's box is not finite".into(),
+            ));
+        }
+        // Give a flat box the other side's extent (a line stays a line, with
+        // room around it); a point gets a unit box.
+        let big = extent.max_element();
+        let floor = if big > 0.0 { big * 1e-3 } else { 1.0 };
+        extent = extent.max(DVec2::splat(floor));
+        let center_canvas = (lo + hi) * 0.5;
+        let side = |px: f64| -> Result<u32, RenderError> {
+            let rounded = px.round();
+            if !rounded.is_finite() || rounded > f64::from(MAX_SIDE) {
+                return Err(RenderError::TooLarge {
+                    width: u64::MAX,
+                    height: u64::MAX,
+                });
+            }
+            Ok((rounded as u32).max(1))
+        };
+        let (width, height, pixels_per_unit) = match size {
+            Size::Pixels { width, height } => {
+                if width == 0 || height == 0 {
+                    return Err(RenderError::InvalidSize(format!("{width}×{height}")));
+                }
+                let ppu =
+                    (f64::from(width) * inner / extent.x).min(f64::from(height) * inner / extent.y);
+                (width, height, ppu)
+            }
+            Size::Width(width) => {
+                if width == 0 {
+                    return Err(RenderError::InvalidSize("width 0".into()));
+                }
+                let ppu = f64::from(width) * inner / extent.x;
+                (width, side(extent.y * ppu / inner)?, ppu)
+            }
+            Size::Height(height) => {
+                if height == 0 {
+                    return Err(RenderError::InvalidSize("height 0".into()));
+                }
+                let ppu = f64::from(height) * inner / extent.y;
+                (side(extent.x * ppu / inner)?, height, ppu)
+            }
+            Size::Scale(ppu) => {
+                if !(ppu.is_finite() && ppu > 0.0) {
+                    return Err(RenderError::InvalidSize(format!("scale {ppu}")));
+                }
+                (
+                    side(extent.x * ppu / inner)?,
+                    side(extent.y * ppu / inner)?,
+                    ppu,
+                )
+            }
+        };
+        if width > MAX_SIDE || height > MAX_SIDE || u64::from(width) * u64::from(height) > MAX_AREA
+        {
+            return Err(RenderError::TooLarge {
+                width: width.into(),
+                height: height.into(),
+            });
+        }
+        if !(pixels_per_unit.is_finite() && pixels_per_unit > 0.0) {
+            return Err(RenderError::InvalidSize(
+                "the drawing is too large to scale".into(),
+            ));
+        }
+        Ok(Self {
+            width,
+            height,
+            pixels_per_unit,
+            center_canvas,
+        })
+    }
+}
+
+/// One curve ready to paint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneCurve {
+    /// 0-based index of the curve in the drawing (it picks the colour).
+    pub index: usize,
+    /// Whether the control polygon is closed.
+    pub closed: bool,
+    /// The scheme of the modified curve.
+    pub scheme: Scheme,
+    /// The control pairs (finite).
+    pub control: Vec<Pnp>,
+    /// The refined modified curve, if that layer is on and it could be made.
+    pub modified: Option<Vec<Pnp>>,
+    /// The refined linear twin, if that layer is on and it could be made.
+    pub linear: Option<Vec<Pnp>>,
+    /// The levels used.
+    pub levels: u32,
+}
+
+/// A drawing refined and framed for one output.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    /// The camera.
+    pub frame: Frame,
+    /// The options it was prepared with.
+    pub options: RenderOptions,
+    /// The curves that can be drawn (at least in part), in drawing order.
+    pub curves: Vec<SceneCurve>,
+    /// What was left out, and why.
+    pub skipped: Vec<Skipped>,
+}
+
+fn first_non_finite(pnps: &[Pnp]) -> Option<usize> {
+    pnps.iter().position(|q| !q.is_finite())
+}
+
+/// Refines and frames `drawing` for `options` (see the [module docs](self)).
+///
+/// The frame is fitted to the control points and the refined curves, so an
+/// interpolating curve that bulges past its polygon is not cut off. Auto
+/// levels are resolved at the scale fitted to the control points.
+///
+/// # Errors
+/// [`RenderError`] for an invalid or too large size. Curves that cannot be
+/// drawn are not errors: they are listed in [`Scene::skipped`].
+pub fn prepare(drawing: &Drawing, options: &RenderOptions) -> Result<Scene, RenderError> {
+    let mut skipped = Vec::new();
+    let finite: Vec<(usize, &crate::doc::Curve)> = drawing
+        .curves
+        .iter()
+        .enumerate()
+        .filter(|(i, c)| match first_non_finite(&c.pnps) {
+            Some(at) => {
+                skipped.push(Skipped {
+                    curve: *i,
+                    linear: None,
+                    reason: SkipReason::NonFinite(at),
+                });
+                false
+            }
+            None => true,
+        })
+        .collect();
+    let bounds = |points: &mut dyn Iterator<Item = DVec2>| {
+        let first = points.next()?;
+        Some(points.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p))))
+    };
+    let control_bounds = bounds(&mut finite.iter().flat_map(|(_, c)| c.pnps.iter().map(|q| q.p)))
+        .unwrap_or((DVec2::ZERO, DVec2::ZERO));
+    let first = Frame::fit(control_bounds, options.size, options.margin)?;
+    let layers = options.layers;
+    let want_modified = layers.modified || layers.refined_normals;
+    let results: Vec<(SceneCurve, Vec<Skipped>)> = finite
+        .par_iter()
+        .map(|&(index, curve)| {
+            let levels = curve.levels.resolve(
+                &curve.pnps,
+                curve.closed,
+                curve.scheme,
+                first.pixels_per_unit,
+                options.auto_budget,
+            );
+            let mut skipped = Vec::new();
+            let mut make = |linear: bool| match curve.refine(linear, levels) {
+                Ok(pnps) => match first_non_finite(&pnps) {
+                    None => Some(pnps),
+                    Some(at) => {
+                        skipped.push(Skipped {
+                            curve: index,
+                            linear: Some(linear),
+                            reason: SkipReason::NonFinite(at),
+                        });
+                        None
+                    }
+                },
+                Err(e) => {
+                    skipped.push(Skipped {
+                        curve: index,
+                        linear: Some(linear),
+                        reason: SkipReason::Refine(e),
+                    });
+                    None
+                }
+            };
+            let modified = if want_modified { make(false) } else { None };
+            let linear = if layers.linear { make(true) } else { None };
+            (
+                SceneCurve {
+                    index,
+                    closed: curve.closed,
+                    scheme: curve.scheme,
+                    control: curve.pnps.clone(),
+                    modified,
+                    linear,
+                    levels,
+                },
+                skipped,
+            )
+        })
+        .collect();
+    let mut curves = Vec::with_capacity(results.len());
+    for (curve, s) in results {
+        curves.push(curve);
+        skipped.extend(s);
+    }
+    let all_bounds = bounds(&mut curves.iter().flat_map(|c| {
+        c.control
+            .iter()
+            .chain(c.modified.iter().flatten())
+            .chain(c.linear.iter().flatten())
+            .map(|q| q.p)
+    }))
+    .unwrap_or(control_bounds);
+    let frame = Frame::fit(all_bounds, options.size, options.margin)?;
+    Ok(Scene {
+        frame,
+        options: options.clone(),
+        curves,
+        skipped,
+    })
+}
+
+/// Renders `drawing` to a tiny-skia pixmap (premultiplied RGBA).
+///
+/// # Errors
+/// As [`prepare`].
+pub fn render_pixmap(
+    drawing: &Drawing,
+    options: &RenderOptions,
+) -> Result<tiny_skia::Pixmap, RenderError> {
+    prepare(drawing, options)?.to_pixmap()
+}
+
+/// Renders `drawing` to PNG bytes.
+///
+/// # Errors
+/// As [`prepare`], and [`RenderError::Encode`].
+pub fn render_png(drawing: &Drawing, options: &RenderOptions) -> Result<Vec<u8>, RenderError> {
+    prepare(drawing, options)?.to_png()
+}
+
+/// Renders `drawing` to an SVG document with `drawing` embedded, so that
+/// [`crate::format::from_svg_str`] reads it back exactly.
+///
+/// # Errors
+/// As [`prepare`].
+pub fn render_svg(drawing: &Drawing, options: &RenderOptions) -> Result<String, RenderError> {
+    Ok(prepare(drawing, options)?.to_svg(drawing))
+}
+
+/// Colours and sizes shared by the PNG and SVG painters (the editor's light
+/// palette).
+pub(crate) mod style {
+    /// Curve colours, cycled by curve index.
+    pub const CURVES: [[u8; 3]; 6] = [
+        [0x1f, 0x6f, 0xd6],
+        [0xd9, 0x5f, 0x0e],
+        [0x13, 0x9a, 0x5a],
+        [0xb0, 0x2f, 0xb0],
+        [0x0e, 0x93, 0xa3],
+        [0xb8, 0x8a, 0x00],
+    ];
+    /// Control polygon and point outlines.
+    pub const CONTROL: [u8; 3] = [0x86, 0x8b, 0x94];
+    /// Control normals.
+    pub const NORMAL: [u8; 3] = [0x55, 0x5c, 0x66];
+    /// Point fill.
+    pub const POINT_FILL: [u8; 3] = [0xff, 0xff, 0xff];
+    /// Modified curve width, px.
+    pub const CURVE_WIDTH: f64 = 2.5;
+    /// Linear curve width, px.
+    pub const LINEAR_WIDTH: f64 = 2.0;
+    /// Linear curve dash pattern, px.
+    pub const DASH: [f64; 2] = [7.0, 5.0];
+    /// Linear curve opacity.
+    pub const LINEAR_ALPHA: f64 = 0.75;
+    /// Control polygon width, px.
+    pub const CONTROL_WIDTH: f64 = 1.2;
+    /// Control point radius, px.
+    pub const POINT_RADIUS: f64 = 3.5;
+    /// Control normal length, px.
+    pub const NORMAL_LENGTH: f64 = 28.0;
+    /// Normal stroke width, px.
+    pub const NORMAL_WIDTH: f64 = 1.4;
+    /// Refined normal length, px.
+    pub const REFINED_NORMAL_LENGTH: f64 = 12.0;
+    /// Refined normal stroke width, px.
+    pub const REFINED_NORMAL_WIDTH: f64 = 0.9;
+    /// Refined normal opacity.
+    pub const REFINED_NORMAL_ALPHA: f64 = 0.6;
+    /// The least spacing between drawn refined normals, px.
+    pub const REFINED_NORMAL_SPACING: f64 = 5.0;
+
+    /// `#rrggbb`.
+    pub fn hex(c: [u8; 3]) -> String {
+        format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
+    }
+}
+
+impl Scene {
+    /// The stride at which refined normals of `pnps` are drawn, so that they
+    /// are about [`style::REFINED_NORMAL_SPACING`] apart.
+    pub(crate) fn refined_normal_stride(&self, pnps: &[Pnp]) -> usize {
+        let len_px: f64 = pnps
+            .windows(2)
+            .map(|w| w[0].p.distance(w[1].p))
+            .sum::<f64>()
+            * self.frame.pixels_per_unit;
+        let spacing = style::REFINED_NORMAL_SPACING * self.options.stroke_scale.max(0.0);
+        let wanted = (len_px / spacing.max(1e-9)).max(1.0);
+        let stride = (pnps.len() as f64 / wanted).ceil();
+        if stride.is_finite() && stride >= 1.0 {
+            stride as usize
+        } else {
+            1
+        }
+    }
+
+    /// The stroke scale, made safe (finite, positive).
+    pub(crate) fn scale(&self) -> f64 {
+        let s = self.options.stroke_scale;
+        if s.is_finite() && s > 0.0 { s } else { 1.0 }
+    }
+}
