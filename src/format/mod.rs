@@ -30,7 +30,7 @@ pub use csv::{CSV_HEADER, to_csv_string};
 pub use error::{LoadError, LoadProblem, Location, SaveError, SaveProblem};
 pub use json::{MAX_M, VERSION, from_json_str, from_json_value, to_json_string};
 pub use obj::{from_obj_str, to_obj_string};
-pub use svg::{SVG_METADATA_ID, from_svg_str, xml_escape};
+pub use svg::{SVG_METADATA_ID, from_svg_str, xml_escape, xml_escape_text};
 
 use crate::doc::Drawing;
 

@@ -31,6 +31,22 @@ pub fn xml_escape(text: &str) -> String {
     out
 }
 
+/// XML-escapes `text` for element content: only `&`, `<` and `>`, so that
+/// embedded JSON stays readable.
+#[must_use]
+pub fn xml_escape_text(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
 /// Reads the drawing embedded in an SVG exported by pnp-sketch. `source`
 /// names the file in error messages.
 ///
@@ -142,6 +158,7 @@ mod tests {
     fn escape_then_unescape_is_identity() {
         let s = r#"{"a": "<&>\"'", "b": [1.5]}"#;
         assert_eq!(xml_unescape(&xml_escape(s)).unwrap(), s);
+        assert_eq!(xml_unescape(&xml_escape_text(s)).unwrap(), s);
         assert_eq!(
             xml_unescape("a&#65;&#x42;<![CDATA[<&>]]>").unwrap(),
             "aAB<&>"

@@ -4,7 +4,7 @@ use std::fmt::Write;
 
 use super::{Scene, style};
 use crate::doc::Drawing;
-use crate::format::{SVG_METADATA_ID, to_json_string, xml_escape};
+use crate::format::{SVG_METADATA_ID, to_json_string, xml_escape_text};
 use crate::geom::Pnp;
 
 /// A pixel coordinate with at most 3 decimals, without trailing zeros.
@@ -81,7 +81,7 @@ impl Scene {
         let _ = writeln!(
             out,
             "<metadata id=\"{SVG_METADATA_ID}\">{}</metadata>",
-            xml_escape(&to_json_string(source))
+            xml_escape_text(&to_json_string(source))
         );
         if !self.options.transparent {
             let _ = writeln!(
