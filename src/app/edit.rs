@@ -49,16 +49,32 @@ impl Line {
     }
 
     /// Reflects a direction vector (a normal) across the line's direction.
+    /// Horizontal and vertical lines flip one coordinate's sign exactly.
     #[must_use]
     pub fn reflect_vector(&self, v: DVec2) -> DVec2 {
-        let d = self.dir_canvas.normalize_or_zero();
+        let d = self.dir_canvas;
+        if d.y == 0.0 {
+            return DVec2::new(v.x, -v.y);
+        }
+        if d.x == 0.0 {
+            return DVec2::new(-v.x, v.y);
+        }
+        let d = d.normalize_or_zero();
         2.0 * v.dot(d) * d - v
     }
 
-    /// Reflects a point across the line.
+    /// Reflects a point across the line. For a horizontal or vertical line
+    /// the other coordinate is kept bit for bit.
     #[must_use]
     pub fn reflect_point(&self, p_canvas: DVec2) -> DVec2 {
-        self.point_canvas + self.reflect_vector(p_canvas - self.point_canvas)
+        let (c, d) = (self.point_canvas, self.dir_canvas);
+        if d.y == 0.0 {
+            return DVec2::new(p_canvas.x, 2.0 * c.y - p_canvas.y);
+        }
+        if d.x == 0.0 {
+            return DVec2::new(2.0 * c.x - p_canvas.x, p_canvas.y);
+        }
+        c + self.reflect_vector(p_canvas - c)
     }
 }
 

@@ -31,6 +31,17 @@ pub struct UiState {
     pub(crate) trace_sent: Option<String>,
 }
 
+/// A label and a widget tied to it, so that screen readers (and tests) find
+/// the widget by the label.
+fn labelled(
+    ui: &mut egui::Ui,
+    label: impl Into<egui::WidgetText>,
+    widget: impl egui::Widget,
+) -> egui::Response {
+    let l = ui.label(label);
+    ui.add(widget).labelled_by(l.id)
+}
+
 /// The menu bar with the tool buttons.
 pub fn menu_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
     egui::Panel::top("menu_bar").show(ui, |ui| {
@@ -193,7 +204,7 @@ pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 if let Some(issue) = &app.ui.issue {
                     ui.label(
-                        RichText::new(format!("⚠ {issue}"))
+                        RichText::new(format!("Warning: {issue}"))
                             .color(Color32::from_rgb(0xff, 0x6b, 0x6b)),
                     );
                 } else if let Some(status) = &app.ui.status {
@@ -295,14 +306,16 @@ fn active_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
     let mut scheme = c.scheme;
     ui.horizontal(|ui| {
-        ui.label("Scheme");
+        let label = ui.label("Scheme");
         egui::ComboBox::from_id_salt("scheme")
             .selected_text(scheme_label(scheme))
             .show_ui(ui, |ui| {
                 let m = scheme.degree().unwrap_or(3);
                 ui.selectable_value(&mut scheme, Scheme::Mlr { m }, "MLR");
                 ui.selectable_value(&mut scheme, Scheme::M4pt, "M4Pt");
-            });
+            })
+            .response
+            .labelled_by(label.id);
         if let Scheme::Mlr { m } = scheme {
             let mut m = m;
             if ui.add(egui::Slider::new(&mut m, 1..=8).text("m")).changed() {
@@ -315,7 +328,7 @@ fn active_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
     let shown = app.caches.get(curve).map_or(0, |k| k.modified.levels);
     ui.horizontal(|ui| {
-        ui.label("Levels");
+        let levels_label = ui.label("Levels");
         let mut auto = c.levels == Levels::Auto;
         let mut levels = c.levels;
         if ui.radio_value(&mut auto, true, "Auto").clicked() {
@@ -327,6 +340,7 @@ fn active_section(app: &mut EditorApp, ui: &mut egui::Ui) {
         if let Levels::Fixed(mut l) = levels {
             if ui
                 .add(egui::DragValue::new(&mut l).range(0..=super::cache::MAX_FIXED_LEVELS))
+                .labelled_by(levels_label.id)
                 .changed()
             {
                 levels = Levels::Fixed(l);
@@ -347,14 +361,14 @@ fn active_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.horizontal_wrapped(|ui| {
         ui.label("Reflect");
         if ui
-            .button("⇅ top–bottom")
+            .button("top–bottom")
             .on_hover_text("Across the horizontal line through the centroid (H)")
             .clicked()
         {
             app.reflect_active(true);
         }
         if ui
-            .button("⇆ left–right")
+            .button("left–right")
             .on_hover_text("Across the vertical line through the centroid (J)")
             .clicked()
         {
@@ -417,8 +431,9 @@ fn inspector_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut dragging = false;
     let mut done = false;
     egui::Grid::new("inspector").num_columns(2).show(ui, |ui| {
-        ui.label(format!("#{index}  x"));
-        let r = ui.add(
+        let r = labelled(
+            ui,
+            format!("#{index}  x"),
             egui::DragValue::new(&mut x)
                 .speed(speed)
                 .custom_formatter(exact),
@@ -427,8 +442,9 @@ fn inspector_section(app: &mut EditorApp, ui: &mut egui::Ui) {
         dragging |= r.dragged();
         done |= r.drag_stopped() || r.lost_focus();
         ui.end_row();
-        ui.label("y");
-        let r = ui.add(
+        let r = labelled(
+            ui,
+            "y",
             egui::DragValue::new(&mut y)
                 .speed(speed)
                 .custom_formatter(exact),
@@ -437,8 +453,9 @@ fn inspector_section(app: &mut EditorApp, ui: &mut egui::Ui) {
         dragging |= r.dragged();
         done |= r.drag_stopped() || r.lost_focus();
         ui.end_row();
-        ui.label("normal °");
-        let r = ui.add(
+        let r = labelled(
+            ui,
+            "normal °",
             egui::DragValue::new(&mut angle)
                 .speed(0.5)
                 .custom_formatter(exact),
@@ -511,30 +528,21 @@ fn background_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     let speed = 2.0 / app.view.camera.points_per_unit;
     let mut dragging = false;
     egui::Grid::new("background").num_columns(2).show(ui, |ui| {
-        ui.label("x");
-        dragging |= ui
-            .add(egui::DragValue::new(&mut b.x).speed(speed))
-            .dragged();
+        dragging |= labelled(ui, "x", egui::DragValue::new(&mut b.x).speed(speed)).dragged();
         ui.end_row();
-        ui.label("y");
-        dragging |= ui
-            .add(egui::DragValue::new(&mut b.y).speed(speed))
-            .dragged();
+        dragging |= labelled(ui, "y", egui::DragValue::new(&mut b.y).speed(speed)).dragged();
         ui.end_row();
-        ui.label("scale");
         let scale_speed = b.scale * 0.005;
-        dragging |= ui
-            .add(
-                egui::DragValue::new(&mut b.scale)
-                    .speed(scale_speed)
-                    .range(1e-9..=1e9),
-            )
-            .dragged();
+        dragging |= labelled(
+            ui,
+            "scale",
+            egui::DragValue::new(&mut b.scale)
+                .speed(scale_speed)
+                .range(1e-9..=1e9),
+        )
+        .dragged();
         ui.end_row();
-        ui.label("opacity");
-        dragging |= ui
-            .add(egui::Slider::new(&mut b.opacity, 0.0..=1.0))
-            .dragged();
+        dragging |= labelled(ui, "opacity", egui::Slider::new(&mut b.opacity, 0.0..=1.0)).dragged();
         ui.end_row();
     });
     if b != bg {
@@ -653,10 +661,10 @@ fn path_dialog(app: &mut EditorApp, ctx: &egui::Context) {
         return;
     };
     let title = match dialog.kind {
-        DialogKind::Open => "Open",
-        DialogKind::SaveAs => "Save as",
-        DialogKind::Export => "Export",
-        DialogKind::Background => "Background image",
+        DialogKind::Open => "Open a drawing",
+        DialogKind::SaveAs => "Save the drawing as",
+        DialogKind::Export => "Export the drawing",
+        DialogKind::Background => "Choose a background image",
     };
     let mut open = true;
     let mut cancel = false;
@@ -671,8 +679,10 @@ fn path_dialog(app: &mut EditorApp, ctx: &egui::Context) {
                 export_options(app, ui, &mut dialog.text);
             }
             ui.horizontal(|ui| {
-                ui.label("Path");
-                let r = ui.add(egui::TextEdit::singleline(&mut dialog.text).desired_width(300.0));
+                let l = ui.label("Path");
+                let r = ui
+                    .add(egui::TextEdit::singleline(&mut dialog.text).desired_width(300.0))
+                    .labelled_by(l.id);
                 if r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
                     accept = true;
                 }
@@ -763,14 +773,16 @@ fn export_options(app: &mut EditorApp, ui: &mut egui::Ui, path: &mut String) {
     }
     if o.format != ExportFormat::Csv {
         ui.horizontal(|ui| {
-            ui.label("Size");
-            ui.add(
+            labelled(
+                ui,
+                "Width",
                 egui::DragValue::new(&mut o.width)
                     .range(16..=16384)
                     .suffix(" px"),
             );
-            ui.label("×");
-            ui.add(
+            labelled(
+                ui,
+                "Height",
                 egui::DragValue::new(&mut o.height)
                     .range(16..=16384)
                     .suffix(" px"),

@@ -1,0 +1,545 @@
+//! The editor driven like a user, headless (egui_kittest, no GPU): pointer
+//! and key events go into the real app, and the document and the refined
+//! curves are checked after each action.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use egui::{Key, Modifiers, Pos2, Vec2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use pnp_sketch::app::{AppOptions, EditorApp, Pending};
+use pnp_sketch::doc::{Curve, Drawing};
+use pnp_sketch::geom::{self, DVec2, Pnp, Scheme, circle_average};
+
+fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .with_step_dt(1.0 / 60.0)
+        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
+    h.run();
+    h
+}
+
+fn example() -> Harness<'static, EditorApp> {
+    harness(EditorApp::with_example())
+}
+
+/// A press at `from`, a move in steps, a release at `to`.
+fn drag(h: &mut Harness<'_, EditorApp>, from: Pos2, to: Pos2) {
+    h.hover_at(from);
+    h.drag_at(from);
+    for k in 1..=8 {
+        h.hover_at(from + (to - from) * (k as f32 / 8.0));
+    }
+    h.drop_at(to);
+    h.run();
+}
+
+fn click(h: &mut Harness<'_, EditorApp>, at: Pos2) {
+    h.hover_at(at);
+    h.drag_at(at);
+    h.drop_at(at);
+    h.run();
+}
+
+fn press(h: &mut Harness<'_, EditorApp>, key: Key) {
+    h.key_press(key);
+    h.run();
+}
+
+fn press_cmd(h: &mut Harness<'_, EditorApp>, modifiers: Modifiers, key: Key) {
+    h.key_press_modifiers(modifiers, key);
+    h.run();
+}
+
+fn pnp(x: f64, y: f64, nx: f64, ny: f64) -> Pnp {
+    Pnp::new(DVec2::new(x, y), DVec2::new(nx, ny)).unwrap()
+}
+
+/// One open polygon along the x axis, normals up, MLR m=3, on its own.
+fn line_drawing() -> Drawing {
+    Drawing {
+        curves: vec![Curve::new(
+            false,
+            vec![
+                pnp(0.0, 0.0, 0.0, 1.0),
+                pnp(1.0, 0.3, 0.0, 1.0),
+                pnp(2.0, 0.0, 0.0, 1.0),
+                pnp(3.0, 0.3, 0.0, 1.0),
+            ],
+        )],
+        ..Drawing::default()
+    }
+}
+
+fn point(h: &Harness<'_, EditorApp>, curve: usize, index: usize) -> Pnp {
+    h.state().document().curves[curve].pnps[index]
+}
+
+#[test]
+fn dragging_a_point_moves_it_by_the_dragged_amount_and_changes_the_curve() {
+    let mut h = example();
+    let before = h.state().document().clone();
+    let curve_before = h.state().refined(0).unwrap().to_vec();
+    assert!(!curve_before.is_empty());
+    let q = point(&h, 0, 3);
+    let from = h.state().screen_from_canvas(q.p);
+    let delta = Vec2::new(40.0, -30.0);
+    drag(&mut h, from, from + delta);
+
+    let ppu = h.state().camera().points_per_unit;
+    let moved = point(&h, 0, 3);
+    // Screen y points down, canvas y up.
+    let want = q.p + DVec2::new(f64::from(delta.x), -f64::from(delta.y)) / ppu;
+    assert!(
+        (moved.p - want).length() * ppu < 0.01,
+        "moved to {:?}, want {want:?}",
+        moved.p
+    );
+    assert_eq!(moved.n, q.n, "a point drag keeps the normal");
+    // Only that point changed.
+    let mut expected = before.clone();
+    expected.curves[0].pnps[3].p = moved.p;
+    assert_eq!(h.state().document(), &expected);
+    // The curve was recomputed from the moved point.
+    let curve_after = h.state().refined(0).unwrap();
+    assert_ne!(curve_after, curve_before.as_slice());
+    let c = &h.state().document().curves[0];
+    let levels = h.state().cache(0).unwrap().modified.levels;
+    assert_eq!(
+        curve_after,
+        geom::refine(&c.pnps, c.closed, c.scheme, levels)
+            .unwrap()
+            .as_slice()
+    );
+    // The whole drag is one undo step.
+    press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().document(), &before);
+}
+
+#[test]
+fn rotating_a_normal_keeps_the_point_and_changes_the_curve() {
+    let mut h = example();
+    let q = point(&h, 1, 2);
+    let curve_before = h.state().refined(1).unwrap().to_vec();
+    let tip = h.state().normal_tip_screen(1, 2).unwrap();
+    let centre = h.state().screen_from_canvas(q.p);
+    // Drag the tip a quarter turn around the point.
+    let r = tip - centre;
+    let to = centre + Vec2::new(-r.y, r.x);
+    drag(&mut h, tip, to);
+
+    let after = point(&h, 1, 2);
+    assert_eq!(after.p, q.p, "rotating keeps the point");
+    let want_screen = (to - centre).normalized();
+    let want = DVec2::new(f64::from(want_screen.x), -f64::from(want_screen.y));
+    assert!(
+        (after.n - want).length() < 1e-3,
+        "{:?} vs {want:?}",
+        after.n
+    );
+    assert!((after.n.length() - 1.0).abs() < 1e-12);
+    assert_ne!(h.state().refined(1).unwrap(), curve_before.as_slice());
+}
+
+#[test]
+fn shift_snaps_the_normal_to_15_degree_steps() {
+    let mut h = example();
+    let q = point(&h, 1, 0);
+    let tip = h.state().normal_tip_screen(1, 0).unwrap();
+    let centre = h.state().screen_from_canvas(q.p);
+    h.event(egui::Event::ModifiersChanged(Modifiers::SHIFT));
+    let to = centre + Vec2::new(37.0, -11.0);
+    drag(&mut h, tip, to);
+    h.event(egui::Event::ModifiersChanged(Modifiers::NONE));
+    h.run();
+    let n = point(&h, 1, 0).n;
+    let deg = n.y.atan2(n.x).to_degrees();
+    assert!(
+        ((deg / 15.0).round() * 15.0 - deg).abs() < 1e-9,
+        "{deg}° is not a 15° step"
+    );
+    // 11/37 up is 16.6°: the nearest step is 15°.
+    assert!((deg - 15.0).abs() < 1e-9, "{deg}");
+}
+
+#[test]
+fn undo_and_redo_restore_exactly() {
+    let mut h = example();
+    let mut states = vec![h.state().document().clone()];
+    // Edit 1: drag a point.
+    let from = h.state().screen_from_canvas(point(&h, 0, 5).p);
+    drag(&mut h, from, from + Vec2::new(25.0, 13.0));
+    states.push(h.state().document().clone());
+    // Edit 2: reflect the active polygon left-right (J).
+    press(&mut h, Key::J);
+    states.push(h.state().document().clone());
+    // Edit 3: naive normals for the whole polygon (N).
+    press(&mut h, Key::N);
+    states.push(h.state().document().clone());
+    for w in states.windows(2) {
+        assert_ne!(w[0], w[1], "each edit changed the drawing");
+    }
+    for want in states.iter().rev().skip(1) {
+        press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
+        assert_eq!(h.state().document(), want);
+    }
+    // Redo with Ctrl+Shift+Z, then Ctrl+Y, then Ctrl+Shift+Z.
+    let redo = [
+        Modifiers::COMMAND | Modifiers::SHIFT,
+        Modifiers::COMMAND,
+        Modifiers::COMMAND | Modifiers::SHIFT,
+    ];
+    for (k, m) in redo.into_iter().enumerate() {
+        let key = if m.shift { Key::Z } else { Key::Y };
+        press_cmd(&mut h, m, key);
+        assert_eq!(h.state().document(), &states[k + 1]);
+    }
+    // And the refined curve matches the restored document.
+    let c = &h.state().document().curves[0];
+    let levels = h.state().cache(0).unwrap().modified.levels;
+    assert_eq!(
+        h.state().refined(0).unwrap(),
+        geom::refine(&c.pnps, c.closed, c.scheme, levels)
+            .unwrap()
+            .as_slice()
+    );
+}
+
+#[test]
+fn inserting_on_an_edge_uses_the_circle_average_normal() {
+    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    let (a, b) = (point(&h, 0, 1), point(&h, 0, 2));
+    let t = 0.3;
+    let at = h.state().screen_from_canvas(a.p.lerp(b.p, t));
+    press(&mut h, Key::I);
+    click(&mut h, at);
+    let c = &h.state().document().curves[0];
+    assert_eq!(c.pnps.len(), 5);
+    let new = c.pnps[2];
+    let ppu = h.state().camera().points_per_unit;
+    assert!(
+        (new.p - a.p.lerp(b.p, t)).length() * ppu < 0.6,
+        "{:?}",
+        new.p
+    );
+    // The parameter the click projects to, and the circle average there.
+    let t_hit = (new.p - a.p).dot(b.p - a.p) / (b.p - a.p).length_squared();
+    let want = circle_average(a, b, t_hit).unwrap().n;
+    assert!((new.n - want).length() < 1e-12);
+    assert_eq!(c.pnps[1], a);
+    assert_eq!(c.pnps[3], b);
+}
+
+#[test]
+fn double_click_on_the_curve_inserts_a_point() {
+    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    // Hide the control polygon so that the click can only hit the curve.
+    h.state_mut().settings_mut().show_control_polygon = false;
+    h.run();
+    let refined = h.state().refined(0).unwrap().to_vec();
+    let target = refined[refined.len() / 2].p;
+    let at = h.state().screen_from_canvas(target);
+    h.hover_at(at);
+    for _ in 0..2 {
+        h.drag_at(at);
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed: false,
+            modifiers: Modifiers::NONE,
+        });
+    }
+    h.run();
+    let c = &h.state().document().curves[0];
+    assert_eq!(c.pnps.len(), 5, "one point inserted");
+    let inserted = c
+        .pnps
+        .iter()
+        .find(|q| !line_drawing().curves[0].pnps.contains(q))
+        .unwrap();
+    let ppu = h.state().camera().points_per_unit;
+    // The new point is on the curve where it was clicked.
+    let nearest = refined
+        .iter()
+        .map(|q| (q.p - inserted.p).length())
+        .fold(f64::INFINITY, f64::min);
+    assert!(nearest * ppu < 1.0);
+}
+
+#[test]
+fn deleting_selected_points() {
+    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    let before = h.state().document().curves[0].pnps.clone();
+    let at = h.state().screen_from_canvas(before[1].p);
+    click(&mut h, at);
+    assert_eq!(
+        h.state()
+            .view()
+            .selected
+            .iter()
+            .copied()
+            .collect::<Vec<_>>(),
+        vec![1]
+    );
+    press(&mut h, Key::Delete);
+    let after = &h.state().document().curves[0].pnps;
+    assert_eq!(after, &vec![before[0], before[2], before[3]]);
+    assert_eq!(
+        h.state().refined(0).unwrap().first().unwrap().p,
+        before[0].p
+    );
+}
+
+#[test]
+fn extending_an_open_polygon_at_either_end_and_starting_a_new_one() {
+    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    let ppu = h.state().camera().points_per_unit;
+    press(&mut h, Key::E);
+    // Beyond the last point: appended.
+    let last = point(&h, 0, 3).p;
+    let at = h.state().screen_from_canvas(last + DVec2::new(0.25, -0.2));
+    click(&mut h, at);
+    let c = &h.state().document().curves[0];
+    assert_eq!(c.pnps.len(), 5);
+    assert!((c.pnps[4].p - (last + DVec2::new(0.25, -0.2))).length() * ppu < 0.6);
+    // The new normal is perpendicular to the new edge, on the side of the old normal.
+    let edge = c.pnps[4].p - c.pnps[3].p;
+    assert!(c.pnps[4].n.dot(edge).abs() < 1e-9);
+    assert!(c.pnps[4].n.dot(c.pnps[3].n) > 0.0);
+    // Before the first point: prepended.
+    let first = point(&h, 0, 0).p;
+    let at = h.state().screen_from_canvas(first - DVec2::new(0.25, 0.0));
+    click(&mut h, at);
+    let c = &h.state().document().curves[0];
+    assert_eq!(c.pnps.len(), 6);
+    assert!((c.pnps[0].p - (first - DVec2::new(0.25, 0.0))).length() * ppu < 0.6);
+    // A new polygon: P, then clicks.
+    press(&mut h, Key::P);
+    for (x, y) in [(0.5, -1.0), (1.5, -1.2), (2.5, -1.0)] {
+        let at = h.state().screen_from_canvas(DVec2::new(x, y));
+        click(&mut h, at);
+    }
+    let d = h.state().document();
+    assert_eq!(d.curves.len(), 2);
+    assert_eq!(d.curves[1].pnps.len(), 3);
+    assert!(!d.curves[1].closed);
+    assert!(h.state().refined(1).unwrap().len() > 3);
+    // Close it with C: the curve is now periodic.
+    press(&mut h, Key::C);
+    assert!(h.state().document().curves[1].closed);
+}
+
+#[test]
+fn reflecting_mirrors_points_and_normals() {
+    let mut h = example();
+    let before = h.state().document().curves[0].pnps.clone();
+    let cx = before.iter().map(|q| q.p.x).sum::<f64>() / before.len() as f64;
+    let cy = before.iter().map(|q| q.p.y).sum::<f64>() / before.len() as f64;
+    // Left-right, through the centroid.
+    press(&mut h, Key::J);
+    for (a, b) in before.iter().zip(&h.state().document().curves[0].pnps) {
+        assert!((b.p.x - (2.0 * cx - a.p.x)).abs() < 1e-12);
+        assert_eq!(b.p.y, a.p.y);
+        assert!((b.n - DVec2::new(-a.n.x, a.n.y)).length() < 1e-12);
+    }
+    press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
+    // Top-bottom.
+    press(&mut h, Key::H);
+    for (a, b) in before.iter().zip(&h.state().document().curves[0].pnps) {
+        assert_eq!(b.p.x, a.p.x);
+        assert!((b.p.y - (2.0 * cy - a.p.y)).abs() < 1e-12);
+        assert!((b.n - DVec2::new(a.n.x, -a.n.y)).length() < 1e-12);
+    }
+    press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().document().curves[0].pnps, before);
+    // Across a line picked with two clicks: the vertical line x = 3 (far
+    // from every point, so the clicks hit nothing).
+    press(&mut h, Key::R);
+    let vp = h.state().viewport();
+    let x3 = h.state().screen_from_canvas(DVec2::new(3.0, 0.0)).x;
+    click(&mut h, Pos2::new(x3, vp.top() + 5.0));
+    click(&mut h, Pos2::new(x3, vp.bottom() - 5.0));
+    let ppu = h.state().camera().points_per_unit;
+    for (a, b) in before.iter().zip(&h.state().document().curves[0].pnps) {
+        assert!((b.p.x - (6.0 - a.p.x)).abs() * ppu < 0.05, "{a:?} → {b:?}");
+        assert!((b.p.y - a.p.y).abs() * ppu < 0.05);
+        assert!((b.n - DVec2::new(-a.n.x, a.n.y)).length() < 1e-3);
+    }
+}
+
+#[test]
+fn switching_the_scheme_from_the_side_panel() {
+    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    let before = h.state().refined(0).unwrap().to_vec();
+    h.get_by_label("Scheme").click();
+    h.run();
+    h.get_by_label("M4Pt").click();
+    h.run();
+    let c = h.state().document().curves[0].clone();
+    assert_eq!(c.scheme, Scheme::M4pt);
+    let levels = h.state().cache(0).unwrap().modified.levels;
+    let want = geom::refine(&c.pnps, false, Scheme::M4pt, levels).unwrap();
+    assert_eq!(h.state().refined(0).unwrap(), want.as_slice());
+    assert_ne!(h.state().refined(0).unwrap(), before.as_slice());
+    // The linear twin follows: L4Pt, which interpolates the control points.
+    let lin = h.state().refined_linear(0).unwrap();
+    assert_eq!(
+        lin,
+        geom::refine(&c.pnps, false, Scheme::L4pt, levels)
+            .unwrap()
+            .as_slice()
+    );
+    // Undo brings MLR back.
+    press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().document().curves[0].scheme, Scheme::Mlr { m: 3 });
+}
+
+#[test]
+fn toggling_the_linear_overlay_and_the_side_by_side_view() {
+    let mut h = example();
+    assert!(h.state().settings().show_linear);
+    let drawn = h.state().stats();
+    assert!(drawn.linear_segments > 0 && drawn.modified_segments > 0);
+    press(&mut h, Key::L);
+    assert!(!h.state().settings().show_linear);
+    assert_eq!(h.state().stats().linear_segments, 0);
+    assert_eq!(h.state().stats().modified_segments, drawn.modified_segments);
+    // The checkbox does the same.
+    h.get_by_label("Linear overlay, dashed (L)").click();
+    h.run();
+    assert!(h.state().settings().show_linear);
+    assert_eq!(h.state().stats().linear_segments, drawn.linear_segments);
+    // Side by side, overlay off: modified left, linear right, one camera.
+    press(&mut h, Key::L);
+    press(&mut h, Key::B);
+    press(&mut h, Key::F);
+    let vps = h.state().view().viewports_screen.clone();
+    assert_eq!(vps.len(), 2);
+    assert!(vps[0].right() <= vps[1].left());
+    let stats = h.state().stats();
+    assert!(stats.linear_segments > 0 && stats.modified_segments > 0);
+    // An edit in the right half shows in both.
+    let q = point(&h, 0, 2);
+    let cam = *h.state().camera();
+    let from = cam.screen_from_canvas(vps[1], q.p);
+    drag(&mut h, from, from + Vec2::new(20.0, 0.0));
+    let moved = point(&h, 0, 2);
+    assert!((moved.p.x - q.p.x - 20.0 / cam.points_per_unit).abs() * cam.points_per_unit < 0.01);
+}
+
+#[test]
+fn a_failed_load_keeps_the_document_and_names_the_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("broken.json");
+    std::fs::write(
+        &bad,
+        "{\"version\": 1, \"curves\": [\n  {\"points\": [[0, 0], [1, oops]]}\n]}\n",
+    )
+    .unwrap();
+    let mut h = example();
+    // Make a change so that the document is not the pristine example.
+    press(&mut h, Key::J);
+    let before = h.state().document().clone();
+    // Open through the in-app path entry (Ctrl+O), as on a bare X session.
+    press_cmd(&mut h, Modifiers::COMMAND, Key::O);
+    h.get_by_role(egui::accesskit::Role::TextInput).click();
+    h.run();
+    h.event(egui::Event::Text(bad.display().to_string()));
+    h.run();
+    h.get_by_label("Open").click();
+    h.run();
+    // Unsaved changes: the discard prompt comes first.
+    assert_eq!(h.state().pending(), Some(&Pending::Open(bad.clone())));
+    h.get_by_label("Discard").click();
+    h.run();
+    let message = h
+        .state()
+        .error_message()
+        .expect("an error dialog")
+        .to_owned();
+    assert!(message.contains("broken.json"), "{message}");
+    assert!(message.contains("line 2"), "{message}");
+    assert_eq!(h.state().document(), &before);
+    assert!(h.state().is_dirty(), "the unsaved changes are still there");
+    assert_eq!(h.state().path(), None);
+    h.get_by_label("OK").click();
+    h.run();
+    assert!(h.state().error_message().is_none());
+}
+
+#[test]
+fn the_title_shows_the_file_and_a_dirty_marker_and_ctrl_s_saves_there() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sketch.json");
+    pnp_sketch::format::save_path_atomic(&file, &line_drawing()).unwrap();
+    let drawing = pnp_sketch::format::load_path(&file).unwrap();
+    let mut h = harness(EditorApp::new(
+        drawing,
+        Some(file.clone()),
+        AppOptions::default(),
+    ));
+    assert_eq!(h.state().window_title(), "pnp-sketch — sketch.json");
+    let from = h.state().screen_from_canvas(point(&h, 0, 2).p);
+    drag(&mut h, from, from + Vec2::new(0.0, -50.0));
+    assert!(h.state().is_dirty());
+    assert_eq!(h.state().window_title(), "pnp-sketch — sketch.json *");
+    // Undo back to the saved state: clean again.
+    press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().window_title(), "pnp-sketch — sketch.json");
+    press_cmd(&mut h, Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    assert!(h.state().is_dirty());
+    press_cmd(&mut h, Modifiers::COMMAND, Key::S);
+    assert!(!h.state().is_dirty());
+    assert_eq!(h.state().window_title(), "pnp-sketch — sketch.json");
+    let saved = pnp_sketch::format::load_path(&file).unwrap();
+    assert_eq!(&saved, h.state().document());
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.contains("\"version\": 1"), "{text}");
+}
+
+#[test]
+fn the_discard_prompt_guards_new() {
+    let mut h = example();
+    press_cmd(&mut h, Modifiers::COMMAND, Key::N);
+    // Clean: New happens at once.
+    assert!(h.state().document().curves.is_empty());
+    assert!(h.state().pending().is_none());
+    // Dirty it: start a polygon.
+    press(&mut h, Key::P);
+    click(&mut h, Pos2::new(700.0, 400.0));
+    assert!(h.state().is_dirty());
+    let before = h.state().document().clone();
+    press_cmd(&mut h, Modifiers::COMMAND, Key::N);
+    assert_eq!(h.state().pending(), Some(&Pending::New));
+    h.get_by_label("Cancel").click();
+    h.run();
+    assert!(h.state().pending().is_none());
+    assert_eq!(h.state().document(), &before);
+    press_cmd(&mut h, Modifiers::COMMAND, Key::N);
+    h.get_by_label("Discard").click();
+    h.run();
+    assert!(h.state().document().curves.is_empty());
+    assert!(!h.state().is_dirty());
+    assert_eq!(h.state().window_title(), "pnp-sketch — untitled");
+}
+
+#[test]
+fn degenerate_data_is_highlighted_and_nothing_else_breaks() {
+    let mut d = line_drawing();
+    // Opposite normals on edge 1–2.
+    d.curves[0].pnps[2].n = DVec2::new(0.0, -1.0);
+    let mut h = harness(EditorApp::new(d, None, AppOptions::default()));
+    assert!(h.state().stats().highlighted_edges >= 1);
+    let c = h.state().cache(0).unwrap();
+    assert!(c.modified.error.is_some());
+    assert!(c.modified.pnps.iter().all(Pnp::is_finite));
+    assert!(!c.linear.pnps.is_empty());
+    // Drag point 3 onto point 2: coincident points, still no panic or NaN.
+    let p2 = h.state().screen_from_canvas(point(&h, 0, 2).p);
+    let p3 = h.state().screen_from_canvas(point(&h, 0, 3).p);
+    drag(&mut h, p3, p2);
+    assert!(h.state().document().is_finite());
+    assert!(h.state().stats().highlighted_edges >= 1);
+    press(&mut h, Key::F1);
+    h.get_by_label("Keyboard shortcuts");
+}
