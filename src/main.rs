@@ -15,11 +15,13 @@ fn main() -> ExitCode {
 /// Starts the editor on `file` (or on the example drawing).
 #[cfg(feature = "gui")]
 fn start_editor(file: Option<PathBuf>) -> ExitCode {
-    let _ = file;
-    eprintln!(
-        "pnp-sketch: the editor is not part of this build yet; use `pnp-sketch refine` or `pnp-sketch render`"
-    );
-    ExitCode::from(2)
+    match pnp_sketch::app::run(file) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("pnp-sketch: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }
 
 /// Without the `gui` feature there is no editor.
