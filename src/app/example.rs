@@ -80,7 +80,7 @@ pub fn mickey() -> Curve {
         6,
     ));
     let mut curve = Curve::new(true, pnps);
-    curve.name = "Mickey (MLR m=1)".into();
+    curve.name = "Mickey head".into();
     curve.scheme = Scheme::Mlr { m: 1 };
     curve
 }
@@ -109,15 +109,32 @@ pub fn uneven() -> Curve {
         .map(|(&p, n)| Pnp { p, n })
         .collect();
     let mut curve = Curve::new(true, pnps);
-    curve.name = "Uneven edges (M4Pt)".into();
+    curve.name = "Uneven edges".into();
     curve.scheme = Scheme::M4pt;
     curve
 }
 
-/// The drawing the editor opens without a file.
+/// The paper's Figure 10 polygon, as the project ships it.
+const UNEVEN_JSON: &str = include_str!("../../assets/uneven-edges.json");
+
+/// The drawing the editor opens without a file: the Mickey head (MLR m=1)
+/// and the paper's uneven-edges polygon (Figure 10) with M4Pt, side by side.
 #[must_use]
 pub fn example_drawing() -> Drawing {
-    built_in()
+    let mut drawing = built_in();
+    if let Ok(fig10) = crate::format::from_json_str(UNEVEN_JSON, "assets/uneven-edges.json")
+        && let Some(mut curve) = fig10.curves.into_iter().next()
+    {
+        // Scale it next to the head; a uniform scale keeps the naive normals.
+        for q in &mut curve.pnps {
+            q.p = q.p * 0.25 + DVec2::new(0.6, -1.35);
+        }
+        curve.name = "Uneven edges (Figure 10)".into();
+        curve.scheme = Scheme::M4pt;
+        curve.levels = crate::doc::Levels::Auto;
+        drawing.curves[1] = curve;
+    }
+    drawing
 }
 
 /// The built-in example: the Mickey head and the uneven polygon.
