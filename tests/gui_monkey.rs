@@ -1,0 +1,168 @@
+//! A monkey test: thousands of random pointer and key events over the example
+//! drawing, from a fixed seed. The editor must never panic, and the document
+//! and every refined curve must stay finite.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use egui::{Event, Key, Modifiers, PointerButton, Pos2, Vec2};
+use egui_kittest::Harness;
+use pnp_sketch::app::EditorApp;
+use pnp_sketch::geom::Pnp;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Keys the monkey presses. File dialogs that could write files (Save,
+/// Save As, Export) are left out; everything else is fair game.
+const KEYS: &[(Modifiers, Key)] = &[
+    (Modifiers::NONE, Key::V),
+    (Modifiers::NONE, Key::E),
+    (Modifiers::NONE, Key::I),
+    (Modifiers::NONE, Key::M),
+    (Modifiers::NONE, Key::R),
+    (Modifiers::NONE, Key::P),
+    (Modifiers::NONE, Key::C),
+    (Modifiers::NONE, Key::H),
+    (Modifiers::NONE, Key::J),
+    (Modifiers::NONE, Key::N),
+    (Modifiers::NONE, Key::L),
+    (Modifiers::NONE, Key::B),
+    (Modifiers::NONE, Key::G),
+    (Modifiers::NONE, Key::F),
+    (Modifiers::NONE, Key::Tab),
+    (Modifiers::NONE, Key::Delete),
+    (Modifiers::NONE, Key::Backspace),
+    (Modifiers::NONE, Key::Escape),
+    (Modifiers::NONE, Key::F1),
+    (Modifiers::COMMAND, Key::Z),
+    (Modifiers::COMMAND, Key::Y),
+    (Modifiers::COMMAND, Key::D),
+    (Modifiers::COMMAND, Key::N),
+    (Modifiers::COMMAND, Key::Delete),
+];
+
+fn assert_finite(app: &EditorApp, step: usize) {
+    assert!(
+        app.document().is_finite(),
+        "non-finite document after event {step}"
+    );
+    for (c, curve) in app.document().curves.iter().enumerate() {
+        assert!(
+            curve.pnps.iter().all(|q| (q.n.length() - 1.0).abs() < 1e-9),
+            "non-unit normal in curve {c} after event {step}"
+        );
+        for refined in [app.refined(c), app.refined_linear(c)]
+            .into_iter()
+            .flatten()
+        {
+            assert!(
+                refined.iter().all(Pnp::is_finite),
+                "non-finite curve {c} after event {step}"
+            );
+        }
+    }
+    let cam = app.camera();
+    assert!(cam.center_canvas.is_finite() && cam.points_per_unit.is_finite());
+}
+
+#[test]
+fn thousands_of_random_events_never_break_the_editor() {
+    // Nothing the monkey does may write into the working tree.
+    let dir = tempfile::tempdir().unwrap();
+    std::env::set_current_dir(dir.path()).unwrap();
+
+    let size = Vec2::new(1100.0, 720.0);
+    let mut h = Harness::builder()
+        .with_size(size)
+        .with_step_dt(1.0 / 30.0)
+        .with_max_steps(10_000)
+        .build_ui_state(
+            |ui, app: &mut EditorApp| app.show(ui),
+            EditorApp::with_example(),
+        );
+    h.run();
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_2024);
+    let mut pos = Pos2::new(size.x / 2.0, size.y / 2.0);
+    let mut down: Option<PointerButton> = None;
+    let events = 2500;
+    let mut changes = 0;
+    for step in 0..events {
+        let roll: u32 = rng.gen_range(0..100);
+        match roll {
+            // Moves, often small (drags), sometimes jumps anywhere.
+            0..=44 => {
+                pos = if rng.gen_bool(0.8) {
+                    pos + Vec2::new(rng.gen_range(-40.0..40.0), rng.gen_range(-40.0..40.0))
+                } else {
+                    Pos2::new(rng.gen_range(0.0..size.x), rng.gen_range(0.0..size.y))
+                };
+                pos = pos.clamp(Pos2::ZERO, size.to_pos2());
+                h.event(Event::PointerMoved(pos));
+            }
+            45..=64 => {
+                let button = match down {
+                    Some(b) => b,
+                    None if rng.gen_bool(0.85) => PointerButton::Primary,
+                    None => PointerButton::Middle,
+                };
+                let pressed = down.is_none();
+                let shift = rng.gen_bool(0.2);
+                let modifiers = if shift {
+                    Modifiers::SHIFT
+                } else {
+                    Modifiers::NONE
+                };
+                h.event(Event::PointerButton {
+                    pos,
+                    button,
+                    pressed,
+                    modifiers,
+                });
+                down = if pressed { Some(button) } else { None };
+            }
+            65..=74 => {
+                let delta = Vec2::new(0.0, rng.gen_range(-120.0..120.0));
+                h.event(Event::MouseWheel {
+                    unit: egui::MouseWheelUnit::Point,
+                    delta,
+                    phase: egui::TouchPhase::Move,
+                    modifiers: Modifiers::NONE,
+                    source: egui::MouseWheelSource::Wheel,
+                });
+            }
+            75..=78 => {
+                let m = if rng.gen_bool(0.5) {
+                    Modifiers::SHIFT
+                } else {
+                    Modifiers::NONE
+                };
+                h.event(Event::ModifiersChanged(m));
+            }
+            79..=80 => h.event(Event::PointerGone),
+            _ => {
+                let (m, k) = KEYS[rng.gen_range(0..KEYS.len())];
+                h.key_press_modifiers(m, k);
+            }
+        }
+        let before = h.state().document().clone();
+        h.step();
+        assert_finite(h.state(), step);
+        changes += usize::from(h.state().document() != &before);
+    }
+    if let Some(button) = down {
+        h.event(Event::PointerButton {
+            pos,
+            button,
+            pressed: false,
+            modifiers: Modifiers::NONE,
+        });
+    }
+    h.run();
+    assert_finite(h.state(), events);
+    // The monkey did edit, and undo goes all the way back without trouble.
+    assert!(changes > 50, "only {changes} events changed the drawing");
+    let mut undone = 0;
+    while h.state_mut().undo() {
+        undone += 1;
+    }
+    eprintln!("{changes} events changed the drawing; {undone} undo steps");
+    assert_finite(h.state(), events);
+}
