@@ -543,3 +543,121 @@ fn degenerate_data_is_highlighted_and_nothing_else_breaks() {
     press(&mut h, Key::F1);
     h.get_by_label("Keyboard shortcuts");
 }
+
+#[test]
+fn export_writes_csv_of_the_shown_curve_and_a_png_of_the_asked_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    // CSV through the export dialog.
+    press_cmd(&mut h, Modifiers::COMMAND, Key::E);
+    h.get_by_label("CSV").click();
+    h.run();
+    let csv = dir.path().join("curve.csv");
+    h.get_by_role(egui::accesskit::Role::TextInput).click();
+    h.run();
+    h.event(egui::Event::Text(csv.display().to_string()));
+    h.get_by_label("Export").click();
+    h.run();
+    assert!(
+        h.state().error_message().is_none(),
+        "{:?}",
+        h.state().error_message()
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let refined = h.state().refined(0).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(rows[0], "curve,index,x,y,nx,ny");
+    assert_eq!(rows.len(), 1 + refined.len());
+    let last: Vec<f64> = rows[rows.len() - 1]
+        .split(',')
+        .skip(2)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let q = refined[refined.len() - 1];
+    assert_eq!(last, vec![q.p.x, q.p.y, q.n.x, q.n.y]);
+    // PNG of an exact size.
+    {
+        let o = h.state_mut().export_options_mut();
+        o.format = pnp_sketch::app::files::ExportFormat::Png;
+        o.width = 321;
+        o.height = 123;
+        o.transparent = true;
+    }
+    let png = dir.path().join("curve.png");
+    h.state_mut().export_to(&png);
+    let img = image::open(&png).unwrap().to_rgba8();
+    assert_eq!(img.dimensions(), (321, 123));
+    assert!(img.pixels().any(|p| p[3] == 0), "transparent background");
+    assert!(img.pixels().any(|p| p[3] == 255), "something drawn");
+}
+
+#[test]
+fn autosave_writes_a_recovery_copy_that_the_next_start_offers() {
+    let dir = tempfile::tempdir().unwrap();
+    let recovery = dir.path().join("data").join("recovery.json");
+    let options = AppOptions {
+        recovery_path: Some(recovery.clone()),
+        trace: false,
+    };
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .with_step_dt(1.0)
+        .build_ui_state(
+            |ui, app: &mut EditorApp| app.show(ui),
+            EditorApp::new(line_drawing(), None, options.clone()),
+        );
+    h.run();
+    assert!(!h.state().recovery_offered());
+    press(&mut h, Key::J);
+    assert!(h.state().is_dirty());
+    h.run_steps(10);
+    assert!(!recovery.exists(), "not before 30 s");
+    h.run_steps(25);
+    assert!(recovery.exists(), "written after 30 s of unsaved changes");
+    let dirty = h.state().document().clone();
+    assert_eq!(pnp_sketch::format::load_path(&recovery).unwrap(), dirty);
+    // The process dies here (no shutdown). The next start offers the copy.
+    drop(h);
+    let mut h = harness(EditorApp::new(line_drawing(), None, options.clone()));
+    assert!(h.state().recovery_offered());
+    h.get_by_label("Recover").click();
+    h.run();
+    assert_eq!(h.state().document(), &dirty);
+    assert!(h.state().is_dirty(), "recovered work is unsaved");
+    assert!(!recovery.exists(), "taken");
+    // A clean exit leaves nothing behind.
+    h.state_mut().shutdown();
+    drop(h);
+    let h = harness(EditorApp::new(line_drawing(), None, options));
+    assert!(!h.state().recovery_offered());
+}
+
+#[test]
+fn a_background_image_is_kept_relative_to_the_document() {
+    let dir = tempfile::tempdir().unwrap();
+    let img_path = dir.path().join("trace.png");
+    image::RgbaImage::from_pixel(40, 20, image::Rgba([200, 100, 50, 255]))
+        .save(&img_path)
+        .unwrap();
+    let file = dir.path().join("doc.json");
+    let mut h = harness(EditorApp::new(
+        line_drawing(),
+        Some(file.clone()),
+        AppOptions::default(),
+    ));
+    h.state_mut().choose_background(&img_path);
+    h.run();
+    assert_eq!(h.state().background_size(), Some([40, 20]));
+    let bg = pnp_sketch::app::files::Background::of(h.state().document()).unwrap();
+    assert_eq!(bg.path, "trace.png");
+    assert!(bg.scale > 0.0 && bg.opacity > 0.0 && bg.opacity <= 1.0);
+    press_cmd(&mut h, Modifiers::COMMAND, Key::S);
+    let saved = pnp_sketch::format::load_path(&file).unwrap();
+    assert_eq!(
+        saved.extra.get("background"),
+        h.state().document().extra.get("background")
+    );
+    // Opening the saved file finds the image again.
+    let h = harness(EditorApp::new(saved, Some(file), AppOptions::default()));
+    assert_eq!(h.state().background_size(), Some([40, 20]));
+}

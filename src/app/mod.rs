@@ -239,7 +239,35 @@ impl EditorApp {
         };
         app.view.active = (!app.doc.drawing.curves.is_empty()).then_some(0);
         app.files.recovery_path = app.options.recovery_path.clone();
+        app.files.offer_recovery(&app.options);
         app
+    }
+
+    /// What the window does on a clean exit: the recovery copy of this run is
+    /// removed (eframe calls this from `on_exit`).
+    pub fn shutdown(&mut self) {
+        self.files.clean_exit();
+    }
+
+    /// Whether a recovery copy from an unclean exit is being offered.
+    #[must_use]
+    pub fn recovery_offered(&self) -> bool {
+        self.files.recovery_offer.is_some()
+    }
+
+    /// The export options, to change (the export dialog edits them).
+    pub fn export_options_mut(&mut self) -> &mut files::ExportOptions {
+        &mut self.files.export
+    }
+
+    /// The size in pixels of the loaded background image, if one is loaded.
+    #[must_use]
+    pub fn background_size(&self) -> Option<[usize; 2]> {
+        self.files
+            .background
+            .as_ref()
+            .filter(|b| b.texture.is_ok())
+            .map(|b| b.size)
     }
 
     /// An editor on the built-in example drawing, with no file and no
@@ -719,7 +747,7 @@ impl eframe::App for EframeApp {
     }
 
     fn on_exit(&mut self) {
-        self.editor.files.clean_exit();
+        self.editor.shutdown();
     }
 }
 
@@ -762,7 +790,6 @@ pub fn run(path: Option<PathBuf>) -> Result<(), String> {
                 editor.settings.remember(&path);
             }
             editor.ui.error = error;
-            editor.files.offer_recovery(&editor.options);
             Ok(Box::new(EframeApp { editor }))
         }),
     )

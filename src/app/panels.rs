@@ -805,30 +805,47 @@ fn export_options(app: &mut EditorApp, ui: &mut egui::Ui, path: &mut String) {
     }
 }
 
-/// Writes the export of the current drawing to `path`.
+/// Writes the export of the current drawing to `path`: a PNG or SVG drawn by
+/// [`crate::render`] with the export options, or the CSV of the refined pairs
+/// as the editor shows them ([`crate::format::to_csv_string`]).
 ///
 /// # Errors
 /// A one-line message naming the file.
 pub fn export(app: &EditorApp, path: &Path) -> Result<(), String> {
+    use crate::render::{Layers, RenderOptions, Size, render_png, render_svg};
     let o = &app.files.export;
-    match o.format {
+    let drawing = &app.doc.drawing;
+    let options = RenderOptions {
+        size: Size::Pixels {
+            width: o.width,
+            height: o.height,
+        },
+        transparent: o.transparent,
+        antialias: o.antialias,
+        layers: Layers {
+            modified: o.modified,
+            linear: o.linear,
+            control_polygon: o.control_polygon,
+            control_normals: o.control_normals,
+            refined_normals: o.refined_normals,
+        },
+        ..RenderOptions::default()
+    };
+    let named = |e: &dyn std::fmt::Display| format!("{}: cannot export: {e}", path.display());
+    let bytes = match o.format {
         ExportFormat::Csv => {
-            let mut text = String::from("curve,index,x,y,nx,ny\n");
-            for (c, cache) in app.caches.iter().enumerate() {
-                for (i, q) in cache.modified.pnps.iter().enumerate() {
-                    text.push_str(&format!(
-                        "{c},{i},{},{},{},{}\n",
-                        q.p.x, q.p.y, q.n.x, q.n.y
-                    ));
-                }
+            let mut refined = drawing.clone();
+            for (curve, cache) in refined.curves.iter_mut().zip(&app.caches) {
+                curve.pnps.clone_from(&cache.modified.pnps);
             }
-            crate::format::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
+            crate::format::to_csv_string(&refined).into_bytes()
         }
-        ExportFormat::Png | ExportFormat::Svg => Err(format!(
-            "{}: PNG and SVG export need the renderer, which is not built in yet",
-            path.display()
-        )),
-    }
+        ExportFormat::Png => render_png(drawing, &options).map_err(|e| named(&e))?,
+        ExportFormat::Svg => render_svg(drawing, &options)
+            .map_err(|e| named(&e))?
+            .into_bytes(),
+    };
+    crate::format::write_atomic(path, &bytes).map_err(|e| e.to_string())
 }
 
 /// Whether `hit` lies on an edge or curve (insertable).
