@@ -1,1 +1,116 @@
-fn main() {}
+//! Criterion benches of the kernels and schemes (issues #2 and #5).
+//!
+//! Run: `cargo bench --bench schemes --no-default-features`, then
+//! `python3 benches/ratios.py` prints the ratios of each modified scheme to its
+//! linear twin from that run (see `docs/benchmarks.md`).
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use pnp_sketch::geom::{DVec2, Pnp, Scheme, circle_average, linear_average, refine};
+
+/// A closed, irregular star-ish polygon of `n` pairs with smooth-ish normals:
+/// a circle with a deterministic radial wobble, normals radial plus a wobble.
+fn polygon(n: usize) -> Vec<Pnp> {
+    (0..n)
+        .map(|i| {
+            let t = i as f64 / n as f64 * std::f64::consts::TAU;
+            let r = 10.0 + 0.8 * (7.0 * t).sin() + 0.3 * (23.0 * t).cos();
+            Pnp {
+                p: r * DVec2::from_angle(t),
+                n: DVec2::from_angle(t + 0.2 * (5.0 * t).sin()),
+            }
+        })
+        .collect()
+}
+
+/// Pairs (a, b) with moderate angles between the normals.
+fn pairs(count: usize) -> Vec<(Pnp, Pnp)> {
+    let data = polygon(count + 1);
+    data.windows(2).map(|w| (w[0], w[1])).collect()
+}
+
+fn averages(c: &mut Criterion) {
+    let input = pairs(1024);
+    let mut group = c.benchmark_group("average");
+    group.throughput(Throughput::Elements(input.len() as u64));
+    for (name, w) in [("half", 0.5), ("minus_eighth", -0.125)] {
+        group.bench_function(BenchmarkId::new("circle", name), |b| {
+            b.iter(|| {
+                let mut acc = DVec2::ZERO;
+                for (x, y) in &input {
+                    if let Ok(q) = circle_average(black_box(*x), black_box(*y), w) {
+                        acc += q.p + q.n;
+                    }
+                }
+                acc
+            })
+        });
+        group.bench_function(BenchmarkId::new("linear", name), |b| {
+            b.iter(|| {
+                let mut acc = DVec2::ZERO;
+                for (x, y) in &input {
+                    let q = linear_average(black_box(*x), black_box(*y), w);
+                    acc += q.p + q.n;
+                }
+                acc
+            })
+        });
+    }
+    group.finish();
+}
+
+const LEVELS: u32 = 6;
+
+const SCHEMES: [Scheme; 6] = [
+    Scheme::Mlr { m: 1 },
+    Scheme::Llr { m: 1 },
+    Scheme::Mlr { m: 3 },
+    Scheme::Llr { m: 3 },
+    Scheme::M4pt,
+    Scheme::L4pt,
+];
+
+/// The id of a scheme in bench names: `mlr1`, `llr3`, `m4pt`, …
+fn id(scheme: Scheme) -> String {
+    match scheme.degree() {
+        Some(m) => format!("{}{m}", scheme.name()),
+        None => scheme.name().to_owned(),
+    }
+}
+
+fn schemes(c: &mut Criterion) {
+    for n in [100usize, 10_000] {
+        let data = polygon(n);
+        let mut group = c.benchmark_group(format!("refine_{n}"));
+        group.throughput(Throughput::Elements((n << LEVELS) as u64));
+        if n >= 10_000 {
+            group.sample_size(20);
+        }
+        for scheme in SCHEMES {
+            group.bench_function(id(scheme), |b| {
+                b.iter_batched(
+                    || (),
+                    |()| refine(black_box(&data), true, scheme, LEVELS),
+                    BatchSize::SmallInput,
+                )
+            });
+        }
+        group.finish();
+    }
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2))
+        .noise_threshold(0.03)
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = averages, schemes
+}
+criterion_main!(benches);

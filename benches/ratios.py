@@ -1,0 +1,35 @@
+#!/usr/bin/env python3
+"""Print, from the last criterion run, each modified scheme's mean time and its
+ratio to its linear twin, as Markdown table rows (used for docs/benchmarks.md)."""
+import json
+import pathlib
+import sys
+
+root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "target/criterion")
+
+
+def mean_ns(group, bench):
+    path = root / group / bench / "new" / "estimates.json"
+    if not path.exists():
+        return None
+    return json.loads(path.read_text())["mean"]["point_estimate"]
+
+
+def fmt(ns):
+    for unit, scale in (("s", 1e9), ("ms", 1e6), ("µs", 1e3)):
+        if ns >= scale:
+            return f"{ns / scale:.3g} {unit}"
+    return f"{ns:.3g} ns"
+
+
+rows = [("average", f"circle/{w}", f"linear/{w}") for w in ("half", "minus_eighth")]
+for group in ("refine_100", "refine_10000"):
+    rows += [(group, a, b) for a, b in (("mlr1", "llr1"), ("mlr3", "llr3"), ("m4pt", "l4pt"))]
+rows += [("incremental_100000", b, "full") for b in ("m4pt_one_vertex", "mlr3_one_vertex")]
+print("| group | modified | time | linear twin | time | ratio |")
+print("|---|---|---|---|---|---|")
+for group, a, b in rows:
+    ta, tb = mean_ns(group, a), mean_ns(group, b)
+    if ta is None or tb is None:
+        continue
+    print(f"| {group} | {a} | {fmt(ta)} | {b} | {fmt(tb)} | {ta / tb:.2f}× |")
