@@ -31,7 +31,8 @@ cleanup() {
 }
 trap cleanup EXIT
 
-cp assets/example.json "$work/drawing.json"
+example="${1:-assets/example.json}"
+cp "$example" "$work/drawing.json"
 
 display=":$((90 + RANDOM % 100))"
 Xvfb "$display" -screen 0 1280x860x24 -nolisten tcp >"$work/xvfb.log" 2>&1 &
@@ -90,14 +91,15 @@ sleep 0.2
 xdotool mouseup 1
 sleep 0.3
 before=$(stat -c %Y.%s "$work/drawing.json")
-xdotool key --window "$wid" ctrl+s
+xdotool windowfocus "$wid" 2>/dev/null || true
+xdotool key ctrl+s
 for _ in $(seq 50); do [ "$(stat -c %Y.%s "$work/drawing.json")" != "$before" ] && break; sleep 0.1; done
 sleep 0.3
 import -window root "$artifacts/real-window.png"
 cp "$work/drawing.json" "$artifacts/real-window-saved.json"
 cp "$work/app.log" "$artifacts/real-window-app.log"
 
-python3 - assets/example.json "$work/drawing.json" "$work/app.log" "$dx" "$dy" <<'PY'
+python3 - "$example" "$work/drawing.json" "$work/app.log" "$dx" "$dy" <<'PY'
 import json, math, sys
 old = json.load(open(sys.argv[1]))
 new = json.load(open(sys.argv[2]))
