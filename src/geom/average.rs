@@ -88,7 +88,7 @@ pub(crate) fn half_angle(e: DVec2) -> DVec2 {
 
 /// The complex conjugate `e(−α)` of `e(α)`.
 #[inline]
-fn conj(e: DVec2) -> DVec2 {
+pub(crate) fn conj(e: DVec2) -> DVec2 {
     DVec2::new(e.x, -e.y)
 }
 

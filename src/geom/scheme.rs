@@ -63,8 +63,7 @@
 use std::fmt;
 
 use super::average::{
-    circle_half_with, circle_minus_eighth_with, circle_minus_one_with, geodesic_with,
-    rotation_between,
+    circle_half_with, circle_minus_one_with, conj, geodesic_with, half_angle, rotation_between,
 };
 use super::pnp::validated;
 use super::{GeomError, Pnp};
@@ -238,6 +237,21 @@ pub fn refine(
     if cur.len() < 2 || levels == 0 {
         return Ok(cur);
     }
+    if let Some(1) = scheme.degree() {
+        // m = 1 needs no level-by-level recursion: see `arc_samples`.
+        let mut out = Vec::with_capacity(total);
+        let result = if scheme.is_linear() {
+            sample_edges::<Linear>(&cur, closed, levels, &mut out)
+        } else {
+            sample_edges::<Circle>(&cur, closed, levels, &mut out)
+        };
+        result.map_err(|index| GeomError::RefineOppositeNormals {
+            level: 1,
+            step: 0,
+            index,
+        })?;
+        return Ok(out);
+    }
     cur.reserve(total - cur.len());
     let mut next = Vec::with_capacity(total);
     for level in 1..=levels {
@@ -257,10 +271,62 @@ pub fn refine(
 trait Average {
     /// `a ⊙_½ b`.
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp>;
-    /// `a ⊙_{−⅛} b`.
-    fn minus_eighth(a: &Pnp, b: &Pnp) -> Option<Pnp>;
     /// `a ⊙_{−1} b`, the ghost beyond `a`.
     fn minus_one(a: &Pnp, b: &Pnp) -> Option<Pnp>;
+    /// What `a ⊙_{−⅛} b` and `b ⊙_{−⅛} a` share for the edge `a → b`, so
+    /// that the 4-point scheme works out each edge's half-angle chain once.
+    fn eighth_chain(a: &Pnp, b: &Pnp) -> Option<EighthChain>;
+    /// `a ⊙_{−⅛} b` from the chain of the edge `a → b`.
+    fn minus_eighth_forward(a: &Pnp, b: &Pnp, chain: &EighthChain) -> Pnp;
+    /// `b ⊙_{−⅛} a` from the chain of the edge `a → b`: the same values
+    /// conjugated, since reversing an edge negates `σ`.
+    fn minus_eighth_backward(a: &Pnp, b: &Pnp, chain: &EighthChain) -> Pnp;
+    /// Pushes `a ⊙_{k/N} b` for `k = 0, …, N − 1`, `N = 2^levels`: what
+    /// `levels` levels of midpoint insertion (m = 1) make of the edge `a → b`.
+    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut Vec<Pnp>) -> Option<()>;
+}
+
+/// The parts of `⊙_{−⅛}` along the edge `a → b` with `e = e(σ)`
+/// (see [`average`](super::average)): `e₁ = e(σ/2)`, …, `e₄ = e(σ/16)`.
+#[derive(Clone, Copy)]
+struct EighthChain {
+    /// `−1 / (8 cos(σ/16) cos(σ/8) cos(σ/4))`.
+    bracket: f64,
+    /// `e(−σ/2 − σ/16)`, the chord rotation `R(−(1−ω)σ/2)` at `ω = −⅛`.
+    rot: glam::DVec2,
+    /// `e(−σ/8)`, the normal's rotation `R(ωσ)`; `None` for the linear
+    /// average of opposite normals (the normal stays `a`'s).
+    normal_rot: Option<glam::DVec2>,
+}
+
+impl EighthChain {
+    #[inline]
+    fn of(e: glam::DVec2) -> Self {
+        let e1 = half_angle(e);
+        let e2 = half_angle(e1);
+        let e3 = half_angle(e2);
+        let e4 = half_angle(e3);
+        Self {
+            bracket: -1.0 / (8.0 * e4.x * e3.x * e2.x),
+            rot: conj(e1.rotate(e4)),
+            normal_rot: Some(conj(e3)),
+        }
+    }
+}
+
+/// Powers of `e(σ/2^k)` along one edge for [`Average::edge_samples`]:
+/// `(e(σ/2), e(σ/N), e(σ/2N), Π_{k=2}^{L+1} cos(σ/2^k))`.
+#[inline]
+fn dyadic_chain(e: glam::DVec2, levels: u32) -> (glam::DVec2, glam::DVec2, glam::DVec2, f64) {
+    let first = half_angle(e);
+    let mut step = first;
+    let mut cos_product = 1.0;
+    for _ in 1..levels {
+        step = half_angle(step);
+        cos_product *= step.x;
+    }
+    let half_step = half_angle(step);
+    (first, step, half_step, cos_product * half_step.x)
 }
 
 /// The circle average.
@@ -272,12 +338,49 @@ impl Average for Circle {
         rotation_between(a.n, b.n).map(|e| circle_half_with(a, b, e))
     }
     #[inline]
-    fn minus_eighth(a: &Pnp, b: &Pnp) -> Option<Pnp> {
-        rotation_between(a.n, b.n).map(|e| circle_minus_eighth_with(a, b, e))
-    }
-    #[inline]
     fn minus_one(a: &Pnp, b: &Pnp) -> Option<Pnp> {
         rotation_between(a.n, b.n).map(|e| circle_minus_one_with(a, b, e))
+    }
+    #[inline]
+    fn eighth_chain(a: &Pnp, b: &Pnp) -> Option<EighthChain> {
+        rotation_between(a.n, b.n).map(EighthChain::of)
+    }
+    #[inline]
+    fn minus_eighth_forward(a: &Pnp, b: &Pnp, c: &EighthChain) -> Pnp {
+        Pnp {
+            p: a.p + c.bracket * c.rot.rotate(b.p - a.p),
+            n: c.normal_rot.map_or(a.n, |r| r.rotate(a.n)),
+        }
+    }
+    #[inline]
+    fn minus_eighth_backward(a: &Pnp, b: &Pnp, c: &EighthChain) -> Pnp {
+        Pnp {
+            p: b.p + c.bracket * conj(c.rot).rotate(a.p - b.p),
+            n: c.normal_rot.map_or(b.n, |r| conj(r).rotate(b.n)),
+        }
+    }
+    /// The arc sampled by rotation (the consistency property, eq. (2)): with
+    /// `δ = σ/N`, consecutive samples are `δ` apart on the circle, so the
+    /// chord `Δₖ = p_{k+1} − p_k` and the normal both turn by `R(δ)` per step,
+    /// and `Δ₀ = [sin(δ/2)/sin(σ/2)]·R(−(1 − 1/N)σ/2)·(p₁ − p₀)`, whose
+    /// bracket is `1 / (N·Π_{k=2}^{L+1} cos(σ/2^k))` (by
+    /// `sin x = 2^L sin(x/2^L) Π_{k=1}^{L} cos(x/2^k)`): no trigonometry, and
+    /// exact at `σ = 0`.
+    #[inline]
+    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut Vec<Pnp>) -> Option<()> {
+        let e = rotation_between(a.n, b.n)?;
+        let (first, step, half_step, cos_product) = dyadic_chain(e, levels);
+        let count = 1usize << levels;
+        let bracket = 1.0 / (count as f64 * cos_product);
+        let mut chord = bracket * conj(first).rotate(half_step).rotate(b.p - a.p);
+        let (mut p, mut n) = (a.p, a.n);
+        for _ in 0..count {
+            out.push(Pnp { p, n });
+            p += chord;
+            chord = step.rotate(chord);
+            n = step.rotate(n);
+        }
+        Some(())
     }
 }
 
@@ -303,19 +406,77 @@ impl Average for Linear {
         })
     }
     #[inline]
-    fn minus_eighth(a: &Pnp, b: &Pnp) -> Option<Pnp> {
-        Some(Pnp {
-            p: 1.125 * a.p - 0.125 * b.p,
-            n: Self::normal(a, b, -0.125),
-        })
-    }
-    #[inline]
     fn minus_one(a: &Pnp, b: &Pnp) -> Option<Pnp> {
         Some(Pnp {
             p: 2.0 * a.p - b.p,
             n: Self::normal(a, b, -1.0),
         })
     }
+    #[inline]
+    fn eighth_chain(a: &Pnp, b: &Pnp) -> Option<EighthChain> {
+        Some(EighthChain {
+            bracket: 0.0,
+            rot: glam::DVec2::ZERO,
+            normal_rot: rotation_between(a.n, b.n)
+                .map(|e| conj(half_angle(half_angle(half_angle(e))))),
+        })
+    }
+    #[inline]
+    fn minus_eighth_forward(a: &Pnp, b: &Pnp, c: &EighthChain) -> Pnp {
+        Pnp {
+            p: 1.125 * a.p - 0.125 * b.p,
+            n: c.normal_rot.map_or(a.n, |r| r.rotate(a.n)),
+        }
+    }
+    #[inline]
+    fn minus_eighth_backward(a: &Pnp, b: &Pnp, c: &EighthChain) -> Pnp {
+        Pnp {
+            p: 1.125 * b.p - 0.125 * a.p,
+            n: c.normal_rot.map_or(b.n, |r| conj(r).rotate(b.n)),
+        }
+    }
+    /// Points evenly along the chord, normals turned by `R(σ/N)` per step
+    /// (all `a`'s normal where the normals are opposite, as the recursion
+    /// gives).
+    #[inline]
+    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut Vec<Pnp>) -> Option<()> {
+        let count = 1usize << levels;
+        let step = rotation_between(a.n, b.n).map(|e| dyadic_chain(e, levels).1);
+        let inv = 1.0 / count as f64;
+        let mut n = a.n;
+        for k in 0..count {
+            let w = k as f64 * inv;
+            out.push(Pnp {
+                p: (1.0 - w) * a.p + w * b.p,
+                n,
+            });
+            if let Some(step) = step {
+                n = step.rotate(n);
+            }
+        }
+        Some(())
+    }
+}
+
+/// MLR/LLR with `m = 1` at `levels ≥ 1` in one pass: each edge sampled at
+/// `2^levels` dyadic weights, then (open) the last pair. `Err(index)` names
+/// the first edge with opposite normals.
+fn sample_edges<A: Average>(
+    src: &[Pnp],
+    closed: bool,
+    levels: u32,
+    out: &mut Vec<Pnp>,
+) -> Result<(), usize> {
+    let n = src.len();
+    let edges = if closed { n } else { n - 1 };
+    for i in 0..edges {
+        let b = &src[if i + 1 == n { 0 } else { i + 1 }];
+        A::edge_samples(&src[i], b, levels, out).ok_or(i)?;
+    }
+    if !closed {
+        out.push(src[n - 1]);
+    }
+    Ok(())
 }
 
 /// A failed average: (step, index in that step's input).
@@ -363,6 +524,9 @@ fn lane_riesenfeld_level<A: Average>(
 }
 
 /// One level of M4Pt/L4Pt from `src` (at least 2 pairs) into `out`.
+///
+/// Each edge's `⊙_{−⅛}` chain is worked out once and used by both new pairs
+/// that need it (in opposite directions).
 fn four_point_level<A: Average>(
     src: &[Pnp],
     closed: bool,
@@ -379,25 +543,31 @@ fn four_point_level<A: Average>(
         )
     };
     // P_k for k ∈ [−1, n + 1], cyclic when closed, with ghosts when open.
-    let at = |k: isize| -> Pnp {
+    let at = |k: isize| -> &Pnp {
         if k < 0 {
-            ghost_before
+            &ghost_before
         } else if (k as usize) < n {
-            src[k as usize]
+            &src[k as usize]
         } else if closed {
-            src[k as usize - n]
+            &src[k as usize - n]
         } else {
-            ghost_after
+            &ghost_after
         }
     };
     let edges = if closed { n } else { n - 1 };
+    // The chain of edge P_{k} → P_{k+1}, computed for k = −1 first.
+    let mut before = A::eighth_chain(at(-1), at(0));
+    let mut this = A::eighth_chain(at(0), at(1));
     for i in 0..edges {
         let k = i as isize;
         let (p_prev, p_i, p_next, p_next2) = (at(k - 1), at(k), at(k + 1), at(k + 2));
-        out.push(p_i);
-        let left = A::minus_eighth(&p_i, &p_prev).ok_or((0, i))?;
-        let right = A::minus_eighth(&p_next, &p_next2).ok_or((0, i))?;
+        let after = A::eighth_chain(p_next, p_next2);
+        out.push(*p_i);
+        let left = A::minus_eighth_backward(p_prev, p_i, &before.ok_or((0, i))?);
+        let right = A::minus_eighth_forward(p_next, p_next2, &after.ok_or((0, i))?);
         out.push(A::half(&left, &right).ok_or((0, i))?);
+        before = this;
+        this = after;
     }
     if !closed {
         out.push(src[n - 1]);
@@ -429,6 +599,147 @@ mod tests {
             let r = q.p - DVec2::new(1.0, -2.0);
             (r.length() - radius).abs() < 1e-12 && (q.n - r.normalize()).length() < 1e-12
         })
+    }
+
+    /// A wobbly polygon with normals turning by up to ±1.4 rad per vertex.
+    fn wobbly(k: usize, seed: u64) -> Vec<Pnp> {
+        let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut angle = next() * TAU;
+        (0..k)
+            .map(|_| {
+                angle += (next() - 0.5) * 2.8;
+                Pnp {
+                    p: DVec2::new(next() * 20.0 - 10.0, next() * 20.0 - 10.0),
+                    n: DVec2::from_angle(angle),
+                }
+            })
+            .collect()
+    }
+
+    /// `levels` levels of the recursive m = 1 step, the reference for the
+    /// direct edge sampling.
+    fn recursive_m1<A: Average>(data: &[Pnp], closed: bool, levels: u32) -> Vec<Pnp> {
+        let mut cur = data.to_vec();
+        let mut next = Vec::new();
+        for _ in 0..levels {
+            lane_riesenfeld_level::<A>(&cur, closed, 1, &mut next).unwrap();
+            std::mem::swap(&mut cur, &mut next);
+        }
+        cur
+    }
+
+    #[test]
+    fn m1_direct_sampling_equals_the_recursion() {
+        for seed in 0..40 {
+            let data = wobbly(3 + seed as usize % 6, seed);
+            for closed in [false, true] {
+                for levels in 1..=10 {
+                    for (direct, reference) in [
+                        (
+                            refine(&data, closed, Scheme::Mlr { m: 1 }, levels).unwrap(),
+                            recursive_m1::<Circle>(&data, closed, levels),
+                        ),
+                        (
+                            refine(&data, closed, Scheme::Llr { m: 1 }, levels).unwrap(),
+                            recursive_m1::<Linear>(&data, closed, levels),
+                        ),
+                    ] {
+                        assert_eq!(direct.len(), reference.len());
+                        for (j, (x, y)) in direct.iter().zip(&reference).enumerate() {
+                            assert!(
+                                (x.p - y.p).length() < 1e-12 * 10.0 && (x.n - y.n).length() < 1e-12,
+                                "seed {seed} closed {closed} level {levels} pair {j}: {x:?} vs {y:?}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn m1_direct_sampling_reports_opposite_normals_like_the_recursion() {
+        let mut data = wobbly(5, 7);
+        data[3].n = -data[2].n;
+        assert_eq!(
+            refine(&data, false, Scheme::Mlr { m: 1 }, 3),
+            Err(GeomError::RefineOppositeNormals {
+                level: 1,
+                step: 0,
+                index: 2
+            })
+        );
+        // The linear twin keeps the first pair's normal along that edge.
+        let fine = refine(&data, false, Scheme::Llr { m: 1 }, 3).unwrap();
+        let reference = recursive_m1::<Linear>(&data, false, 3);
+        assert!(fine[16..24].iter().all(|q| q.n == data[2].n));
+        for (x, y) in fine.iter().zip(&reference) {
+            assert!((x.p - y.p).length() < 1e-12 && (x.n - y.n).length() < 1e-12);
+        }
+    }
+
+    /// One 4-point level from the public averages, the reference for the
+    /// shared-chain kernel.
+    fn four_point_reference(src: &[Pnp], closed: bool, linear: bool) -> Vec<Pnp> {
+        use crate::geom::{circle_average, linear_average};
+        let avg = |a: Pnp, b: Pnp, w: f64| {
+            if linear {
+                linear_average(a, b, w)
+            } else {
+                circle_average(a, b, w).unwrap()
+            }
+        };
+        let n = src.len();
+        let at = |k: isize| -> Pnp {
+            if k < 0 {
+                if closed {
+                    src[n - 1]
+                } else {
+                    avg(src[0], src[1], -1.0)
+                }
+            } else if (k as usize) < n {
+                src[k as usize]
+            } else if closed {
+                src[k as usize - n]
+            } else {
+                avg(src[n - 1], src[n - 2], -1.0)
+            }
+        };
+        let edges = if closed { n } else { n - 1 };
+        let mut out = Vec::new();
+        for i in 0..edges as isize {
+            out.push(at(i));
+            let left = avg(at(i), at(i - 1), -0.125);
+            let right = avg(at(i + 1), at(i + 2), -0.125);
+            out.push(avg(left, right, 0.5));
+        }
+        if !closed {
+            out.push(src[n - 1]);
+        }
+        out
+    }
+
+    #[test]
+    fn four_point_kernel_equals_the_public_averages_bit_for_bit() {
+        for seed in 0..40 {
+            // refine normalises its input; so does the reference's input.
+            let data = wobbly(2 + seed as usize % 7, seed);
+            let normalised = validated(&data).unwrap();
+            for closed in [false, true] {
+                for (scheme, linear) in [(Scheme::M4pt, false), (Scheme::L4pt, true)] {
+                    let Ok(fine) = refine(&data, closed, scheme, 1) else {
+                        continue;
+                    };
+                    assert_eq!(fine, four_point_reference(&normalised, closed, linear));
+                }
+            }
+        }
     }
 
     #[test]
