@@ -174,6 +174,7 @@ pub fn edge_issues(pnps: &[Pnp], closed: bool) -> Vec<EdgeIssue> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::geom::DVec2;

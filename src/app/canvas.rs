@@ -530,10 +530,10 @@ fn interact(app: &mut EditorApp, ui: &egui::Ui, response: &egui::Response) {
     if response.drag_started_by(PointerButton::Primary) {
         let origin = press_origin.or(pointer).unwrap_or(response.rect.center());
         start_drag(app, origin, space);
-    } else if response.dragged_by(PointerButton::Primary) {
-        if let Some(p) = response.interact_pointer_pos() {
-            continue_drag(app, p, shift);
-        }
+    } else if response.dragged_by(PointerButton::Primary)
+        && let Some(p) = response.interact_pointer_pos()
+    {
+        continue_drag(app, p, shift);
     }
     if response.drag_stopped() {
         app.history.end_gesture(&app.doc.drawing);
@@ -657,7 +657,7 @@ fn continue_drag(app: &mut EditorApp, pos_screen: Pos2, shift: bool) {
                 return;
             };
             let dir = pos_canvas - old.p;
-            if !(dir.length() > 0.0) {
+            if dir.length().partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 return;
             }
             let mut angle = dir.y.atan2(dir.x);

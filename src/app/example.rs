@@ -151,6 +151,7 @@ pub fn built_in() -> Drawing {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

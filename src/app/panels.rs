@@ -337,14 +337,13 @@ fn active_section(app: &mut EditorApp, ui: &mut egui::Ui) {
         if ui.radio_value(&mut auto, false, "Fixed").clicked() && c.levels == Levels::Auto {
             levels = Levels::Fixed(shown.max(1));
         }
-        if let Levels::Fixed(mut l) = levels {
-            if ui
+        if let Levels::Fixed(mut l) = levels
+            && ui
                 .add(egui::DragValue::new(&mut l).range(0..=super::cache::MAX_FIXED_LEVELS))
                 .labelled_by(levels_label.id)
                 .changed()
-            {
-                levels = Levels::Fixed(l);
-            }
+        {
+            levels = Levels::Fixed(l);
         }
         if levels != c.levels {
             let _ = app.apply(Edit::SetLevels { curve, levels });
