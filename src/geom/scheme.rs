@@ -256,8 +256,8 @@ pub fn refine(
     let mut next = Vec::with_capacity(total);
     for level in 1..=levels {
         let result = match scheme {
-            Scheme::Mlr { m } => lane_riesenfeld_level::<Circle>(&cur, closed, m, &mut next),
-            Scheme::Llr { m } => lane_riesenfeld_level::<Linear>(&cur, closed, m, &mut next),
+            Scheme::Mlr { m } => lane_riesenfeld_fused::<Circle>(&cur, closed, m, &mut next),
+            Scheme::Llr { m } => lane_riesenfeld_fused::<Linear>(&cur, closed, m, &mut next),
             Scheme::M4pt => four_point_level::<Circle>(&cur, closed, &mut next),
             Scheme::L4pt => four_point_level::<Linear>(&cur, closed, &mut next),
         };
@@ -482,6 +482,81 @@ fn sample_edges<A: Average>(
 /// A failed average: (step, index in that step's input).
 type StepError = (u32, usize);
 
+/// One level of MLR/LLR in a single pass over the memory, with exactly the
+/// arithmetic of [`lane_riesenfeld_level`] (so bit for bit the same pairs).
+///
+/// The midpoint insertion and the `m − 1` smoothing steps run as a pipeline:
+/// each inserted pair `Q⁰ⱼ` flows through the steps, each of which keeps only
+/// its previous input, so every pair is written once instead of `m` times.
+/// A closed polygon feeds the first `m − 1` pairs of `Q⁰` again at the end
+/// (the cyclic wrap); an open one lets each step pass its first input through
+/// and repeat its last (the repeated ends). On opposite normals it re-runs
+/// the multi-pass level, whose error names the step and index exactly.
+fn lane_riesenfeld_fused<A: Average>(
+    src: &[Pnp],
+    closed: bool,
+    m: u32,
+    out: &mut Vec<Pnp>,
+) -> Result<(), StepError> {
+    if fused_level::<A>(src, closed, m, out).is_none() {
+        return lane_riesenfeld_level::<A>(src, closed, m, out);
+    }
+    Ok(())
+}
+
+/// The pipeline of [`lane_riesenfeld_fused`]; `None` on opposite normals.
+fn fused_level<A: Average>(src: &[Pnp], closed: bool, m: u32, out: &mut Vec<Pnp>) -> Option<()> {
+    let n = src.len();
+    out.clear();
+    let stages = m.saturating_sub(1) as usize;
+    // The previous input of each smoothing step.
+    let mut prev: Vec<Option<Pnp>> = vec![None; stages];
+    // Feeds `v` into step `from` and on; the last step's output goes to `out`.
+    let mut feed = |from: usize, mut v: Pnp, prev: &mut [Option<Pnp>], out: &mut Vec<Pnp>| {
+        for slot in &mut prev[from..] {
+            match slot.replace(v) {
+                Some(before) => v = A::half(&before, &v)?,
+                // A closed step emits nothing until it has two inputs; an
+                // open one passes its first input through.
+                None if closed => return Some(()),
+                None => {}
+            }
+        }
+        out.push(v);
+        Some(())
+    };
+    let edges = if closed { n } else { n - 1 };
+    let inserted = |i: usize| -> Option<Pnp> {
+        let a = &src[i];
+        let b = &src[if i + 1 == n { 0 } else { i + 1 }];
+        A::half(a, b)
+    };
+    for i in 0..edges {
+        feed(0, src[i], &mut prev, out)?;
+        feed(0, inserted(i)?, &mut prev, out)?;
+    }
+    if closed {
+        // Wrap: Q⁰₀, Q⁰₁, … again, m − 1 of them.
+        for j in 0..stages {
+            let j = j % (2 * n);
+            let q = if j % 2 == 0 {
+                src[j / 2]
+            } else {
+                inserted(j / 2)?
+            };
+            feed(0, q, &mut prev, out)?;
+        }
+    } else {
+        feed(0, src[n - 1], &mut prev, out)?;
+        // Each step repeats its last input once, through the later steps.
+        for k in 0..stages {
+            let last = prev[k]?;
+            feed(k + 1, last, &mut prev, out)?;
+        }
+    }
+    Some(())
+}
+
 /// One level of MLR/LLR from `src` (at least 2 pairs) into `out`.
 fn lane_riesenfeld_level<A: Average>(
     src: &[Pnp],
@@ -658,6 +733,28 @@ mod tests {
                             );
                         }
                     }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn fused_lane_riesenfeld_equals_the_multi_pass_level_bit_for_bit() {
+        for seed in 0..30 {
+            let data = validated(&wobbly(2 + seed as usize % 7, seed)).unwrap();
+            for closed in [false, true] {
+                for m in 1..=7 {
+                    let (mut fused, mut multi) = (Vec::new(), Vec::new());
+                    let a = lane_riesenfeld_fused::<Circle>(&data, closed, m, &mut fused);
+                    let b = lane_riesenfeld_level::<Circle>(&data, closed, m, &mut multi);
+                    assert_eq!(a, b);
+                    if a.is_ok() {
+                        assert_eq!(fused, multi, "seed {seed} closed {closed} m {m}");
+                    }
+                    let (mut fused, mut multi) = (Vec::new(), Vec::new());
+                    lane_riesenfeld_fused::<Linear>(&data, closed, m, &mut fused).unwrap();
+                    lane_riesenfeld_level::<Linear>(&data, closed, m, &mut multi).unwrap();
+                    assert_eq!(fused, multi, "linear seed {seed} closed {closed} m {m}");
                 }
             }
         }
