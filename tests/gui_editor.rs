@@ -661,3 +661,24 @@ fn a_background_image_is_kept_relative_to_the_document() {
     let h = harness(EditorApp::new(saved, Some(file), AppOptions::default()));
     assert_eq!(h.state().background_size(), Some([40, 20]));
 }
+
+#[test]
+fn the_inspector_sets_exact_coordinates_and_angles() {
+    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    let at = h.state().screen_from_canvas(point(&h, 0, 1).p);
+    click(&mut h, at);
+    let x = 0.123_456_789_012_345_6;
+    h.get_by_label("#1  x").set_value_accesskit(x);
+    h.run();
+    assert_eq!(point(&h, 0, 1).p.x, x);
+    assert_eq!(point(&h, 0, 1).p.y, 0.3);
+    h.get_by_label("normal °").set_value_accesskit(30.0);
+    h.run();
+    let n = point(&h, 0, 1).n;
+    assert!((n - DVec2::from_angle(30f64.to_radians())).length() < 1e-15);
+    assert!((n.y.atan2(n.x).to_degrees() - 30.0).abs() < 1e-12);
+    // Two edits, two undo steps.
+    press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
+    press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().document(), &line_drawing());
+}

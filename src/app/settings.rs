@@ -78,3 +78,35 @@ impl Settings {
         self
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settings_survive_serialisation_and_bad_values_are_tamed() {
+        let mut s = Settings {
+            show_linear: false,
+            side_by_side: true,
+            normal_length: 50.0,
+            ..Settings::default()
+        };
+        s.remember(Path::new("/nonexistent/a.json"));
+        s.remember(Path::new("/nonexistent/b.json"));
+        s.remember(Path::new("/nonexistent/a.json"));
+        assert_eq!(
+            s.recent_files,
+            vec![
+                PathBuf::from("/nonexistent/a.json"),
+                PathBuf::from("/nonexistent/b.json")
+            ]
+        );
+        let text = serde_json::to_string(&s).unwrap_or_default();
+        let back: Settings = serde_json::from_str(&text).unwrap_or_default();
+        assert_eq!(back, s);
+        // Missing keys take their defaults; silly numbers are clamped.
+        let old: Settings = serde_json::from_str(r#"{"pick_radius": 1e9}"#).unwrap_or_default();
+        assert!(old.show_linear);
+        assert_eq!(old.sanitized().pick_radius, 40.0);
+    }
+}
