@@ -139,8 +139,10 @@ fn xml_unescape(raw: &str) -> Result<String, String> {
                 } else {
                     None
                 };
-                code.and_then(char::from_u32)
-                    .ok_or_else(|| format!("unknown entity &{entity};"))?
+                code.and_then(char::from_u32).ok_or_else(|| {
+                    let shown: String = entity.chars().take(16).collect();
+                    format!("unknown entity {:?}", format!("&{shown};"))
+                })?
             }
         };
         out.push(c);

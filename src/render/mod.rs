@@ -118,6 +118,10 @@ pub struct RenderOptions {
     /// The most pairs [`Levels::Auto`](crate::doc::Levels::Auto) may refine
     /// a curve to.
     pub auto_budget: usize,
+    /// The most pairs a curve with fixed levels may refine to; a curve that
+    /// would exceed it is skipped (reported as too many pairs) rather than
+    /// stalling the export.
+    pub max_pairs: usize,
 }
 
 impl Default for RenderOptions {
@@ -130,6 +134,7 @@ impl Default for RenderOptions {
             margin: 0.06,
             stroke_scale: 1.0,
             auto_budget: 1 << 17,
+            max_pairs: 1 << 22,
         }
     }
 }
@@ -405,25 +410,42 @@ pub fn prepare(drawing: &Drawing, options: &RenderOptions) -> Result<Scene, Rend
                 options.auto_budget,
             );
             let mut skipped = Vec::new();
-            let mut make = |linear: bool| match curve.refine(linear, levels) {
-                Ok(pnps) => match first_non_finite(&pnps) {
-                    None => Some(pnps),
-                    Some(at) => {
+            let mut make = |linear: bool| {
+                let scheme = if linear {
+                    curve.scheme.twin()
+                } else {
+                    curve.scheme
+                };
+                let requested =
+                    crate::geom::refined_len(curve.pnps.len(), curve.closed, scheme, levels);
+                let refined = if requested > options.max_pairs {
+                    Err(GeomError::TooManyPairs {
+                        requested,
+                        limit: options.max_pairs,
+                    })
+                } else {
+                    curve.refine(linear, levels)
+                };
+                match refined {
+                    Ok(pnps) => match first_non_finite(&pnps) {
+                        None => Some(pnps),
+                        Some(at) => {
+                            skipped.push(Skipped {
+                                curve: index,
+                                linear: Some(linear),
+                                reason: SkipReason::NonFinite(at),
+                            });
+                            None
+                        }
+                    },
+                    Err(e) => {
                         skipped.push(Skipped {
                             curve: index,
                             linear: Some(linear),
-                            reason: SkipReason::NonFinite(at),
+                            reason: SkipReason::Refine(e),
                         });
                         None
                     }
-                },
-                Err(e) => {
-                    skipped.push(Skipped {
-                        curve: index,
-                        linear: Some(linear),
-                        reason: SkipReason::Refine(e),
-                    });
-                    None
                 }
             };
             let modified = if want_modified { make(false) } else { None };
