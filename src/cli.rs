@@ -35,12 +35,15 @@ pub enum Command {
     Refine(RefineArgs),
     /// Render FILE to a PNG or SVG picture, as the editor's export does.
     Render(RenderArgs),
-    /// Test helper: save two alternating drawings to FILE atomically, again
-    /// and again, until killed (or COUNT times).
+    /// Test helper: load the SOURCES and save them to FILE in turn,
+    /// atomically, again and again, until killed (or COUNT saves).
     #[command(hide = true)]
     SaveLoop {
         /// The file to overwrite.
         file: PathBuf,
+        /// The drawings to save in turn.
+        #[arg(required = true)]
+        sources: Vec<PathBuf>,
         /// Stop after this many saves (default: never).
         #[arg(long)]
         count: Option<u64>,
@@ -160,7 +163,11 @@ pub fn run(cli: Cli) -> ExitCode {
     let result = match cli.command {
         Some(Command::Refine(args)) => refine(&args),
         Some(Command::Render(args)) => render_cmd(&args),
-        Some(Command::SaveLoop { file, count }) => save_loop(&file, count),
+        Some(Command::SaveLoop {
+            file,
+            sources,
+            count,
+        }) => save_loop(&file, &sources, count),
         None => return crate::start_editor(cli.file),
     };
     match result {
@@ -267,36 +274,19 @@ fn render_cmd(args: &RenderArgs) -> Result<(), String> {
     write_output(Some(&args.output), &bytes)
 }
 
-/// Saves two different drawings to `file` in turn, atomically, forever (or
-/// `count` times). The atomic-save test kills this process mid-save.
-fn save_loop(file: &Path, count: Option<u64>) -> Result<(), String> {
-    let drawings = save_loop_drawings();
+/// Saves the drawings of `sources` to `file` in turn, atomically, forever
+/// (or `count` times). The atomic-save test kills this process mid-save.
+fn save_loop(file: &Path, sources: &[PathBuf], count: Option<u64>) -> Result<(), String> {
+    let drawings = sources
+        .iter()
+        .map(|p| load(p))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut i: u64 = 0;
     while count.is_none_or(|c| i < c) {
-        format::save_path_atomic(file, &drawings[(i % 2) as usize]).map_err(|e| e.to_string())?;
+        for d in &drawings {
+            format::save_path_atomic(file, d).map_err(|e| e.to_string())?;
+        }
         i += 1;
     }
     Ok(())
-}
-
-/// The two documents of [`save_loop`]: "A" with 2000 points, "B" with 3000,
-/// large enough that a save takes a while and a kill lands mid-write.
-#[must_use]
-pub fn save_loop_drawings() -> [Drawing; 2] {
-    let make = |name: &str, n: usize| {
-        let pnps = (0..n)
-            .map(|i| {
-                let a = i as f64 * std::f64::consts::TAU / n as f64;
-                let n = pnp_sketch::geom::DVec2::from_angle(a);
-                pnp_sketch::geom::Pnp { p: n * 10.0, n }
-            })
-            .collect();
-        let mut c = pnp_sketch::doc::Curve::new(true, pnps);
-        c.name = name.into();
-        Drawing {
-            curves: vec![c],
-            ..Drawing::default()
-        }
-    };
-    [make("A", 2000), make("B", 3000)]
 }

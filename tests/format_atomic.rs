@@ -1,0 +1,138 @@
+//! Atomic saves under SIGKILL: a child process saves two drawings in turn,
+//! again and again, and the test kills it many times at random moments. The
+//! file must always be one of the two documents, complete.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use rand::{Rng, SeedableRng};
+
+use pnp_sketch::doc::{Curve, Drawing};
+use pnp_sketch::format::{save_path_atomic, to_json_string};
+use pnp_sketch::geom::{DVec2, Pnp};
+
+const BIN: &str = env!("CARGO_BIN_EXE_pnp-sketch");
+
+/// A closed circle of `n` pairs named `name`: big enough (tens of kB) that
+/// a kill often lands while it is being written.
+fn circle(name: &str, n: usize, radius: f64) -> Drawing {
+    let pnps = (0..n)
+        .map(|i| {
+            let n = DVec2::from_angle(i as f64 * std::f64::consts::TAU / n as f64);
+            Pnp { p: n * radius, n }
+        })
+        .collect();
+    let mut c = Curve::new(true, pnps);
+    c.name = name.into();
+    Drawing {
+        curves: vec![c],
+        ..Drawing::default()
+    }
+}
+
+fn temp_files(dir: &Path) -> usize {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .ends_with(".tmp")
+        })
+        .count()
+}
+
+#[test]
+fn a_killed_save_leaves_the_old_or_the_new_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = circle("A", 1500, 3.0);
+    let b = circle("B", 2500, 7.0);
+    let (text_a, text_b) = (to_json_string(&a), to_json_string(&b));
+    assert_ne!(text_a.len(), text_b.len());
+    let (src_a, src_b) = (dir.path().join("a.json"), dir.path().join("b.json"));
+    save_path_atomic(&src_a, &a).unwrap();
+    save_path_atomic(&src_b, &b).unwrap();
+    let work = dir.path().join("work");
+    std::fs::create_dir(&work).unwrap();
+    let target = work.join("drawing.json");
+    save_path_atomic(&target, &a).unwrap();
+
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed);
+    let mut seen_a = 0;
+    let mut seen_b = 0;
+    let kills = 60;
+    for round in 0..kills {
+        let mut child = Command::new(BIN)
+            .arg("save-loop")
+            .arg(&target)
+            .arg(&src_a)
+            .arg(&src_b)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Let it run a random while: from before its first save to many saves in.
+        std::thread::sleep(Duration::from_micros(rng.gen_range(500..25_000)));
+        // `Child::kill` is SIGKILL on Unix: no chance to clean up.
+        let exited_early = child.try_wait().unwrap();
+        assert!(
+            exited_early.is_none(),
+            "round {round}: the saver exited by itself: {exited_early:?}"
+        );
+        child.kill().unwrap();
+        child.wait().unwrap();
+        let now = std::fs::read_to_string(&target).unwrap();
+        if now == text_a {
+            seen_a += 1;
+        } else if now == text_b {
+            seen_b += 1;
+        } else {
+            panic!(
+                "round {round}: torn file of {} bytes (A has {}, B has {})",
+                now.len(),
+                text_a.len(),
+                text_b.len()
+            );
+        }
+    }
+    // The kills landed at different moments: both documents were found.
+    assert!(
+        seen_a > 0 && seen_b > 0,
+        "A {seen_a} times, B {seen_b} times"
+    );
+    // Killed saves may leave temporary files beside the target, never in
+    // place of it; a later save does not trip over them.
+    let leftovers = temp_files(&work);
+    save_path_atomic(&target, &b).unwrap();
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), text_b);
+    assert!(temp_files(&work) <= leftovers);
+}
+
+#[test]
+fn the_saver_finishes_when_asked_to() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = circle("A", 10, 1.0);
+    let src = dir.path().join("a.json");
+    save_path_atomic(&src, &a).unwrap();
+    let target = dir.path().join("t.json");
+    let out = Command::new(BIN)
+        .arg("save-loop")
+        .arg(&target)
+        .arg(&src)
+        .args(["--count", "3"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(&target).unwrap(),
+        to_json_string(&a)
+    );
+    assert_eq!(temp_files(dir.path()), 0);
+}
