@@ -71,4 +71,23 @@ pub enum GeomError {
         /// The limit, [`MAX_REFINED_PAIRS`](super::MAX_REFINED_PAIRS).
         limit: usize,
     },
+    /// The changed index passed to [`refine_update`](super::refine_update)
+    /// is not an index of the control polygon.
+    #[error("changed index {index} is out of range for {len} pairs")]
+    ChangedIndexOutOfRange {
+        /// The index given.
+        index: usize,
+        /// The number of control pairs.
+        len: usize,
+    },
+    /// The refined polygon passed to [`refine_update`](super::refine_update)
+    /// has the wrong length for the control polygon, scheme and levels, so it
+    /// cannot be their refinement.
+    #[error("refined polygon has {actual} pairs, expected {expected}")]
+    RefinedLenMismatch {
+        /// [`refined_len`](super::refined_len) of the inputs.
+        expected: usize,
+        /// The length given.
+        actual: usize,
+    },
 }

@@ -17,10 +17,13 @@
 //!   normals, and the linear average used by the linear twins;
 //! * [`naive`]: the paper's naive initial normals (section 3.3);
 //! * [`scheme`]: the subdivision schemes MLR, M4Pt, LLR and L4Pt, and [`refine`];
+//! * [`incremental`]: [`refine_update`], which recomputes only the part of a
+//!   refined polygon that one changed control pair affects;
 //! * [`error`]: the typed error [`GeomError`].
 
 pub mod average;
 pub mod error;
+pub mod incremental;
 pub mod naive;
 pub mod pnp;
 pub mod scheme;
@@ -28,6 +31,7 @@ pub mod scheme;
 pub use average::{circle_average, geodesic_average, linear_average};
 pub use error::GeomError;
 pub use glam::DVec2;
+pub use incremental::{RefinedSpan, refine_update};
 pub use naive::naive_normals;
 pub use pnp::Pnp;
 pub use scheme::{MAX_REFINED_PAIRS, Scheme, refine, refined_len};

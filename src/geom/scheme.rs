@@ -512,7 +512,7 @@ fn fused_level<A: Average>(src: &[Pnp], closed: bool, m: u32, out: &mut Vec<Pnp>
     // The previous input of each smoothing step.
     let mut prev: Vec<Option<Pnp>> = vec![None; stages];
     // Feeds `v` into step `from` and on; the last step's output goes to `out`.
-    let mut feed = |from: usize, mut v: Pnp, prev: &mut [Option<Pnp>], out: &mut Vec<Pnp>| {
+    let feed = |from: usize, mut v: Pnp, prev: &mut [Option<Pnp>], out: &mut Vec<Pnp>| {
         for slot in &mut prev[from..] {
             match slot.replace(v) {
                 Some(before) => v = A::half(&before, &v)?,
