@@ -682,3 +682,52 @@ fn the_inspector_sets_exact_coordinates_and_angles() {
     press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
     assert_eq!(h.state().document(), &line_drawing());
 }
+
+/// A file dropped on the window, as the platform hands it over.
+#[derive(Debug)]
+struct Dropped(std::path::PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn dropping_a_file_opens_it_and_remembers_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("dropped.json");
+    pnp_sketch::format::save_path_atomic(&file, &line_drawing()).unwrap();
+    let mut h = example();
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(file.clone())));
+    h.run();
+    assert_eq!(
+        h.state().document(),
+        &pnp_sketch::format::load_path(&file).unwrap()
+    );
+    assert_eq!(h.state().path(), Some(file.as_path()));
+    assert_eq!(h.state().window_title(), "pnp-sketch — dropped.json");
+    let canonical = std::fs::canonicalize(&file).unwrap();
+    assert_eq!(h.state().settings().recent_files.first(), Some(&canonical));
+}
+
+#[test]
+fn f1_and_question_mark_toggle_the_help() {
+    let mut h = example();
+    assert!(!h.state().help_open());
+    press(&mut h, Key::F1);
+    assert!(h.state().help_open());
+    h.get_by_label("Undo");
+    press(&mut h, Key::F1);
+    assert!(!h.state().help_open());
+    h.key_press_modifiers(Modifiers::SHIFT, Key::Questionmark);
+    h.run();
+    assert!(h.state().help_open());
+    press(&mut h, Key::Escape);
+    assert!(!h.state().help_open());
+}

@@ -430,6 +430,12 @@ impl EditorApp {
         self.ui.error.as_deref()
     }
 
+    /// Whether the help overlay (F1, ?) is open.
+    #[must_use]
+    pub fn help_open(&self) -> bool {
+        self.ui.show_help
+    }
+
     /// The last status-bar message.
     #[must_use]
     pub fn status_message(&self) -> Option<&str> {
