@@ -731,3 +731,33 @@ fn f1_and_question_mark_toggle_the_help() {
     press(&mut h, Key::Escape);
     assert!(!h.state().help_open());
 }
+
+#[test]
+fn save_as_follows_the_extension_and_quit_asks_first() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    press(&mut h, Key::J);
+    // File ▸ Quit with unsaved changes: the prompt, and Cancel keeps editing.
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Quit").click();
+    h.run();
+    assert_eq!(h.state().pending(), Some(&Pending::Quit));
+    h.get_by_label("Cancel").click();
+    h.run();
+    assert!(h.state().pending().is_none());
+    // Ctrl+S without a file opens Save As; an .obj path writes OBJ-style text.
+    press_cmd(&mut h, Modifiers::COMMAND, Key::S);
+    let obj = dir.path().join("pairs.obj");
+    h.get_by_role(egui::accesskit::Role::TextInput).click();
+    h.run();
+    h.event(egui::Event::Text(obj.display().to_string()));
+    h.get_by_label("Save").click();
+    h.run();
+    assert!(!h.state().is_dirty());
+    let text = std::fs::read_to_string(&obj).unwrap();
+    assert!(text.lines().any(|l| l.starts_with("vn ")), "{text}");
+    let back = pnp_sketch::format::load_path(&obj).unwrap();
+    assert_eq!(back.curves[0].pnps, h.state().document().curves[0].pnps);
+    assert_eq!(h.state().window_title(), "pnp-sketch — pairs.obj");
+}

@@ -377,7 +377,22 @@ impl EditorApp {
     pub fn save_to(&mut self, path: &Path) -> bool {
         self.history.end_gesture(&self.doc.drawing);
         let drawing = self.drawing_for(path);
-        match format::save_path_atomic(path, &drawing) {
+        // The file's kind follows its extension, as when opening: OBJ-style
+        // text keeps only the pairs; an SVG is made by Export.
+        let result = match format::FileKind::of(path) {
+            format::FileKind::Json => format::save_path_atomic(path, &drawing),
+            format::FileKind::Obj => {
+                format::write_atomic(path, format::to_obj_string(&drawing).as_bytes())
+            }
+            format::FileKind::Svg => {
+                self.ui.error = Some(format!(
+                    "{}: SVG files are written by Export (Ctrl+E); save the drawing as .json",
+                    path.display()
+                ));
+                return false;
+            }
+        };
+        match result {
             Ok(()) => {
                 let moved = self.doc.path.as_deref() != Some(path);
                 self.doc.drawing = drawing;
