@@ -25,11 +25,13 @@ def fmt(ns):
 rows = [("average", f"circle/{w}", f"linear/{w}") for w in ("half", "minus_eighth")]
 for group in ("refine_100", "refine_10000"):
     rows += [(group, a, b) for a, b in (("mlr1", "llr1"), ("mlr3", "llr3"), ("m4pt", "l4pt"))]
-rows += [("incremental_100000", b, "full") for b in ("m4pt_one_vertex", "mlr3_one_vertex")]
-print("| group | modified | time | linear twin | time | ratio |")
+rows += [("incremental_100000", f"{s}_one_vertex", f"{s}_full") for s in ("mlr3", "m4pt")]
+print("| group | bench | time | reference | time | ratio |")
 print("|---|---|---|---|---|---|")
 for group, a, b in rows:
     ta, tb = mean_ns(group, a), mean_ns(group, b)
     if ta is None or tb is None:
         continue
-    print(f"| {group} | {a} | {fmt(ta)} | {b} | {fmt(tb)} | {ta / tb:.2f}× |")
+    r = ta / tb
+    ratio = f"{r:.2f}×" if r >= 0.01 else f"{r:.1e}× ({100 * r:.4f} %)"
+    print(f"| {group} | {a} | {fmt(ta)} | {b} | {fmt(tb)} | {ratio} |")

@@ -8,7 +8,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use pnp_sketch::geom::{DVec2, Pnp, Scheme, circle_average, linear_average, refine};
+use pnp_sketch::geom::{DVec2, Pnp, Scheme, circle_average, linear_average, refine, refine_update};
 
 /// A closed, irregular star-ish polygon of `n` pairs with smooth-ish normals:
 /// a circle with a deterministic radial wobble, normals radial plus a wobble.
@@ -101,6 +101,36 @@ fn schemes(c: &mut Criterion) {
     }
 }
 
+/// Moving one vertex of a 100,000-vertex closed polygon refined by 4 levels
+/// (1.6 million pairs), then recomputing: incremental vs full.
+fn incremental(c: &mut Criterion) {
+    const LEVELS: u32 = 4;
+    let n = 100_000;
+    let mut group = c.benchmark_group("incremental_100000");
+    group.sample_size(10);
+    for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt] {
+        let mut data = polygon(n);
+        let changed = n / 3;
+        group.bench_function(format!("{}_full", id(scheme)), |b| {
+            b.iter(|| refine(black_box(&data), true, scheme, LEVELS))
+        });
+        let Ok(mut fine) = refine(&data, true, scheme, LEVELS) else {
+            continue;
+        };
+        // Each iteration moves the vertex there or back, so `fine` always
+        // refines the polygon before the move.
+        let mut sign = 1.0;
+        group.bench_function(format!("{}_one_vertex", id(scheme)), |b| {
+            b.iter(|| {
+                data[changed].p.x += sign * 0.01;
+                sign = -sign;
+                refine_update(black_box(&data), true, scheme, LEVELS, changed, &mut fine)
+            })
+        });
+    }
+    group.finish();
+}
+
 fn config() -> Criterion {
     Criterion::default()
         .warm_up_time(Duration::from_millis(500))
@@ -111,6 +141,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = averages, schemes
+    targets = averages, schemes, incremental
 }
 criterion_main!(benches);
