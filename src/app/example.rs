@@ -114,27 +114,19 @@ pub fn uneven() -> Curve {
     curve
 }
 
-/// The paper's Figure 10 polygon, as the project ships it.
-const UNEVEN_JSON: &str = include_str!("../../assets/uneven-edges.json");
+/// The start drawing the project ships (`assets/example.json`).
+const EXAMPLE_JSON: &str = include_str!("../../assets/example.json");
 
-/// The drawing the editor opens without a file: the Mickey head (MLR m=1)
-/// and the paper's uneven-edges polygon (Figure 10) with M4Pt, side by side.
+/// The drawing the editor opens without a file: `assets/example.json`
+/// (a Mickey Mouse head with MLR m=1 and the paper's uneven-edges polygon
+/// with M4Pt), embedded in the binary. Should it ever fail to load, the
+/// drawing built by [`built_in`] stands in.
 #[must_use]
 pub fn example_drawing() -> Drawing {
-    let mut drawing = built_in();
-    if let Ok(fig10) = crate::format::from_json_str(UNEVEN_JSON, "assets/uneven-edges.json")
-        && let Some(mut curve) = fig10.curves.into_iter().next()
-    {
-        // Scale it next to the head; a uniform scale keeps the naive normals.
-        for q in &mut curve.pnps {
-            q.p = q.p * 0.25 + DVec2::new(0.6, -1.35);
-        }
-        curve.name = "Uneven edges (Figure 10)".into();
-        curve.scheme = Scheme::M4pt;
-        curve.levels = crate::doc::Levels::Auto;
-        drawing.curves[1] = curve;
-    }
-    drawing
+    crate::format::from_json_str(EXAMPLE_JSON, "assets/example.json")
+        .ok()
+        .filter(|d| !d.curves.is_empty() && d.is_finite())
+        .unwrap_or_else(built_in)
 }
 
 /// The built-in example: the Mickey head and the uneven polygon.
@@ -154,6 +146,16 @@ pub fn built_in() -> Drawing {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_embedded_example_loads() {
+        let d = example_drawing();
+        let direct = crate::format::from_json_str(EXAMPLE_JSON, "example").unwrap();
+        assert_eq!(d, direct);
+        for c in &d.curves {
+            assert!(c.refine(false, 3).is_ok(), "{}", c.name);
+        }
+    }
 
     #[test]
     fn the_example_is_finite_and_refines() {
