@@ -977,7 +977,7 @@ fn paint_controls(
         let stroke = if is_active {
             Stroke::new(1.4, color.gamma_multiply(0.8))
         } else {
-            Stroke::new(1.0, palette.control.gamma_multiply(0.6))
+            Stroke::new(1.0, palette.control.gamma_multiply(0.4))
         };
         for e in 0..edge_count(curve) {
             if let (Some(a), Some(b)) = (screen[e], screen[(e + 1) % n]) {
@@ -1012,24 +1012,32 @@ fn paint_controls(
             1.3,
             palette
                 .normal
-                .gamma_multiply(if is_active { 1.0 } else { 0.6 }),
+                .gamma_multiply(if is_active { 1.0 } else { 0.32 }),
         );
         for (i, q) in curve.pnps.iter().enumerate() {
             let Some(p) = screen[i] else { continue };
             let dir = Camera::screen_dir_from_canvas(q.n);
             let tip = p + dir * s.normal_length;
-            painter.line_segment([p, tip], stroke);
-            // A small arrow head just before the handle.
-            let back = tip - dir * 9.0;
-            let side = dir.rot90() * 3.5;
-            painter.add(Shape::convex_polygon(
-                vec![tip - dir * 4.5, back + side, back - side],
-                stroke.color,
-                Stroke::NONE,
-            ));
             let hovered = hover == Some(Hit::Handle { curve: c, index: i })
                 || app.view.drag == (Drag::Normal { curve: c, index: i });
-            let r = if hovered { 6.0 } else { 4.0 };
+            painter.line_segment([p, tip], stroke);
+            if is_active || hovered {
+                // A small arrow head just before the handle.
+                let back = tip - dir * 9.0;
+                let side = dir.rot90() * 3.5;
+                painter.add(Shape::convex_polygon(
+                    vec![tip - dir * 4.5, back + side, back - side],
+                    stroke.color,
+                    Stroke::NONE,
+                ));
+            }
+            let r = if hovered {
+                6.0
+            } else if is_active {
+                4.0
+            } else {
+                2.5
+            };
             painter.circle(
                 tip,
                 r,
@@ -1050,13 +1058,19 @@ fn paint_controls(
         stats.control_points += 1;
         let selected = is_active && app.view.selected.contains(&i);
         let hovered = hover == Some(Hit::Point { curve: c, index: i });
-        let r = if hovered { 6.5 } else { 5.0 };
+        let r = if hovered {
+            6.5
+        } else if is_active {
+            5.0
+        } else {
+            3.5
+        };
         let (fill, ring) = if selected {
             (palette.selected, palette.selected)
         } else if is_active {
             (palette.point_fill, color)
         } else {
-            (palette.point_fill, palette.control)
+            (palette.point_fill, palette.control.gamma_multiply(0.8))
         };
         painter.circle(
             p,
