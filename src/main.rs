@@ -12,13 +12,14 @@ fn main() -> ExitCode {
     cli::run(cli::Cli::parse())
 }
 
-/// Starts the editor on `file` (or on the example drawing).
+/// Starts the editor on `file` (or on the example drawing) and waits for its
+/// window to close.
 #[cfg(feature = "gui")]
 fn start_editor(file: Option<PathBuf>) -> ExitCode {
     match pnp_sketch::app::run(file) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("pnp-sketch: {e}");
+        Err(line) => {
+            eprintln!("pnp-sketch: {line}");
             ExitCode::FAILURE
         }
     }
