@@ -290,7 +290,8 @@ pub(crate) fn pairs(
         .enumerate()
         .map(|(i, (&p, &n))| {
             // The naive normals are unit unless an edge length overflowed.
-            if !given && !(n.is_finite() && (n.length_squared() - 1.0).abs() <= 1e-6) {
+            let unit = n.is_finite() && (n.length_squared() - 1.0).abs() <= 1e-6;
+            if !given && !unit {
                 return Err((Location::point(ci, i), LoadProblem::NaiveNormalOverflow));
             }
             unit_normal(n)
