@@ -269,6 +269,10 @@ pub fn refine(
 
 /// The binary averages a scheme is built from; `None` means opposite normals.
 trait Average {
+    /// Whether splitting long outputs across threads pays off (measured:
+    /// it does for the circle average; the linear kernels are bound by
+    /// memory, and filling the output first costs them more than it saves).
+    const PARALLEL: bool;
     /// `a ⊙_½ b`.
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp>;
     /// `a ⊙_{−1} b`, the ghost beyond `a`.
@@ -283,7 +287,7 @@ trait Average {
     fn minus_eighth_backward(a: &Pnp, b: &Pnp, chain: &EighthChain) -> Pnp;
     /// Pushes `a ⊙_{k/N} b` for `k = 0, …, N − 1`, `N = 2^levels`: what
     /// `levels` levels of midpoint insertion (m = 1) make of the edge `a → b`.
-    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut Vec<Pnp>) -> Option<()>;
+    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, put: impl FnMut(Pnp)) -> Option<()>;
 }
 
 /// The parts of `⊙_{−⅛}` along the edge `a → b` with `e = e(σ)`
@@ -333,6 +337,7 @@ fn dyadic_chain(e: glam::DVec2, levels: u32) -> (glam::DVec2, glam::DVec2, glam:
 struct Circle;
 
 impl Average for Circle {
+    const PARALLEL: bool = true;
     #[inline]
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
         rotation_between(a.n, b.n).map(|e| circle_half_with(a, b, e))
@@ -367,7 +372,7 @@ impl Average for Circle {
     /// `sin x = 2^L sin(x/2^L) Π_{k=1}^{L} cos(x/2^k)`): no trigonometry, and
     /// exact at `σ = 0`.
     #[inline]
-    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut Vec<Pnp>) -> Option<()> {
+    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, mut put: impl FnMut(Pnp)) -> Option<()> {
         let e = rotation_between(a.n, b.n)?;
         let (first, step, half_step, cos_product) = dyadic_chain(e, levels);
         let count = 1usize << levels;
@@ -375,7 +380,7 @@ impl Average for Circle {
         let mut chord = bracket * conj(first).rotate(half_step).rotate(b.p - a.p);
         let (mut p, mut n) = (a.p, a.n);
         for _ in 0..count {
-            out.push(Pnp { p, n });
+            put(Pnp { p, n });
             p += chord;
             chord = step.rotate(chord);
             n = step.rotate(n);
@@ -398,6 +403,7 @@ impl Linear {
 }
 
 impl Average for Linear {
+    const PARALLEL: bool = false;
     #[inline]
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
         Some(Pnp {
@@ -435,43 +441,70 @@ impl Average for Linear {
             n: c.normal_rot.map_or(b.n, |r| conj(r).rotate(b.n)),
         }
     }
-    /// Points evenly along the chord, normals turned by `R(σ/N)` per step
-    /// (all `a`'s normal where the normals are opposite, as the recursion
-    /// gives).
+    /// Points evenly along the chord (`a.p + k·(b.p − a.p)/N`, accumulated),
+    /// normals turned by `R(σ/N)` per step (all `a`'s normal where the normals
+    /// are opposite, as the recursion gives).
     #[inline]
-    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut Vec<Pnp>) -> Option<()> {
+    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, mut put: impl FnMut(Pnp)) -> Option<()> {
         let count = 1usize << levels;
-        let step = rotation_between(a.n, b.n).map(|e| dyadic_chain(e, levels).1);
-        let inv = 1.0 / count as f64;
-        let mut n = a.n;
-        for k in 0..count {
-            let w = k as f64 * inv;
-            out.push(Pnp {
-                p: (1.0 - w) * a.p + w * b.p,
-                n,
-            });
-            if let Some(step) = step {
-                n = step.rotate(n);
-            }
+        // Opposite normals: a's normal all along, as the recursion gives.
+        let step = rotation_between(a.n, b.n).map_or(glam::DVec2::X, |e| dyadic_chain(e, levels).1);
+        let chord = (b.p - a.p) / count as f64;
+        let (mut p, mut n) = (a.p, a.n);
+        for _ in 0..count {
+            put(Pnp { p, n });
+            p += chord;
+            n = step.rotate(n);
         }
         Some(())
     }
 }
 
+/// Refined polygons at least this long are built by several threads (where
+/// the scheme allows it and rayon has more than one).
+const PARALLEL_MIN_PAIRS: usize = 1 << 16;
+
 /// MLR/LLR with `m = 1` at `levels ≥ 1` in one pass: each edge sampled at
 /// `2^levels` dyadic weights, then (open) the last pair. `Err(index)` names
 /// the first edge with opposite normals.
+///
+/// Edges are independent, so long outputs are split across threads.
 fn sample_edges<A: Average>(
     src: &[Pnp],
     closed: bool,
     levels: u32,
     out: &mut Vec<Pnp>,
 ) -> Result<(), usize> {
+    use rayon::prelude::*;
     let n = src.len();
     let edges = if closed { n } else { n - 1 };
-    for i in 0..edges {
-        let b = &src[if i + 1 == n { 0 } else { i + 1 }];
-        A::edge_samples(&src[i], b, levels, out).ok_or(i)?;
+    let next = |i: usize| &src[if i + 1 == n { 0 } else { i + 1 }];
+    let count = 1usize << levels;
+    if A::PARALLEL && edges * count >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+        out.clear();
+        out.resize(edges * count, src[0]);
+        let first_error = out
+            .par_chunks_mut(count)
+            .enumerate()
+            .filter_map(|(i, chunk)| {
+                let mut slots = chunk.iter_mut();
+                let put = |q| {
+                    if let Some(slot) = slots.next() {
+                        *slot = q;
+                    }
+                };
+                A::edge_samples(&src[i], next(i), levels, put)
+                    .is_none()
+                    .then_some(i)
+            })
+            .min();
+        if let Some(i) = first_error {
+            return Err(i);
+        }
+    } else {
+        for i in 0..edges {
+            A::edge_samples(&src[i], next(i), levels, |q| out.push(q)).ok_or(i)?;
+        }
     }
     if !closed {
         out.push(src[n - 1]);
@@ -508,51 +541,84 @@ fn lane_riesenfeld_fused<A: Average>(
 fn fused_level<A: Average>(src: &[Pnp], closed: bool, m: u32, out: &mut Vec<Pnp>) -> Option<()> {
     let n = src.len();
     out.clear();
+    if closed {
+        let len = 2 * n;
+        if A::PARALLEL && len >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+            use rayon::prelude::*;
+            // Blocks of output, each from its own stretch of Q⁰ with exactly
+            // the serial arithmetic, so the result does not depend on threads.
+            const BLOCK: usize = 8192;
+            out.resize(len, src[0]);
+            return out
+                .par_chunks_mut(BLOCK)
+                .enumerate()
+                .try_for_each(|(b, chunk)| {
+                    let mut slots = chunk.iter_mut();
+                    let start = b * BLOCK;
+                    let put = &mut |q| {
+                        if let Some(slot) = slots.next() {
+                            *slot = q;
+                        }
+                    };
+                    fused_closed_range::<A>(src, m, start..(start + BLOCK).min(len), put)
+                });
+        }
+        return fused_closed_range::<A>(src, m, 0..len, &mut |q| out.push(q));
+    }
     let stages = m.saturating_sub(1) as usize;
     // The previous input of each smoothing step.
     let mut prev: Vec<Option<Pnp>> = vec![None; stages];
-    // Feeds `v` into step `from` and on; the last step's output goes to `out`.
+    // Feeds `v` into step `from` and on; the last step's output goes to
+    // `out`. An open step passes its first input through.
     let feed = |from: usize, mut v: Pnp, prev: &mut [Option<Pnp>], out: &mut Vec<Pnp>| {
         for slot in &mut prev[from..] {
-            match slot.replace(v) {
-                Some(before) => v = A::half(&before, &v)?,
-                // A closed step emits nothing until it has two inputs; an
-                // open one passes its first input through.
-                None if closed => return Some(()),
-                None => {}
+            if let Some(before) = slot.replace(v) {
+                v = A::half(&before, &v)?;
             }
         }
         out.push(v);
         Some(())
     };
-    let edges = if closed { n } else { n - 1 };
-    let inserted = |i: usize| -> Option<Pnp> {
-        let a = &src[i];
-        let b = &src[if i + 1 == n { 0 } else { i + 1 }];
-        A::half(a, b)
-    };
-    for i in 0..edges {
+    for i in 0..n - 1 {
         feed(0, src[i], &mut prev, out)?;
-        feed(0, inserted(i)?, &mut prev, out)?;
+        feed(0, A::half(&src[i], &src[i + 1])?, &mut prev, out)?;
     }
-    if closed {
-        // Wrap: Q⁰₀, Q⁰₁, … again, m − 1 of them.
-        for j in 0..stages {
-            let j = j % (2 * n);
-            let q = if j % 2 == 0 {
-                src[j / 2]
-            } else {
-                inserted(j / 2)?
-            };
-            feed(0, q, &mut prev, out)?;
+    feed(0, src[n - 1], &mut prev, out)?;
+    // Each step repeats its last input once, through the later steps.
+    for k in 0..stages {
+        let last = prev[k]?;
+        feed(k + 1, last, &mut prev, out)?;
+    }
+    Some(())
+}
+
+/// Pairs `range` of one closed MLR/LLR level, through `put`: the pipeline
+/// fed with `Q⁰` from `range.start` to `range.end + m − 2`, cyclically. A
+/// closed step emits nothing until it has two inputs.
+fn fused_closed_range<A: Average>(
+    src: &[Pnp],
+    m: u32,
+    range: std::ops::Range<usize>,
+    put: Put<'_>,
+) -> Option<()> {
+    let n = src.len();
+    let stages = m.saturating_sub(1) as usize;
+    let mut prev: Vec<Option<Pnp>> = vec![None; stages];
+    'feed: for j in range.start..range.end + stages {
+        let j = j % (2 * n);
+        let i = j / 2;
+        let mut v = if j % 2 == 0 {
+            src[i]
+        } else {
+            A::half(&src[i], &src[if i + 1 == n { 0 } else { i + 1 }])?
+        };
+        for slot in &mut prev {
+            match slot.replace(v) {
+                Some(before) => v = A::half(&before, &v)?,
+                None => continue 'feed,
+            }
         }
-    } else {
-        feed(0, src[n - 1], &mut prev, out)?;
-        // Each step repeats its last input once, through the later steps.
-        for k in 0..stages {
-            let last = prev[k]?;
-            feed(k + 1, last, &mut prev, out)?;
-        }
+        put(v);
     }
     Some(())
 }
@@ -630,25 +696,60 @@ fn four_point_level<A: Average>(
         }
     };
     let edges = if closed { n } else { n - 1 };
-    // The chain of edge P_{k} → P_{k+1}, computed for k = −1 first.
-    let mut before = A::eighth_chain(at(-1), at(0));
-    let mut this = A::eighth_chain(at(0), at(1));
-    for i in 0..edges {
-        let k = i as isize;
-        let (p_prev, p_i, p_next, p_next2) = (at(k - 1), at(k), at(k + 1), at(k + 2));
-        let after = A::eighth_chain(p_next, p_next2);
-        out.push(*p_i);
-        let left = A::minus_eighth_backward(p_prev, p_i, &before.ok_or((0, i))?);
-        let right = A::minus_eighth_forward(p_next, p_next2, &after.ok_or((0, i))?);
-        out.push(A::half(&left, &right).ok_or((0, i))?);
-        before = this;
-        this = after;
+    // Edges `range`, written as two pairs each through `put`; `Err(i)` names
+    // the first edge whose averages meet opposite normals.
+    let run = |range: std::ops::Range<usize>, put: Put<'_>| -> Result<(), usize> {
+        // The chain of edge P_k → P_{k+1}, from k = range.start − 1 on.
+        let first = range.start as isize;
+        let mut before = A::eighth_chain(at(first - 1), at(first));
+        let mut this = A::eighth_chain(at(first), at(first + 1));
+        for i in range {
+            let k = i as isize;
+            let (p_prev, p_i, p_next, p_next2) = (at(k - 1), at(k), at(k + 1), at(k + 2));
+            let after = A::eighth_chain(p_next, p_next2);
+            put(*p_i);
+            let left = A::minus_eighth_backward(p_prev, p_i, &before.ok_or(i)?);
+            let right = A::minus_eighth_forward(p_next, p_next2, &after.ok_or(i)?);
+            put(A::half(&left, &right).ok_or(i)?);
+            before = this;
+            this = after;
+        }
+        Ok(())
+    };
+    if A::PARALLEL && 2 * edges >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        // Blocks of edges, each worked out whole by one thread with exactly
+        // the serial arithmetic, so the result does not depend on threads.
+        const BLOCK: usize = 4096;
+        out.resize(2 * edges, src[0]);
+        let first_error = out
+            .par_chunks_mut(2 * BLOCK)
+            .enumerate()
+            .filter_map(|(b, chunk)| {
+                let start = b * BLOCK;
+                let mut slots = chunk.iter_mut();
+                let put = &mut |q| {
+                    if let Some(slot) = slots.next() {
+                        *slot = q;
+                    }
+                };
+                run(start..(start + BLOCK).min(edges), put).err()
+            })
+            .min();
+        if let Some(i) = first_error {
+            return Err((0, i));
+        }
+    } else {
+        run(0..edges, &mut |q| out.push(q)).map_err(|i| (0, i))?;
     }
     if !closed {
         out.push(src[n - 1]);
     }
     Ok(())
 }
+
+/// Where a kernel writes its pairs, in order.
+type Put<'a> = &'a mut dyn FnMut(Pnp);
 
 #[cfg(test)]
 mod tests {
@@ -757,6 +858,75 @@ mod tests {
                     assert_eq!(fused, multi, "linear seed {seed} closed {closed} m {m}");
                 }
             }
+        }
+    }
+
+    /// Long enough for the threaded paths (above `PARALLEL_MIN_PAIRS`).
+    fn long_polygon() -> Vec<Pnp> {
+        let k = PARALLEL_MIN_PAIRS / 2 + 1234;
+        (0..k)
+            .map(|i| {
+                let t = i as f64 / k as f64 * TAU;
+                Pnp {
+                    p: (10.0 + (37.0 * t).sin()) * DVec2::from_angle(t),
+                    n: DVec2::from_angle(t + 0.3 * (11.0 * t).cos()),
+                }
+            })
+            .collect()
+    }
+
+    /// The first index where two refined polygons differ (or their lengths).
+    fn first_difference(a: &[Pnp], b: &[Pnp]) -> Option<usize> {
+        (a.len() != b.len())
+            .then_some(usize::MAX)
+            .or_else(|| a.iter().zip(b).position(|(x, y)| x != y))
+    }
+
+    #[test]
+    fn threaded_paths_equal_the_serial_kernels() {
+        let data = long_polygon();
+        // refine normalises its input; the serial references get it normalised.
+        let normalised = validated(&data).unwrap();
+        for closed in [false, true] {
+            for m in [2, 3] {
+                let mut serial = Vec::new();
+                lane_riesenfeld_level::<Circle>(&normalised, closed, m, &mut serial).unwrap();
+                let threaded = refine(&data, closed, Scheme::Mlr { m }, 1).unwrap();
+                assert_eq!(first_difference(&threaded, &serial), None, "m={m}");
+            }
+            let threaded = refine(&data, closed, Scheme::M4pt, 1).unwrap();
+            let serial = four_point_reference(&normalised, closed, false);
+            assert_eq!(first_difference(&threaded, &serial), None, "M4Pt");
+            let direct = refine(&data, closed, Scheme::Mlr { m: 1 }, 2).unwrap();
+            let reference = recursive_m1::<Circle>(&normalised, closed, 2);
+            assert_eq!(direct.len(), reference.len());
+            for (x, y) in direct.iter().zip(&reference) {
+                assert!((x.p - y.p).length() < 1e-12 && (x.n - y.n).length() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn threaded_paths_report_the_first_opposite_normals() {
+        let mut data = long_polygon();
+        for i in [30_000, 20_000] {
+            data[i + 1].n = -data[i].n;
+        }
+        for scheme in [Scheme::Mlr { m: 1 }, Scheme::Mlr { m: 3 }, Scheme::M4pt] {
+            let Err(GeomError::RefineOppositeNormals { level, step, index }) =
+                refine(&data, true, scheme, 1)
+            else {
+                panic!("{scheme}: no error");
+            };
+            assert_eq!((level, step), (1, 0), "{scheme}");
+            // M4Pt meets edge 20 000 → 20 001 first from the new pair of
+            // edge 19 999 (its right −⅛ average).
+            let expected = if scheme == Scheme::M4pt {
+                19_999
+            } else {
+                20_000
+            };
+            assert_eq!(index, expected, "{scheme}");
         }
     }
 
