@@ -3,9 +3,13 @@
 //!
 //! A curve is refined again only when its pairs, its settings or its resolved
 //! number of levels (which follows the zoom for [`Levels::Auto`]) change.
+//! When exactly one control pair changed (the drag case), only the refined
+//! pairs it affects are recomputed, with [`geom::refine_update`], and only the
+//! culling boxes ([`ChunkBox`]) of the chunks that hold them; see
+//! [`CurveCache::plan`] for the precise rule.
 
 use crate::doc::{Curve, Levels};
-use crate::geom::{self, GeomError, Pnp, Scheme};
+use crate::geom::{self, DVec2, GeomError, Pnp, RefinedSpan, Scheme};
 
 /// How many refined pairs one curve may have at [`Levels::Auto`].
 pub const AUTO_BUDGET: usize = 1 << 17;
@@ -32,6 +36,65 @@ pub struct EdgeIssue {
     pub problem: Problem,
 }
 
+/// How many refined segments one culling chunk holds (see [`ChunkBox`]).
+pub const CHUNK: usize = 256;
+
+/// The canvas-space extent of one chunk of a refined polyline: segments
+/// `k·CHUNK .. (k+1)·CHUNK` (a closed curve's last segment runs back to pair
+/// 0). The canvas draws only the chunks whose box meets the view.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ChunkBox {
+    /// The lower-left corner of the chunk's points, in canvas units.
+    pub min_canvas: DVec2,
+    /// The upper-right corner, in canvas units.
+    pub max_canvas: DVec2,
+    /// The chunk's polyline length, in canvas units (the dash phase of the
+    /// chunks after it).
+    pub len_canvas: f64,
+}
+
+impl ChunkBox {
+    /// The box and length of the polyline through `points`.
+    fn of(points: impl Iterator<Item = DVec2>) -> Self {
+        let mut min_canvas = DVec2::splat(f64::INFINITY);
+        let mut max_canvas = DVec2::splat(f64::NEG_INFINITY);
+        let mut len_canvas = 0.0;
+        let mut prev: Option<DVec2> = None;
+        for p in points {
+            min_canvas = min_canvas.min(p);
+            max_canvas = max_canvas.max(p);
+            if let Some(q) = prev {
+                len_canvas += q.distance(p);
+            }
+            prev = Some(p);
+        }
+        Self {
+            min_canvas,
+            max_canvas,
+            len_canvas,
+        }
+    }
+
+    /// Whether the box meets the canvas rectangle `lo_canvas..hi_canvas`.
+    #[must_use]
+    pub fn meets(&self, lo_canvas: DVec2, hi_canvas: DVec2) -> bool {
+        self.min_canvas.cmple(hi_canvas).all() && self.max_canvas.cmpge(lo_canvas).all()
+    }
+}
+
+/// The number of segments of a refined polyline of `len` pairs, drawn
+/// closed (`closed`) or open.
+#[must_use]
+pub fn segment_count(len: usize, closed: bool) -> usize {
+    if len < 2 {
+        0
+    } else if closed {
+        len
+    } else {
+        len - 1
+    }
+}
+
 /// One refined curve.
 #[derive(Debug, Clone, Default)]
 pub struct Refined {
@@ -42,11 +105,15 @@ pub struct Refined {
     pub levels: u32,
     /// Why the asked-for level could not be reached, if it could not.
     pub error: Option<GeomError>,
+    /// Whether the polyline is drawn closed (last pair back to the first).
+    pub closed: bool,
+    /// The culling boxes of the polyline's chunks of [`CHUNK`] segments.
+    pub chunks: Vec<ChunkBox>,
 }
 
 impl Refined {
     fn compute(curve: &Curve, scheme: Scheme, levels: u32) -> Self {
-        match geom::refine(&curve.pnps, curve.closed, scheme, levels) {
+        let mut out = match geom::refine(&curve.pnps, curve.closed, scheme, levels) {
             Ok(pnps) => Self::finite(pnps, levels, None),
             Err(error) => {
                 // Show the deepest level that still works.
@@ -58,7 +125,12 @@ impl Refined {
                     geom::refine(&curve.pnps, curve.closed, scheme, ok_levels).unwrap_or_default();
                 Self::finite(pnps, ok_levels, Some(error))
             }
-        }
+        };
+        out.closed = drawn_closed(curve);
+        out.chunks = (0..segment_count(out.pnps.len(), out.closed).div_ceil(CHUNK))
+            .map(|k| out.chunk_box(k))
+            .collect();
+        out
     }
 
     fn finite(pnps: Vec<Pnp>, levels: u32, error: Option<GeomError>) -> Self {
@@ -67,15 +139,89 @@ impl Refined {
                 pnps,
                 levels,
                 error,
+                ..Self::default()
             }
         } else {
             Self {
-                pnps: Vec::new(),
-                levels: 0,
                 error: error.or(Some(GeomError::NonFinite { index: 0 })),
+                ..Self::default()
             }
         }
     }
+
+    /// The points of chunk `k`: pairs `k·CHUNK ..= (k+1)·CHUNK`, cut at the
+    /// last segment, wrapping to pair 0 when closed.
+    #[must_use]
+    pub fn chunk_points(&self, k: usize) -> impl Iterator<Item = DVec2> + '_ {
+        let len = self.pnps.len();
+        let segments = segment_count(len, self.closed);
+        let lo = (k * CHUNK).min(segments);
+        let hi = ((k + 1) * CHUNK).min(segments);
+        let count = if hi > lo { hi - lo + 1 } else { 0 };
+        (lo..lo + count).map(move |i| self.pnps[if i >= len { i - len } else { i }].p)
+    }
+
+    fn chunk_box(&self, k: usize) -> ChunkBox {
+        ChunkBox::of(self.chunk_points(k))
+    }
+
+    /// Rewrites the pairs of `span` (from [`geom::refine_update`]) into the
+    /// chunk boxes that hold segments touching them. `false` when a rewritten
+    /// pair is not finite (then a full recompute is due).
+    fn after_update(&mut self, span: RefinedSpan) -> bool {
+        let segments = segment_count(self.pnps.len(), self.closed);
+        if segments == 0 || span.is_everything() {
+            self.chunks = (0..segments.div_ceil(CHUNK))
+                .map(|k| self.chunk_box(k))
+                .collect();
+            return self.pnps.iter().all(Pnp::is_finite);
+        }
+        let last_chunk = (segments - 1) / CHUNK;
+        for r in span.ranges() {
+            if r.is_empty() {
+                continue;
+            }
+            if !self.pnps[r.clone()].iter().all(Pnp::is_finite) {
+                return false;
+            }
+            // Pair i is an end of segments i − 1 and i.
+            let seg_lo = r.start.checked_sub(1);
+            if seg_lo.is_none() && self.closed {
+                self.chunks[last_chunk] = self.chunk_box(last_chunk);
+            }
+            let seg_lo = seg_lo.unwrap_or(0).min(segments - 1);
+            let seg_hi = (r.end - 1).min(segments - 1);
+            for k in seg_lo / CHUNK..=seg_hi / CHUNK {
+                self.chunks[k] = self.chunk_box(k);
+            }
+        }
+        true
+    }
+
+    /// Brings `self` (the refinement of `old`) to the refinement of `curve`,
+    /// which differs from `old` only at pair `changed`; `false` when that
+    /// cannot be done incrementally (the caller recomputes in full).
+    fn update_one(&mut self, curve: &Curve, scheme: Scheme, levels: u32, changed: usize) -> bool {
+        if self.error.is_some() || self.levels != levels {
+            return false;
+        }
+        match geom::refine_update(
+            &curve.pnps,
+            curve.closed,
+            scheme,
+            levels,
+            changed,
+            &mut self.pnps,
+        ) {
+            Ok(span) => self.after_update(span),
+            Err(_) => false,
+        }
+    }
+}
+
+/// Whether the canvas draws `curve`'s refined polyline closed.
+fn drawn_closed(curve: &Curve) -> bool {
+    curve.closed && curve.pnps.len() > 2
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -84,6 +230,29 @@ struct Key {
     closed: bool,
     scheme: Scheme,
     levels: u32,
+}
+
+/// What [`CurveCache::update`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Update {
+    /// Nothing changed: nothing was recomputed.
+    Fresh,
+    /// One control pair changed: only the refined pairs it affects were
+    /// recomputed ([`geom::refine_update`]), and only their chunk boxes.
+    Incremental {
+        /// The control pair that changed.
+        changed: usize,
+    },
+    /// Everything was recomputed.
+    Full,
+}
+
+impl Update {
+    /// Whether anything was recomputed.
+    #[must_use]
+    pub fn recomputed(self) -> bool {
+        self != Self::Fresh
+    }
 }
 
 /// The cached refinements and issues of one curve.
@@ -99,28 +268,103 @@ pub struct CurveCache {
 }
 
 impl CurveCache {
-    /// Brings the cache up to date for `curve` at `levels` levels; returns
-    /// whether it recomputed.
-    pub fn update(&mut self, curve: &Curve, levels: u32) -> bool {
-        let fresh = self.key.as_ref().is_some_and(|k| {
-            k.levels == levels
-                && k.closed == curve.closed
-                && k.scheme == curve.scheme
-                && k.pnps == curve.pnps
-        });
-        if fresh {
-            return false;
+    /// What [`CurveCache::update`] would do for `curve` at `levels` levels:
+    /// precise invalidation. One changed pair (a moved point or a turned
+    /// normal) with the same scheme, levels, closedness and length is
+    /// incremental; anything else (insert, delete, scheme, level or
+    /// closedness change, several pairs) is a full recompute.
+    #[must_use]
+    pub fn plan(&self, curve: &Curve, levels: u32) -> Update {
+        let Some(k) = &self.key else {
+            return Update::Full;
+        };
+        if k.levels != levels
+            || k.closed != curve.closed
+            || k.scheme != curve.scheme
+            || k.pnps.len() != curve.pnps.len()
+        {
+            return Update::Full;
+        }
+        let mut diff = k
+            .pnps
+            .iter()
+            .zip(&curve.pnps)
+            .enumerate()
+            .filter(|(_, (a, b))| a != b);
+        match (diff.next(), diff.next()) {
+            (None, _) => Update::Fresh,
+            (Some((changed, _)), None) => Update::Incremental { changed },
+            (Some(_), Some(_)) => Update::Full,
+        }
+    }
+
+    /// Brings the cache up to date for `curve` at `levels` levels, and says
+    /// how (see [`CurveCache::plan`]).
+    pub fn update(&mut self, curve: &Curve, levels: u32) -> Update {
+        let plan = self.plan(curve, levels);
+        self.apply(curve, levels, plan)
+    }
+
+    /// Carries out `plan`, which must be [`CurveCache::plan`] for the same
+    /// arguments; returns what was done (an incremental plan that cannot be
+    /// carried out, say because the new pair makes opposite normals, falls
+    /// back to a full recompute).
+    pub fn apply(&mut self, curve: &Curve, levels: u32, plan: Update) -> Update {
+        match plan {
+            Update::Fresh => return Update::Fresh,
+            Update::Incremental { changed } => {
+                let done = self
+                    .modified
+                    .update_one(curve, curve.scheme, levels, changed)
+                    && self
+                        .linear
+                        .update_one(curve, curve.scheme.twin(), levels, changed);
+                if done && let Some(k) = &mut self.key {
+                    k.pnps[changed] = curve.pnps[changed];
+                    self.issues = edge_issues(&curve.pnps, curve.closed);
+                    return plan;
+                }
+            }
+            Update::Full => {}
         }
         self.modified = Refined::compute(curve, curve.scheme, levels);
         self.linear = Refined::compute(curve, curve.scheme.twin(), levels);
         self.issues = edge_issues(&curve.pnps, curve.closed);
-        self.key = Some(Key {
-            pnps: curve.pnps.clone(),
-            closed: curve.closed,
-            scheme: curve.scheme,
-            levels,
-        });
-        true
+        match &mut self.key {
+            // Reuse the key's allocation: no per-frame growth while dragging.
+            Some(k) => {
+                k.pnps.clone_from(&curve.pnps);
+                k.closed = curve.closed;
+                k.scheme = curve.scheme;
+                k.levels = levels;
+            }
+            None => {
+                self.key = Some(Key {
+                    pnps: curve.pnps.clone(),
+                    closed: curve.closed,
+                    scheme: curve.scheme,
+                    levels,
+                });
+            }
+        }
+        Update::Full
+    }
+
+    /// The heap bytes the cache holds (refined pairs, chunk boxes, key),
+    /// for memory checks.
+    #[must_use]
+    pub fn heap_bytes(&self) -> usize {
+        let refined = |r: &Refined| {
+            r.pnps.capacity() * std::mem::size_of::<Pnp>()
+                + r.chunks.capacity() * std::mem::size_of::<ChunkBox>()
+        };
+        refined(&self.modified)
+            + refined(&self.linear)
+            + self.issues.capacity() * std::mem::size_of::<EdgeIssue>()
+            + self
+                .key
+                .as_ref()
+                .map_or(0, |k| k.pnps.capacity() * std::mem::size_of::<Pnp>())
     }
 }
 
@@ -177,7 +421,8 @@ pub fn edge_issues(pnps: &[Pnp], closed: bool) -> Vec<EdgeIssue> {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::geom::DVec2;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
     fn pnp(x: f64, y: f64, nx: f64, ny: f64) -> Pnp {
         Pnp::new(DVec2::new(x, y), DVec2::new(nx, ny)).unwrap()
@@ -209,7 +454,7 @@ mod tests {
             ]
         );
         let mut cache = CurveCache::default();
-        assert!(cache.update(&curve, 4));
+        assert_eq!(cache.update(&curve, 4), Update::Full);
         assert!(cache.modified.error.is_some());
         assert!(cache.modified.levels < 4);
         assert!(cache.modified.pnps.len() >= 4);
@@ -220,7 +465,194 @@ mod tests {
             geom::refined_len(4, false, Scheme::Llr { m: 3 }, 4)
         );
         // Nothing changed: no recompute.
-        assert!(!cache.update(&curve, 4));
-        assert!(cache.update(&curve, 3));
+        assert_eq!(cache.update(&curve, 4), Update::Fresh);
+        assert_eq!(cache.update(&curve, 3), Update::Full);
+    }
+
+    /// A wobbly loop (or arc, when open) of `n` pairs.
+    fn wobbly(n: usize, closed: bool, rng: &mut ChaCha8Rng) -> Curve {
+        let pnps = (0..n)
+            .map(|i| {
+                let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                let r = 10.0 + rng.gen_range(-0.5..0.5);
+                Pnp::new(
+                    r * DVec2::from_angle(t),
+                    DVec2::from_angle(t + rng.gen_range(-0.4..0.4)),
+                )
+                .unwrap()
+            })
+            .collect();
+        Curve::new(closed, pnps)
+    }
+
+    /// Everything a fresh cache computes, compared bit for bit.
+    fn assert_same(cache: &CurveCache, curve: &Curve, levels: u32, what: &str) {
+        let mut fresh = CurveCache::default();
+        assert_eq!(fresh.update(curve, levels), Update::Full);
+        for (got, want, which) in [
+            (&cache.modified, &fresh.modified, "modified"),
+            (&cache.linear, &fresh.linear, "linear"),
+        ] {
+            assert_eq!(got.levels, want.levels, "{what} {which}");
+            assert_eq!(got.error, want.error, "{what} {which}");
+            assert_eq!(got.closed, want.closed, "{what} {which}");
+            assert_eq!(got.pnps.len(), want.pnps.len(), "{what} {which}");
+            for (j, (a, b)) in got.pnps.iter().zip(&want.pnps).enumerate() {
+                assert!(
+                    a.p.x.to_bits() == b.p.x.to_bits()
+                        && a.p.y.to_bits() == b.p.y.to_bits()
+                        && a.n.x.to_bits() == b.n.x.to_bits()
+                        && a.n.y.to_bits() == b.n.y.to_bits(),
+                    "{what} {which} pair {j}: {a:?} vs {b:?}"
+                );
+            }
+            assert_eq!(got.chunks.len(), want.chunks.len(), "{what} {which}");
+            for (k, (a, b)) in got.chunks.iter().zip(&want.chunks).enumerate() {
+                assert_eq!(a.min_canvas, b.min_canvas, "{what} {which} chunk {k}");
+                assert_eq!(a.max_canvas, b.max_canvas, "{what} {which} chunk {k}");
+                assert!(
+                    (a.len_canvas - b.len_canvas).abs() <= 1e-12 * b.len_canvas.max(1.0),
+                    "{what} {which} chunk {k}"
+                );
+            }
+        }
+        assert_eq!(cache.issues, fresh.issues, "{what}");
+    }
+
+    #[test]
+    fn random_single_pair_edits_equal_a_full_recompute() {
+        let schemes = [
+            Scheme::Mlr { m: 1 },
+            Scheme::Mlr { m: 2 },
+            Scheme::Mlr { m: 3 },
+            Scheme::Mlr { m: 5 },
+            Scheme::Mlr { m: 8 },
+            Scheme::M4pt,
+        ];
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for scheme in schemes {
+            for closed in [false, true] {
+                // 5 levels of 60 pairs: several chunks, so chunk boxes are
+                // rewritten one by one.
+                let levels = 5;
+                let mut curve = wobbly(60, closed, &mut rng);
+                curve.scheme = scheme;
+                let mut cache = CurveCache::default();
+                assert_eq!(cache.update(&curve, levels), Update::Full);
+                let mut incremental = 0;
+                for step in 0..150 {
+                    let i = if step % 10 == 0 {
+                        // The ends (and, closed, the wrap) every so often.
+                        [0, 1, curve.pnps.len() - 1][step / 10 % 3]
+                    } else {
+                        rng.gen_range(0..curve.pnps.len())
+                    };
+                    let q = &mut curve.pnps[i];
+                    match rng.gen_range(0..3) {
+                        0 => q.p += DVec2::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)),
+                        1 => q.n = DVec2::from_angle(rng.gen_range(-0.5..0.5)).rotate(q.n),
+                        _ => {
+                            q.p *= rng.gen_range(0.9..1.1);
+                            q.n = DVec2::from_angle(rng.gen_range(-0.3..0.3)).rotate(q.n);
+                        }
+                    }
+                    let what = format!("{scheme} closed={closed} step={step} pair={i}");
+                    match cache.update(&curve, levels) {
+                        Update::Incremental { changed } => {
+                            assert_eq!(changed, i, "{what}");
+                            incremental += 1;
+                        }
+                        Update::Full => {}
+                        Update::Fresh => panic!("{what}: a change went unseen"),
+                    }
+                    assert_same(&cache, &curve, levels, &what);
+                }
+                // The drag case really is incremental.
+                assert!(
+                    incremental >= 140,
+                    "{scheme} closed={closed}: {incremental}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn anything_but_one_changed_pair_recomputes_in_full() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut curve = wobbly(40, true, &mut rng);
+        let mut cache = CurveCache::default();
+        assert_eq!(cache.update(&curve, 4), Update::Full);
+        assert_eq!(cache.update(&curve, 4), Update::Fresh);
+        // Two pairs.
+        curve.pnps[3].p.x += 0.1;
+        curve.pnps[9].p.x += 0.1;
+        assert_eq!(cache.update(&curve, 4), Update::Full);
+        // Levels (a zoom that changes the resolved Auto level).
+        assert_eq!(cache.update(&curve, 5), Update::Full);
+        // Scheme.
+        curve.scheme = Scheme::M4pt;
+        assert_eq!(cache.update(&curve, 5), Update::Full);
+        // Closedness.
+        curve.closed = false;
+        assert_eq!(cache.update(&curve, 5), Update::Full);
+        // Insert and delete.
+        let q = curve.pnps[5];
+        curve.pnps.insert(
+            5,
+            Pnp {
+                p: q.p * 1.01,
+                n: q.n,
+            },
+        );
+        assert_eq!(cache.update(&curve, 5), Update::Full);
+        curve.pnps.remove(5);
+        assert_eq!(cache.update(&curve, 5), Update::Full);
+        assert_same(&cache, &curve, 5, "after the edits");
+        // One pair: incremental; a pair that makes opposite normals: full,
+        // with the deepest level that works.
+        curve.pnps[20].p.y += 0.2;
+        assert_eq!(cache.update(&curve, 5), Update::Incremental { changed: 20 });
+        curve.pnps[21].n = -curve.pnps[20].n;
+        assert_eq!(cache.update(&curve, 5), Update::Full);
+        assert!(cache.modified.error.is_some());
+        assert_same(&cache, &curve, 5, "opposite normals");
+        // And back: from an errored state, a full recompute again.
+        curve.pnps[21].n = curve.pnps[20].n;
+        assert_eq!(cache.update(&curve, 5), Update::Full);
+        assert!(cache.modified.error.is_none());
+        assert_same(&cache, &curve, 5, "repaired");
+    }
+
+    #[test]
+    fn chunks_cover_every_segment_once() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for closed in [false, true] {
+            let curve = wobbly(50, closed, &mut rng);
+            let mut cache = CurveCache::default();
+            cache.update(&curve, 5);
+            let r = &cache.modified;
+            let segments = segment_count(r.pnps.len(), closed);
+            assert_eq!(r.chunks.len(), segments.div_ceil(CHUNK));
+            // The chunks' points, joined at their shared ends, are the
+            // polyline, and the closed one ends back at pair 0.
+            let mut joined: Vec<DVec2> = Vec::new();
+            for k in 0..r.chunks.len() {
+                let pts: Vec<DVec2> = r.chunk_points(k).collect();
+                if let Some(&last) = joined.last() {
+                    assert_eq!(last, pts[0]);
+                    joined.extend(&pts[1..]);
+                } else {
+                    joined.extend(&pts);
+                }
+            }
+            let mut want: Vec<DVec2> = r.pnps.iter().map(|q| q.p).collect();
+            if closed {
+                want.push(want[0]);
+            }
+            assert_eq!(joined, want);
+            let total: f64 = r.chunks.iter().map(|c| c.len_canvas).sum();
+            let direct: f64 = want.windows(2).map(|w| w[0].distance(w[1])).sum();
+            assert!((total - direct).abs() < 1e-9 * direct);
+        }
     }
 }
