@@ -6,7 +6,7 @@
 
 use egui::{Color32, CursorIcon, PointerButton, Pos2, Rect, Sense, Shape, Stroke, Vec2};
 
-use super::cache::Problem;
+use super::cache::{CHUNK, Problem, Refined};
 use super::files::{Background, background_rect_canvas};
 use super::{Camera, Drag, Edit, EditorApp, FrameStats, Tool};
 use crate::doc::Curve;
@@ -766,6 +766,96 @@ fn polyline(cam: &Camera, vp: Rect, pnps: &[Pnp]) -> Vec<Pos2> {
         .collect()
 }
 
+/// The dashes of the linear curve, in screen points.
+const DASH: f32 = 7.0;
+/// The gaps between dashes, in screen points.
+const DASH_GAP: f32 = 5.0;
+/// One dash and one gap.
+const DASH_PERIOD: f32 = DASH + DASH_GAP;
+/// How far outside the view a curve chunk still counts as visible, in screen
+/// points: more than half the widest stroke, so no cut end shows.
+pub const CULL_MARGIN_POINTS: f32 = 8.0;
+
+/// The canvas rectangle (lower-left, upper-right) that viewport `vp` shows,
+/// grown by `margin_points` screen points on every side.
+#[must_use]
+pub fn visible_canvas(cam: &Camera, vp: Rect, margin_points: f32) -> (DVec2, DVec2) {
+    let grown = vp.expand(margin_points);
+    let a = cam.canvas_from_screen(vp, grown.left_bottom());
+    let b = cam.canvas_from_screen(vp, grown.right_top());
+    (a.min(b), a.max(b))
+}
+
+/// A run of consecutive chunks of a refined polyline to draw as one line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// The first chunk.
+    pub first: usize,
+    /// How many chunks, wrapping past the last to chunk 0 on a closed curve.
+    pub count: usize,
+    /// The whole closed curve is visible: draw it as one closed line.
+    pub whole_closed: bool,
+    /// The polyline length before the run's first chunk, in canvas units
+    /// (the dash phase).
+    pub before_canvas: f64,
+}
+
+/// The runs of chunks of `refined` whose boxes meet the canvas rectangle
+/// `lo_canvas..hi_canvas`. On a closed curve a run may wrap from the last
+/// chunk to the first.
+#[must_use]
+pub fn visible_runs(refined: &Refined, lo_canvas: DVec2, hi_canvas: DVec2) -> Vec<Run> {
+    let n = refined.chunks.len();
+    let mut runs: Vec<Run> = Vec::new();
+    let mut before_canvas = 0.0;
+    for (k, chunk) in refined.chunks.iter().enumerate() {
+        if chunk.meets(lo_canvas, hi_canvas) {
+            match runs.last_mut() {
+                Some(r) if r.first + r.count == k => r.count += 1,
+                _ => runs.push(Run {
+                    first: k,
+                    count: 1,
+                    whole_closed: false,
+                    before_canvas,
+                }),
+            }
+        }
+        before_canvas += chunk.len_canvas;
+    }
+    if refined.closed {
+        if runs.len() == 1 && runs[0].count == n {
+            runs[0].whole_closed = true;
+        } else if runs.len() > 1
+            && runs[0].first == 0
+            && runs.last().is_some_and(|r| r.first + r.count == n)
+        {
+            // The run through the closing segment continues at chunk 0.
+            let head = runs.remove(0);
+            if let Some(last) = runs.last_mut() {
+                last.count += head.count;
+            }
+        }
+    }
+    runs
+}
+
+/// The screen polyline of `run`: its chunks' points, each shared end once.
+fn run_polyline(cam: &Camera, vp: Rect, refined: &Refined, run: &Run) -> Vec<Pos2> {
+    let n = refined.chunks.len();
+    let mut pts: Vec<Pos2> = Vec::with_capacity(run.count * CHUNK + 1);
+    for j in 0..run.count {
+        let k = (run.first + j) % n.max(1);
+        let skip = usize::from(j > 0);
+        pts.extend(
+            refined
+                .chunk_points(k)
+                .skip(skip)
+                .filter_map(|p| finite_screen(cam, vp, p)),
+        );
+    }
+    pts
+}
+
 fn paint_grid(painter: &egui::Painter, cam: &Camera, vp: Rect, palette: Palette) {
     // The smallest 1-2-5 step that is at least 24 points on screen.
     let min_step = 24.0 / cam.points_per_unit;
@@ -853,40 +943,50 @@ fn paint_view(
     let mut order: Vec<usize> = (0..n_curves).filter(|&c| Some(c) != active).collect();
     order.extend(active.filter(|&a| a < n_curves));
     for &c in &order {
-        let curve = &app.doc.drawing.curves[c];
         let Some(cache) = app.caches.get(c) else {
             continue;
         };
         let color = palette.curve(c);
-        let closed = curve.closed && curve.pnps.len() > 2;
+        // Only the chunks that meet the view are drawn (culling).
+        let (lo_canvas, hi_canvas) = visible_canvas(cam, vp, CULL_MARGIN_POINTS);
         // The linear twin: dashed and lighter.
         if linear_view || s.show_linear {
-            let mut pts = polyline(cam, vp, &cache.linear.pnps);
-            if closed && let Some(&first) = pts.first() {
-                pts.push(first);
-            }
-            if pts.len() > 1 {
-                stats.linear_segments += pts.len() - 1;
-                let light = color.gamma_multiply(if linear_view { 0.95 } else { 0.7 });
-                let width = if linear_view { 2.0 } else { 1.5 };
-                painter.extend(Shape::dashed_line(
-                    &pts,
-                    Stroke::new(width, light),
-                    7.0,
-                    5.0,
-                ));
+            let light = color.gamma_multiply(if linear_view { 0.95 } else { 0.7 });
+            let stroke = Stroke::new(if linear_view { 2.0 } else { 1.5 }, light);
+            for run in visible_runs(&cache.linear, lo_canvas, hi_canvas) {
+                let pts = run_polyline(cam, vp, &cache.linear, &run);
+                if pts.len() > 1 {
+                    stats.linear_segments += pts.len() - 1;
+                    // Keep the dash phase of the whole curve.
+                    let before_screen = (run.before_canvas * cam.points_per_unit) as f32;
+                    let offset =
+                        (DASH_PERIOD - before_screen.rem_euclid(DASH_PERIOD)) % DASH_PERIOD;
+                    painter.extend(Shape::dashed_line_with_offset(
+                        &pts,
+                        stroke,
+                        &[DASH],
+                        &[DASH_GAP],
+                        offset,
+                    ));
+                }
             }
         }
         // The modified curve: bold.
         if !linear_view {
-            let pts = polyline(cam, vp, &cache.modified.pnps);
-            if pts.len() > 1 {
-                stats.modified_segments += pts.len() - usize::from(!closed);
-                let stroke = Stroke::new(if Some(c) == active { 3.0 } else { 2.4 }, color);
-                if closed {
-                    painter.add(Shape::closed_line(pts, stroke));
+            let stroke = Stroke::new(if Some(c) == active { 3.0 } else { 2.4 }, color);
+            for run in visible_runs(&cache.modified, lo_canvas, hi_canvas) {
+                if run.whole_closed {
+                    let pts = polyline(cam, vp, &cache.modified.pnps);
+                    if pts.len() > 1 {
+                        stats.modified_segments += pts.len();
+                        painter.add(Shape::closed_line(pts, stroke));
+                    }
                 } else {
-                    painter.add(Shape::line(pts, stroke));
+                    let pts = run_polyline(cam, vp, &cache.modified, &run);
+                    if pts.len() > 1 {
+                        stats.modified_segments += pts.len() - 1;
+                        painter.add(Shape::line(pts, stroke));
+                    }
                 }
             }
         }
@@ -972,6 +1072,10 @@ fn paint_controls(
         .map(|q| finite_screen(cam, vp, q.p))
         .collect();
     let hover = app.ui.hover;
+    // Controls wholly outside the view are not drawn (culling): a point's
+    // marks reach at most its normal's handle away.
+    let near = vp.expand(s.normal_length + 2.0 * CULL_MARGIN_POINTS);
+    let visible = |p: Pos2| near.contains(p);
 
     if s.show_control_polygon {
         let stroke = if is_active {
@@ -980,7 +1084,9 @@ fn paint_controls(
             Stroke::new(1.0, palette.control.gamma_multiply(0.4))
         };
         for e in 0..edge_count(curve) {
-            if let (Some(a), Some(b)) = (screen[e], screen[(e + 1) % n]) {
+            if let (Some(a), Some(b)) = (screen[e], screen[(e + 1) % n])
+                && Rect::from_two_pos(a, b).intersects(near)
+            {
                 let hovered =
                     matches!(hover, Some(Hit::Edge { curve, edge, .. }) if curve == c && edge == e);
                 let stroke = if hovered {
@@ -1015,7 +1121,9 @@ fn paint_controls(
                 .gamma_multiply(if is_active { 1.0 } else { 0.32 }),
         );
         for (i, q) in curve.pnps.iter().enumerate() {
-            let Some(p) = screen[i] else { continue };
+            let Some(p) = screen[i].filter(|&p| visible(p)) else {
+                continue;
+            };
             let dir = Camera::screen_dir_from_canvas(q.n);
             let tip = p + dir * s.normal_length;
             let hovered = hover == Some(Hit::Handle { curve: c, index: i })
@@ -1054,7 +1162,9 @@ fn paint_controls(
         }
     }
     for (i, p) in screen.iter().enumerate() {
-        let Some(p) = *p else { continue };
+        let Some(p) = p.filter(|&p| visible(p)) else {
+            continue;
+        };
         stats.control_points += 1;
         let selected = is_active && app.view.selected.contains(&i);
         let hovered = hover == Some(Hit::Point { curve: c, index: i });

@@ -483,13 +483,37 @@ impl EditorApp {
 
     /// Brings the refined-curve caches up to date for the current zoom;
     /// `pixels_per_point` converts screen points to physical pixels.
+    ///
+    /// Each cache recomputes only what changed (see [`CurveCache::plan`]).
+    /// When several polygons need a full recompute in the same frame (open,
+    /// zoom across an Auto level, a whole-drawing edit), they are refined in
+    /// parallel with rayon.
     pub fn update_caches(&mut self, pixels_per_point: f32) {
+        use rayon::prelude::*;
         let curves = &self.doc.drawing.curves;
         self.caches.resize_with(curves.len(), CurveCache::default);
         let ppu = self.view.camera.points_per_unit * f64::from(pixels_per_point);
-        for (cache, curve) in self.caches.iter_mut().zip(curves) {
-            let levels = cache::resolve_levels(curve, ppu);
-            cache.update(curve, levels);
+        let mut work: Vec<(&mut CurveCache, &crate::doc::Curve, u32, cache::Update)> = self
+            .caches
+            .iter_mut()
+            .zip(curves)
+            .map(|(cache, curve)| {
+                let levels = cache::resolve_levels(curve, ppu);
+                let plan = cache.plan(curve, levels);
+                (cache, curve, levels, plan)
+            })
+            .filter(|w| w.3 != cache::Update::Fresh)
+            .collect();
+        let full = work.iter().filter(|w| w.3 == cache::Update::Full).count();
+        if full >= 2 {
+            work.par_iter_mut()
+                .for_each(|(cache, curve, levels, plan)| {
+                    cache.apply(curve, *levels, *plan);
+                });
+        } else {
+            for (cache, curve, levels, plan) in work {
+                cache.apply(curve, levels, plan);
+            }
         }
     }
 
