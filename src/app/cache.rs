@@ -265,6 +265,18 @@ pub struct CurveCache {
     pub linear: Refined,
     /// Degenerate control edges.
     pub issues: Vec<EdgeIssue>,
+    /// How many updates were incremental, and how many full (for tests and
+    /// the status of the cache).
+    pub counts: UpdateCounts,
+}
+
+/// How many times a [`CurveCache`] recomputed, by kind.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct UpdateCounts {
+    /// Updates by [`geom::refine_update`] of one changed pair.
+    pub incremental: u64,
+    /// Full recomputes.
+    pub full: u64,
 }
 
 impl CurveCache {
@@ -322,6 +334,7 @@ impl CurveCache {
                 if done && let Some(k) = &mut self.key {
                     k.pnps[changed] = curve.pnps[changed];
                     self.issues = edge_issues(&curve.pnps, curve.closed);
+                    self.counts.incremental += 1;
                     return plan;
                 }
             }
@@ -330,6 +343,7 @@ impl CurveCache {
         self.modified = Refined::compute(curve, curve.scheme, levels);
         self.linear = Refined::compute(curve, curve.scheme.twin(), levels);
         self.issues = edge_issues(&curve.pnps, curve.closed);
+        self.counts.full += 1;
         match &mut self.key {
             // Reuse the key's allocation: no per-frame growth while dragging.
             Some(k) => {
