@@ -2,12 +2,14 @@
 //!
 //! Run: `cargo bench --bench schemes --no-default-features`, then
 //! `python3 benches/ratios.py` prints the ratios of each modified scheme to its
-//! linear twin from that run (see `docs/benchmarks.md`).
+//! linear twin from that run (see `docs/benchmarks.md`). With
+//! `PNP_BENCH_INTERLEAVED=ROUNDS` set, the bench instead prints the minimum
+//! time of `ROUNDS` interleaved runs of each scheme and its twin.
 
 use std::hint::black_box;
 use std::time::Duration;
 
-use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group};
 use pnp_sketch::geom::{DVec2, Pnp, Scheme, circle_average, linear_average, refine, refine_update};
 
 /// A closed, irregular star-ish polygon of `n` pairs with smooth-ish normals:
@@ -143,4 +145,58 @@ criterion_group! {
     config = config();
     targets = averages, schemes, incremental
 }
-criterion_main!(benches);
+
+/// The minimum over `rounds` interleaved runs of each scheme and its twin.
+///
+/// On a shared, noisy machine the other processes only ever add time, so the
+/// minimum of many short runs is the steadiest estimate of a kernel's own
+/// cost, and running the two twins alternately exposes both to the same load.
+/// Prints Markdown rows: polygon size, scheme, min time, twin, min time, ratio.
+fn interleaved(rounds: usize) {
+    use std::time::Instant;
+    println!("| vertices | modified | min time | linear twin | min time | ratio |");
+    println!("|---|---|---|---|---|---|");
+    for n in [100usize, 10_000] {
+        let data = polygon(n);
+        // Repeat small problems so each timed run lasts about a millisecond.
+        let repeat = (1_000_000 / (n << LEVELS)).max(1);
+        for (modified, linear) in [
+            (Scheme::Mlr { m: 1 }, Scheme::Llr { m: 1 }),
+            (Scheme::Mlr { m: 3 }, Scheme::Llr { m: 3 }),
+            (Scheme::M4pt, Scheme::L4pt),
+        ] {
+            let mut best = [f64::INFINITY; 2];
+            for _ in 0..rounds {
+                for (k, scheme) in [modified, linear].into_iter().enumerate() {
+                    let start = Instant::now();
+                    for _ in 0..repeat {
+                        let _ = black_box(refine(black_box(&data), true, scheme, LEVELS));
+                    }
+                    best[k] = best[k].min(start.elapsed().as_secs_f64() / repeat as f64);
+                }
+            }
+            println!(
+                "| {n} | {} | {:.3} ms | {} | {:.3} ms | {:.2}× |",
+                id(modified),
+                best[0] * 1e3,
+                id(linear),
+                best[1] * 1e3,
+                best[0] / best[1]
+            );
+        }
+    }
+}
+
+fn main() {
+    // `PNP_BENCH_INTERLEAVED=ROUNDS cargo bench --bench schemes` prints the
+    // interleaved minimum table instead of running criterion.
+    if let Some(rounds) = std::env::var("PNP_BENCH_INTERLEAVED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        interleaved(rounds);
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

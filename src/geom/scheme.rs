@@ -269,10 +269,6 @@ pub fn refine(
 
 /// The binary averages a scheme is built from; `None` means opposite normals.
 trait Average {
-    /// Whether splitting long outputs across threads pays off (measured:
-    /// it does for the circle average; the linear kernels are bound by
-    /// memory, and filling the output first costs them more than it saves).
-    const PARALLEL: bool;
     /// `a ⊙_½ b`.
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp>;
     /// `a ⊙_{−1} b`, the ghost beyond `a`.
@@ -285,9 +281,14 @@ trait Average {
     /// `b ⊙_{−⅛} a` from the chain of the edge `a → b`: the same values
     /// conjugated, since reversing an edge negates `σ`.
     fn minus_eighth_backward(a: &Pnp, b: &Pnp, chain: &EighthChain) -> Pnp;
-    /// Pushes `a ⊙_{k/N} b` for `k = 0, …, N − 1`, `N = 2^levels`: what
-    /// `levels` levels of midpoint insertion (m = 1) make of the edge `a → b`.
-    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, put: impl FnMut(Pnp)) -> Option<()>;
+    /// Writes `a ⊙_{k/N} b` to `out[k]` for `k = 0, …, N − 1`, where
+    /// `N = out.len() = 2^levels`: what `levels` levels of midpoint insertion
+    /// (m = 1) make of the edge `a → b`.
+    ///
+    /// Two independent recurrences run side by side, one from `k = 0` and
+    /// one from the edge's midpoint `k = N/2`, so that the processor overlaps
+    /// them (each step depends on the one before).
+    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut [Pnp]) -> Option<()>;
 }
 
 /// The parts of `⊙_{−⅛}` along the edge `a → b` with `e = e(σ)`
@@ -337,7 +338,6 @@ fn dyadic_chain(e: glam::DVec2, levels: u32) -> (glam::DVec2, glam::DVec2, glam:
 struct Circle;
 
 impl Average for Circle {
-    const PARALLEL: bool = true;
     #[inline]
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
         rotation_between(a.n, b.n).map(|e| circle_half_with(a, b, e))
@@ -372,18 +372,27 @@ impl Average for Circle {
     /// `sin x = 2^L sin(x/2^L) Π_{k=1}^{L} cos(x/2^k)`): no trigonometry, and
     /// exact at `σ = 0`.
     #[inline]
-    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, mut put: impl FnMut(Pnp)) -> Option<()> {
+    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut [Pnp]) -> Option<()> {
         let e = rotation_between(a.n, b.n)?;
         let (first, step, half_step, cos_product) = dyadic_chain(e, levels);
-        let count = 1usize << levels;
+        let count = out.len();
         let bracket = 1.0 / (count as f64 * cos_product);
-        let mut chord = bracket * conj(first).rotate(half_step).rotate(b.p - a.p);
-        let (mut p, mut n) = (a.p, a.n);
-        for _ in 0..count {
-            put(Pnp { p, n });
-            p += chord;
-            chord = step.rotate(chord);
-            n = step.rotate(n);
+        // From k = 0, and from the midpoint a ⊙_½ b, where the chord has
+        // turned by σ/2.
+        let mut chord0 = bracket * conj(first).rotate(half_step).rotate(b.p - a.p);
+        let mut chord1 = first.rotate(chord0);
+        let mid = circle_half_with(a, b, e);
+        let (mut p0, mut n0, mut p1, mut n1) = (a.p, a.n, mid.p, mid.n);
+        let (lower, upper) = out.split_at_mut(count / 2);
+        for (x, y) in lower.iter_mut().zip(upper) {
+            *x = Pnp { p: p0, n: n0 };
+            *y = Pnp { p: p1, n: n1 };
+            p0 += chord0;
+            p1 += chord1;
+            chord0 = step.rotate(chord0);
+            chord1 = step.rotate(chord1);
+            n0 = step.rotate(n0);
+            n1 = step.rotate(n1);
         }
         Some(())
     }
@@ -403,7 +412,6 @@ impl Linear {
 }
 
 impl Average for Linear {
-    const PARALLEL: bool = false;
     #[inline]
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
         Some(Pnp {
@@ -445,66 +453,57 @@ impl Average for Linear {
     /// normals turned by `R(σ/N)` per step (all `a`'s normal where the normals
     /// are opposite, as the recursion gives).
     #[inline]
-    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, mut put: impl FnMut(Pnp)) -> Option<()> {
-        let count = 1usize << levels;
+    fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut [Pnp]) -> Option<()> {
+        let count = out.len();
         // Opposite normals: a's normal all along, as the recursion gives.
-        let step = rotation_between(a.n, b.n).map_or(glam::DVec2::X, |e| dyadic_chain(e, levels).1);
+        let (first, step) =
+            rotation_between(a.n, b.n).map_or((glam::DVec2::X, glam::DVec2::X), |e| {
+                let (first, step, _, _) = dyadic_chain(e, levels);
+                (first, step)
+            });
         let chord = (b.p - a.p) / count as f64;
-        let (mut p, mut n) = (a.p, a.n);
-        for _ in 0..count {
-            put(Pnp { p, n });
-            p += chord;
-            n = step.rotate(n);
+        let (mut p0, mut n0) = (a.p, a.n);
+        let (mut p1, mut n1) = ((a.p + b.p) * 0.5, first.rotate(a.n));
+        let (lower, upper) = out.split_at_mut(count / 2);
+        for (x, y) in lower.iter_mut().zip(upper) {
+            *x = Pnp { p: p0, n: n0 };
+            *y = Pnp { p: p1, n: n1 };
+            p0 += chord;
+            p1 += chord;
+            n0 = step.rotate(n0);
+            n1 = step.rotate(n1);
         }
         Some(())
     }
 }
 
-/// Refined polygons at least this long are built by several threads (where
-/// the scheme allows it and rayon has more than one).
+/// Levels at least this long are built by several threads when rayon has
+/// more than one: closed MLR/LLR levels with m ≥ 2 and all 4-point levels
+/// (measured faster on 2 cores for both averages). The m = 1 sampling stays
+/// on one thread: it needs its output filled up front to split it, which
+/// costs more than the threads save.
 const PARALLEL_MIN_PAIRS: usize = 1 << 16;
 
 /// MLR/LLR with `m = 1` at `levels ≥ 1` in one pass: each edge sampled at
 /// `2^levels` dyadic weights, then (open) the last pair. `Err(index)` names
 /// the first edge with opposite normals.
-///
-/// Edges are independent, so long outputs are split across threads.
 fn sample_edges<A: Average>(
     src: &[Pnp],
     closed: bool,
     levels: u32,
     out: &mut Vec<Pnp>,
 ) -> Result<(), usize> {
-    use rayon::prelude::*;
     let n = src.len();
     let edges = if closed { n } else { n - 1 };
     let next = |i: usize| &src[if i + 1 == n { 0 } else { i + 1 }];
     let count = 1usize << levels;
-    if A::PARALLEL && edges * count >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
-        out.clear();
-        out.resize(edges * count, src[0]);
-        let first_error = out
-            .par_chunks_mut(count)
-            .enumerate()
-            .filter_map(|(i, chunk)| {
-                let mut slots = chunk.iter_mut();
-                let put = |q| {
-                    if let Some(slot) = slots.next() {
-                        *slot = q;
-                    }
-                };
-                A::edge_samples(&src[i], next(i), levels, put)
-                    .is_none()
-                    .then_some(i)
-            })
-            .min();
-        if let Some(i) = first_error {
-            return Err(i);
-        }
-    } else {
-        for i in 0..edges {
-            A::edge_samples(&src[i], next(i), levels, |q| out.push(q)).ok_or(i)?;
-        }
+    // One thread: splitting the edges across threads needs the whole output
+    // filled first, which costs more than the threads save here (measured).
+    for i in 0..edges {
+        // Room for the edge's samples, filled while it is in cache.
+        let start = out.len();
+        out.resize(start + count, src[i]);
+        A::edge_samples(&src[i], next(i), levels, &mut out[start..]).ok_or(i)?;
     }
     if !closed {
         out.push(src[n - 1]);
@@ -543,7 +542,7 @@ fn fused_level<A: Average>(src: &[Pnp], closed: bool, m: u32, out: &mut Vec<Pnp>
     out.clear();
     if closed {
         let len = 2 * n;
-        if A::PARALLEL && len >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+        if len >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
             use rayon::prelude::*;
             // Blocks of output, each from its own stretch of Q⁰ with exactly
             // the serial arithmetic, so the result does not depend on threads.
@@ -716,7 +715,7 @@ fn four_point_level<A: Average>(
         }
         Ok(())
     };
-    if A::PARALLEL && 2 * edges >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+    if 2 * edges >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
         // Blocks of edges, each worked out whole by one thread with exactly
         // the serial arithmetic, so the result does not depend on threads.
@@ -893,7 +892,14 @@ mod tests {
                 lane_riesenfeld_level::<Circle>(&normalised, closed, m, &mut serial).unwrap();
                 let threaded = refine(&data, closed, Scheme::Mlr { m }, 1).unwrap();
                 assert_eq!(first_difference(&threaded, &serial), None, "m={m}");
+                let mut serial = Vec::new();
+                lane_riesenfeld_level::<Linear>(&normalised, closed, m, &mut serial).unwrap();
+                let threaded = refine(&data, closed, Scheme::Llr { m }, 1).unwrap();
+                assert_eq!(first_difference(&threaded, &serial), None, "LLR m={m}");
             }
+            let threaded = refine(&data, closed, Scheme::L4pt, 1).unwrap();
+            let serial = four_point_reference(&normalised, closed, true);
+            assert_eq!(first_difference(&threaded, &serial), None, "L4Pt");
             let threaded = refine(&data, closed, Scheme::M4pt, 1).unwrap();
             let serial = four_point_reference(&normalised, closed, false);
             assert_eq!(first_difference(&threaded, &serial), None, "M4Pt");
