@@ -9,7 +9,7 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group};
 use pnp_sketch::geom::{DVec2, Pnp, Scheme, circle_average, linear_average, refine, refine_update};
 
 /// A closed, irregular star-ish polygon of `n` pairs with smooth-ish normals:
@@ -91,12 +91,10 @@ fn schemes(c: &mut Criterion) {
             group.sample_size(20);
         }
         for scheme in SCHEMES {
+            // Each output is dropped before the next run, as an editor that
+            // recomputes a curve would do.
             group.bench_function(id(scheme), |b| {
-                b.iter_batched(
-                    || (),
-                    |()| refine(black_box(&data), true, scheme, LEVELS),
-                    BatchSize::SmallInput,
-                )
+                b.iter(|| refine(black_box(&data), true, scheme, LEVELS))
             });
         }
         group.finish();
