@@ -6,6 +6,9 @@
 //! `PNP_BENCH_INTERLEAVED=ROUNDS` set, the bench instead prints the minimum
 //! time of `ROUNDS` interleaved runs of each scheme and its twin.
 
+// `criterion_group!` generates an undocumented `pub fn benches`.
+#![allow(missing_docs)]
+
 use std::hint::black_box;
 use std::time::Duration;
 

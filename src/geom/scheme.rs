@@ -499,11 +499,11 @@ fn sample_edges<A: Average>(
     let count = 1usize << levels;
     // One thread: splitting the edges across threads needs the whole output
     // filled first, which costs more than the threads save here (measured).
-    for i in 0..edges {
+    for (i, a) in src[..edges].iter().enumerate() {
         // Room for the edge's samples, filled while it is in cache.
         let start = out.len();
-        out.resize(start + count, src[i]);
-        A::edge_samples(&src[i], next(i), levels, &mut out[start..]).ok_or(i)?;
+        out.resize(start + count, *a);
+        A::edge_samples(a, next(i), levels, &mut out[start..]).ok_or(i)?;
     }
     if !closed {
         out.push(src[n - 1]);
@@ -606,7 +606,7 @@ fn fused_closed_range<A: Average>(
     'feed: for j in range.start..range.end + stages {
         let j = j % (2 * n);
         let i = j / 2;
-        let mut v = if j % 2 == 0 {
+        let mut v = if j.is_multiple_of(2) {
             src[i]
         } else {
             A::half(&src[i], &src[if i + 1 == n { 0 } else { i + 1 }])?
