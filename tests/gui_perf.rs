@@ -151,6 +151,38 @@ fn painted_path_points(h: &Harness<'_, EditorApp>) -> (HashSet<(u32, u32)>, usiz
     (out, count)
 }
 
+/// Every straight piece of every polyline painted in the last frame.
+fn painted_segments(h: &Harness<'_, EditorApp>) -> Vec<(Pos2, Pos2)> {
+    fn walk(shape: &Shape, out: &mut Vec<(Pos2, Pos2)>) {
+        match shape {
+            Shape::Vec(v) => v.iter().for_each(|s| walk(s, out)),
+            Shape::Path(p) => {
+                out.extend(p.points.windows(2).map(|w| (w[0], w[1])));
+                if p.closed && p.points.len() > 2 {
+                    out.push((p.points[p.points.len() - 1], p.points[0]));
+                }
+            }
+            Shape::LineSegment { points, .. } => out.push((points[0], points[1])),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for clipped in &h.output().shapes {
+        walk(&clipped.shape, &mut out);
+    }
+    out
+}
+
+fn distance_to_segment(p: Pos2, a: Pos2, b: Pos2) -> f32 {
+    let ab = b - a;
+    let t = if ab.length_sq() > 0.0 {
+        ((p - a).dot(ab) / ab.length_sq()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + ab * t).distance(p)
+}
+
 fn tessellated_vertices(h: &Harness<'_, EditorApp>) -> usize {
     let out = h.output();
     h.ctx
@@ -182,23 +214,12 @@ fn a_zoomed_in_view_paints_less_and_still_paints_everything_visible() {
     }
     let zoom_stats = h.state().stats();
     let zoom_vertices = tessellated_vertices(&h);
-    let (painted, zoom_points) = painted_path_points(&h);
+    let (_, zoom_points) = painted_path_points(&h);
     // The zoom refined deeper (Auto), yet fewer segments are drawn than in
     // the full view, and far fewer than the curves now hold.
     let held: usize = (0..h.state().document().curves.len())
         .map(|c| segment_count(h.state().cache(c).unwrap().modified.pnps.len(), true))
         .sum();
-    assert_eq!(full_stats.modified_segments, {
-        let mut fresh = harness(EditorApp::new(
-            stress_drawing(16, 120),
-            None,
-            AppOptions::default(),
-        ));
-        fresh.run();
-        (0..16)
-            .map(|c| segment_count(fresh.state().cache(c).unwrap().modified.pnps.len(), true))
-            .sum::<usize>()
-    });
     assert!(
         zoom_stats.modified_segments < full_stats.modified_segments,
         "{zoom_stats:?} vs {full_stats:?}"
@@ -207,7 +228,6 @@ fn a_zoomed_in_view_paints_less_and_still_paints_everything_visible() {
         zoom_stats.modified_segments * 8 < held,
         "{zoom_stats:?}: {held} segments held"
     );
-    assert!(zoom_stats.control_points * 4 < full_stats.control_points);
     assert!(
         zoom_vertices * 2 < full_vertices,
         "{zoom_vertices} vs {full_vertices}"
@@ -220,29 +240,45 @@ fn a_zoomed_in_view_paints_less_and_still_paints_everything_visible() {
         "full view: {full_stats:?}, {full_vertices} vertices; zoomed: {zoom_stats:?}, \
          {zoom_vertices} vertices, {held} segments held"
     );
-    // What is visible is unchanged: every refined segment that reaches into
-    // the view has both its ends painted, exactly where the camera puts them.
+    // What is visible is unchanged: every refined point in the view lies on
+    // a painted line (the painter may skip points closer than a point to
+    // the last one kept, so "on" is to within a twentieth of a point).
     let app = h.state();
     let vp: Rect = app.viewport();
-    let mut visible = 0;
-    for c in 0..app.document().curves.len() {
-        let refined = &app.cache(c).unwrap().modified.pnps;
-        let n = refined.len();
-        for i in 0..n {
-            let (a, b) = (refined[i].p, refined[(i + 1) % n].p);
-            let (sa, sb) = (app.screen_from_canvas(a), app.screen_from_canvas(b));
-            if Rect::from_two_pos(sa, sb).intersects(vp) {
-                visible += 1;
-                for s in [sa, sb] {
-                    assert!(
-                        painted.contains(&(s.x.to_bits(), s.y.to_bits())),
-                        "curve {c} segment {i} at {s:?} not painted"
-                    );
-                }
+    let segments = painted_segments(&h);
+    let cell = 4.0_f32;
+    let mut grid: std::collections::HashMap<(i32, i32), Vec<(Pos2, Pos2)>> =
+        std::collections::HashMap::new();
+    for &(a, b) in &segments {
+        let r = Rect::from_two_pos(a, b);
+        for gx in (r.min.x / cell).floor() as i32..=(r.max.x / cell).floor() as i32 {
+            for gy in (r.min.y / cell).floor() as i32..=(r.max.y / cell).floor() as i32 {
+                grid.entry((gx, gy)).or_default().push((a, b));
             }
         }
     }
-    assert!(visible > 100, "the view shows {visible} segments");
+    let mut visible = 0;
+    for c in 0..app.document().curves.len() {
+        for (i, q) in app.cache(c).unwrap().modified.pnps.iter().enumerate() {
+            let s = app.screen_from_canvas(q.p);
+            if !vp.contains(s) {
+                continue;
+            }
+            visible += 1;
+            let key = ((s.x / cell).floor() as i32, (s.y / cell).floor() as i32);
+            let near = grid
+                .get(&key)
+                .into_iter()
+                .flatten()
+                .map(|&(a, b)| distance_to_segment(s, a, b))
+                .fold(f32::INFINITY, f32::min);
+            assert!(
+                near <= 0.05,
+                "curve {c} point {i} at {s:?}: {near} from the paint"
+            );
+        }
+    }
+    assert!(visible > 100, "the view shows {visible} points");
 }
 
 /// Presses on control point `index` of curve `curve` and returns where.
@@ -354,4 +390,48 @@ fn nothing_grows_per_frame_over_five_thousand_frames() {
         rss_end <= rss_after_warm_up + 8 * 1024,
         "RSS grew from {rss_after_warm_up} KiB to {rss_end} KiB"
     );
+}
+
+#[test]
+fn dashes_follow_egui_s_pattern_with_one_shape_per_dash() {
+    use pnp_sketch::app::canvas::dashes;
+    let _guard = serial();
+    // A wavy polyline of short segments, as the linear curve is.
+    let pts: Vec<Pos2> = (0..400)
+        .map(|i| {
+            let x = i as f32 * 0.8;
+            Pos2::new(x, 20.0 * (x / 15.0).sin())
+        })
+        .collect();
+    let stroke = egui::Stroke::new(1.5, egui::Color32::RED);
+    for offset in [0.0, 3.0, 6.99, 11.5] {
+        let ours = dashes(&pts, stroke, offset);
+        let theirs = Shape::dashed_line_with_offset(&pts, stroke, &[7.0], &[5.0], offset);
+        // egui emits one segment per path segment a dash covers: join the
+        // touching ones into dashes, and compare the dashes' points.
+        let mut joined: Vec<Vec<Pos2>> = Vec::new();
+        for s in &theirs {
+            let Shape::LineSegment { points, .. } = s else {
+                panic!("egui dash {s:?}")
+            };
+            match joined.last_mut() {
+                Some(d) if d.last() == Some(&points[0]) => d.push(points[1]),
+                _ => joined.push(points.to_vec()),
+            }
+        }
+        assert!(ours.len() > 10);
+        assert_eq!(ours.len(), joined.len(), "offset {offset}");
+        for (k, (a, b)) in ours.iter().zip(&joined).enumerate() {
+            let Shape::Path(p) = a else {
+                panic!("our dash {a:?}")
+            };
+            assert_eq!(p.points.len(), b.len(), "offset {offset} dash {k}");
+            for (x, y) in p.points.iter().zip(b) {
+                assert!(
+                    x.distance(*y) < 1e-3,
+                    "offset {offset} dash {k}: {x:?} vs {y:?}"
+                );
+            }
+        }
+    }
 }

@@ -775,6 +775,79 @@ const DASH_PERIOD: f32 = DASH + DASH_GAP;
 /// How far outside the view a curve chunk still counts as visible, in screen
 /// points: more than half the widest stroke, so no cut end shows.
 pub const CULL_MARGIN_POINTS: f32 = 8.0;
+/// Below this mean control-edge length on screen (points), an inactive
+/// polygon's point and normal markers are not drawn: they would overlap.
+pub const DENSE_CONTROLS_POINTS: f32 = 6.0;
+/// Below this mean control-edge length on screen (points), an inactive
+/// polygon's control polygon is not drawn either: it runs within a fraction
+/// of a point of the curve.
+pub const DENSE_POLYGON_POINTS: f32 = 3.0;
+/// The linear (dashed) curve is drawn through points at least this far apart
+/// on screen (points): a dash then takes a few segments, not dozens, and the
+/// chords stay within a hundredth of a point of the curve.
+pub const DASH_DECIMATE_POINTS: f32 = 1.5;
+
+/// The modified (solid) curve is drawn through points at least this far apart
+/// on screen (points). Auto levels refine to half a pixel or less, for the
+/// geometry; a chord of one point on a curve of radius `R` points strays
+/// `1/(8R)` from it, far below the line's antialiasing.
+pub const CURVE_DECIMATE_POINTS: f32 = 1.0;
+
+/// The dashes along `pts`, the first starting `offset` points in (the
+/// pattern of `egui`'s `Shape::dashed_line_with_offset`, [`DASH`] on,
+/// [`DASH_GAP`] off), each dash one polyline shape through the points it
+/// spans rather than one shape per segment.
+#[must_use]
+pub fn dashes(pts: &[Pos2], stroke: Stroke, offset: f32) -> Vec<Shape> {
+    let mut out = Vec::new();
+    // Distance from the current point to the next dash start or end.
+    let mut to_next = offset;
+    let mut dash: Vec<Pos2> = Vec::new();
+    let mut drawing = false;
+    for w in pts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = a.distance(b);
+        let mut at = 0.0;
+        while at + to_next < len {
+            at += to_next;
+            let p = a + (b - a) * (at / len);
+            if drawing {
+                dash.push(p);
+                out.push(Shape::line(std::mem::take(&mut dash), stroke));
+                to_next = DASH_GAP;
+            } else {
+                dash.push(p);
+                to_next = DASH;
+            }
+            drawing = !drawing;
+        }
+        to_next -= len - at;
+        if drawing {
+            dash.push(b);
+        }
+    }
+    if drawing && dash.len() > 1 {
+        out.push(Shape::line(dash, stroke));
+    }
+    out
+}
+
+/// `pts` without the points closer than `min_points` to the last one kept
+/// (the first and the last point always stay).
+#[must_use]
+pub fn decimate(pts: &[Pos2], min_points: f32) -> Vec<Pos2> {
+    let mut out: Vec<Pos2> = Vec::with_capacity(pts.len());
+    for (i, &p) in pts.iter().enumerate() {
+        let keep = match out.last() {
+            None => true,
+            Some(&q) => i + 1 == pts.len() || q.distance(p) >= min_points,
+        };
+        if keep {
+            out.push(p);
+        }
+    }
+    out
+}
 
 /// The canvas rectangle (lower-left, upper-right) that viewport `vp` shows,
 /// grown by `margin_points` screen points on every side.
@@ -954,20 +1027,17 @@ fn paint_view(
             let light = color.gamma_multiply(if linear_view { 0.95 } else { 0.7 });
             let stroke = Stroke::new(if linear_view { 2.0 } else { 1.5 }, light);
             for run in visible_runs(&cache.linear, lo_canvas, hi_canvas) {
-                let pts = run_polyline(cam, vp, &cache.linear, &run);
+                let pts = decimate(
+                    &run_polyline(cam, vp, &cache.linear, &run),
+                    DASH_DECIMATE_POINTS,
+                );
                 if pts.len() > 1 {
                     stats.linear_segments += pts.len() - 1;
                     // Keep the dash phase of the whole curve.
                     let before_screen = (run.before_canvas * cam.points_per_unit) as f32;
                     let offset =
                         (DASH_PERIOD - before_screen.rem_euclid(DASH_PERIOD)) % DASH_PERIOD;
-                    painter.extend(Shape::dashed_line_with_offset(
-                        &pts,
-                        stroke,
-                        &[DASH],
-                        &[DASH_GAP],
-                        offset,
-                    ));
+                    painter.extend(dashes(&pts, stroke, offset));
                 }
             }
         }
@@ -976,13 +1046,19 @@ fn paint_view(
             let stroke = Stroke::new(if Some(c) == active { 3.0 } else { 2.4 }, color);
             for run in visible_runs(&cache.modified, lo_canvas, hi_canvas) {
                 if run.whole_closed {
-                    let pts = polyline(cam, vp, &cache.modified.pnps);
+                    let pts = decimate(
+                        &polyline(cam, vp, &cache.modified.pnps),
+                        CURVE_DECIMATE_POINTS,
+                    );
                     if pts.len() > 1 {
                         stats.modified_segments += pts.len();
                         painter.add(Shape::closed_line(pts, stroke));
                     }
                 } else {
-                    let pts = run_polyline(cam, vp, &cache.modified, &run);
+                    let pts = decimate(
+                        &run_polyline(cam, vp, &cache.modified, &run),
+                        CURVE_DECIMATE_POINTS,
+                    );
                     if pts.len() > 1 {
                         stats.modified_segments += pts.len() - 1;
                         painter.add(Shape::line(pts, stroke));
@@ -1077,26 +1153,52 @@ fn paint_controls(
     let near = vp.expand(s.normal_length + 2.0 * CULL_MARGIN_POINTS);
     let visible = |p: Pos2| near.contains(p);
 
-    if s.show_control_polygon {
+    // Dense controls of inactive polygons are a blur (level of detail): their
+    // point and normal markers go when they would overlap, and their polygon
+    // too when it lies on the curve to within a fraction of a point.
+    let edges = edge_count(curve);
+    let mean_edge_points = if edges == 0 {
+        f32::INFINITY
+    } else {
+        let len: f64 = (0..edges)
+            .map(|e| curve.pnps[e].p.distance(curve.pnps[(e + 1) % n].p))
+            .sum();
+        (len / edges as f64 * cam.points_per_unit) as f32
+    };
+    let show_marks = is_active || mean_edge_points >= DENSE_CONTROLS_POINTS;
+    let show_polygon = is_active || mean_edge_points >= DENSE_POLYGON_POINTS;
+    if s.show_control_polygon && show_polygon {
         let stroke = if is_active {
             Stroke::new(1.4, color.gamma_multiply(0.8))
         } else {
             Stroke::new(1.0, palette.control.gamma_multiply(0.4))
         };
+        // Runs of visible edges as polylines: one shape each, not one per
+        // edge.
+        let mut run: Vec<Pos2> = Vec::new();
+        let flush = |run: &mut Vec<Pos2>| {
+            if run.len() > 1 {
+                painter.add(Shape::line(std::mem::take(run), stroke));
+            }
+            run.clear();
+        };
         for e in 0..edge_count(curve) {
             if let (Some(a), Some(b)) = (screen[e], screen[(e + 1) % n])
                 && Rect::from_two_pos(a, b).intersects(near)
             {
-                let hovered =
-                    matches!(hover, Some(Hit::Edge { curve, edge, .. }) if curve == c && edge == e);
-                let stroke = if hovered {
-                    Stroke::new(stroke.width + 1.2, stroke.color)
-                } else {
-                    stroke
-                };
-                painter.line_segment([a, b], stroke);
+                if run.last() != Some(&a) {
+                    flush(&mut run);
+                    run.push(a);
+                }
+                run.push(b);
+                if matches!(hover, Some(Hit::Edge { curve, edge, .. }) if curve == c && edge == e) {
+                    painter.line_segment([a, b], Stroke::new(stroke.width + 1.2, stroke.color));
+                }
+            } else {
+                flush(&mut run);
             }
         }
+        flush(&mut run);
     }
     // Degenerate edges, always shown.
     if let Some(cache) = app.caches.get(c) {
@@ -1113,7 +1215,7 @@ fn paint_controls(
             }
         }
     }
-    if s.show_control_normals {
+    if s.show_control_normals && show_marks {
         let stroke = Stroke::new(
             1.3,
             palette
@@ -1162,7 +1264,7 @@ fn paint_controls(
         }
     }
     for (i, p) in screen.iter().enumerate() {
-        let Some(p) = p.filter(|&p| visible(p)) else {
+        let Some(p) = p.filter(|&p| show_marks && visible(p)) else {
             continue;
         };
         stats.control_points += 1;
