@@ -1,2 +1,372 @@
-//! Placeholder until the frame benchmark lands.
-fn main() {}
+//! Frame cost of the real editor, headless: `egui::Context::run_ui` around
+//! [`EditorApp::show`], then `Context::tessellate` on the frame's shapes (no
+//! GPU). Also the edit latency through the curve cache, rayon across
+//! polygons, and the peak memory of the stress drawing.
+//!
+//! `cargo bench --bench frame`; numbers and commands in
+//! `docs/benchmarks-frame.md`.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BatchSize, Criterion, criterion_group};
+use egui::{Event, Modifiers, PointerButton, Pos2, RawInput, Rect, Vec2};
+use pnp_sketch::app::cache::resolve_levels;
+use pnp_sketch::app::{AppOptions, CurveCache, EditorApp};
+use pnp_sketch::doc::{Curve, Drawing};
+use pnp_sketch::geom::{DVec2, Pnp, Scheme};
+
+const SIZE: Vec2 = Vec2::new(1280.0, 800.0);
+
+/// The editor with its egui context, stepped frame by frame.
+struct Headless {
+    ctx: egui::Context,
+    app: EditorApp,
+    time: f64,
+}
+
+impl Headless {
+    fn new(drawing: Drawing) -> Self {
+        let mut h = Self {
+            ctx: egui::Context::default(),
+            app: EditorApp::new(drawing, None, AppOptions::default()),
+            time: 0.0,
+        };
+        // Lay out, fit the view, load the fonts.
+        for _ in 0..3 {
+            h.frame(Vec::new());
+        }
+        h
+    }
+
+    /// One frame with `events`, tessellated; returns the number of vertices.
+    fn frame(&mut self, events: Vec<Event>) -> usize {
+        self.time += 1.0 / 60.0;
+        let input = RawInput {
+            screen_rect: Some(Rect::from_min_size(Pos2::ZERO, SIZE)),
+            time: Some(self.time),
+            predicted_dt: 1.0 / 60.0,
+            events,
+            ..RawInput::default()
+        };
+        let app = &mut self.app;
+        let out = self.ctx.run_ui(input, |ui| app.show(ui));
+        let prims = self.ctx.tessellate(out.shapes, out.pixels_per_point);
+        prims
+            .iter()
+            .map(|p| match &p.primitive {
+                egui::epaint::Primitive::Mesh(m) => m.vertices.len(),
+                egui::epaint::Primitive::Callback(_) => 0,
+            })
+            .sum()
+    }
+
+    /// Presses on point `index` of curve `curve` and starts dragging it;
+    /// returns where.
+    fn start_drag(&mut self, curve: usize, index: usize) -> Pos2 {
+        let at = self
+            .app
+            .screen_from_canvas(self.app.document().curves[curve].pnps[index].p);
+        self.frame(vec![Event::PointerMoved(at)]);
+        self.frame(vec![Event::PointerButton {
+            pos: at,
+            button: PointerButton::Primary,
+            pressed: true,
+            modifiers: Modifiers::NONE,
+        }]);
+        for k in 1..=4 {
+            self.frame(vec![Event::PointerMoved(at + Vec2::splat(k as f32))]);
+        }
+        at
+    }
+}
+
+/// `polygons` closed wobbly loops of `vertices` pairs each, on a grid, MLR
+/// m=3 and M4Pt in turn, Auto levels.
+fn stress_drawing(polygons: usize, vertices: usize) -> Drawing {
+    let cols = (polygons as f64).sqrt().ceil() as usize;
+    let curves = (0..polygons)
+        .map(|k| {
+            let centre = DVec2::new((k % cols) as f64 * 30.0, (k / cols) as f64 * 30.0);
+            let pnps = (0..vertices)
+                .map(|i| {
+                    let t = i as f64 / vertices as f64 * std::f64::consts::TAU;
+                    let r = 12.0 + 1.5 * (7.0 * t + k as f64).sin();
+                    Pnp::new(centre + r * DVec2::from_angle(t), DVec2::from_angle(t)).unwrap()
+                })
+                .collect();
+            let mut c = Curve::new(true, pnps);
+            c.scheme = if k % 2 == 0 {
+                Scheme::Mlr { m: 3 }
+            } else {
+                Scheme::M4pt
+            };
+            c
+        })
+        .collect();
+    Drawing {
+        curves,
+        ..Drawing::default()
+    }
+}
+
+fn bench_frames(c: &mut Criterion) {
+    let mut g = c.benchmark_group("frame");
+    g.warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4))
+        .sample_size(30);
+    let cases = [
+        ("example", pnp_sketch::app::example::example_drawing()),
+        ("stress_50x200", stress_drawing(50, 200)),
+    ];
+    for (name, drawing) in cases {
+        let mut h = Headless::new(drawing.clone());
+        g.bench_function(format!("{name}_idle"), |b| {
+            b.iter(|| black_box(h.frame(Vec::new())));
+        });
+        // Idle without tessellation: the editor's own share.
+        let mut h = Headless::new(drawing.clone());
+        g.bench_function(format!("{name}_idle_ui_only"), |b| {
+            b.iter(|| {
+                h.time += 1.0 / 60.0;
+                let input = RawInput {
+                    screen_rect: Some(Rect::from_min_size(Pos2::ZERO, SIZE)),
+                    time: Some(h.time),
+                    ..RawInput::default()
+                };
+                let app = &mut h.app;
+                black_box(h.ctx.run_ui(input, |ui| app.show(ui)));
+            });
+        });
+        // A drag: one point moved per frame, back and forth.
+        let mut h = Headless::new(drawing);
+        let at = h.start_drag(0, 3);
+        let mut k = 0u32;
+        g.bench_function(format!("{name}_drag"), |b| {
+            b.iter(|| {
+                k += 1;
+                let d = Vec2::new((k as f32 * 0.2).sin() * 6.0, (k as f32 * 0.13).cos() * 4.0);
+                black_box(h.frame(vec![Event::PointerMoved(at + d)]))
+            });
+        });
+        let counts = h.app.cache(0).map(|c| c.counts);
+        eprintln!("{name}: curve 0 cache updates during the drag bench: {counts:?}");
+    }
+    g.finish();
+}
+
+/// A closed 100,000-vertex polygon (a wobbly circle of radius 100).
+fn big_polygon(scheme: Scheme) -> Curve {
+    let n = 100_000;
+    let pnps = (0..n)
+        .map(|i| {
+            let t = i as f64 / n as f64 * std::f64::consts::TAU;
+            let r = 100.0 + 0.5 * (40.0 * t).sin();
+            Pnp::new(r * DVec2::from_angle(t), DVec2::from_angle(t)).unwrap()
+        })
+        .collect();
+    let mut c = Curve::new(true, pnps);
+    c.scheme = scheme;
+    c
+}
+
+fn bench_edit_latency(c: &mut Criterion) {
+    let mut g = c.benchmark_group("edit_100000");
+    g.warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4))
+        .sample_size(20);
+    // Screen depth: Auto at a zoom where the control edges (0.0063 units)
+    // are 2.5 px, capped by the pair budget (one level, 200,000 pairs); and a
+    // fixed 4 levels (1.6 million pairs) to show that the edit does not grow
+    // with the refined size.
+    let cases = [
+        ("mlr3_screen", Scheme::Mlr { m: 3 }, None),
+        ("m4pt_screen", Scheme::M4pt, None),
+        ("mlr3_fixed4", Scheme::Mlr { m: 3 }, Some(4)),
+    ];
+    for (name, scheme, fixed) in cases {
+        let mut curve = big_polygon(scheme);
+        let levels = fixed.unwrap_or_else(|| resolve_levels(&curve, 400.0));
+        let mut cache = CurveCache::default();
+        cache.update(&curve, levels);
+        eprintln!(
+            "edit_100000/{name}: {levels} levels, {} refined pairs (modified and linear each)",
+            cache.modified.pnps.len()
+        );
+        let base = curve.pnps[777];
+        let mut k = 0u32;
+        g.bench_function(format!("{name}_one_vertex"), |b| {
+            b.iter(|| {
+                k += 1;
+                curve.pnps[777].p = base.p + DVec2::new(f64::from(k % 7) * 0.01, 0.0);
+                black_box(cache.update(&curve, levels))
+            });
+        });
+        let counts = cache.counts;
+        eprintln!("edit_100000/{name}: {counts:?}");
+        g.bench_function(format!("{name}_full"), |b| {
+            b.iter_batched(
+                CurveCache::default,
+                |mut fresh| {
+                    fresh.update(&curve, levels);
+                    fresh
+                },
+                BatchSize::LargeInput,
+            );
+        });
+    }
+    g.finish();
+}
+
+fn bench_parallel(c: &mut Criterion) {
+    use rayon::prelude::*;
+    let mut g = c.benchmark_group("full_recompute_50x200");
+    g.warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4))
+        .sample_size(20);
+    let drawing = stress_drawing(50, 200);
+    // At the zoom the editor fits the stress drawing to, and at 4× that.
+    let fit = Headless::new(drawing.clone()).app.camera().points_per_unit;
+    for (name, ppu) in [("fit", fit), ("zoom4", 4.0 * fit)] {
+        let levels: Vec<u32> = drawing
+            .curves
+            .iter()
+            .map(|c| resolve_levels(c, ppu))
+            .collect();
+        eprintln!(
+            "full_recompute_50x200/{name}: {ppu:.2} px/unit, levels {:?}",
+            &levels[..2]
+        );
+        bench_parallel_at(&mut g, name, &drawing, &levels);
+    }
+    g.finish();
+}
+
+fn bench_parallel_at(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    drawing: &Drawing,
+    levels: &[u32],
+) {
+    use rayon::prelude::*;
+    g.bench_function(format!("{name}_serial"), |b| {
+        b.iter(|| {
+            let caches: Vec<CurveCache> = drawing
+                .curves
+                .iter()
+                .zip(levels)
+                .map(|(c, &l)| {
+                    let mut cache = CurveCache::default();
+                    cache.update(c, l);
+                    cache
+                })
+                .collect();
+            black_box(caches)
+        });
+    });
+    g.bench_function(format!("{name}_rayon"), |b| {
+        b.iter(|| {
+            let caches: Vec<CurveCache> = drawing
+                .curves
+                .par_iter()
+                .zip(levels)
+                .map(|(c, &l)| {
+                    let mut cache = CurveCache::default();
+                    cache.update(c, l);
+                    cache
+                })
+                .collect();
+            black_box(caches)
+        });
+    });
+}
+
+fn status_kib(field: &str) -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with(field))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+/// The peak memory of the editor on the stress drawing, idle and dragging,
+/// measured first, before any other bench has allocated.
+fn report_memory() {
+    let before = status_kib("VmHWM:").unwrap_or(0);
+    let mut h = Headless::new(stress_drawing(50, 200));
+    for _ in 0..100 {
+        h.frame(Vec::new());
+    }
+    let idle = status_kib("VmHWM:").unwrap_or(0);
+    let at = h.start_drag(0, 3);
+    for k in 0..1000 {
+        let d = Vec2::new((k as f32 * 0.2).sin() * 6.0, (k as f32 * 0.13).cos() * 4.0);
+        h.frame(vec![Event::PointerMoved(at + d)]);
+    }
+    let dragged = status_kib("VmHWM:").unwrap_or(0);
+    let cache_bytes: usize = (0..h.app.document().curves.len())
+        .map(|c| h.app.cache(c).map_or(0, CurveCache::heap_bytes))
+        .sum();
+    let pairs: usize = (0..h.app.document().curves.len())
+        .map(|c| h.app.cache(c).map_or(0, |k| k.modified.pnps.len()))
+        .sum();
+    let vertices = h.frame(Vec::new());
+    eprintln!(
+        "memory stress_50x200: peak RSS (VmHWM) {before} KiB at start, {idle} KiB after 100 \
+         idle frames, {dragged} KiB after 1000 drag frames; caches hold {} KiB \
+         ({pairs} modified refined pairs); one frame tessellates to {vertices} vertices",
+        cache_bytes / 1024
+    );
+}
+
+criterion_group!(benches, bench_frames, bench_edit_latency, bench_parallel);
+
+/// `FRAME_BREAKDOWN=1`: where the stress drawing's idle frame goes, layer
+/// by layer (UI and tessellation apart), instead of the benches.
+fn experiment() {
+    let mut h = Headless::new(stress_drawing(50, 200));
+    let run = |h: &mut Headless, what: &str| {
+        h.frame(Vec::new());
+        let mut v = 0;
+        let (mut tu, mut tt) = (Duration::ZERO, Duration::ZERO);
+        for _ in 0..50 {
+            h.time += 1.0 / 60.0;
+            let input = RawInput {
+                screen_rect: Some(Rect::from_min_size(Pos2::ZERO, SIZE)),
+                time: Some(h.time),
+                ..RawInput::default()
+            };
+            let app = &mut h.app;
+            let t = std::time::Instant::now();
+            let out = h.ctx.run_ui(input, |ui| app.show(ui));
+            tu += t.elapsed();
+            let t = std::time::Instant::now();
+            let prims = h.ctx.tessellate(out.shapes, out.pixels_per_point);
+            tt += t.elapsed();
+            v = prims.len();
+        }
+        eprintln!(
+            "breakdown {what}: {v} prims, ui {:?} tess {:?} per frame",
+            tu / 50,
+            tt / 50
+        );
+    };
+    run(&mut h, "default");
+    h.app.settings_mut().show_linear = false;
+    run(&mut h, "no linear");
+    h.app.settings_mut().show_control_normals = false;
+    run(&mut h, "no linear, no normals");
+    h.app.settings_mut().show_control_polygon = false;
+    run(&mut h, "no linear, no normals, no polygon");
+    h.app.settings_mut().show_grid = false;
+    run(&mut h, "and no grid");
+}
+
+fn main() {
+    if std::env::var("FRAME_BREAKDOWN").is_ok() {
+        experiment();
+        return;
+    }
+    report_memory();
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

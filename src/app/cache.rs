@@ -265,6 +265,8 @@ pub struct CurveCache {
     pub linear: Refined,
     /// Degenerate control edges.
     pub issues: Vec<EdgeIssue>,
+    /// The coordinate scale of the issues' coincidence test.
+    scale: f64,
     /// How many updates were incremental, and how many full (for tests and
     /// the status of the cache).
     pub counts: UpdateCounts,
@@ -332,8 +334,15 @@ impl CurveCache {
                         .linear
                         .update_one(curve, curve.scheme.twin(), levels, changed);
                 if done && let Some(k) = &mut self.key {
-                    k.pnps[changed] = curve.pnps[changed];
-                    self.issues = edge_issues(&curve.pnps, curve.closed);
+                    let old = std::mem::replace(&mut k.pnps[changed], curve.pnps[changed]);
+                    update_edge_issues(
+                        &mut self.issues,
+                        &mut self.scale,
+                        &curve.pnps,
+                        curve.closed,
+                        changed,
+                        old,
+                    );
                     self.counts.incremental += 1;
                     return plan;
                 }
@@ -343,6 +352,7 @@ impl CurveCache {
         self.modified = Refined::compute(curve, curve.scheme, levels);
         self.linear = Refined::compute(curve, curve.scheme.twin(), levels);
         self.issues = edge_issues(&curve.pnps, curve.closed);
+        self.scale = coord_scale(&curve.pnps);
         self.counts.full += 1;
         match &mut self.key {
             // Reuse the key's allocation: no per-frame growth while dragging.
@@ -401,34 +411,92 @@ pub fn resolve_levels(curve: &Curve, pixels_per_unit: f64) -> u32 {
 /// The control edges with opposite normals or coincident points.
 #[must_use]
 pub fn edge_issues(pnps: &[Pnp], closed: bool) -> Vec<EdgeIssue> {
-    let n = pnps.len();
-    let edges = if closed && n > 2 {
+    let scale = coord_scale(pnps);
+    let mut out = Vec::new();
+    for edge in 0..issue_edges(pnps.len(), closed) {
+        push_edge_issues(pnps, edge, scale, &mut out);
+    }
+    out
+}
+
+/// The number of control edges [`edge_issues`] looks at.
+fn issue_edges(n: usize, closed: bool) -> usize {
+    if closed && n > 2 {
         n
     } else {
         n.saturating_sub(1)
-    };
-    let scale = pnps
-        .iter()
-        .map(|q| q.p.abs().max_element())
-        .fold(1.0_f64, f64::max);
-    let mut out = Vec::new();
-    for edge in 0..edges {
-        let a = pnps[edge];
-        let b = pnps[(edge + 1) % n];
-        if a.p.distance(b.p) <= 1e-12 * scale {
-            out.push(EdgeIssue {
-                edge,
-                problem: Problem::CoincidentPoints,
-            });
-        }
-        if a.n.dot(b.n) <= -1.0 + 1e-12 {
-            out.push(EdgeIssue {
-                edge,
-                problem: Problem::OppositeNormals,
-            });
-        }
     }
-    out
+}
+
+/// The size of the coordinates (at least 1), which scales the coincidence
+/// tolerance.
+fn coord_scale(pnps: &[Pnp]) -> f64 {
+    pnps.iter()
+        .map(|q| q.p.abs().max_element())
+        .fold(1.0_f64, f64::max)
+}
+
+/// The issues of control edge `edge`, in [`edge_issues`]' order.
+fn push_edge_issues(pnps: &[Pnp], edge: usize, scale: f64, out: &mut Vec<EdgeIssue>) {
+    let n = pnps.len();
+    let a = pnps[edge];
+    let b = pnps[(edge + 1) % n];
+    if a.p.distance(b.p) <= 1e-12 * scale {
+        out.push(EdgeIssue {
+            edge,
+            problem: Problem::CoincidentPoints,
+        });
+    }
+    if a.n.dot(b.n) <= -1.0 + 1e-12 {
+        out.push(EdgeIssue {
+            edge,
+            problem: Problem::OppositeNormals,
+        });
+    }
+}
+
+/// `issues` (= [`edge_issues`] of the polygon before pair `changed` became
+/// `pnps[changed]`, whose old value was `old`) brought up to date by looking
+/// only at the two edges that meet at `changed`, unless the coordinate scale
+/// moved (then everything is looked at again).
+/// `scale` is [`coord_scale`] of the old polygon, and is brought up to date.
+fn update_edge_issues(
+    issues: &mut Vec<EdgeIssue>,
+    scale_now: &mut f64,
+    pnps: &[Pnp],
+    closed: bool,
+    changed: usize,
+    old: Pnp,
+) {
+    let scale = |q: Pnp| q.p.abs().max_element();
+    let before = *scale_now;
+    let after = if scale(pnps[changed]) >= before {
+        scale(pnps[changed])
+    } else if scale(old) < before {
+        before
+    } else {
+        coord_scale(pnps)
+    };
+    *scale_now = after;
+    if after != before {
+        *issues = edge_issues(pnps, closed);
+        return;
+    }
+    let n = pnps.len();
+    let edges = issue_edges(n, closed);
+    let touched = [
+        changed.checked_sub(1).or((edges == n).then(|| n - 1)),
+        (changed < edges).then_some(changed),
+    ];
+    issues.retain(|i| !touched.contains(&Some(i.edge)));
+    for edge in touched.into_iter().flatten() {
+        push_edge_issues(pnps, edge, after, issues);
+    }
+    let kind = |p: Problem| match p {
+        Problem::CoincidentPoints => 0,
+        Problem::OppositeNormals => 1,
+    };
+    issues.sort_by_key(|i| (i.edge, kind(i.problem)));
 }
 
 #[cfg(test)]
@@ -561,8 +629,18 @@ mod tests {
                     } else {
                         rng.gen_range(0..curve.pnps.len())
                     };
+                    if step % 25 == 7 {
+                        // Coincident with a neighbour: an edge issue that
+                        // comes and goes with one pair.
+                        let j = (i + 1) % curve.pnps.len();
+                        curve.pnps[i].p = curve.pnps[j].p;
+                    }
                     let q = &mut curve.pnps[i];
-                    match rng.gen_range(0..3) {
+                    match if step % 25 == 7 {
+                        1
+                    } else {
+                        rng.gen_range(0..3)
+                    } {
                         0 => q.p += DVec2::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)),
                         1 => q.n = DVec2::from_angle(rng.gen_range(-0.5..0.5)).rotate(q.n),
                         _ => {
