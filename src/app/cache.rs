@@ -299,15 +299,10 @@ impl CurveCache {
         {
             return Update::Full;
         }
-        let mut diff = k
-            .pnps
-            .iter()
-            .zip(&curve.pnps)
-            .enumerate()
-            .filter(|(_, (a, b))| a != b);
+        let mut diff = changed_pairs(&k.pnps, &curve.pnps);
         match (diff.next(), diff.next()) {
             (None, _) => Update::Fresh,
-            (Some((changed, _)), None) => Update::Incremental { changed },
+            (Some(changed), None) => Update::Incremental { changed },
             (Some(_), Some(_)) => Update::Full,
         }
     }
@@ -406,6 +401,31 @@ pub fn resolve_levels(curve: &Curve, pixels_per_unit: f64) -> u32 {
             AUTO_BUDGET,
         ),
     }
+}
+
+/// The indices where `old` and `new` (of the same length) differ in any bit.
+/// Blocks of pairs are compared branch-free first, so an unchanged polygon
+/// costs one streaming pass (and a `-0.0` that became `0.0` counts as a
+/// change, which only costs an update that changes nothing).
+fn changed_pairs<'a>(old: &'a [Pnp], new: &'a [Pnp]) -> impl Iterator<Item = usize> + 'a {
+    const BLOCK: usize = 64;
+    let bits = |a: &Pnp, b: &Pnp| {
+        (a.p.x.to_bits() ^ b.p.x.to_bits())
+            | (a.p.y.to_bits() ^ b.p.y.to_bits())
+            | (a.n.x.to_bits() ^ b.n.x.to_bits())
+            | (a.n.y.to_bits() ^ b.n.y.to_bits())
+    };
+    old.chunks(BLOCK)
+        .zip(new.chunks(BLOCK))
+        .enumerate()
+        .filter(move |(_, (a, b))| a.iter().zip(*b).fold(0, |acc, (p, q)| acc | bits(p, q)) != 0)
+        .flat_map(move |(k, (a, b))| {
+            a.iter()
+                .zip(b)
+                .enumerate()
+                .filter(move |(_, (p, q))| bits(p, q) != 0)
+                .map(move |(i, _)| k * BLOCK + i)
+        })
 }
 
 /// The control edges with opposite normals or coincident points.
