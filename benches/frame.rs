@@ -220,7 +220,6 @@ fn bench_edit_latency(c: &mut Criterion) {
 }
 
 fn bench_parallel(c: &mut Criterion) {
-    use rayon::prelude::*;
     let mut g = c.benchmark_group("full_recompute_50x200");
     g.warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(4))

@@ -151,7 +151,6 @@ impl Refined {
 
     /// The points of chunk `k`: pairs `k·CHUNK ..= (k+1)·CHUNK`, cut at the
     /// last segment, wrapping to pair 0 when closed.
-    #[must_use]
     pub fn chunk_points(&self, k: usize) -> impl Iterator<Item = DVec2> + '_ {
         let len = self.pnps.len();
         let segments = segment_count(len, self.closed);

@@ -39,6 +39,10 @@ pub use settings::Settings;
 use crate::doc::Drawing;
 use crate::geom::{DVec2, Pnp};
 
+/// The refined pairs (per scheme) that several polygons' full recomputes in
+/// one frame must add up to before they run in parallel.
+pub const PARALLEL_MIN_PAIRS: usize = 100_000;
+
 /// The application name, which starts every window title.
 pub const APP_NAME: &str = "pnp-sketch";
 
@@ -487,7 +491,7 @@ impl EditorApp {
     /// Each cache recomputes only what changed (see [`CurveCache::plan`]).
     /// When several polygons need a full recompute in the same frame (open,
     /// zoom across an Auto level, a whole-drawing edit), they are refined in
-    /// parallel with rayon.
+    /// parallel with rayon (from [`PARALLEL_MIN_PAIRS`] refined pairs on).
     pub fn update_caches(&mut self, pixels_per_point: f32) {
         use rayon::prelude::*;
         let curves = &self.doc.drawing.curves;
@@ -504,8 +508,15 @@ impl EditorApp {
             })
             .filter(|w| w.3 != cache::Update::Fresh)
             .collect();
+        // Measured on 2 cores (docs/benchmarks-frame.md): threads pay off
+        // from about 100,000 refined pairs in full recomputes, and cost below.
+        let full_pairs: usize = work
+            .iter()
+            .filter(|w| w.3 == cache::Update::Full)
+            .map(|w| crate::geom::refined_len(w.1.pnps.len(), w.1.closed, w.1.scheme, w.2))
+            .sum();
         let full = work.iter().filter(|w| w.3 == cache::Update::Full).count();
-        if full >= 2 {
+        if full >= 2 && full_pairs >= PARALLEL_MIN_PAIRS {
             work.par_iter_mut()
                 .for_each(|(cache, curve, levels, plan)| {
                     cache.apply(curve, *levels, *plan);
