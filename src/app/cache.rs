@@ -269,6 +269,9 @@ pub struct CurveCache {
     /// How many updates were incremental, and how many full (for tests and
     /// the status of the cache).
     pub counts: UpdateCounts,
+    /// The zoom (physical pixels per canvas unit) and the levels the curve was
+    /// last resolved to, for [`CurveCache::levels_for`].
+    resolved: Option<(f64, u32)>,
 }
 
 /// How many times a [`CurveCache`] recomputed, by kind.
@@ -281,6 +284,26 @@ pub struct UpdateCounts {
 }
 
 impl CurveCache {
+    /// The levels to refine `curve` by at `pixels_per_unit`.
+    ///
+    /// While `hold` (a drag is in progress) and the zoom is the one of the last
+    /// call, an automatic level stays where it was: a dragged point that
+    /// lengthens the longest edge would otherwise flip the level back and forth
+    /// across a boundary, and every flip is a full recompute. The level
+    /// follows again at the next frame without `hold`.
+    pub fn levels_for(&mut self, curve: &Curve, pixels_per_unit: f64, hold: bool) -> u32 {
+        if hold
+            && curve.levels == Levels::Auto
+            && let Some((ppu, levels)) = self.resolved
+            && ppu == pixels_per_unit
+        {
+            return levels;
+        }
+        let levels = resolve_levels(curve, pixels_per_unit);
+        self.resolved = Some((pixels_per_unit, levels));
+        levels
+    }
+
     /// What [`CurveCache::update`] would do for `curve` at `levels` levels:
     /// precise invalidation. One changed pair (a moved point or a turned
     /// normal) with the same scheme, levels, closedness and length is
@@ -527,6 +550,36 @@ mod tests {
 
     fn pnp(x: f64, y: f64, nx: f64, ny: f64) -> Pnp {
         Pnp::new(DVec2::new(x, y), DVec2::new(nx, ny)).unwrap()
+    }
+
+    #[test]
+    fn auto_levels_hold_still_during_a_drag_at_the_same_zoom() {
+        let mut curve = Curve::new(
+            false,
+            vec![
+                pnp(0.0, 0.0, 0.0, 1.0),
+                pnp(10.0, 0.0, 0.0, 1.0),
+                pnp(20.0, 0.0, 0.0, 1.0),
+            ],
+        );
+        let mut cache = CurveCache::default();
+        let before = cache.levels_for(&curve, 1.0, false);
+        assert_eq!(before, resolve_levels(&curve, 1.0));
+        // The drag doubles the longest edge, which needs one more level ...
+        curve.pnps[2].p.x = 30.0;
+        assert_eq!(resolve_levels(&curve, 1.0), before + 1);
+        // ... but not while the drag holds the level at this zoom,
+        assert_eq!(cache.levels_for(&curve, 1.0, true), before);
+        // unless the zoom changes,
+        assert_eq!(
+            cache.levels_for(&curve, 2.0, true),
+            resolve_levels(&curve, 2.0)
+        );
+        // and once the drag ends the level follows.
+        assert_eq!(cache.levels_for(&curve, 1.0, false), before + 1);
+        // Fixed levels are never held.
+        curve.levels = Levels::Fixed(3);
+        assert_eq!(cache.levels_for(&curve, 1.0, true), 3);
     }
 
     #[test]

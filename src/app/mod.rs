@@ -497,12 +497,13 @@ impl EditorApp {
         let curves = &self.doc.drawing.curves;
         self.caches.resize_with(curves.len(), CurveCache::default);
         let ppu = self.view.camera.points_per_unit * f64::from(pixels_per_point);
+        let hold = !matches!(self.view.drag, Drag::None | Drag::Pan);
         let mut work: Vec<(&mut CurveCache, &crate::doc::Curve, u32, cache::Update)> = self
             .caches
             .iter_mut()
             .zip(curves)
             .map(|(cache, curve)| {
-                let levels = cache::resolve_levels(curve, ppu);
+                let levels = cache.levels_for(curve, ppu, hold);
                 let plan = cache.plan(curve, levels);
                 (cache, curve, levels, plan)
             })
