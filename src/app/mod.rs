@@ -788,7 +788,7 @@ impl eframe::App for EframeApp {
         eframe::set_value(storage, settings::STORAGE_KEY, &self.editor.settings);
     }
 
-    fn on_exit(&mut self) {
+    fn on_exit(&mut self, _gl: Option<&eframe::glow::Context>) {
         self.editor.shutdown();
     }
 }
