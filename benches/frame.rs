@@ -13,6 +13,7 @@ use std::time::Duration;
 use criterion::{BatchSize, Criterion, criterion_group};
 use egui::{Event, Modifiers, PointerButton, Pos2, RawInput, Rect, Vec2};
 use pnp_sketch::app::cache::resolve_levels;
+use pnp_sketch::app::example::stress_drawing;
 use pnp_sketch::app::{AppOptions, CurveCache, EditorApp};
 use pnp_sketch::doc::{Curve, Drawing};
 use pnp_sketch::geom::{DVec2, Pnp, Scheme};
@@ -79,35 +80,6 @@ impl Headless {
             self.frame(vec![Event::PointerMoved(at + Vec2::splat(k as f32))]);
         }
         at
-    }
-}
-
-/// `polygons` closed wobbly loops of `vertices` pairs each, on a grid, MLR
-/// m=3 and M4Pt in turn, Auto levels.
-fn stress_drawing(polygons: usize, vertices: usize) -> Drawing {
-    let cols = (polygons as f64).sqrt().ceil() as usize;
-    let curves = (0..polygons)
-        .map(|k| {
-            let centre = DVec2::new((k % cols) as f64 * 30.0, (k / cols) as f64 * 30.0);
-            let pnps = (0..vertices)
-                .map(|i| {
-                    let t = i as f64 / vertices as f64 * std::f64::consts::TAU;
-                    let r = 12.0 + 1.5 * (7.0 * t + k as f64).sin();
-                    Pnp::new(centre + r * DVec2::from_angle(t), DVec2::from_angle(t)).unwrap()
-                })
-                .collect();
-            let mut c = Curve::new(true, pnps);
-            c.scheme = if k % 2 == 0 {
-                Scheme::Mlr { m: 3 }
-            } else {
-                Scheme::M4pt
-            };
-            c
-        })
-        .collect();
-    Drawing {
-        curves,
-        ..Drawing::default()
     }
 }
 

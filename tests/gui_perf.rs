@@ -12,9 +12,8 @@ use std::sync::Mutex;
 use egui::{Event, Modifiers, Pos2, Rect, Shape, Vec2};
 use egui_kittest::Harness;
 use pnp_sketch::app::cache::{Update, segment_count};
+use pnp_sketch::app::example::stress_drawing;
 use pnp_sketch::app::{AppOptions, CurveCache, EditorApp};
-use pnp_sketch::doc::{Curve, Drawing};
-use pnp_sketch::geom::{DVec2, Pnp, Scheme};
 
 /// The memory test reads the process's RSS: the tests of this file run one
 /// at a time so that none allocates while another measures.
@@ -34,35 +33,6 @@ fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
         .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
     h.run();
     h
-}
-
-/// `polygons` closed wobbly loops of `vertices` pairs each, on a grid, MLR
-/// m=3 and M4Pt in turn, Auto levels (the stress drawing of the benches).
-fn stress_drawing(polygons: usize, vertices: usize) -> Drawing {
-    let cols = (polygons as f64).sqrt().ceil() as usize;
-    let curves = (0..polygons)
-        .map(|k| {
-            let centre = DVec2::new((k % cols) as f64 * 30.0, (k / cols) as f64 * 30.0);
-            let pnps = (0..vertices)
-                .map(|i| {
-                    let t = i as f64 / vertices as f64 * std::f64::consts::TAU;
-                    let r = 12.0 + 1.5 * (7.0 * t + k as f64).sin();
-                    Pnp::new(centre + r * DVec2::from_angle(t), DVec2::from_angle(t)).unwrap()
-                })
-                .collect();
-            let mut c = Curve::new(true, pnps);
-            c.scheme = if k % 2 == 0 {
-                Scheme::Mlr { m: 3 }
-            } else {
-                Scheme::M4pt
-            };
-            c
-        })
-        .collect();
-    Drawing {
-        curves,
-        ..Drawing::default()
-    }
 }
 
 fn wheel(h: &mut Harness<'_, EditorApp>, at: Pos2, delta_y: f32) {

@@ -129,6 +129,40 @@ pub fn example_drawing() -> Drawing {
         .unwrap_or_else(built_in)
 }
 
+/// The stress drawing of the performance tests and benches: `polygons`
+/// closed wobbly loops of `vertices` pairs each, on a grid 30 units apart,
+/// MLR m=3 and M4Pt in turn, Auto levels.
+#[must_use]
+pub fn stress_drawing(polygons: usize, vertices: usize) -> Drawing {
+    let cols = (polygons as f64).sqrt().ceil().max(1.0) as usize;
+    let curves = (0..polygons)
+        .map(|k| {
+            let centre = DVec2::new((k % cols) as f64 * 30.0, (k / cols) as f64 * 30.0);
+            let pnps = (0..vertices)
+                .map(|i| {
+                    let t = i as f64 / vertices as f64 * std::f64::consts::TAU;
+                    let r = 12.0 + 1.5 * (7.0 * t + k as f64).sin();
+                    Pnp {
+                        p: centre + r * DVec2::from_angle(t),
+                        n: DVec2::from_angle(t),
+                    }
+                })
+                .collect();
+            let mut c = Curve::new(true, pnps);
+            c.scheme = if k % 2 == 0 {
+                Scheme::Mlr { m: 3 }
+            } else {
+                Scheme::M4pt
+            };
+            c
+        })
+        .collect();
+    Drawing {
+        curves,
+        ..Drawing::default()
+    }
+}
+
 /// The built-in example: the Mickey head and the uneven polygon.
 #[must_use]
 pub fn built_in() -> Drawing {
