@@ -430,39 +430,24 @@ fn inspector_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut dragging = false;
     let mut done = false;
     egui::Grid::new("inspector").num_columns(2).show(ui, |ui| {
-        let r = labelled(
-            ui,
-            format!("#{index}  x"),
-            egui::DragValue::new(&mut x)
-                .speed(speed)
-                .custom_formatter(exact),
-        );
-        changed |= r.changed();
-        dragging |= r.dragged();
-        done |= r.drag_stopped() || r.lost_focus();
-        ui.end_row();
-        let r = labelled(
-            ui,
-            "y",
-            egui::DragValue::new(&mut y)
-                .speed(speed)
-                .custom_formatter(exact),
-        );
-        changed |= r.changed();
-        dragging |= r.dragged();
-        done |= r.drag_stopped() || r.lost_focus();
-        ui.end_row();
-        let r = labelled(
-            ui,
-            "normal °",
-            egui::DragValue::new(&mut angle)
-                .speed(0.5)
-                .custom_formatter(exact),
-        );
-        changed |= r.changed();
-        dragging |= r.dragged();
-        done |= r.drag_stopped() || r.lost_focus();
-        ui.end_row();
+        let rows = [
+            (format!("#{index}  x"), &mut x, speed),
+            ("y".to_owned(), &mut y, speed),
+            ("normal °".to_owned(), &mut angle, 0.5),
+        ];
+        for (label, value, row_speed) in rows {
+            let r = labelled(
+                ui,
+                label,
+                egui::DragValue::new(value)
+                    .speed(row_speed)
+                    .custom_formatter(exact),
+            );
+            changed |= r.changed();
+            dragging |= r.dragged();
+            done |= r.drag_stopped() || r.lost_focus();
+            ui.end_row();
+        }
     });
     if changed {
         let n = if angle == q.n.y.atan2(q.n.x).to_degrees() {

@@ -17,30 +17,25 @@ pub const SVG_METADATA_ID: &str = "pnp-sketch-document";
 /// XML-escapes `text` for element content or attribute values.
 #[must_use]
 pub fn xml_escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c => out.push(c),
-        }
-    }
-    out
+    escape(text, true)
 }
 
 /// XML-escapes `text` for element content: only `&`, `<` and `>`, so that
 /// embedded JSON stays readable.
 #[must_use]
 pub fn xml_escape_text(text: &str) -> String {
+    escape(text, false)
+}
+
+fn escape(text: &str, quotes: bool) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
             '&' => out.push_str("&amp;"),
             '<' => out.push_str("&lt;"),
             '>' => out.push_str("&gt;"),
+            '"' if quotes => out.push_str("&quot;"),
+            '\'' if quotes => out.push_str("&apos;"),
             c => out.push(c),
         }
     }
