@@ -43,30 +43,71 @@ impl Levels {
         match self {
             Self::Fixed(levels) => levels,
             Self::Auto => {
-                let edge_px = pnps
-                    .windows(2)
-                    .map(|w| w[0].p.distance(w[1].p))
-                    .chain(closed.then(|| match (pnps.first(), pnps.last()) {
-                        (Some(a), Some(b)) => a.p.distance(b.p),
-                        _ => 0.0,
-                    }))
-                    .fold(0.0_f64, f64::max)
-                    * pixels_per_unit;
-                let mut levels = 0;
-                let mut len = edge_px;
-                while len.is_finite() && len > 0.5 && levels < Self::AUTO_MAX {
-                    if levels >= 1
-                        && geom::refined_len(pnps.len(), closed, scheme, levels + 1) > budget
-                    {
-                        break;
-                    }
-                    len *= 0.5;
-                    levels += 1;
-                }
-                levels
+                let longest = longest_edge(pnps, closed).map_or(0.0, |(len, _)| len);
+                Self::auto_levels(longest, pnps.len(), closed, scheme, pixels_per_unit, budget)
             }
         }
     }
+
+    /// [`Levels::Auto`]'s choice for a polygon of `n` pairs whose longest
+    /// control edge is `longest` canvas units (see [`Levels::resolve`]): a
+    /// caller that keeps the longest edge up to date need not look at every
+    /// edge again.
+    #[must_use]
+    pub fn auto_levels(
+        longest: f64,
+        n: usize,
+        closed: bool,
+        scheme: Scheme,
+        pixels_per_unit: f64,
+        budget: usize,
+    ) -> u32 {
+        let mut levels = 0;
+        let mut len = longest * pixels_per_unit;
+        while len.is_finite() && len > 0.5 && levels < Self::AUTO_MAX {
+            if levels >= 1 && geom::refined_len(n, closed, scheme, levels + 1) > budget {
+                break;
+            }
+            len *= 0.5;
+            levels += 1;
+        }
+        levels
+    }
+}
+
+/// The number of control edges of a polygon of `n` pairs: edge `j` runs from
+/// pair `j` to pair `j + 1`, and a closed polygon's last edge back to pair 0.
+#[must_use]
+pub fn edge_count(n: usize, closed: bool) -> usize {
+    if closed { n } else { n.saturating_sub(1) }
+}
+
+/// The length of control edge `edge` (see [`edge_count`]), in canvas units.
+///
+/// # Panics
+/// When `edge` is not an edge of `pnps`.
+#[must_use]
+pub fn edge_length(pnps: &[Pnp], edge: usize) -> f64 {
+    let next = if edge + 1 == pnps.len() { 0 } else { edge + 1 };
+    pnps[edge].p.distance(pnps[next].p)
+}
+
+/// The longest control edge: its length and its index (the first of equal
+/// ones), or `None` for a polygon without edges. Edges of NaN length (from
+/// NaN coordinates) are passed over.
+#[must_use]
+pub fn longest_edge(pnps: &[Pnp], closed: bool) -> Option<(f64, usize)> {
+    let mut best: Option<(f64, usize)> = None;
+    for edge in 0..edge_count(pnps.len(), closed) {
+        let len = edge_length(pnps, edge);
+        if len.is_nan() {
+            continue;
+        }
+        if best.is_none_or(|(b, _)| len > b) {
+            best = Some((len, edge));
+        }
+    }
+    best
 }
 
 /// One control polygon with its settings.

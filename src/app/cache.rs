@@ -8,7 +8,7 @@
 //! culling boxes ([`ChunkBox`]) of the chunks that hold them; see
 //! [`CurveCache::plan`] for the precise rule.
 
-use crate::doc::{Curve, Levels};
+use crate::doc::{Curve, Levels, edge_count, edge_length, longest_edge};
 use crate::geom::{self, DVec2, GeomError, Pnp, RefinedSpan, Scheme};
 
 /// How many refined pairs one curve may have at [`Levels::Auto`].
@@ -231,6 +231,21 @@ struct Key {
     levels: u32,
 }
 
+/// What the caller knows of how a curve changed since its cache's last
+/// update (see [`CurveCache::plan_with`]). The editor learns it from the
+/// edits it applies ([`Touched`](super::edit::Touched)), so that a frame in
+/// which one pair of one polygon moved does not compare every pair of every
+/// polygon.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Change {
+    /// Nothing changed.
+    Nothing,
+    /// At most this pair changed: the length and the settings are the same.
+    Pair(usize),
+    /// Not known: every pair is compared.
+    Unknown,
+}
+
 /// What [`CurveCache::update`] did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Update {
@@ -270,8 +285,76 @@ pub struct CurveCache {
     /// the status of the cache).
     pub counts: UpdateCounts,
     /// The zoom (physical pixels per canvas unit) and the levels the curve was
-    /// last resolved to, for [`CurveCache::levels_for`].
-    resolved: Option<(f64, u32)>,
+    /// last resolved to, for [`CurveCache::levels_for`] (`None` after a fixed
+    /// level).
+    resolved: Option<Resolved>,
+    /// The longest control edge when the levels were last resolved (`None`
+    /// when not known).
+    longest: Option<Longest>,
+}
+
+/// The levels [`CurveCache::levels_for`] last gave for an automatic level.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Resolved {
+    /// At this zoom (physical pixels per canvas unit).
+    pixels_per_unit: f64,
+    /// The levels.
+    levels: u32,
+}
+
+/// The longest control edge of the curve as [`CurveCache::levels_for`] last
+/// saw it: its length in canvas units, and which edge it is (`None` for a
+/// polygon without edges).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Longest {
+    len: f64,
+    edge: Option<usize>,
+}
+
+impl Longest {
+    fn of(curve: &Curve) -> Self {
+        match longest_edge(&curve.pnps, curve.closed) {
+            Some((len, edge)) => Self {
+                len,
+                edge: Some(edge),
+            },
+            None => Self {
+                len: 0.0,
+                edge: None,
+            },
+        }
+    }
+
+    /// The longest edge of `curve`, which was `self` before pair `changed`
+    /// moved: only the (at most two) edges at `changed` are measured, unless
+    /// the longest one was among them and got shorter.
+    fn after(self, curve: &Curve, changed: usize) -> Self {
+        let n = curve.pnps.len();
+        let edges = edge_count(n, curve.closed);
+        if changed >= n {
+            return Self::of(curve);
+        }
+        let before = changed
+            .checked_sub(1)
+            .or((curve.closed && n > 0).then(|| n - 1));
+        let after = (changed < edges).then_some(changed);
+        let mut best: Option<(f64, usize)> = None;
+        for edge in [before, after].into_iter().flatten() {
+            let len = edge_length(&curve.pnps, edge);
+            if !len.is_nan() && best.is_none_or(|(b, _)| len > b) {
+                best = Some((len, edge));
+            }
+        }
+        let touched_longest = self.edge.is_some() && (self.edge == before || self.edge == after);
+        match best {
+            Some((len, edge)) if len >= self.len => Self {
+                len,
+                edge: Some(edge),
+            },
+            _ if touched_longest => Self::of(curve),
+            _ => self,
+        }
+    }
 }
 
 /// How many times a [`CurveCache`] recomputed, by kind.
@@ -291,16 +374,59 @@ impl CurveCache {
     /// lengthens the longest edge would otherwise flip the level back and forth
     /// across a boundary, and every flip is a full recompute. The level
     /// follows again at the next frame without `hold`.
-    pub fn levels_for(&mut self, curve: &Curve, pixels_per_unit: f64, hold: bool) -> u32 {
-        if hold
-            && curve.levels == Levels::Auto
-            && let Some((ppu, levels)) = self.resolved
-            && ppu == pixels_per_unit
-        {
-            return levels;
+    ///
+    /// The automatic level depends on the polygon through its longest edge
+    /// only, which is kept from call to call: `change` (what changed since
+    /// the last call) says which edges to measure again, so that one moved
+    /// pair costs two edge lengths, not a pass over the polygon (unless the
+    /// longest edge was one of them and got shorter). While a drag holds the
+    /// level, nothing is measured.
+    pub fn levels_for(
+        &mut self,
+        curve: &Curve,
+        pixels_per_unit: f64,
+        hold: bool,
+        change: Change,
+    ) -> u32 {
+        if let Levels::Fixed(levels) = curve.levels {
+            self.resolved = None;
+            self.longest = None;
+            return levels.min(MAX_FIXED_LEVELS);
         }
-        let levels = resolve_levels(curve, pixels_per_unit);
-        self.resolved = Some((pixels_per_unit, levels));
+        if hold
+            && let Some(r) = self.resolved
+            && r.pixels_per_unit == pixels_per_unit
+        {
+            // Held: the longest edge is not needed until the drag ends, and
+            // is measured again then.
+            if change != Change::Nothing {
+                self.longest = None;
+            }
+            return r.levels;
+        }
+        let longest = match (self.longest, change) {
+            (Some(l), Change::Nothing) => l,
+            (Some(l), Change::Pair(changed)) => l.after(curve, changed),
+            _ => Longest::of(curve),
+        };
+        debug_assert_eq!(
+            longest.len.to_bits(),
+            Longest::of(curve).len.to_bits(),
+            "the longest edge kept through {change:?} is not the curve's"
+        );
+        self.longest = Some(longest);
+        let levels = Levels::auto_levels(
+            longest.len,
+            curve.pnps.len(),
+            curve.closed,
+            curve.scheme,
+            pixels_per_unit,
+            AUTO_BUDGET,
+        );
+        self.resolved = Some(Resolved {
+            pixels_per_unit,
+            levels,
+        });
         levels
     }
 
@@ -309,8 +435,21 @@ impl CurveCache {
     /// normal) with the same scheme, levels, closedness and length is
     /// incremental; anything else (insert, delete, scheme, level or
     /// closedness change, several pairs) is a full recompute.
+    ///
+    /// This compares every pair with the cached ones; [`CurveCache::plan_with`]
+    /// skips that when the caller knows what changed.
     #[must_use]
     pub fn plan(&self, curve: &Curve, levels: u32) -> Update {
+        self.plan_with(curve, levels, Change::Unknown)
+    }
+
+    /// [`CurveCache::plan`], told what changed since the last update: with
+    /// [`Change::Nothing`] no pair is compared, with [`Change::Pair`] only
+    /// that one. The answer is the same as [`CurveCache::plan`]'s whenever
+    /// `change` is true, which debug builds check (so every editor test
+    /// checks the edits' [`Touched`](super::edit::Touched) records).
+    #[must_use]
+    pub fn plan_with(&self, curve: &Curve, levels: u32, change: Change) -> Update {
         let Some(k) = &self.key else {
             return Update::Full;
         };
@@ -321,18 +460,40 @@ impl CurveCache {
         {
             return Update::Full;
         }
-        let mut diff = changed_pairs(&k.pnps, &curve.pnps);
-        match (diff.next(), diff.next()) {
-            (None, _) => Update::Fresh,
-            (Some(changed), None) => Update::Incremental { changed },
-            (Some(_), Some(_)) => Update::Full,
-        }
+        let plan = match change {
+            Change::Nothing => Update::Fresh,
+            Change::Pair(changed) => match (k.pnps.get(changed), curve.pnps.get(changed)) {
+                (Some(a), Some(b)) if same_bits(a, b) => Update::Fresh,
+                (Some(_), Some(_)) => Update::Incremental { changed },
+                _ => Update::Full,
+            },
+            Change::Unknown => {
+                let mut diff = changed_pairs(&k.pnps, &curve.pnps);
+                match (diff.next(), diff.next()) {
+                    (None, _) => Update::Fresh,
+                    (Some(changed), None) => Update::Incremental { changed },
+                    (Some(_), Some(_)) => Update::Full,
+                }
+            }
+        };
+        debug_assert!(
+            change == Change::Unknown || plan == self.plan_with(curve, levels, Change::Unknown),
+            "{change:?} does not describe the change of the curve"
+        );
+        plan
     }
 
     /// Brings the cache up to date for `curve` at `levels` levels, and says
     /// how (see [`CurveCache::plan`]).
     pub fn update(&mut self, curve: &Curve, levels: u32) -> Update {
         let plan = self.plan(curve, levels);
+        self.apply(curve, levels, plan)
+    }
+
+    /// [`CurveCache::update`], told what changed since the last update (see
+    /// [`CurveCache::plan_with`]).
+    pub fn update_with(&mut self, curve: &Curve, levels: u32, change: Change) -> Update {
+        let plan = self.plan_with(curve, levels, change);
         self.apply(curve, levels, plan)
     }
 
@@ -425,18 +586,26 @@ pub fn resolve_levels(curve: &Curve, pixels_per_unit: f64) -> u32 {
     }
 }
 
+/// The bits in which two pairs differ (0 when they are the same bits).
+#[inline]
+fn bits(a: &Pnp, b: &Pnp) -> u64 {
+    (a.p.x.to_bits() ^ b.p.x.to_bits())
+        | (a.p.y.to_bits() ^ b.p.y.to_bits())
+        | (a.n.x.to_bits() ^ b.n.x.to_bits())
+        | (a.n.y.to_bits() ^ b.n.y.to_bits())
+}
+
+/// Whether two pairs are the same bits.
+fn same_bits(a: &Pnp, b: &Pnp) -> bool {
+    bits(a, b) == 0
+}
+
 /// The indices where `old` and `new` (of the same length) differ in any bit.
 /// Blocks of pairs are compared branch-free first, so an unchanged polygon
 /// costs one streaming pass (and a `-0.0` that became `0.0` counts as a
 /// change, which only costs an update that changes nothing).
 fn changed_pairs<'a>(old: &'a [Pnp], new: &'a [Pnp]) -> impl Iterator<Item = usize> + 'a {
     const BLOCK: usize = 64;
-    let bits = |a: &Pnp, b: &Pnp| {
-        (a.p.x.to_bits() ^ b.p.x.to_bits())
-            | (a.p.y.to_bits() ^ b.p.y.to_bits())
-            | (a.n.x.to_bits() ^ b.n.x.to_bits())
-            | (a.n.y.to_bits() ^ b.n.y.to_bits())
-    };
     old.chunks(BLOCK)
         .zip(new.chunks(BLOCK))
         .enumerate()
@@ -563,23 +732,121 @@ mod tests {
             ],
         );
         let mut cache = CurveCache::default();
-        let before = cache.levels_for(&curve, 1.0, false);
+        let before = cache.levels_for(&curve, 1.0, false, Change::Unknown);
         assert_eq!(before, resolve_levels(&curve, 1.0));
         // The drag doubles the longest edge, which needs one more level ...
         curve.pnps[2].p.x = 30.0;
         assert_eq!(resolve_levels(&curve, 1.0), before + 1);
         // ... but not while the drag holds the level at this zoom,
-        assert_eq!(cache.levels_for(&curve, 1.0, true), before);
+        assert_eq!(cache.levels_for(&curve, 1.0, true, Change::Unknown), before);
         // unless the zoom changes,
         assert_eq!(
-            cache.levels_for(&curve, 2.0, true),
+            cache.levels_for(&curve, 2.0, true, Change::Unknown),
             resolve_levels(&curve, 2.0)
         );
         // and once the drag ends the level follows.
-        assert_eq!(cache.levels_for(&curve, 1.0, false), before + 1);
+        assert_eq!(
+            cache.levels_for(&curve, 1.0, false, Change::Unknown),
+            before + 1
+        );
         // Fixed levels are never held.
         curve.levels = Levels::Fixed(3);
-        assert_eq!(cache.levels_for(&curve, 1.0, true), 3);
+        assert_eq!(cache.levels_for(&curve, 1.0, true, Change::Unknown), 3);
+    }
+
+    #[test]
+    fn a_held_level_follows_after_the_drag_even_in_a_frame_without_edits() {
+        let mut curve = Curve::new(
+            false,
+            vec![
+                pnp(0.0, 0.0, 0.0, 1.0),
+                pnp(10.0, 0.0, 0.0, 1.0),
+                pnp(20.0, 0.0, 0.0, 1.0),
+            ],
+        );
+        let mut cache = CurveCache::default();
+        let before = cache.levels_for(&curve, 1.0, false, Change::Unknown);
+        // An idle frame gives the same answer without looking.
+        assert_eq!(
+            cache.levels_for(&curve, 1.0, false, Change::Nothing),
+            before
+        );
+        // The drag moves pair 2 and holds the level ...
+        curve.pnps[2].p.x = 30.0;
+        assert_eq!(cache.levels_for(&curve, 1.0, true, Change::Pair(2)), before);
+        // ... a frame of the drag without movement still holds it ...
+        assert_eq!(cache.levels_for(&curve, 1.0, true, Change::Nothing), before);
+        // ... and the first frame after it, with no edit, follows the curve.
+        assert_eq!(
+            cache.levels_for(&curve, 1.0, false, Change::Nothing),
+            before + 1
+        );
+    }
+
+    #[test]
+    fn the_longest_edge_kept_through_single_pair_moves_is_the_curve_s() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for n in [1, 2, 3, 5, 12] {
+            for closed in [false, true] {
+                let mut curve = wobbly(n, closed, &mut rng);
+                let mut kept = Longest::of(&curve);
+                for _ in 0..300 {
+                    let i = rng.gen_range(0..n);
+                    // Big moves make and unmake the longest edge; some
+                    // moves go back onto a neighbour (equal lengths, zero).
+                    curve.pnps[i].p = if rng.gen_bool(0.1) {
+                        curve.pnps[(i + 1) % n].p
+                    } else {
+                        DVec2::new(rng.gen_range(-20.0..20.0), rng.gen_range(-20.0..20.0))
+                    };
+                    kept = kept.after(&curve, i);
+                    let full = Longest::of(&curve);
+                    assert_eq!(
+                        kept.len.to_bits(),
+                        full.len.to_bits(),
+                        "n {n} closed {closed}"
+                    );
+                    if let Some(e) = kept.edge {
+                        assert_eq!(edge_length(&curve.pnps, e).to_bits(), kept.len.to_bits());
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn told_changes_plan_like_a_full_comparison() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut curve = wobbly(40, true, &mut rng);
+        let mut cache = CurveCache::default();
+        assert_eq!(cache.update(&curve, 3), Update::Full);
+        for _ in 0..200 {
+            let i = rng.gen_range(0..curve.pnps.len());
+            // Sometimes the "edit" leaves the pair as it was.
+            if rng.gen_bool(0.8) {
+                curve.pnps[i].p.x += rng.gen_range(-0.1..0.1);
+            }
+            let told = cache.plan_with(&curve, 3, Change::Pair(i));
+            assert_eq!(told, cache.plan(&curve, 3));
+            assert_eq!(cache.apply(&curve, 3, told), told);
+            assert_eq!(cache.plan_with(&curve, 3, Change::Nothing), Update::Fresh);
+        }
+        assert_same(&cache, &curve, 3, "after told edits");
+        // A changed length or setting is a full recompute whatever is told.
+        curve.closed = false;
+        assert_eq!(cache.plan_with(&curve, 3, Change::Nothing), Update::Full);
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "does not describe the change")]
+    fn debug_builds_catch_a_wrong_change_record() {
+        let mut curve = wobbly(12, true, &mut ChaCha8Rng::seed_from_u64(6));
+        let mut cache = CurveCache::default();
+        cache.update(&curve, 2);
+        curve.pnps[3].p.x += 0.5;
+        // Told that pair 4 changed, but pair 3 did.
+        let _ = cache.plan_with(&curve, 2, Change::Pair(4));
     }
 
     #[test]

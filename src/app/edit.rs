@@ -12,6 +12,7 @@
 use serde_json::Value;
 use thiserror::Error;
 
+use super::cache::Change;
 use crate::doc::{Curve, Drawing, Levels};
 use crate::geom::{self, DVec2, GeomError, Pnp, Scheme};
 
@@ -206,6 +207,62 @@ pub enum Edit {
     },
 }
 
+/// Which part of a drawing some edits may have changed: what the curve caches
+/// need to know to avoid comparing every pair of every polygon each frame.
+///
+/// It is conservative: it may name more than changed, never less. Combining
+/// two records with [`Touched::and`] names everything either names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Touched {
+    /// No curve changed (the drawing's `extra` keys may have).
+    #[default]
+    Nothing,
+    /// At most pair `index` of curve `curve` changed; the curve has the same
+    /// length and settings, and no other curve changed.
+    Pair {
+        /// The curve.
+        curve: usize,
+        /// The pair.
+        index: usize,
+    },
+    /// Only this curve changed (in any way, its length and settings included).
+    Curve(usize),
+    /// Anything may have changed, curves added or removed included.
+    Anything,
+}
+
+impl Touched {
+    /// What is known of how curve `curve` changed.
+    #[must_use]
+    pub fn change_of(self, curve: usize) -> Change {
+        match self {
+            Self::Nothing => Change::Nothing,
+            Self::Pair { curve: c, index } if c == curve => Change::Pair(index),
+            Self::Pair { curve: c, .. } | Self::Curve(c) if c != curve => Change::Nothing,
+            Self::Pair { .. } | Self::Curve(_) | Self::Anything => Change::Unknown,
+        }
+    }
+
+    /// What `self` and then `other` may have changed together.
+    #[must_use]
+    pub fn and(self, other: Self) -> Self {
+        use Touched::{Anything, Curve, Nothing, Pair};
+        let curve_of = |t: Self| match t {
+            Pair { curve, .. } | Curve(curve) => Some(curve),
+            Nothing | Anything => None,
+        };
+        match (self, other) {
+            (Nothing, t) | (t, Nothing) => t,
+            (Anything, _) | (_, Anything) => Anything,
+            (a, b) if a == b => a,
+            (a, b) => match (curve_of(a), curve_of(b)) {
+                (Some(x), Some(y)) if x == y => Curve(x),
+                _ => Anything,
+            },
+        }
+    }
+}
+
 fn checked(pnp: Pnp) -> Result<Pnp, EditError> {
     Pnp::new(pnp.p, pnp.n).map_err(EditError::Invalid)
 }
@@ -218,6 +275,28 @@ fn curve_mut(drawing: &mut Drawing, curve: usize) -> Result<&mut Curve, EditErro
 }
 
 impl Edit {
+    /// What applying the edit may change (whether or not it succeeds).
+    #[must_use]
+    pub fn touches(&self) -> Touched {
+        match self {
+            Self::SetPnp { curve, index, .. } => Touched::Pair {
+                curve: *curve,
+                index: *index,
+            },
+            Self::SetPnps { curve, .. }
+            | Self::InsertPnp { curve, .. }
+            | Self::DeletePnps { curve, .. }
+            | Self::SetClosed { curve, .. }
+            | Self::SetScheme { curve, .. }
+            | Self::SetLevels { curve, .. }
+            | Self::Reflect { curve, .. }
+            | Self::Translate { curve, .. }
+            | Self::NaiveNormals { curve, .. } => Touched::Curve(*curve),
+            Self::AddCurve { .. } | Self::DeleteCurve { .. } => Touched::Anything,
+            Self::SetExtra { .. } => Touched::Nothing,
+        }
+    }
+
     /// Applies the edit to `drawing`, or changes nothing and says why not.
     ///
     /// # Errors
@@ -636,5 +715,112 @@ mod tests {
         assert!(h.redo(&mut d));
         assert_eq!(d, dragged);
         assert!(!h.redo(&mut d));
+    }
+
+    /// Whether `after` differs from `before` only as `change` allows.
+    fn allowed(before: &Curve, after: &Curve, change: Change) -> bool {
+        match change {
+            Change::Unknown => true,
+            Change::Nothing => before == after,
+            Change::Pair(k) => {
+                let mut b = before.clone();
+                if let (Some(slot), Some(q)) = (b.pnps.get_mut(k), after.pnps.get(k)) {
+                    *slot = *q;
+                }
+                b == *after
+            }
+        }
+    }
+
+    #[test]
+    fn every_edit_touches_at_most_what_it_says() {
+        let mut two = square();
+        let mut second = two.curves[0].clone();
+        second.name = "second".into();
+        two.curves.push(second);
+        let line = Line::horizontal(DVec2::new(0.0, 0.3));
+        let edits = [
+            Edit::SetPnp {
+                curve: 1,
+                index: 2,
+                pnp: pnp(0.5, 0.5, 1.0, 0.0),
+            },
+            Edit::SetPnps {
+                curve: 0,
+                pnps: vec![pnp(0.0, 0.0, 0.0, 1.0); 4],
+            },
+            Edit::InsertPnp {
+                curve: 1,
+                index: 0,
+                pnp: pnp(-1.0, 0.0, 0.0, 1.0),
+            },
+            Edit::DeletePnps {
+                curve: 0,
+                indices: vec![1],
+            },
+            Edit::SetClosed {
+                curve: 1,
+                closed: false,
+            },
+            Edit::SetScheme {
+                curve: 0,
+                scheme: Scheme::M4pt,
+            },
+            Edit::SetLevels {
+                curve: 1,
+                levels: Levels::Fixed(2),
+            },
+            Edit::Reflect { curve: 0, line },
+            Edit::Translate {
+                curve: 1,
+                delta_canvas: DVec2::new(1.0, 2.0),
+            },
+            Edit::NaiveNormals {
+                curve: 0,
+                indices: None,
+            },
+            Edit::SetExtra {
+                key: "note".into(),
+                value: Some(Value::from("hello")),
+            },
+        ];
+        for edit in &edits {
+            let mut d = two.clone();
+            edit.apply(&mut d).unwrap();
+            assert_ne!(d, two, "{edit:?} changed nothing: a useless case");
+            let touched = edit.touches();
+            assert_ne!(touched, Touched::Anything, "{edit:?}");
+            for (i, (before, after)) in two.curves.iter().zip(&d.curves).enumerate() {
+                assert!(
+                    allowed(before, after, touched.change_of(i)),
+                    "{edit:?} changed curve {i} beyond {touched:?}"
+                );
+            }
+        }
+        // Adding or removing curves shifts indices: anything.
+        let add = Edit::AddCurve {
+            index: 0,
+            curve: two.curves[0].clone(),
+        };
+        assert_eq!(add.touches(), Touched::Anything);
+        assert_eq!(Edit::DeleteCurve { curve: 0 }.touches(), Touched::Anything);
+    }
+
+    #[test]
+    fn touched_records_combine_conservatively() {
+        let p = |curve, index| Touched::Pair { curve, index };
+        assert_eq!(Touched::Nothing.and(p(1, 2)), p(1, 2));
+        assert_eq!(p(1, 2).and(p(1, 2)), p(1, 2));
+        assert_eq!(p(1, 2).and(p(1, 3)), Touched::Curve(1));
+        assert_eq!(p(1, 2).and(Touched::Curve(1)), Touched::Curve(1));
+        assert_eq!(p(1, 2).and(p(0, 2)), Touched::Anything);
+        assert_eq!(Touched::Curve(0).and(Touched::Nothing), Touched::Curve(0));
+        assert_eq!(Touched::Anything.and(Touched::Nothing), Touched::Anything);
+        assert_eq!(p(1, 2).change_of(1), Change::Pair(2));
+        assert_eq!(p(1, 2).change_of(0), Change::Nothing);
+        assert_eq!(Touched::Curve(1).change_of(1), Change::Unknown);
+        assert_eq!(Touched::Curve(1).change_of(2), Change::Nothing);
+        assert_eq!(Touched::Anything.change_of(0), Change::Unknown);
+        assert_eq!(Touched::Nothing.change_of(0), Change::Nothing);
     }
 }

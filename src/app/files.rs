@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
 
-use super::edit::BACKGROUND_KEY;
+use super::edit::{BACKGROUND_KEY, Touched};
 use super::{AppOptions, Edit, EditorApp};
 use crate::doc::Drawing;
 use crate::format;
@@ -17,12 +17,16 @@ pub const AUTOSAVE_SECONDS: f64 = 30.0;
 
 /// The drawing with its file and the state last saved.
 #[derive(Debug, Clone)]
+///
+/// The drawing is changed only through [`Document::drawing_mut`] and
+/// [`Document::edit_mut`], which record what may have changed (a
+/// [`Touched`]) for the curve caches.
 pub struct Document {
-    /// The drawing being edited.
-    pub drawing: Drawing,
+    drawing: Drawing,
     /// The file it is bound to (Ctrl+S writes there).
     pub path: Option<PathBuf>,
     saved: Drawing,
+    touched: Touched,
 }
 
 impl Document {
@@ -33,7 +37,33 @@ impl Document {
             saved: drawing.clone(),
             drawing,
             path,
+            touched: Touched::Anything,
         }
+    }
+
+    /// The drawing being edited.
+    #[must_use]
+    pub fn drawing(&self) -> &Drawing {
+        &self.drawing
+    }
+
+    /// The drawing, for a change that may touch anything (undo, redo, a
+    /// recovered file).
+    pub fn drawing_mut(&mut self) -> &mut Drawing {
+        self.touched = Touched::Anything;
+        &mut self.drawing
+    }
+
+    /// The drawing, for applying `edit` (which is recorded as touching what
+    /// [`Edit::touches`] says).
+    pub fn edit_mut(&mut self, edit: &Edit) -> &mut Drawing {
+        self.touched = self.touched.and(edit.touches());
+        &mut self.drawing
+    }
+
+    /// What may have changed since the last call (then: nothing).
+    pub fn take_touched(&mut self) -> Touched {
+        std::mem::take(&mut self.touched)
     }
 
     /// Whether the drawing differs from the state last saved or opened.
@@ -340,7 +370,7 @@ impl EditorApp {
         self.doc = Document::new(drawing, path);
         self.history.clear();
         self.view.selected.clear();
-        self.view.active = (!self.doc.drawing.curves.is_empty()).then_some(0);
+        self.view.active = (!self.doc.drawing().curves.is_empty()).then_some(0);
         self.view.tool = super::Tool::Edit;
         self.view.drag = super::Drag::None;
         self.view.fitted = false;
@@ -375,7 +405,7 @@ impl EditorApp {
 
     /// Saves to `path` in file format v1 and binds the document to it.
     pub fn save_to(&mut self, path: &Path) -> bool {
-        self.history.end_gesture(&self.doc.drawing);
+        self.history.end_gesture(self.doc.drawing());
         let drawing = self.drawing_for(path);
         // The file's kind follows its extension, as when opening: OBJ-style
         // text keeps only the pairs; an SVG is made by Export.
@@ -395,7 +425,7 @@ impl EditorApp {
         match result {
             Ok(()) => {
                 let moved = self.doc.path.as_deref() != Some(path);
-                self.doc.drawing = drawing;
+                *self.doc.drawing_mut() = drawing;
                 self.doc.path = Some(path.to_path_buf());
                 self.doc.mark_saved();
                 if moved {
@@ -417,7 +447,7 @@ impl EditorApp {
     /// The drawing as it should be written to `path`: the background image
     /// path made relative to the new folder.
     fn drawing_for(&self, path: &Path) -> Drawing {
-        let mut drawing = self.doc.drawing.clone();
+        let mut drawing = self.doc.drawing().clone();
         if let Some(mut bg) = Background::of(&drawing) {
             let abs = self.resolve_relative(&bg.path);
             bg.path = relative_to(&abs, path.parent().unwrap_or(Path::new("")));
@@ -454,7 +484,7 @@ impl EditorApp {
             Some(dir) => relative_to(file, dir),
             None => file.display().to_string(),
         };
-        let (x, y, scale) = match self.doc.drawing.bounds() {
+        let (x, y, scale) = match self.doc.drawing().bounds() {
             Some((lo, hi)) => (lo.x, hi.y, 0.0),
             None => (0.0, 0.0, 0.0),
         };
@@ -485,7 +515,7 @@ impl EditorApp {
 
     /// Loads the background texture when the document names a new image.
     pub(crate) fn sync_background(&mut self, ctx: &egui::Context) {
-        let Some(bg) = Background::of(&self.doc.drawing) else {
+        let Some(bg) = Background::of(self.doc.drawing()) else {
             self.files.background = None;
             return;
         };
@@ -564,7 +594,7 @@ impl EditorApp {
         if let Some(dir) = recovery.parent() {
             let _ = std::fs::create_dir_all(dir);
         }
-        let text = format::to_json_string(&self.doc.drawing);
+        let text = format::to_json_string(self.doc.drawing());
         match format::write_atomic(&recovery, text.as_bytes()) {
             Ok(()) => {
                 let origin = self
@@ -592,7 +622,7 @@ impl EditorApp {
                     .map(|s| PathBuf::from(s.trim()));
                 // Dirty on purpose: the recovered work is not saved anywhere.
                 self.replace_document(Drawing::default(), origin);
-                self.doc.drawing = drawing;
+                *self.doc.drawing_mut() = drawing;
                 self.ui.status = Some("Recovered the unsaved drawing".into());
             }
             Err(e) => self.ui.error = Some(e.to_string()),

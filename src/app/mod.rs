@@ -241,7 +241,7 @@ impl EditorApp {
             files: files::FileState::default(),
             options,
         };
-        app.view.active = (!app.doc.drawing.curves.is_empty()).then_some(0);
+        app.view.active = (!app.doc.drawing().curves.is_empty()).then_some(0);
         app.files.recovery_path = app.options.recovery_path.clone();
         app.files.offer_recovery(&app.options);
         app
@@ -300,7 +300,7 @@ impl EditorApp {
     /// The drawing being edited.
     #[must_use]
     pub fn document(&self) -> &Drawing {
-        &self.doc.drawing
+        self.doc.drawing()
     }
 
     /// The file the drawing is bound to, if any.
@@ -387,7 +387,7 @@ impl EditorApp {
     /// was on the screen in the last frame (main viewport).
     #[must_use]
     pub fn normal_tip_screen(&self, curve: usize, index: usize) -> Option<Pos2> {
-        let q = self.doc.drawing.curves.get(curve)?.pnps.get(index)?;
+        let q = self.doc.drawing().curves.get(curve)?.pnps.get(index)?;
         Some(
             self.screen_from_canvas(q.p)
                 + Camera::screen_dir_from_canvas(q.n) * self.settings.normal_length,
@@ -405,7 +405,7 @@ impl EditorApp {
     /// # Errors
     /// Whatever [`Edit::apply`] returns; the drawing is unchanged then.
     pub fn apply(&mut self, edit: Edit) -> Result<(), EditError> {
-        let result = self.history.apply(&mut self.doc.drawing, edit);
+        let result = self.history.apply(self.doc.edit_mut(&edit), edit);
         self.fix_selection();
         if let Err(e) = &result {
             self.ui.status = Some(e.to_string());
@@ -413,16 +413,25 @@ impl EditorApp {
         result
     }
 
+    /// Applies an absolute edit within the current gesture (a drag), which
+    /// becomes one undo step when the gesture ends.
+    ///
+    /// # Errors
+    /// Whatever [`Edit::apply`] returns; the drawing is unchanged then.
+    pub fn gesture_edit(&mut self, edit: Edit) -> Result<(), EditError> {
+        self.history.gesture_edit(self.doc.edit_mut(&edit), edit)
+    }
+
     /// Undoes the last edit (Ctrl+Z).
     pub fn undo(&mut self) -> bool {
-        let done = self.history.undo(&mut self.doc.drawing);
+        let done = self.history.undo(self.doc.drawing_mut());
         self.fix_selection();
         done
     }
 
     /// Redoes the last undone edit (Ctrl+Shift+Z, Ctrl+Y).
     pub fn redo(&mut self) -> bool {
-        let done = self.history.redo(&mut self.doc.drawing);
+        let done = self.history.redo(self.doc.drawing_mut());
         self.fix_selection();
         done
     }
@@ -462,7 +471,7 @@ impl EditorApp {
     /// Keeps the selection and the active polygon valid after the document
     /// changed.
     fn fix_selection(&mut self) {
-        let n = self.doc.drawing.curves.len();
+        let n = self.doc.drawing().curves.len();
         if let Some(a) = self.view.active
             && a >= n
         {
@@ -474,7 +483,7 @@ impl EditorApp {
         let len = self
             .view
             .active
-            .and_then(|a| self.doc.drawing.curves.get(a))
+            .and_then(|a| self.doc.drawing().curves.get(a))
             .map_or(0, |c| c.pnps.len());
         self.view.selected.retain(|&i| i < len);
         if !self.history.in_gesture() {
@@ -494,7 +503,10 @@ impl EditorApp {
     /// parallel with rayon (from [`PARALLEL_MIN_PAIRS`] refined pairs on).
     pub fn update_caches(&mut self, pixels_per_point: f32) {
         use rayon::prelude::*;
-        let curves = &self.doc.drawing.curves;
+        // What the edits since the last frame may have changed: the caches
+        // compare only that.
+        let touched = self.doc.take_touched();
+        let curves = &self.doc.drawing().curves;
         self.caches.resize_with(curves.len(), CurveCache::default);
         let ppu = self.view.camera.points_per_unit * f64::from(pixels_per_point);
         let hold = !matches!(self.view.drag, Drag::None | Drag::Pan);
@@ -502,9 +514,11 @@ impl EditorApp {
             .caches
             .iter_mut()
             .zip(curves)
-            .map(|(cache, curve)| {
-                let levels = cache.levels_for(curve, ppu, hold);
-                let plan = cache.plan(curve, levels);
+            .enumerate()
+            .map(|(i, (cache, curve))| {
+                let change = touched.change_of(i);
+                let levels = cache.levels_for(curve, ppu, hold, change);
+                let plan = cache.plan_with(curve, levels, change);
                 (cache, curve, levels, plan)
             })
             .filter(|w| w.3 != cache::Update::Fresh)
@@ -657,7 +671,7 @@ impl EditorApp {
             self.naive_normals(!self.view.selected.is_empty());
         }
         if key(Key::Tab) {
-            let n = self.doc.drawing.curves.len();
+            let n = self.doc.drawing().curves.len();
             if n > 0 {
                 self.view.active = Some(self.view.active.map_or(0, |a| (a + 1) % n));
                 self.view.selected.clear();
@@ -682,7 +696,7 @@ impl EditorApp {
     fn active_curve(&self) -> Option<usize> {
         self.view
             .active
-            .filter(|&a| a < self.doc.drawing.curves.len())
+            .filter(|&a| a < self.doc.drawing().curves.len())
     }
 
     /// Deletes the selected points of the active polygon.
@@ -700,7 +714,7 @@ impl EditorApp {
     /// Closes an open active polygon, or opens a closed one.
     pub fn toggle_closed(&mut self) {
         if let Some(curve) = self.active_curve() {
-            let closed = !self.doc.drawing.curves[curve].closed;
+            let closed = !self.doc.drawing().curves[curve].closed;
             let _ = self.apply(Edit::SetClosed { curve, closed });
         }
     }
@@ -711,7 +725,7 @@ impl EditorApp {
         let Some(curve) = self.active_curve() else {
             return;
         };
-        let pnps = &self.doc.drawing.curves[curve].pnps;
+        let pnps = &self.doc.drawing().curves[curve].pnps;
         if pnps.is_empty() {
             return;
         }
@@ -739,7 +753,7 @@ impl EditorApp {
         let Some(curve) = self.active_curve() else {
             return;
         };
-        let mut copy = self.doc.drawing.curves[curve].clone();
+        let mut copy = self.doc.drawing().curves[curve].clone();
         let offset = DVec2::splat(24.0 / self.view.camera.points_per_unit);
         for q in &mut copy.pnps {
             q.p += offset;
@@ -765,7 +779,7 @@ impl EditorApp {
 
     /// Makes polygon `curve` active.
     pub fn set_active(&mut self, curve: usize) {
-        if curve < self.doc.drawing.curves.len() && self.view.active != Some(curve) {
+        if curve < self.doc.drawing().curves.len() && self.view.active != Some(curve) {
             self.view.active = Some(curve);
             self.view.selected.clear();
         }
