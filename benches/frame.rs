@@ -12,9 +12,9 @@ use std::time::Duration;
 
 use criterion::{BatchSize, Criterion, criterion_group};
 use egui::{Event, Modifiers, PointerButton, Pos2, RawInput, Rect, Vec2};
-use pnp_sketch::app::cache::resolve_levels;
+use pnp_sketch::app::cache::{Change, resolve_levels};
 use pnp_sketch::app::example::stress_drawing;
-use pnp_sketch::app::{AppOptions, CurveCache, EditorApp};
+use pnp_sketch::app::{AppOptions, CurveCache, Edit, EditorApp};
 use pnp_sketch::doc::{Curve, Drawing};
 use pnp_sketch::geom::{DVec2, Pnp, Scheme};
 
@@ -91,6 +91,13 @@ fn bench_frames(c: &mut Criterion) {
     let cases = [
         ("example", pnp_sketch::app::example::example_drawing()),
         ("stress_50x200", stress_drawing(50, 200)),
+        (
+            "big_100000",
+            Drawing {
+                curves: vec![big_polygon(Scheme::Mlr { m: 3 })],
+                ..Drawing::default()
+            },
+        ),
     ];
     for (name, drawing) in cases {
         let mut h = Headless::new(drawing.clone());
@@ -168,7 +175,16 @@ fn bench_edit_latency(c: &mut Criterion) {
         );
         let base = curve.pnps[777];
         let mut k = 0u32;
+        // As the editor does it: the edit says which pair it changed.
         g.bench_function(format!("{name}_one_vertex"), |b| {
+            b.iter(|| {
+                k += 1;
+                curve.pnps[777].p = base.p + DVec2::new(f64::from(k % 7) * 0.01, 0.0);
+                black_box(cache.update_with(&curve, levels, Change::Pair(777)))
+            });
+        });
+        // Untold: the cache compares every pair to find the changed one.
+        g.bench_function(format!("{name}_one_vertex_untold"), |b| {
             b.iter(|| {
                 k += 1;
                 curve.pnps[777].p = base.p + DVec2::new(f64::from(k % 7) * 0.01, 0.0);
@@ -188,6 +204,39 @@ fn bench_edit_latency(c: &mut Criterion) {
             );
         });
     }
+    // Through the editor: the edit as a drag applies it (a gesture step),
+    // then the editor's cache update at the screen-depth zoom (400 physical
+    // pixels per unit, reached here through the pixels-per-point factor).
+    let drawing = Drawing {
+        curves: vec![big_polygon(Scheme::Mlr { m: 3 })],
+        ..Drawing::default()
+    };
+    let mut app = EditorApp::new(drawing, None, AppOptions::default());
+    let ppp = (400.0 / app.camera().points_per_unit) as f32;
+    app.update_caches(ppp);
+    let base = app.document().curves[0].pnps[777];
+    let mut k = 0u32;
+    g.bench_function("mlr3_screen_editor_one_vertex", |b| {
+        b.iter(|| {
+            k += 1;
+            let pnp = Pnp {
+                p: base.p + DVec2::new(f64::from(k % 7) * 0.01, 0.0),
+                n: base.n,
+            };
+            app.gesture_edit(Edit::SetPnp {
+                curve: 0,
+                index: 777,
+                pnp,
+            })
+            .unwrap();
+            app.update_caches(ppp);
+        });
+    });
+    eprintln!(
+        "edit_100000/mlr3_screen_editor: {:?}, {} refined pairs",
+        app.cache(0).map(|c| c.counts),
+        app.refined(0).map_or(0, <[Pnp]>::len)
+    );
     g.finish();
 }
 

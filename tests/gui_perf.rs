@@ -405,3 +405,102 @@ fn dashes_follow_egui_s_pattern_with_one_shape_per_dash() {
         }
     }
 }
+
+/// The centres of the filled circles of radius `radius` painted in the last
+/// frame, in painting order.
+fn painted_circles(h: &Harness<'_, EditorApp>, radius: f32) -> Vec<Pos2> {
+    fn walk(shape: &Shape, radius: f32, out: &mut Vec<Pos2>) {
+        match shape {
+            Shape::Vec(v) => v.iter().for_each(|s| walk(s, radius, out)),
+            Shape::Circle(c) if c.radius == radius => out.push(c.center),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for clipped in &h.output().shapes {
+        walk(&clipped.shape, radius, &mut out);
+    }
+    out
+}
+
+#[test]
+fn a_dense_active_polygon_marks_its_points_thinned_and_all_of_them_when_zoomed_in() {
+    use pnp_sketch::app::canvas::MARKER_SPACING_POINTS;
+    use pnp_sketch::doc::{Curve, Drawing};
+    use pnp_sketch::geom::{DVec2, Pnp};
+    let _guard = serial();
+    // 3,000 points around a circle: about a point apart once fitted.
+    let n = 3000;
+    let pnps = (0..n)
+        .map(|i| {
+            let d = DVec2::from_angle(i as f64 / n as f64 * std::f64::consts::TAU);
+            Pnp { p: 10.0 * d, n: d }
+        })
+        .collect();
+    let drawing = Drawing {
+        curves: vec![Curve::new(true, pnps)],
+        ..Drawing::default()
+    };
+    let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+    // Away from the polygon, so nothing is hovered.
+    h.hover_at(Pos2::new(5.0, 400.0));
+    h.run();
+    let point_marker = 5.0; // the active polygon's point marker radius
+    let marks = painted_circles(&h, point_marker);
+    let screen: Vec<Pos2> = h.state().document().curves[0]
+        .pnps
+        .iter()
+        .map(|q| h.state().screen_from_canvas(q.p))
+        .collect();
+    assert!(
+        marks.len() > 50 && marks.len() < n / 2,
+        "{} of {n} points marked",
+        marks.len()
+    );
+    assert_eq!(h.state().stats().control_points, marks.len());
+    for w in marks.windows(2) {
+        assert!(
+            w[0].distance(w[1]) >= MARKER_SPACING_POINTS,
+            "marks {:?} too close",
+            w
+        );
+    }
+    // Every point is within the spacing of a mark: the polygon is still
+    // covered by markers.
+    for (i, p) in screen.iter().enumerate() {
+        let near = marks
+            .iter()
+            .map(|m| m.distance(*p))
+            .fold(f32::INFINITY, f32::min);
+        assert!(near < MARKER_SPACING_POINTS + 0.01, "point {i}: {near}");
+    }
+    // A point that is not marked still gets its hover marker.
+    let hidden = (0..n)
+        .find(|&i| marks.iter().all(|m| m.distance(screen[i]) > 1.0))
+        .unwrap();
+    h.hover_at(screen[hidden]);
+    h.run();
+    let hovered = painted_circles(&h, 6.5);
+    assert!(
+        hovered.iter().any(|m| m.distance(screen[hidden]) < 0.01),
+        "hovered point {hidden} not drawn: {hovered:?}"
+    );
+    // Zoomed in, the points are far apart and every one in view is marked.
+    let at = screen[0];
+    for _ in 0..12 {
+        wheel(&mut h, at, 120.0);
+    }
+    h.hover_at(Pos2::new(5.0, 400.0));
+    h.run();
+    let vp = h.state().viewport();
+    let marks = painted_circles(&h, point_marker);
+    let mut in_view = 0;
+    for q in &h.state().document().curves[0].pnps {
+        let p = h.state().screen_from_canvas(q.p);
+        if vp.contains(p) {
+            in_view += 1;
+            assert!(marks.iter().any(|m| m.distance(p) < 0.01), "{p:?} unmarked");
+        }
+    }
+    assert!(in_view >= 3, "{in_view} points in view");
+}

@@ -192,8 +192,8 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
 /// Frames the whole drawing (and its background image) in the main viewport.
 pub fn fit(app: &mut EditorApp) {
     let vp = app.viewport();
-    let mut bounds = app.doc.drawing.bounds();
-    if let (Some(bg), Some(tex)) = (Background::of(&app.doc.drawing), &app.files.background)
+    let mut bounds = app.doc.drawing().bounds();
+    if let (Some(bg), Some(tex)) = (Background::of(app.doc.drawing()), &app.files.background)
         && tex.texture.is_ok()
     {
         let (lo, hi) = background_rect_canvas(&bg, tex.size);
@@ -254,7 +254,7 @@ pub fn hit_test(app: &EditorApp, vp: Rect, pos_screen: Pos2) -> Option<Hit> {
     // Points and handles; the active curve wins ties by going first.
     let order = curve_order(app);
     for &c in &order {
-        let curve = &app.doc.drawing.curves[c];
+        let curve = &app.doc.drawing().curves[c];
         for (i, q) in curve.pnps.iter().enumerate() {
             let Some(p) = finite_screen(cam, vp, q.p) else {
                 continue;
@@ -279,7 +279,7 @@ pub fn hit_test(app: &EditorApp, vp: Rect, pos_screen: Pos2) -> Option<Hit> {
     }
     // Control edges.
     for &c in &order {
-        let curve = &app.doc.drawing.curves[c];
+        let curve = &app.doc.drawing().curves[c];
         if !app.settings.show_control_polygon {
             break;
         }
@@ -328,7 +328,7 @@ pub fn hit_test(app: &EditorApp, vp: Rect, pos_screen: Pos2) -> Option<Hit> {
             }
         }
         if let Some((d, pos_canvas)) = nearest
-            && let Some((edge, t)) = nearest_edge(&app.doc.drawing.curves[c], pos_canvas)
+            && let Some((edge, t)) = nearest_edge(&app.doc.drawing().curves[c], pos_canvas)
         {
             consider(
                 d,
@@ -368,7 +368,7 @@ fn nearest_edge(curve: &Curve, pos_canvas: DVec2) -> Option<(usize, f64)> {
 }
 
 fn curve_order(app: &EditorApp) -> Vec<usize> {
-    let n = app.doc.drawing.curves.len();
+    let n = app.doc.drawing().curves.len();
     let mut order: Vec<usize> = Vec::with_capacity(n);
     if let Some(a) = app.view.active.filter(|&a| a < n) {
         order.push(a);
@@ -413,7 +413,7 @@ pub fn insert_at(app: &mut EditorApp, hit: Hit) -> bool {
     };
     let Some(pnp) = app
         .doc
-        .drawing
+        .drawing()
         .curves
         .get(curve)
         .and_then(|c| inserted_pnp(c, edge, t, pos_canvas))
@@ -437,12 +437,12 @@ pub fn extend_at(app: &mut EditorApp, pos_canvas: DVec2) {
     let Some(curve) = app
         .view
         .active
-        .filter(|&a| a < app.doc.drawing.curves.len())
+        .filter(|&a| a < app.doc.drawing().curves.len())
     else {
         new_polygon_at(app, pos_canvas);
         return;
     };
-    let c = &app.doc.drawing.curves[curve];
+    let c = &app.doc.drawing().curves[curve];
     if c.closed {
         app.ui.status = Some("The polygon is closed: open it (C) to extend it".into());
         return;
@@ -485,8 +485,8 @@ pub fn new_polygon_at(app: &mut EditorApp, pos_canvas: DVec2) {
         return;
     };
     let mut curve = Curve::new(false, vec![pnp]);
-    curve.name = format!("Polygon {}", app.doc.drawing.curves.len() + 1);
-    let index = app.doc.drawing.curves.len();
+    curve.name = format!("Polygon {}", app.doc.drawing().curves.len() + 1);
+    let index = app.doc.drawing().curves.len();
     if app.apply(Edit::AddCurve { index, curve }).is_ok() {
         app.view.active = Some(index);
         app.view.selected = [0].into();
@@ -536,7 +536,7 @@ fn interact(app: &mut EditorApp, ui: &egui::Ui, response: &egui::Response) {
         continue_drag(app, p, shift);
     }
     if response.drag_stopped() {
-        app.history.end_gesture(&app.doc.drawing);
+        app.history.end_gesture(app.doc.drawing());
         app.view.drag = Drag::None;
     }
 
@@ -577,7 +577,7 @@ fn interact(app: &mut EditorApp, ui: &egui::Ui, response: &egui::Response) {
 }
 
 fn start_drag(app: &mut EditorApp, origin: Pos2, space: bool) {
-    app.history.end_gesture(&app.doc.drawing);
+    app.history.end_gesture(app.doc.drawing());
     if space {
         app.view.drag = Drag::Pan;
         return;
@@ -590,10 +590,10 @@ fn start_drag(app: &mut EditorApp, origin: Pos2, space: bool) {
         (Tool::Move, Some(h)) => {
             let curve = h.curve();
             app.set_active(curve);
-            app.history.begin_gesture(&app.doc.drawing);
+            app.history.begin_gesture(app.doc.drawing());
             Drag::Curve {
                 curve,
-                start: app.doc.drawing.curves[curve].pnps.clone(),
+                start: app.doc.drawing().curves[curve].pnps.clone(),
                 press_canvas,
             }
         }
@@ -602,17 +602,17 @@ fn start_drag(app: &mut EditorApp, origin: Pos2, space: bool) {
             if !app.view.selected.contains(&index) {
                 app.view.selected = [index].into();
             }
-            app.history.begin_gesture(&app.doc.drawing);
+            app.history.begin_gesture(app.doc.drawing());
             Drag::Point {
                 curve,
                 index,
-                grab_canvas: app.doc.drawing.curves[curve].pnps[index].p - press_canvas,
+                grab_canvas: app.doc.drawing().curves[curve].pnps[index].p - press_canvas,
             }
         }
         (_, Some(Hit::Handle { curve, index })) => {
             app.set_active(curve);
             app.view.selected = [index].into();
-            app.history.begin_gesture(&app.doc.drawing);
+            app.history.begin_gesture(app.doc.drawing());
             Drag::Normal { curve, index }
         }
         _ => Drag::Pan,
@@ -630,7 +630,7 @@ fn continue_drag(app: &mut EditorApp, pos_screen: Pos2, shift: bool) {
         } => {
             let Some(old) = app
                 .doc
-                .drawing
+                .drawing()
                 .curves
                 .get(*curve)
                 .and_then(|c| c.pnps.get(*index))
@@ -649,7 +649,7 @@ fn continue_drag(app: &mut EditorApp, pos_screen: Pos2, shift: bool) {
         Drag::Normal { curve, index } => {
             let Some(old) = app
                 .doc
-                .drawing
+                .drawing()
                 .curves
                 .get(*curve)
                 .and_then(|c| c.pnps.get(*index))
@@ -693,7 +693,7 @@ fn continue_drag(app: &mut EditorApp, pos_screen: Pos2, shift: bool) {
         }
         Drag::Pan | Drag::None => return,
     };
-    if let Err(e) = app.history.gesture_edit(&mut app.doc.drawing, edit) {
+    if let Err(e) = app.gesture_edit(edit) {
         app.ui.status = Some(e.to_string());
     }
 }
@@ -782,6 +782,13 @@ pub const DENSE_CONTROLS_POINTS: f32 = 6.0;
 /// polygon's control polygon is not drawn either: it runs within a fraction
 /// of a point of the curve.
 pub const DENSE_POLYGON_POINTS: f32 = 3.0;
+/// On a dense active polygon (mean control edge under
+/// [`DENSE_CONTROLS_POINTS`] on screen), a point's markers are drawn only
+/// when it is at least this far (points) from the last point marked before
+/// it; the selected, hovered and dragged points and an open polygon's ends
+/// are always marked. Hit-testing still sees every point, and zooming in
+/// spreads the points until all are marked.
+pub const MARKER_SPACING_POINTS: f32 = 4.0;
 /// The linear (dashed) curve is drawn through points at least this far apart
 /// on screen (points): a dash then takes a few segments, not dozens, and the
 /// chords stay within a hundredth of a point of the curve.
@@ -992,7 +999,7 @@ fn paint_view(
         paint_grid(painter, cam, vp, palette);
     }
     // The background image.
-    if let (Some(bg), Some(tex)) = (Background::of(&app.doc.drawing), &app.files.background)
+    if let (Some(bg), Some(tex)) = (Background::of(app.doc.drawing()), &app.files.background)
         && let Ok(texture) = &tex.texture
     {
         let (lo, hi) = background_rect_canvas(&bg, tex.size);
@@ -1010,7 +1017,7 @@ fn paint_view(
         }
     }
 
-    let n_curves = app.doc.drawing.curves.len();
+    let n_curves = app.doc.drawing().curves.len();
     let active = app.view.active;
     // Curves, inactive first so the active one is on top.
     let mut order: Vec<usize> = (0..n_curves).filter(|&c| Some(c) != active).collect();
@@ -1138,7 +1145,7 @@ fn paint_controls(
 ) {
     let cam = &app.view.camera;
     let s = &app.settings;
-    let curve = &app.doc.drawing.curves[c];
+    let curve = &app.doc.drawing().curves[c];
     let is_active = app.view.active == Some(c);
     let color = palette.curve(c);
     let n = curve.pnps.len();
@@ -1165,8 +1172,33 @@ fn paint_controls(
             .sum();
         (len / edges as f64 * cam.points_per_unit) as f32
     };
-    let show_marks = is_active || mean_edge_points >= DENSE_CONTROLS_POINTS;
+    let dense = mean_edge_points < DENSE_CONTROLS_POINTS;
+    let show_marks = is_active || !dense;
     let show_polygon = is_active || mean_edge_points >= DENSE_POLYGON_POINTS;
+    // The points whose markers are drawn: the visible ones, thinned on a
+    // dense active polygon (see MARKER_SPACING_POINTS).
+    let mut marked: Vec<usize> = Vec::new();
+    if show_marks {
+        let must_mark = |i: usize| {
+            app.view.selected.contains(&i)
+                || matches!(hover, Some(Hit::Point { curve, index } | Hit::Handle { curve, index })
+                    if curve == c && index == i)
+                || matches!(app.view.drag, Drag::Point { curve, index, .. } | Drag::Normal { curve, index }
+                    if curve == c && index == i)
+                || (!curve.closed && (i == 0 || i + 1 == n))
+        };
+        let mut last: Option<Pos2> = None;
+        for (i, p) in screen.iter().enumerate() {
+            let Some(p) = p.filter(|&p| visible(p)) else {
+                continue;
+            };
+            if !dense || last.is_none_or(|q| q.distance(p) >= MARKER_SPACING_POINTS) || must_mark(i)
+            {
+                marked.push(i);
+                last = Some(p);
+            }
+        }
+    }
     if s.show_control_polygon && show_polygon {
         let stroke = if is_active {
             Stroke::new(1.4, color.gamma_multiply(0.8))
@@ -1175,10 +1207,17 @@ fn paint_controls(
         };
         // Runs of visible edges as polylines: one shape each, not one per
         // edge.
-        let mut run: Vec<Pos2> = Vec::new();
+        let mut run: Vec<Pos2> = Vec::with_capacity(n + 1);
+        // A dense polygon's runs are thinned like the curves (points at
+        // least CURVE_DECIMATE_POINTS apart).
         let flush = |run: &mut Vec<Pos2>| {
             if run.len() > 1 {
-                painter.add(Shape::line(std::mem::take(run), stroke));
+                let pts = if dense {
+                    decimate(run, CURVE_DECIMATE_POINTS)
+                } else {
+                    std::mem::take(run)
+                };
+                painter.add(Shape::line(pts, stroke));
             }
             run.clear();
         };
@@ -1222,8 +1261,8 @@ fn paint_controls(
                 .normal
                 .gamma_multiply(if is_active { 1.0 } else { 0.32 }),
         );
-        for (i, q) in curve.pnps.iter().enumerate() {
-            let Some(p) = screen[i].filter(|&p| visible(p)) else {
+        for &i in &marked {
+            let (Some(p), q) = (screen[i], curve.pnps[i]) else {
                 continue;
             };
             let dir = Camera::screen_dir_from_canvas(q.n);
@@ -1263,8 +1302,8 @@ fn paint_controls(
             );
         }
     }
-    for (i, p) in screen.iter().enumerate() {
-        let Some(p) = p.filter(|&p| show_marks && visible(p)) else {
+    for &i in &marked {
+        let Some(p) = screen[i] else {
             continue;
         };
         stats.control_points += 1;
@@ -1299,7 +1338,7 @@ fn issue_message(app: &EditorApp) -> Option<String> {
         if let Some(issue) = cache.issues.first() {
             let n = app
                 .doc
-                .drawing
+                .drawing()
                 .curves
                 .get(c)
                 .map_or(0, |k| k.pnps.len())

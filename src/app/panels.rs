@@ -186,7 +186,7 @@ pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 None => ui.monospace(format!("{:24}", "")),
             };
             ui.separator();
-            let d = &app.doc.drawing;
+            let d = app.doc.drawing();
             let points: usize = d.curves.iter().map(|c| c.pnps.len()).sum();
             let refined: usize = app.caches.iter().map(|c| c.modified.pnps.len()).sum();
             ui.label(format!(
@@ -246,7 +246,7 @@ pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
 fn polygons_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Polygons");
     let mut activate = None;
-    for (i, c) in app.doc.drawing.curves.iter().enumerate() {
+    for (i, c) in app.doc.drawing().curves.iter().enumerate() {
         let name = if c.name.is_empty() {
             format!("Polygon {}", i + 1)
         } else {
@@ -289,16 +289,32 @@ fn polygons_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
 }
 
+/// A curve's settings, as the active-polygon panel shows them.
+struct CurveSettings {
+    closed: bool,
+    scheme: Scheme,
+    levels: Levels,
+}
+
 fn active_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     let Some(curve) = app
         .view
         .active
-        .filter(|&a| a < app.doc.drawing.curves.len())
+        .filter(|&a| a < app.doc.drawing().curves.len())
     else {
         ui.label("No active polygon");
         return;
     };
-    let c = app.doc.drawing.curves[curve].clone();
+    // The settings only (not the pairs: a clone of a large polygon each
+    // frame would cost more than the rest of the panel).
+    let c = {
+        let c = &app.doc.drawing().curves[curve];
+        CurveSettings {
+            closed: c.closed,
+            scheme: c.scheme,
+            levels: c.levels,
+        }
+    };
     ui.heading("Active polygon");
     let mut closed = c.closed;
     if ui.checkbox(&mut closed, "Closed (C)").changed() {
@@ -403,7 +419,7 @@ fn inspector_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     let Some(curve) = app
         .view
         .active
-        .filter(|&a| a < app.doc.drawing.curves.len())
+        .filter(|&a| a < app.doc.drawing().curves.len())
     else {
         return;
     };
@@ -419,7 +435,7 @@ fn inspector_section(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
         return;
     };
-    let Some(q) = app.doc.drawing.curves[curve].pnps.get(index).copied() else {
+    let Some(q) = app.doc.drawing().curves[curve].pnps.get(index).copied() else {
         return;
     };
     let (mut x, mut y) = (q.p.x, q.p.y);
@@ -464,13 +480,13 @@ fn inspector_section(app: &mut EditorApp, ui: &mut egui::Ui) {
             },
         };
         if dragging {
-            let _ = app.history.gesture_edit(&mut app.doc.drawing, edit);
+            let _ = app.gesture_edit(edit);
         } else {
             let _ = app.apply(edit);
         }
     }
     if done {
-        app.history.end_gesture(&app.doc.drawing);
+        app.history.end_gesture(app.doc.drawing());
     }
     if ui.button("Delete point").on_hover_text("Del").clicked() {
         app.delete_selected();
@@ -494,7 +510,7 @@ fn view_section(app: &mut EditorApp, ui: &mut egui::Ui) {
 
 fn background_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Background image");
-    let Some(bg) = Background::of(&app.doc.drawing) else {
+    let Some(bg) = Background::of(app.doc.drawing()) else {
         if ui.button("Choose image…").clicked() {
             app.files.open_dialog(DialogKind::Background, &app.doc);
         }
@@ -535,12 +551,12 @@ fn background_section(app: &mut EditorApp, ui: &mut egui::Ui) {
             value: Some(b.to_value()),
         };
         if dragging {
-            let _ = app.history.gesture_edit(&mut app.doc.drawing, edit);
+            let _ = app.gesture_edit(edit);
         } else {
             let _ = app.apply(edit);
         }
     } else if !dragging && app.history.in_gesture() && !ui.ctx().egui_is_using_pointer() {
-        app.history.end_gesture(&app.doc.drawing);
+        app.history.end_gesture(app.doc.drawing());
     }
     ui.horizontal(|ui| {
         if ui.button("Change…").clicked() {
@@ -798,7 +814,7 @@ fn export_options(app: &mut EditorApp, ui: &mut egui::Ui, path: &mut String) {
 pub fn export(app: &EditorApp, path: &Path) -> Result<(), String> {
     use crate::render::{Layers, RenderOptions, Size, render_png, render_svg};
     let o = &app.files.export;
-    let drawing = &app.doc.drawing;
+    let drawing = app.doc.drawing();
     let options = RenderOptions {
         size: Size::Pixels {
             width: o.width,

@@ -233,7 +233,21 @@ pub fn refine_update(
             total,
         })
     };
-    if n < 2 || levels == 0 {
+    if levels == 0 {
+        // Nothing is refined: the refined polygon is the control polygon, so
+        // only the changed pair is rewritten (validated as `refine` does).
+        let q = Pnp::new(pnps[changed].p, pnps[changed].n).map_err(|e| match e {
+            GeomError::NonFinite { .. } => GeomError::NonFinite { index: changed },
+            _ => GeomError::ZeroNormal { index: changed },
+        })?;
+        refined[changed] = q;
+        return Ok(RefinedSpan {
+            start: changed,
+            len: 1,
+            total,
+        });
+    }
+    if n < 2 {
         return full(refined);
     }
     let mut radius = 4usize;
@@ -349,15 +363,20 @@ mod tests {
         let old = wobbly(500, 9);
         for closed in [false, true] {
             for scheme in SCHEMES {
-                let mut fine = refine(&old, closed, scheme, 5).unwrap();
-                for changed in [0, 1, 2, 250, 498, 499] {
-                    let mut new = old.clone();
-                    new[changed].p.x += 0.1;
-                    let span = refine_update(&new, closed, scheme, 5, changed, &mut fine).unwrap();
-                    // At most a dozen control spans' worth of refined pairs.
-                    assert!(span.len <= 12 * 32, "{scheme}: {span:?}");
-                    assert_eq!(fine, refine(&new, closed, scheme, 5).unwrap());
-                    fine = refine(&old, closed, scheme, 5).unwrap();
+                for levels in [0, 5] {
+                    let mut fine = refine(&old, closed, scheme, levels).unwrap();
+                    for changed in [0, 1, 2, 250, 498, 499] {
+                        let mut new = old.clone();
+                        new[changed].p.x += 0.1;
+                        let span = refine_update(&new, closed, scheme, levels, changed, &mut fine)
+                            .unwrap();
+                        // At most a dozen control spans' worth of refined
+                        // pairs; at level 0 the one pair.
+                        let most = if levels == 0 { 1 } else { 12 * 32 };
+                        assert!(span.len <= most, "{scheme}: {span:?}");
+                        assert_eq!(fine, refine(&new, closed, scheme, levels).unwrap());
+                        fine = refine(&old, closed, scheme, levels).unwrap();
+                    }
                 }
             }
         }
@@ -387,5 +406,19 @@ mod tests {
             refine(&bad, true, Scheme::M4pt, 2).map(|_| unreachable!())
         );
         assert_eq!(fine, before);
+        // At level 0 a bad pair is named as `refine` names it, and nothing
+        // is written.
+        let mut level0 = refine(&data, true, Scheme::M4pt, 0).unwrap();
+        let mut nan = data.clone();
+        nan[7].p.x = f64::NAN;
+        assert_eq!(
+            refine_update(&nan, true, Scheme::M4pt, 0, 7, &mut level0),
+            Err(GeomError::NonFinite { index: 7 })
+        );
+        assert_eq!(
+            refine(&nan, true, Scheme::M4pt, 0),
+            Err(GeomError::NonFinite { index: 7 })
+        );
+        assert_eq!(level0, refine(&data, true, Scheme::M4pt, 0).unwrap());
     }
 }
