@@ -105,7 +105,12 @@ fn sinc(x: f64) -> f64 {
 /// `P₀ ⊙_½ P₁` given `e = e(σ)`.
 #[inline]
 pub(crate) fn circle_half_with(a: &Pnp, b: &Pnp, e: DVec2) -> Pnp {
-    let e1 = half_angle(e);
+    circle_half_from_half(a, b, half_angle(e))
+}
+
+/// `P₀ ⊙_½ P₁` given `e1 = e(σ/2)` (for callers that already have it).
+#[inline]
+pub(crate) fn circle_half_from_half(a: &Pnp, b: &Pnp, e1: DVec2) -> Pnp {
     let tan_quarter = e1.y / (1.0 + e1.x);
     let v = b.p - a.p;
     Pnp {

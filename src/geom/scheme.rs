@@ -319,19 +319,52 @@ impl EighthChain {
     }
 }
 
-/// Powers of `e(σ/2^k)` along one edge for [`Average::edge_samples`]:
-/// `(e(σ/2), e(σ/N), e(σ/2N), Π_{k=2}^{L+1} cos(σ/2^k))`.
+/// How many recurrences [`Average::edge_samples`] runs side by side along
+/// one edge (when the edge has at least that many samples): enough to keep
+/// the processor busy, few enough to stay in registers (measured: 8 circle
+/// lanes spill and run slower than 4).
+const LANES: usize = 4;
+
+/// The rotations along one edge for [`Average::edge_samples`], from
+/// `e = e(σ)` at `levels` levels (`N = 2^levels` samples, `L` lanes).
+#[derive(Clone, Copy)]
+struct DyadicChain {
+    /// `e(σ/2)`.
+    first: glam::DVec2,
+    /// `e(σ/N)`, one sample step.
+    step: glam::DVec2,
+    /// `e(σ/2N)`.
+    half_step: glam::DVec2,
+    /// `e(σL/N)`, one lane step (`L` samples).
+    lane_step: glam::DVec2,
+    /// `Π_{k=2}^{L+1} cos(σ/2^k)` (with `L` here the levels).
+    cos_product: f64,
+}
+
+/// [`DyadicChain`] by half-angle steps: `e(σ/2), e(σ/4), …` (no trigonometry).
 #[inline]
-fn dyadic_chain(e: glam::DVec2, levels: u32) -> (glam::DVec2, glam::DVec2, glam::DVec2, f64) {
+fn dyadic_chain(e: glam::DVec2, levels: u32, lanes: usize) -> DyadicChain {
     let first = half_angle(e);
     let mut step = first;
     let mut cos_product = 1.0;
-    for _ in 1..levels {
+    // e(σ·L/N) = e(σ / 2^(levels − log2 L)).
+    let lane_level = levels.saturating_sub(lanes.trailing_zeros());
+    let mut lane_step = if lane_level == 0 { e } else { first };
+    for level in 2..=levels {
         step = half_angle(step);
         cos_product *= step.x;
+        if level == lane_level {
+            lane_step = step;
+        }
     }
     let half_step = half_angle(step);
-    (first, step, half_step, cos_product * half_step.x)
+    DyadicChain {
+        first,
+        step,
+        half_step,
+        lane_step,
+        cos_product: cos_product * half_step.x,
+    }
 }
 
 /// The circle average.
@@ -374,27 +407,113 @@ impl Average for Circle {
     #[inline]
     fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut [Pnp]) -> Option<()> {
         let e = rotation_between(a.n, b.n)?;
-        let (first, step, half_step, cos_product) = dyadic_chain(e, levels);
         let count = out.len();
-        let bracket = 1.0 / (count as f64 * cos_product);
-        // From k = 0, and from the midpoint a ⊙_½ b, where the chord has
-        // turned by σ/2.
-        let mut chord0 = bracket * conj(first).rotate(half_step).rotate(b.p - a.p);
-        let mut chord1 = first.rotate(chord0);
-        let mid = circle_half_with(a, b, e);
-        let (mut p0, mut n0, mut p1, mut n1) = (a.p, a.n, mid.p, mid.n);
-        let (lower, upper) = out.split_at_mut(count / 2);
-        for (x, y) in lower.iter_mut().zip(upper) {
-            *x = Pnp { p: p0, n: n0 };
-            *y = Pnp { p: p1, n: n1 };
-            p0 += chord0;
-            p1 += chord1;
-            chord0 = step.rotate(chord0);
-            chord1 = step.rotate(chord1);
-            n0 = step.rotate(n0);
-            n1 = step.rotate(n1);
+        let lanes = LANES.min(count);
+        let chain = dyadic_chain(e, levels, lanes);
+        let bracket = 1.0 / (count as f64 * chain.cos_product);
+        let chord = bracket * conj(chain.first).rotate(chain.half_step).rotate(b.p - a.p);
+        // Lane l runs through samples l, l + L, l + 2L, …: it starts at
+        // sample l (reached by l single steps) and moves by the chord of L
+        // steps, `C₀ = Δ₀ + … + Δ_{L−1}` turned by `R(lδ)`; its chord and
+        // normal turn by `R(Lδ)` per move.
+        let mut first = Lane {
+            p: a.p,
+            n: a.n,
+            chord: glam::DVec2::ZERO,
+        };
+        let mut delta = chord;
+        for _ in 0..lanes {
+            first.chord += delta;
+            delta = chain.step.rotate(delta);
+        }
+        let mut lane = [first; LANES];
+        let mut single = chord;
+        for l in 1..lanes {
+            let prev = lane[l - 1];
+            lane[l] = Lane {
+                p: prev.p + single,
+                n: chain.step.rotate(prev.n),
+                chord: chain.step.rotate(prev.chord),
+            };
+            single = chain.step.rotate(single);
+        }
+        if lanes == LANES {
+            arc_lanes(lane, chain.lane_step, out);
+        } else {
+            for (slot, l) in out.iter_mut().zip(&lane) {
+                *slot = Pnp { p: l.p, n: l.n };
+            }
         }
         Some(())
+    }
+}
+
+/// One recurrence along an arc: a sample, its normal, and the chord to the
+/// next sample.
+#[derive(Clone, Copy)]
+struct Lane {
+    p: glam::DVec2,
+    n: glam::DVec2,
+    chord: glam::DVec2,
+}
+
+/// Fills `out` (of `L·k` samples) with `L` interleaved recurrences, lane
+/// `l` writing samples `l, l + L, l + 2L, …`: each move adds the lane's chord
+/// to its point and turns the chord and the normal by `lane_step`. The lanes
+/// are kept coordinates apart (struct of arrays) so that the compiler can
+/// hold one quantity of all lanes in vector registers, and each move writes
+/// `L` consecutive samples. The arithmetic is `lane_step.rotate(v)` term for
+/// term.
+#[inline]
+fn arc_lanes<const L: usize>(lanes: [Lane; L], lane_step: glam::DVec2, out: &mut [Pnp]) {
+    let (c, s) = (lane_step.x, lane_step.y);
+    let mut px = lanes.map(|l| l.p.x);
+    let mut py = lanes.map(|l| l.p.y);
+    let mut nx = lanes.map(|l| l.n.x);
+    let mut ny = lanes.map(|l| l.n.y);
+    let mut cx = lanes.map(|l| l.chord.x);
+    let mut cy = lanes.map(|l| l.chord.y);
+    for chunk in out.chunks_exact_mut(L) {
+        for l in 0..L {
+            chunk[l] = Pnp {
+                p: glam::DVec2::new(px[l], py[l]),
+                n: glam::DVec2::new(nx[l], ny[l]),
+            };
+        }
+        for l in 0..L {
+            px[l] += cx[l];
+            py[l] += cy[l];
+            (cx[l], cy[l]) = (c * cx[l] - s * cy[l], s * cx[l] + c * cy[l]);
+            (nx[l], ny[l]) = (c * nx[l] - s * ny[l], s * nx[l] + c * ny[l]);
+        }
+    }
+}
+
+/// [`arc_lanes`] for a straight edge: the chord stays, the normals turn.
+#[inline]
+fn line_lanes<const L: usize>(
+    lanes: [(glam::DVec2, glam::DVec2); L],
+    chord: glam::DVec2,
+    lane_step: glam::DVec2,
+    out: &mut [Pnp],
+) {
+    let (c, s) = (lane_step.x, lane_step.y);
+    let mut px = lanes.map(|l| l.0.x);
+    let mut py = lanes.map(|l| l.0.y);
+    let mut nx = lanes.map(|l| l.1.x);
+    let mut ny = lanes.map(|l| l.1.y);
+    for chunk in out.chunks_exact_mut(L) {
+        for l in 0..L {
+            chunk[l] = Pnp {
+                p: glam::DVec2::new(px[l], py[l]),
+                n: glam::DVec2::new(nx[l], ny[l]),
+            };
+        }
+        for l in 0..L {
+            px[l] += chord.x;
+            py[l] += chord.y;
+            (nx[l], ny[l]) = (c * nx[l] - s * ny[l], s * nx[l] + c * ny[l]);
+        }
     }
 }
 
@@ -455,23 +574,26 @@ impl Average for Linear {
     #[inline]
     fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut [Pnp]) -> Option<()> {
         let count = out.len();
+        let lanes = LANES.min(count);
         // Opposite normals: a's normal all along, as the recursion gives.
-        let (first, step) =
+        let (step, lane_step) =
             rotation_between(a.n, b.n).map_or((glam::DVec2::X, glam::DVec2::X), |e| {
-                let (first, step, _, _) = dyadic_chain(e, levels);
-                (first, step)
+                let chain = dyadic_chain(e, levels, lanes);
+                (chain.step, chain.lane_step)
             });
         let chord = (b.p - a.p) / count as f64;
-        let (mut p0, mut n0) = (a.p, a.n);
-        let (mut p1, mut n1) = ((a.p + b.p) * 0.5, first.rotate(a.n));
-        let (lower, upper) = out.split_at_mut(count / 2);
-        for (x, y) in lower.iter_mut().zip(upper) {
-            *x = Pnp { p: p0, n: n0 };
-            *y = Pnp { p: p1, n: n1 };
-            p0 += chord;
-            p1 += chord;
-            n0 = step.rotate(n0);
-            n1 = step.rotate(n1);
+        // As for the circle: lane l starts at sample l and moves by L chords.
+        let mut lane = [(a.p, a.n); LANES];
+        for l in 1..lanes {
+            let (p, n) = lane[l - 1];
+            lane[l] = (p + chord, step.rotate(n));
+        }
+        if lanes == LANES {
+            line_lanes(lane, chord * LANES as f64, lane_step, out);
+        } else {
+            for (slot, &(p, n)) in out.iter_mut().zip(&lane) {
+                *slot = Pnp { p, n };
+            }
         }
         Some(())
     }
