@@ -133,6 +133,9 @@ pub struct RenderArgs {
     /// Turn antialiasing off.
     #[arg(long)]
     pub no_antialias: bool,
+    /// Leave out the drawing's background image.
+    #[arg(long)]
+    pub no_background: bool,
 }
 
 impl RenderArgs {
@@ -152,6 +155,7 @@ impl RenderArgs {
                 control_polygon: !self.no_polygon,
                 control_normals: self.normals,
                 refined_normals: self.refined_normals,
+                background: !self.no_background,
             },
             ..RenderOptions::default()
         }
@@ -258,7 +262,22 @@ fn render_cmd(args: &RenderArgs) -> Result<(), String> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let scene = render::prepare(&drawing, &args.options()).map_err(|e| format!("{out}: {e}"))?;
+    let mut options = args.options();
+    if options.layers.background {
+        // Relative image paths are taken from the drawing's folder; an image
+        // that cannot be read is left out with a warning.
+        match render::BackgroundImage::load(&drawing, args.file.parent()) {
+            Ok(bg) => options.background = bg,
+            Err(e) => {
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "pnp-sketch: warning: {}: {e}; rendering without it",
+                    args.file.display()
+                );
+            }
+        }
+    }
+    let scene = render::prepare(&drawing, &options).map_err(|e| format!("{out}: {e}"))?;
     for s in &scene.skipped {
         let _ = writeln!(
             std::io::stderr(),

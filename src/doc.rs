@@ -5,9 +5,9 @@
 //! in the editor. Keys of a file that this crate does not know are kept in
 //! `extra` and written back.
 
-use serde_json::{Map, Value};
+use serde_json::{Map, Value, json};
 
-use crate::geom::{self, GeomError, Pnp, Scheme};
+use crate::geom::{self, DVec2, GeomError, Pnp, Scheme};
 
 /// How many levels a curve is refined by.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -185,6 +185,64 @@ impl Drawing {
     }
 }
 
+/// The key of [`Drawing::extra`] that holds the background image settings
+/// ([`Background`]).
+pub const BACKGROUND_KEY: &str = "background";
+
+/// The background image settings kept in the document under
+/// [`BACKGROUND_KEY`]: an image file placed on the canvas (the editor shows
+/// it behind the curves, and exports paint it).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Background {
+    /// The image file, relative to the document's folder when it has one.
+    pub path: String,
+    /// Canvas position of the image's top-left corner.
+    pub x: f64,
+    /// Canvas position of the image's top-left corner.
+    pub y: f64,
+    /// Canvas units per image pixel.
+    pub scale: f64,
+    /// Opacity, 0 to 1.
+    pub opacity: f64,
+}
+
+impl Background {
+    /// The background of `drawing`, if it has a valid one.
+    #[must_use]
+    pub fn of(drawing: &Drawing) -> Option<Self> {
+        let b: Self = serde_json::from_value(drawing.extra.get(BACKGROUND_KEY)?.clone()).ok()?;
+        (b.x.is_finite() && b.y.is_finite() && b.scale.is_finite() && b.scale > 0.0).then_some(
+            Self {
+                opacity: if b.opacity.is_finite() {
+                    b.opacity.clamp(0.0, 1.0)
+                } else {
+                    1.0
+                },
+                ..b
+            },
+        )
+    }
+
+    /// The value stored in the document.
+    #[must_use]
+    pub fn to_value(&self) -> Value {
+        json!({
+            "path": self.path,
+            "x": self.x,
+            "y": self.y,
+            "scale": self.scale,
+            "opacity": self.opacity,
+        })
+    }
+}
+
+/// The canvas rectangle of a background image of `size` pixels.
+#[must_use]
+pub fn background_rect_canvas(bg: &Background, size: [usize; 2]) -> (DVec2, DVec2) {
+    let w = size[0] as f64 * bg.scale;
+    let h = size[1] as f64 * bg.scale;
+    (DVec2::new(bg.x, bg.y - h), DVec2::new(bg.x + w, bg.y))
+}
 #[cfg(test)]
 mod tests {
     use super::*;

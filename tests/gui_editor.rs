@@ -658,8 +658,42 @@ fn a_background_image_is_kept_relative_to_the_document() {
         h.state().document().extra.get("background")
     );
     // Opening the saved file finds the image again.
-    let h = harness(EditorApp::new(saved, Some(file), AppOptions::default()));
+    let mut h = harness(EditorApp::new(saved, Some(file), AppOptions::default()));
     assert_eq!(h.state().background_size(), Some([40, 20]));
+    // The export paints it, blended with its opacity over the white page.
+    let opacity = pnp_sketch::app::files::Background::of(h.state().document())
+        .unwrap()
+        .opacity;
+    let blend = |c: u8| (f64::from(c) * opacity + 255.0 * (1.0 - opacity)).round();
+    let want = [blend(200), blend(100), blend(50)];
+    let shows = |png: &std::path::Path| {
+        image::open(png)
+            .unwrap()
+            .to_rgba8()
+            .pixels()
+            .any(|p| (0..3).all(|k| (f64::from(p[k]) - want[k]).abs() <= 2.0))
+    };
+    let png = dir.path().join("export.png");
+    h.state_mut().export_options_mut().format = pnp_sketch::app::files::ExportFormat::Png;
+    h.state_mut().export_to(&png);
+    assert!(h.state().error_message().is_none());
+    assert!(shows(&png), "the background is not in the export");
+    // Unticked, it is left out.
+    h.state_mut().export_options_mut().background = false;
+    h.state_mut().export_to(&png);
+    assert!(!shows(&png));
+    // An image gone from disk: the export is still written, without it, and
+    // the status bar names the image.
+    h.state_mut().export_options_mut().background = true;
+    std::fs::remove_file(&img_path).unwrap();
+    h.state_mut().export_to(&png);
+    assert!(h.state().error_message().is_none());
+    let status = h.state().status_message().unwrap_or_default().to_string();
+    assert!(
+        status.contains("without the background") && status.contains("trace.png"),
+        "{status}"
+    );
+    assert!(!shows(&png));
 }
 
 #[test]

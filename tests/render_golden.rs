@@ -88,6 +88,7 @@ fn square_with_every_layer() {
             control_polygon: true,
             control_normals: true,
             refined_normals: true,
+            background: false,
         },
         ..small(120, 100)
     };

@@ -16,8 +16,7 @@ use super::cache::Change;
 use crate::doc::{Curve, Drawing, Levels};
 use crate::geom::{self, DVec2, GeomError, Pnp, Scheme};
 
-/// The key of [`Drawing::extra`] that holds the background image settings.
-pub const BACKGROUND_KEY: &str = "background";
+pub use crate::doc::BACKGROUND_KEY;
 
 /// A line in canvas space, for reflections.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,13 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
-use serde_json::{Value, json};
-
-use super::edit::{BACKGROUND_KEY, Touched};
+use super::edit::Touched;
 use super::{AppOptions, Edit, EditorApp};
 use crate::doc::Drawing;
+pub use crate::doc::{BACKGROUND_KEY, Background, background_rect_canvas};
 use crate::format;
-use crate::geom::DVec2;
 
 /// How often a dirty drawing is copied to the recovery file, in seconds.
 pub const AUTOSAVE_SECONDS: f64 = 30.0;
@@ -137,6 +135,8 @@ pub struct ExportOptions {
     pub control_normals: bool,
     /// Include the refined normals.
     pub refined_normals: bool,
+    /// Include the background image (PNG and SVG).
+    pub background: bool,
 }
 
 impl Default for ExportOptions {
@@ -152,6 +152,7 @@ impl Default for ExportOptions {
             control_polygon: true,
             control_normals: true,
             refined_normals: false,
+            background: true,
         }
     }
 }
@@ -163,52 +164,6 @@ pub struct PathDialog {
     pub kind: DialogKind,
     /// The path typed so far.
     pub text: String,
-}
-
-/// The background image settings kept in the document under
-/// [`BACKGROUND_KEY`].
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Background {
-    /// The image file, relative to the document's folder when it has one.
-    pub path: String,
-    /// Canvas position of the image's top-left corner.
-    pub x: f64,
-    /// Canvas position of the image's top-left corner.
-    pub y: f64,
-    /// Canvas units per image pixel.
-    pub scale: f64,
-    /// Opacity, 0 to 1.
-    pub opacity: f64,
-}
-
-impl Background {
-    /// The background of `drawing`, if it has a valid one.
-    #[must_use]
-    pub fn of(drawing: &Drawing) -> Option<Self> {
-        let b: Self = serde_json::from_value(drawing.extra.get(BACKGROUND_KEY)?.clone()).ok()?;
-        (b.x.is_finite() && b.y.is_finite() && b.scale.is_finite() && b.scale > 0.0).then_some(
-            Self {
-                opacity: if b.opacity.is_finite() {
-                    b.opacity.clamp(0.0, 1.0)
-                } else {
-                    1.0
-                },
-                ..b
-            },
-        )
-    }
-
-    /// The value stored in the document.
-    #[must_use]
-    pub fn to_value(&self) -> Value {
-        json!({
-            "path": self.path,
-            "x": self.x,
-            "y": self.y,
-            "scale": self.scale,
-            "opacity": self.opacity,
-        })
-    }
 }
 
 /// A loaded background texture.
@@ -666,7 +621,13 @@ impl EditorApp {
     pub fn export_to(&mut self, path: &Path) {
         let result = super::panels::export(self, path);
         match result {
-            Ok(()) => self.ui.status = Some(format!("Exported {}", path.display())),
+            Ok(None) => self.ui.status = Some(format!("Exported {}", path.display())),
+            Ok(Some(left_out)) => {
+                self.ui.status = Some(format!(
+                    "Exported {} without the background: {left_out}",
+                    path.display()
+                ));
+            }
             Err(e) => self.ui.error = Some(e),
         }
     }
@@ -691,12 +652,4 @@ pub fn relative_to(file: &Path, dir: &Path) -> String {
         Ok(rel) => rel.display().to_string(),
         Err(_) => file_abs.display().to_string(),
     }
-}
-
-/// The canvas rectangle of a background image of `size` pixels.
-#[must_use]
-pub fn background_rect_canvas(bg: &Background, size: [usize; 2]) -> (DVec2, DVec2) {
-    let w = size[0] as f64 * bg.scale;
-    let h = size[1] as f64 * bg.scale;
-    (DVec2::new(bg.x, bg.y - h), DVec2::new(bg.x + w, bg.y))
 }

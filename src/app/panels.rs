@@ -799,6 +799,7 @@ fn export_options(app: &mut EditorApp, ui: &mut egui::Ui, path: &mut String) {
             ui.checkbox(&mut o.control_polygon, "control polygons");
             ui.checkbox(&mut o.control_normals, "control normals");
             ui.checkbox(&mut o.refined_normals, "refined normals");
+            ui.checkbox(&mut o.background, "background image");
         });
     } else {
         ui.label("The refined pairs of every curve, as shown now.");
@@ -811,10 +812,23 @@ fn export_options(app: &mut EditorApp, ui: &mut egui::Ui, path: &mut String) {
 ///
 /// # Errors
 /// A one-line message naming the file.
-pub fn export(app: &EditorApp, path: &Path) -> Result<(), String> {
-    use crate::render::{Layers, RenderOptions, Size, render_png, render_svg};
+///
+/// Returns what was left out of the picture, if anything (a background image
+/// that cannot be read: the rest is exported without it).
+pub fn export(app: &EditorApp, path: &Path) -> Result<Option<String>, String> {
+    use crate::render::{BackgroundImage, Layers, RenderOptions, Size, render_png, render_svg};
     let o = &app.files.export;
     let drawing = app.doc.drawing();
+    let wants_background = o.background && o.format != ExportFormat::Csv;
+    let (background, left_out) = if wants_background {
+        let dir = app.doc.path.as_deref().and_then(Path::parent);
+        match BackgroundImage::load(drawing, dir) {
+            Ok(bg) => (bg, None),
+            Err(e) => (None, Some(e)),
+        }
+    } else {
+        (None, None)
+    };
     let options = RenderOptions {
         size: Size::Pixels {
             width: o.width,
@@ -828,7 +842,9 @@ pub fn export(app: &EditorApp, path: &Path) -> Result<(), String> {
             control_polygon: o.control_polygon,
             control_normals: o.control_normals,
             refined_normals: o.refined_normals,
+            background: o.background,
         },
+        background,
         ..RenderOptions::default()
     };
     let named = |e: &dyn std::fmt::Display| format!("{}: cannot export: {e}", path.display());
@@ -845,7 +861,8 @@ pub fn export(app: &EditorApp, path: &Path) -> Result<(), String> {
             .map_err(|e| named(&e))?
             .into_bytes(),
     };
-    crate::format::write_atomic(path, &bytes).map_err(|e| e.to_string())
+    crate::format::write_atomic(path, &bytes).map_err(|e| e.to_string())?;
+    Ok(left_out)
 }
 
 /// Whether `hit` lies on an edge or curve (insertable).

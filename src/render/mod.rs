@@ -29,11 +29,13 @@ mod raster;
 mod svg;
 
 use std::fmt;
+use std::path::Path;
+use std::sync::Arc;
 
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::doc::Drawing;
+use crate::doc::{Background, Drawing, background_rect_canvas};
 use crate::geom::{DVec2, GeomError, Pnp, Scheme};
 
 /// Which parts of the drawing are painted.
@@ -49,6 +51,8 @@ pub struct Layers {
     pub control_normals: bool,
     /// The normals of the refined modified curve (thinned out to stay readable).
     pub refined_normals: bool,
+    /// The background image, when [`RenderOptions::background`] has one.
+    pub background: bool,
 }
 
 impl Default for Layers {
@@ -60,6 +64,7 @@ impl Default for Layers {
             control_polygon: true,
             control_normals: false,
             refined_normals: false,
+            background: true,
         }
     }
 }
@@ -122,6 +127,63 @@ pub struct RenderOptions {
     /// would exceed it is skipped (reported as too many pairs) rather than
     /// stalling the export.
     pub max_pairs: usize,
+    /// The background image painted behind everything (when
+    /// [`Layers::background`] is on); see [`BackgroundImage::load`].
+    pub background: Option<BackgroundImage>,
+}
+
+/// A background image with its place on the canvas, ready to paint.
+#[derive(Clone, PartialEq)]
+pub struct BackgroundImage {
+    /// The pixels, RGBA, not premultiplied; shared between clones.
+    pub image: Arc<image::RgbaImage>,
+    /// Where it lies (the document's settings).
+    pub placement: Background,
+}
+
+impl fmt::Debug for BackgroundImage {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("BackgroundImage")
+            .field("width", &self.image.width())
+            .field("height", &self.image.height())
+            .field("placement", &self.placement)
+            .finish()
+    }
+}
+
+impl BackgroundImage {
+    /// The background image `drawing` names ([`Background::of`]), read from
+    /// disk; a relative path is taken from `base_dir` (the document's folder).
+    /// `Ok(None)` when the drawing has no background.
+    ///
+    /// # Errors
+    /// A one-line message naming the image file, when it cannot be read.
+    pub fn load(drawing: &Drawing, base_dir: Option<&Path>) -> Result<Option<Self>, String> {
+        let Some(placement) = Background::of(drawing) else {
+            return Ok(None);
+        };
+        let path = Path::new(&placement.path);
+        let path = match base_dir {
+            Some(dir) if path.is_relative() => dir.join(path),
+            _ => path.to_path_buf(),
+        };
+        let image = image::open(&path)
+            .map_err(|e| format!("background image {}: {e}", path.display()))?
+            .to_rgba8();
+        Ok(Some(Self {
+            image: Arc::new(image),
+            placement,
+        }))
+    }
+
+    /// The image's canvas rectangle (lower-left, upper-right).
+    #[must_use]
+    pub fn rect_canvas(&self) -> (DVec2, DVec2) {
+        background_rect_canvas(
+            &self.placement,
+            [self.image.width() as usize, self.image.height() as usize],
+        )
+    }
 }
 
 impl Default for RenderOptions {
@@ -135,6 +197,7 @@ impl Default for RenderOptions {
             stroke_scale: 1.0,
             auto_budget: 1 << 17,
             max_pairs: 1 << 22,
+            background: None,
         }
     }
 }

@@ -28,7 +28,51 @@ fn stroke(width: f64) -> Stroke {
     }
 }
 
+/// The pixels of `image` premultiplied by their alpha (tiny-skia's layout);
+/// `None` for an empty image.
+fn premultiplied(image: &image::RgbaImage) -> Option<Pixmap> {
+    let mut data = Vec::with_capacity(image.as_raw().len());
+    for px in image.pixels() {
+        let [r, g, b, a] = px.0;
+        let mul = |c: u8| ((u16::from(c) * u16::from(a) + 127) / 255) as u8;
+        data.extend_from_slice(&[mul(r), mul(g), mul(b), a]);
+    }
+    Pixmap::from_vec(
+        data,
+        tiny_skia::IntSize::from_wh(image.width(), image.height())?,
+    )
+}
+
 impl Scene {
+    /// Paints the background image at its canvas place, with its opacity
+    /// (bilinear filtering; an image that cannot be placed is left out).
+    fn paint_background(&self, pixmap: &mut Pixmap, bg: &super::BackgroundImage) {
+        let Some(source) = premultiplied(&bg.image) else {
+            return;
+        };
+        let k = bg.placement.scale * self.frame.pixels_per_unit;
+        let top_left = self
+            .frame
+            .pixel_from_canvas(DVec2::new(bg.placement.x, bg.placement.y));
+        let (k, tx, ty) = (k as f32, top_left.x as f32, top_left.y as f32);
+        if !(k.is_finite() && k > 0.0 && tx.is_finite() && ty.is_finite()) {
+            return;
+        }
+        let paint = tiny_skia::PixmapPaint {
+            opacity: bg.placement.opacity.clamp(0.0, 1.0) as f32,
+            blend_mode: tiny_skia::BlendMode::SourceOver,
+            quality: tiny_skia::FilterQuality::Bilinear,
+        };
+        pixmap.draw_pixmap(
+            0,
+            0,
+            source.as_ref(),
+            &paint,
+            Transform::from_row(k, 0.0, 0.0, k, tx, ty),
+            None,
+        );
+    }
+
     /// A pixel position as an `f32` pair, `None` if it is not finite in `f32`.
     fn px(&self, pos_canvas: DVec2) -> Option<(f32, f32)> {
         let p = self.frame.pixel_from_canvas(pos_canvas);
@@ -86,6 +130,11 @@ impl Scene {
         let s = self.scale();
         let layers = self.options.layers;
         let id = Transform::identity();
+        if layers.background
+            && let Some(bg) = &self.options.background
+        {
+            self.paint_background(&mut pixmap, bg);
+        }
 
         if layers.control_polygon {
             let p = paint(style::CONTROL, 1.0, aa);

@@ -15,6 +15,38 @@ fn num(x: f64) -> String {
 }
 
 impl Scene {
+    /// The background image as an `<image id="background-image">` with the
+    /// picture embedded as a PNG data URL (so the SVG stands alone); `None`
+    /// when it cannot be placed or encoded.
+    fn background_element(&self, bg: &super::BackgroundImage) -> Option<String> {
+        use base64::Engine as _;
+        let k = bg.placement.scale * self.frame.pixels_per_unit;
+        let top_left = self
+            .frame
+            .pixel_from_canvas(glam::DVec2::new(bg.placement.x, bg.placement.y));
+        let (w, h) = (
+            f64::from(bg.image.width()) * k,
+            f64::from(bg.image.height()) * k,
+        );
+        if !(top_left.is_finite() && w.is_finite() && h.is_finite() && k > 0.0) {
+            return None;
+        }
+        let mut png = Vec::new();
+        bg.image
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .ok()?;
+        let data = base64::engine::general_purpose::STANDARD.encode(png);
+        Some(format!(
+            "<image id=\"background-image\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" \
+             preserveAspectRatio=\"none\" opacity=\"{}\" href=\"data:image/png;base64,{data}\"/>\n",
+            num(top_left.x),
+            num(top_left.y),
+            num(w),
+            num(h),
+            num(bg.placement.opacity.clamp(0.0, 1.0)),
+        ))
+    }
+
     fn path_data(&self, pnps: &[Pnp], closed: bool) -> Option<String> {
         if pnps.len() < 2 {
             return None;
@@ -88,6 +120,12 @@ impl Scene {
                 out,
                 r##"<rect id="background" width="{w}" height="{h}" fill="#ffffff"/>"##
             );
+        }
+        if layers.background
+            && let Some(bg) = &self.options.background
+            && let Some(element) = self.background_element(bg)
+        {
+            out.push_str(&element);
         }
         let group = |out: &mut String, id: &str, attrs: String, body: String| {
             if !body.is_empty() {
