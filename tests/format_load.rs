@@ -288,6 +288,63 @@ fn obj_curves_closing_and_names() {
 }
 
 #[test]
+fn obj_settings_lines_carry_scheme_levels_and_closedness() {
+    let text = "o a\n# pnp-sketch: scheme=m4pt levels=5\nv 0 0\nv 1 0\nv 1 1\n\
+                o b\n#pnp-sketch: closed=false m=1\nv 0 0\nv 1 0\nv 1 1\nv 0 0\n\
+                o c\n# pnp-sketch made this, an ordinary comment\nv 0 0\nv 1 0\nv 1 1\nv 0 0\n";
+    let d = from_obj_str(text, "s.obj").unwrap();
+    assert_eq!(d.curves[0].scheme, Scheme::M4pt);
+    assert_eq!(d.curves[0].levels, Levels::Fixed(5));
+    assert!(!d.curves[0].closed);
+    // An open curve whose ends coincide stays open, with all its points.
+    assert_eq!(d.curves[1].scheme, Scheme::Mlr { m: 1 });
+    assert_eq!(d.curves[1].levels, Levels::Auto);
+    assert!(!d.curves[1].closed);
+    assert_eq!(d.curves[1].pnps.len(), 4);
+    // Without settings: the defaults, closed by the repeated point.
+    assert_eq!(d.curves[2].scheme, Scheme::Mlr { m: 3 });
+    assert!(d.curves[2].closed);
+    assert_eq!(d.curves[2].pnps.len(), 3);
+    // The writer puts the settings line out, and it reads back.
+    let written = to_obj_string(&d);
+    assert!(
+        written.contains("# pnp-sketch: scheme=m4pt levels=5 closed=false"),
+        "{written}"
+    );
+    assert_eq!(from_obj_str(&written, "t.obj").unwrap(), d);
+    // Bad settings name the line and say what is wrong.
+    for (text, message) in [
+        (
+            "v 0 0\n# pnp-sketch: scheme=l4pt\nv 1 0\n",
+            "s.obj: line 2: pnp-sketch settings: scheme must be mlr or m4pt, not \"l4pt\"",
+        ),
+        (
+            "# pnp-sketch: m=9\nv 0 0\nv 1 0\n",
+            "s.obj: line 1: pnp-sketch settings: m must be an integer from 1 to 8",
+        ),
+        (
+            "# pnp-sketch: scheme=m4pt m=2\nv 0 0\nv 1 0\n",
+            "s.obj: line 1: pnp-sketch settings: m applies only to mlr",
+        ),
+        (
+            "# pnp-sketch: levels=-1\nv 0 0\nv 1 0\n",
+            "s.obj: line 1: pnp-sketch settings: levels must be auto or a non-negative integer",
+        ),
+        (
+            "# pnp-sketch: colour=red\nv 0 0\nv 1 0\n",
+            "s.obj: line 1: pnp-sketch settings: unknown key \"colour\"",
+        ),
+        (
+            "# pnp-sketch: closed\nv 0 0\nv 1 0\n",
+            "s.obj: line 1: pnp-sketch settings: expected key=value, found \"closed\"",
+        ),
+    ] {
+        let e = from_obj_str(text, "s.obj").unwrap_err();
+        assert_eq!(e.to_string(), message);
+    }
+}
+
+#[test]
 fn load_path_picks_the_reader_by_extension() {
     let dir = tempfile::tempdir().unwrap();
     let obj = dir.path().join("a.OBJ");

@@ -147,6 +147,7 @@ proptest! {
                 "[a-zA-Z0-9_]{0,8}",
                 any::<bool>(),
                 prop::collection::vec(((coord(), coord()), normal()), 1..12),
+                (0u32..=8, prop::option::of(0u32..12), any::<bool>()),
             ),
             0..4,
         )
@@ -154,20 +155,23 @@ proptest! {
         let d = Drawing {
             curves: curves
                 .into_iter()
-                .map(|(name, closed, pairs)| {
-                    let mut c = Curve::new(
-                        closed,
-                        pairs
-                            .into_iter()
-                            .map(|((x, y), n)| Pnp { p: DVec2::new(x, y), n })
-                            .collect(),
-                    );
+                .map(|(name, closed, pairs, (m, levels, repeat_first))| {
+                    let mut pnps: Vec<Pnp> = pairs
+                        .into_iter()
+                        .map(|((x, y), n)| Pnp { p: DVec2::new(x, y), n })
+                        .collect();
+                    // Ends that coincide (the settings line keeps such an
+                    // open curve open).
+                    if repeat_first && pnps.len() >= 2 {
+                        let last = pnps.len() - 1;
+                        pnps[last].p = pnps[0].p;
+                    }
+                    let mut c = Curve::new(closed, pnps);
                     c.name = name;
+                    c.scheme = if m == 0 { Scheme::M4pt } else { Scheme::Mlr { m } };
+                    c.levels = levels.map_or(Levels::Auto, Levels::Fixed);
                     c
                 })
-                // The OBJ text cannot tell an open curve whose last point
-                // equals its first from a closed one (documented).
-                .filter(|c| c.closed || c.pnps.len() < 2 || c.pnps.first().map(|q| q.p) != c.pnps.last().map(|q| q.p))
                 .collect(),
             ..Drawing::default()
         };

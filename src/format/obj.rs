@@ -22,16 +22,19 @@
 //! * No `vn` lines: the naive normals. Normals need not be unit length.
 //! * A curve whose last point repeats its first exactly is closed (the repeat
 //!   is dropped, and so is the repeated normal).
-//! * Blank lines, `#` comments and every other keyword (`l`, `f`, `s`, …) are
-//!   ignored.
-//!
-//! The scheme and levels are not stored; imported curves get the defaults of
-//! [`Curve::new`].
+//! * A comment `# pnp-sketch: scheme=mlr m=3 levels=auto closed=false`
+//!   gives the curve's settings (any of the keys, in any order; the writer
+//!   puts one after each `o` line). Other tools skip it as a comment. Without
+//!   it, a curve gets the defaults of [`Curve::new`] and is closed when its
+//!   last point repeats its first; with `closed=false` a repeated point stays.
+//! * Blank lines, other `#` comments and every other keyword (`l`, `f`, `s`,
+//!   …) are ignored.
 
 use super::error::{LoadError, LoadProblem, Location};
+use super::json::MAX_M;
 use super::json::{pairs, write_f64};
-use crate::doc::{Curve, Drawing};
-use crate::geom::DVec2;
+use crate::doc::{Curve, Drawing, Levels};
+use crate::geom::{DVec2, Scheme};
 
 #[derive(Default)]
 struct Group {
@@ -40,6 +43,75 @@ struct Group {
     points: Vec<(DVec2, usize)>,
     normals: Vec<(DVec2, usize)>,
     line: usize,
+    /// The curve's settings from a `# pnp-sketch:` line.
+    settings: Settings,
+}
+
+/// What a `# pnp-sketch: scheme=mlr m=3 levels=auto closed=true` comment
+/// says about its curve; `None` where it says nothing.
+#[derive(Default, Clone, Copy)]
+struct Settings {
+    scheme: Option<Scheme>,
+    levels: Option<Levels>,
+    closed: Option<bool>,
+}
+
+/// The comment prefix of the settings line.
+const SETTINGS_PREFIX: &str = "pnp-sketch:";
+
+/// Parses the words after [`SETTINGS_PREFIX`]: `key=value` pairs, in any
+/// order (unknown keys are errors, so that a typo does not pass silently).
+fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
+    let bad = |what: &str| LoadProblem::Invalid(format!("pnp-sketch settings: {what}"));
+    let mut out = Settings::default();
+    let mut scheme: Option<&str> = None;
+    let mut m: Option<u32> = None;
+    for word in words.split_whitespace() {
+        let (key, value) = word
+            .split_once('=')
+            .ok_or_else(|| bad(&format!("expected key=value, found {word:?}")))?;
+        match key {
+            "scheme" => scheme = Some(value),
+            "m" => {
+                m = Some(
+                    value
+                        .parse()
+                        .ok()
+                        .filter(|m| (1..=MAX_M).contains(m))
+                        .ok_or_else(|| bad(&format!("m must be an integer from 1 to {MAX_M}")))?,
+                );
+            }
+            "levels" => {
+                out.levels = Some(if value == "auto" {
+                    Levels::Auto
+                } else {
+                    Levels::Fixed(
+                        value
+                            .parse()
+                            .map_err(|_| bad("levels must be auto or a non-negative integer"))?,
+                    )
+                });
+            }
+            "closed" => {
+                out.closed = Some(match value {
+                    "true" => true,
+                    "false" => false,
+                    _ => return Err(bad("closed must be true or false")),
+                });
+            }
+            _ => return Err(bad(&format!("unknown key {key:?}"))),
+        }
+    }
+    out.scheme = match (scheme, m) {
+        (None, None) => None,
+        (None | Some("mlr"), m) => Some(Scheme::Mlr { m: m.unwrap_or(3) }),
+        (Some("m4pt"), None) => Some(Scheme::M4pt),
+        (Some("m4pt"), Some(_)) => return Err(bad("m applies only to mlr")),
+        (Some(other), _) => {
+            return Err(bad(&format!("scheme must be mlr or m4pt, not {other:?}")));
+        }
+    };
+    Ok(out)
 }
 
 /// Parses OBJ-style point-normal text (see the [module docs](self)).
@@ -65,7 +137,17 @@ pub fn from_obj_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
     for (i, raw) in text.lines().enumerate() {
         let line = i + 1;
         let content = raw.trim();
-        if content.is_empty() || content.starts_with('#') {
+        if let Some(comment) = content.strip_prefix('#') {
+            if let Some(words) = comment.trim_start().strip_prefix(SETTINGS_PREFIX) {
+                let settings =
+                    parse_settings(words).map_err(|problem| err(Location::line(line), problem))?;
+                if let Some(g) = groups.last_mut() {
+                    g.settings = settings;
+                }
+            }
+            continue;
+        }
+        if content.is_empty() {
             continue;
         }
         let (keyword, rest) = content
@@ -124,8 +206,11 @@ pub fn from_obj_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
                 },
             ));
         }
-        let closed = points.len() >= 2 && points.first() == points.last();
-        if closed {
+        // Closed: as the settings say, else when the last point repeats the
+        // first. A repeat that closes the curve is dropped.
+        let repeats = points.len() >= 2 && points.first() == points.last();
+        let closed = group.settings.closed.unwrap_or(repeats);
+        if closed && repeats {
             points.pop();
             normals.pop();
         }
@@ -145,6 +230,12 @@ pub fn from_obj_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
         })?;
         let mut curve = Curve::new(closed, pnps);
         curve.name = group.name;
+        if let Some(scheme) = group.settings.scheme {
+            curve.scheme = scheme;
+        }
+        if let Some(levels) = group.settings.levels {
+            curve.levels = levels;
+        }
         curves.push(curve);
     }
     Ok(Drawing {
@@ -198,6 +289,23 @@ pub fn to_obj_string(drawing: &Drawing) -> String {
             out.push_str(name);
         }
         out.push('\n');
+        // The settings, as a comment other readers skip.
+        out.push_str("# ");
+        out.push_str(SETTINGS_PREFIX);
+        out.push_str(" scheme=");
+        out.push_str(curve.scheme.name());
+        if let Some(m) = curve.scheme.degree() {
+            out.push_str(&format!(" m={m}"));
+        }
+        match curve.levels {
+            Levels::Auto => out.push_str(" levels=auto"),
+            Levels::Fixed(l) => out.push_str(&format!(" levels={l}")),
+        }
+        out.push_str(if curve.closed {
+            " closed=true\n"
+        } else {
+            " closed=false\n"
+        });
         let repeat = curve.pnps.first().copied().filter(|_| curve.closed);
         for q in curve.pnps.iter().chain(repeat.iter()) {
             out.push_str("v ");
