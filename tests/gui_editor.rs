@@ -442,7 +442,7 @@ fn a_failed_load_keeps_the_document_and_names_the_problem() {
     let before = h.state().document().clone();
     // Open through the in-app path entry (Ctrl+O), as on a bare X session.
     press_cmd(&mut h, Modifiers::COMMAND, Key::O);
-    h.get_by_role(egui::accesskit::Role::TextInput).click();
+    h.get_by_label("Path").click();
     h.run();
     h.event(egui::Event::Text(bad.display().to_string()));
     h.run();
@@ -553,7 +553,7 @@ fn export_writes_csv_of_the_shown_curve_and_a_png_of_the_asked_size() {
     h.get_by_label("CSV").click();
     h.run();
     let csv = dir.path().join("curve.csv");
-    h.get_by_role(egui::accesskit::Role::TextInput).click();
+    h.get_by_label("Path").click();
     h.run();
     h.event(egui::Event::Text(csv.display().to_string()));
     h.get_by_label("Export").click();
@@ -783,7 +783,7 @@ fn save_as_follows_the_extension_and_quit_asks_first() {
     // Ctrl+S without a file opens Save As; an .obj path writes OBJ-style text.
     press_cmd(&mut h, Modifiers::COMMAND, Key::S);
     let obj = dir.path().join("pairs.obj");
-    h.get_by_role(egui::accesskit::Role::TextInput).click();
+    h.get_by_label("Path").click();
     h.run();
     h.event(egui::Event::Text(obj.display().to_string()));
     h.get_by_label("Save").click();
@@ -794,4 +794,87 @@ fn save_as_follows_the_extension_and_quit_asks_first() {
     let back = pnp_sketch::format::load_path(&obj).unwrap();
     assert_eq!(back.curves[0].pnps, h.state().document().curves[0].pnps);
     assert_eq!(h.state().window_title(), "pnp-sketch — pairs.obj");
+}
+
+#[test]
+fn dragging_one_of_several_selected_points_moves_them_together() {
+    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    let before = h.state().document().clone();
+    let at = |h: &Harness<'_, EditorApp>, i: usize| h.state().screen_from_canvas(point(h, 0, i).p);
+    // Select points 1 and 2 (click, Shift+click).
+    let (p1, p2) = (at(&h, 1), at(&h, 2));
+    click(&mut h, p1);
+    h.event(egui::Event::ModifiersChanged(Modifiers::SHIFT));
+    click(&mut h, p2);
+    h.event(egui::Event::ModifiersChanged(Modifiers::NONE));
+    h.run();
+    let from = at(&h, 2);
+    let delta = Vec2::new(30.0, -20.0);
+    drag(&mut h, from, from + delta);
+    let ppu = h.state().camera().points_per_unit;
+    let moved = DVec2::new(f64::from(delta.x), -f64::from(delta.y)) / ppu;
+    let after = h.state().document().curves[0].pnps.clone();
+    for (i, (a, b)) in before.curves[0].pnps.iter().zip(&after).enumerate() {
+        if i == 1 || i == 2 {
+            assert!(((b.p - a.p) - moved).length() * ppu < 0.01, "point {i}");
+            assert_eq!(b.n, a.n);
+        } else {
+            assert_eq!(a, b, "point {i} moved");
+        }
+    }
+    // The curve follows, and the whole drag is one undo step.
+    let c = &h.state().document().curves[0];
+    let levels = h.state().cache(0).unwrap().modified.levels;
+    assert_eq!(
+        h.state().refined(0).unwrap(),
+        geom::refine(&c.pnps, c.closed, c.scheme, levels)
+            .unwrap()
+            .as_slice()
+    );
+    press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().document(), &before);
+}
+
+#[test]
+fn shift_dragging_on_empty_canvas_selects_the_points_in_the_rectangle() {
+    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    let before = h.state().document().clone();
+    let camera_before = *h.state().camera();
+    let at = |h: &Harness<'_, EditorApp>, i: usize| h.state().screen_from_canvas(point(h, 0, i).p);
+    // A rectangle around points 1 and 2 only, starting on empty canvas.
+    let (p1, p2) = (at(&h, 1), at(&h, 2));
+    let from = Pos2::new(p1.x - 15.0, p1.y.min(p2.y) - 60.0);
+    let to = Pos2::new(p2.x + 15.0, p1.y.max(p2.y) + 60.0);
+    h.event(egui::Event::ModifiersChanged(Modifiers::SHIFT));
+    drag(&mut h, from, to);
+    h.event(egui::Event::ModifiersChanged(Modifiers::NONE));
+    h.run();
+    let selected: Vec<usize> = h.state().view().selected.iter().copied().collect();
+    assert_eq!(selected, vec![1, 2]);
+    // Nothing moved, and the view did not pan.
+    assert_eq!(h.state().document(), &before);
+    assert_eq!(h.state().camera(), &camera_before);
+    // Ctrl+A selects every point; Escape clears.
+    press_cmd(&mut h, Modifiers::COMMAND, Key::A);
+    let all: Vec<usize> = h.state().view().selected.iter().copied().collect();
+    assert_eq!(all, vec![0, 1, 2, 3]);
+    press(&mut h, Key::Escape);
+    assert!(h.state().view().selected.is_empty());
+}
+
+#[test]
+fn the_name_field_renames_the_active_polygon_in_one_undo_step() {
+    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    h.get_by_label("Name").click();
+    h.run();
+    h.event(egui::Event::Text("Left wing".into()));
+    h.run();
+    // Nothing is written while typing.
+    assert_eq!(h.state().document().curves[0].name, "");
+    press(&mut h, Key::Enter);
+    assert_eq!(h.state().document().curves[0].name, "Left wing");
+    assert!(h.state().is_dirty());
+    press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().document().curves[0].name, "");
+    assert_eq!(h.state().document(), &line_drawing());
 }

@@ -178,6 +178,21 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
         let linear_view = k == 1;
         paint_view(app, &painter, *vp, linear_view, palette, &mut stats);
     }
+    if let Drag::Select {
+        from_screen,
+        to_screen,
+    } = app.view.drag
+    {
+        let r = Rect::from_two_pos(from_screen, to_screen);
+        let painter = ui.painter_at(rect);
+        painter.rect_filled(r, 0.0, palette.selected.gamma_multiply(0.08));
+        painter.rect_stroke(
+            r,
+            0.0,
+            Stroke::new(1.0, palette.selected),
+            egui::StrokeKind::Inside,
+        );
+    }
     if viewports.len() == 2 {
         ui.painter().vline(
             rect.center().x,
@@ -529,7 +544,7 @@ fn interact(app: &mut EditorApp, ui: &egui::Ui, response: &egui::Response) {
 
     if response.drag_started_by(PointerButton::Primary) {
         let origin = press_origin.or(pointer).unwrap_or(response.rect.center());
-        start_drag(app, origin, space);
+        start_drag(app, origin, space, shift);
     } else if response.dragged_by(PointerButton::Primary)
         && let Some(p) = response.interact_pointer_pos()
     {
@@ -537,6 +552,13 @@ fn interact(app: &mut EditorApp, ui: &egui::Ui, response: &egui::Response) {
     }
     if response.drag_stopped() {
         app.history.end_gesture(app.doc.drawing());
+        if let Drag::Select {
+            from_screen,
+            to_screen,
+        } = app.view.drag
+        {
+            select_in(app, Rect::from_two_pos(from_screen, to_screen));
+        }
         app.view.drag = Drag::None;
     }
 
@@ -560,7 +582,10 @@ fn interact(app: &mut EditorApp, ui: &egui::Ui, response: &egui::Response) {
         app.ui.hover = hit;
         let icon = match (&app.view.drag, hit, app.view.tool) {
             (Drag::Pan, _, _) => CursorIcon::Grabbing,
-            (Drag::Point { .. } | Drag::Curve { .. }, _, _) => CursorIcon::Grabbing,
+            (Drag::Point { .. } | Drag::Points { .. } | Drag::Curve { .. }, _, _) => {
+                CursorIcon::Grabbing
+            }
+            (Drag::Select { .. }, _, _) => CursorIcon::Crosshair,
             (Drag::Normal { .. }, _, _) => CursorIcon::Crosshair,
             _ if space => CursorIcon::Grab,
             (_, Some(Hit::Point { .. }), Tool::Edit) => CursorIcon::Grab,
@@ -576,7 +601,35 @@ fn interact(app: &mut EditorApp, ui: &egui::Ui, response: &egui::Response) {
     }
 }
 
-fn start_drag(app: &mut EditorApp, origin: Pos2, space: bool) {
+/// Adds the active polygon's points inside `rect_screen` (in the viewport
+/// where the selection was drawn) to the selection.
+fn select_in(app: &mut EditorApp, rect_screen: Rect) {
+    let Some(c) = app.view.active else {
+        return;
+    };
+    let vp = viewport_at(app, rect_screen.center());
+    let Some(curve) = app.doc.drawing().curves.get(c) else {
+        return;
+    };
+    let inside: Vec<usize> = curve
+        .pnps
+        .iter()
+        .enumerate()
+        .filter(|(_, q)| {
+            finite_screen(&app.view.camera, vp, q.p).is_some_and(|p| rect_screen.contains(p))
+        })
+        .map(|(i, _)| i)
+        .collect();
+    let count = inside.len();
+    app.view.selected.extend(inside);
+    app.ui.status = Some(format!(
+        "{count} point{} added to the selection ({} selected)",
+        if count == 1 { "" } else { "s" },
+        app.view.selected.len()
+    ));
+}
+
+fn start_drag(app: &mut EditorApp, origin: Pos2, space: bool, shift: bool) {
     app.history.end_gesture(app.doc.drawing());
     if space {
         app.view.drag = Drag::Pan;
@@ -603,10 +656,19 @@ fn start_drag(app: &mut EditorApp, origin: Pos2, space: bool) {
                 app.view.selected = [index].into();
             }
             app.history.begin_gesture(app.doc.drawing());
-            Drag::Point {
-                curve,
-                index,
-                grab_canvas: app.doc.drawing().curves[curve].pnps[index].p - press_canvas,
+            if app.view.selected.len() > 1 {
+                Drag::Points {
+                    curve,
+                    start: app.doc.drawing().curves[curve].pnps.clone(),
+                    indices: app.view.selected.iter().copied().collect(),
+                    press_canvas,
+                }
+            } else {
+                Drag::Point {
+                    curve,
+                    index,
+                    grab_canvas: app.doc.drawing().curves[curve].pnps[index].p - press_canvas,
+                }
             }
         }
         (_, Some(Hit::Handle { curve, index })) => {
@@ -615,6 +677,10 @@ fn start_drag(app: &mut EditorApp, origin: Pos2, space: bool) {
             app.history.begin_gesture(app.doc.drawing());
             Drag::Normal { curve, index }
         }
+        (Tool::Edit, None) if shift => Drag::Select {
+            from_screen: origin,
+            to_screen: origin,
+        },
         _ => Drag::Pan,
     };
 }
@@ -622,7 +688,7 @@ fn start_drag(app: &mut EditorApp, origin: Pos2, space: bool) {
 fn continue_drag(app: &mut EditorApp, pos_screen: Pos2, shift: bool) {
     let vp = app.ui.drag_viewport.unwrap_or_else(|| app.viewport());
     let pos_canvas = app.view.camera.canvas_from_screen(vp, pos_screen);
-    let edit = match &app.view.drag {
+    let edit = match &mut app.view.drag {
         Drag::Point {
             curve,
             index,
@@ -690,6 +756,28 @@ fn continue_drag(app: &mut EditorApp, pos_screen: Pos2, shift: bool) {
                     })
                     .collect(),
             }
+        }
+        Drag::Points {
+            curve,
+            start,
+            indices,
+            press_canvas,
+        } => {
+            let delta = pos_canvas - *press_canvas;
+            let mut pnps = start.clone();
+            for &i in indices.iter() {
+                if let Some(q) = pnps.get_mut(i) {
+                    q.p += delta;
+                }
+            }
+            Edit::SetPnps {
+                curve: *curve,
+                pnps,
+            }
+        }
+        Drag::Select { to_screen, .. } => {
+            *to_screen = pos_screen;
+            return;
         }
         Drag::Pan | Drag::None => return,
     };

@@ -153,6 +153,13 @@ pub enum Edit {
         /// The curve.
         curve: usize,
     },
+    /// Rename a polygon.
+    Rename {
+        /// The curve.
+        curve: usize,
+        /// The new name (may be empty).
+        name: String,
+    },
     /// Close or open a polygon.
     SetClosed {
         /// The curve.
@@ -285,6 +292,7 @@ impl Edit {
             Self::SetPnps { curve, .. }
             | Self::InsertPnp { curve, .. }
             | Self::DeletePnps { curve, .. }
+            | Self::Rename { curve, .. }
             | Self::SetClosed { curve, .. }
             | Self::SetScheme { curve, .. }
             | Self::SetLevels { curve, .. }
@@ -362,6 +370,7 @@ impl Edit {
                 }
                 drawing.curves.remove(*curve);
             }
+            Self::Rename { curve, name } => curve_mut(drawing, *curve)?.name.clone_from(name),
             Self::SetClosed { curve, closed } => curve_mut(drawing, *curve)?.closed = *closed,
             Self::SetScheme { curve, scheme } => {
                 match scheme {
@@ -760,6 +769,10 @@ mod tests {
             Edit::SetClosed {
                 curve: 1,
                 closed: false,
+            },
+            Edit::Rename {
+                curve: 0,
+                name: "renamed".into(),
             },
             Edit::SetScheme {
                 curve: 0,

@@ -73,6 +73,15 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
         "Insert a point on an edge or the curve (Edit tool)",
     ),
     ("Shift+click", "Add a point to the selection"),
+    (
+        "Shift+drag",
+        "On empty canvas: add the points in a rectangle to the selection",
+    ),
+    ("Ctrl+A", "Select every point of the active polygon"),
+    (
+        "Drag a selected point",
+        "Move all the selected points together",
+    ),
     ("Shift (rotating)", "Snap the normal to 15° steps"),
     ("Delete, Backspace", "Delete the selected points"),
     ("C", "Close or open the active polygon"),
@@ -160,6 +169,26 @@ pub enum Drag {
         start: Vec<Pnp>,
         /// Where the drag started, in canvas units.
         press_canvas: DVec2,
+    },
+    /// Moving the selected points of one polygon together (a drag on one of
+    /// several selected points).
+    Points {
+        /// The curve.
+        curve: usize,
+        /// Its pairs when the drag started.
+        start: Vec<Pnp>,
+        /// The points that move.
+        indices: Vec<usize>,
+        /// Where the drag started, in canvas units.
+        press_canvas: DVec2,
+    },
+    /// Selecting the active polygon's points inside a rectangle (Shift+drag
+    /// on empty canvas).
+    Select {
+        /// Where the drag started, on the screen.
+        from_screen: Pos2,
+        /// Where the pointer is now, on the screen.
+        to_screen: Pos2,
     },
     /// Panning the view.
     Pan,
@@ -509,7 +538,7 @@ impl EditorApp {
         let curves = &self.doc.drawing().curves;
         self.caches.resize_with(curves.len(), CurveCache::default);
         let ppu = self.view.camera.points_per_unit * f64::from(pixels_per_point);
-        let hold = !matches!(self.view.drag, Drag::None | Drag::Pan);
+        let hold = !matches!(self.view.drag, Drag::None | Drag::Pan | Drag::Select { .. });
         let mut work: Vec<(&mut CurveCache, &crate::doc::Curve, u32, cache::Update)> = self
             .caches
             .iter_mut()
@@ -621,6 +650,9 @@ impl EditorApp {
         if pressed(S::new(cmd, Key::D)) {
             self.duplicate_active();
         }
+        if pressed(S::new(cmd, Key::A)) {
+            self.select_all();
+        }
         if pressed(S::new(cmd, Key::Delete)) {
             self.delete_active();
         }
@@ -697,6 +729,17 @@ impl EditorApp {
         self.view
             .active
             .filter(|&a| a < self.doc.drawing().curves.len())
+    }
+
+    /// Selects every point of the active polygon (Ctrl+A).
+    pub fn select_all(&mut self) {
+        if let Some(c) = self
+            .view
+            .active
+            .and_then(|a| self.doc.drawing().curves.get(a))
+        {
+            self.view.selected = (0..c.pnps.len()).collect();
+        }
     }
 
     /// Deletes the selected points of the active polygon.

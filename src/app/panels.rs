@@ -29,6 +29,9 @@ pub struct UiState {
     pub drag_viewport: Option<egui::Rect>,
     pub(crate) title_sent: Option<String>,
     pub(crate) trace_sent: Option<String>,
+    /// The name being typed for a polygon: written as one edit when the
+    /// field loses focus (or on Enter).
+    pub(crate) name_edit: Option<(usize, String)>,
 }
 
 /// A label and a widget tied to it, so that screen readers (and tests) find
@@ -316,6 +319,26 @@ fn active_section(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
     };
     ui.heading("Active polygon");
+    let name_now = app.doc.drawing().curves[curve].name.clone();
+    let mut name = match &app.ui.name_edit {
+        Some((c, typed)) if *c == curve => typed.clone(),
+        _ => name_now.clone(),
+    };
+    let field = labelled(
+        ui,
+        "Name",
+        egui::TextEdit::singleline(&mut name).hint_text("unnamed"),
+    );
+    if field.changed() {
+        app.ui.name_edit = Some((curve, name));
+    }
+    if field.lost_focus()
+        && let Some((c, typed)) = app.ui.name_edit.take()
+        && c == curve
+        && typed != name_now
+    {
+        let _ = app.apply(Edit::Rename { curve, name: typed });
+    }
     let mut closed = c.closed;
     if ui.checkbox(&mut closed, "Closed (C)").changed() {
         let _ = app.apply(Edit::SetClosed { curve, closed });
