@@ -426,9 +426,9 @@ fn save_keeps_permissions_and_follows_symlinks() {
 }
 
 #[test]
-fn recovery_path_is_under_a_data_dir() {
-    if let Some(p) = format::recovery_path() {
-        assert!(p.ends_with("recovery.json"));
+fn the_recovery_folder_is_under_a_data_dir() {
+    if let Some(p) = format::recovery_dir() {
+        assert!(p.ends_with("recovery"));
         assert!(p.to_string_lossy().contains("pnp-sketch"));
     }
 }

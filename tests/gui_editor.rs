@@ -594,9 +594,11 @@ fn export_writes_csv_of_the_shown_curve_and_a_png_of_the_asked_size() {
 #[test]
 fn autosave_writes_a_recovery_copy_that_the_next_start_offers() {
     let dir = tempfile::tempdir().unwrap();
-    let recovery = dir.path().join("data").join("recovery.json");
+    let slots = dir.path().join("data");
+    // The first editor gets slot 0.
+    let recovery = slots.join("0.json");
     let options = AppOptions {
-        recovery_path: Some(recovery.clone()),
+        recovery_dir: Some(slots.clone()),
         trace: false,
     };
     let mut h = Harness::builder()
@@ -630,6 +632,64 @@ fn autosave_writes_a_recovery_copy_that_the_next_start_offers() {
     drop(h);
     let h = harness(EditorApp::new(line_drawing(), None, options));
     assert!(!h.state().recovery_offered());
+}
+
+/// An editor whose clock runs a second per frame, so autosave comes soon.
+fn slow_clock(app: EditorApp) -> Harness<'static, EditorApp> {
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .with_step_dt(1.0)
+        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
+    h.run();
+    h
+}
+
+#[test]
+fn two_running_editors_autosave_apart_and_only_a_dead_one_s_copy_is_offered() {
+    let dir = tempfile::tempdir().unwrap();
+    let options = AppOptions {
+        recovery_dir: Some(dir.path().to_path_buf()),
+        trace: false,
+    };
+    let mut first = slow_clock(EditorApp::new(line_drawing(), None, options.clone()));
+    let mut second = slow_clock(EditorApp::new(line_drawing(), None, options.clone()));
+    // Different work in each, autosaved.
+    press(&mut first, Key::J);
+    press(&mut second, Key::H);
+    first.run_steps(35);
+    second.run_steps(35);
+    let first_work = first.state().document().clone();
+    let second_work = second.state().document().clone();
+    assert_ne!(first_work, second_work);
+    let copies: Vec<Drawing> = (0..2)
+        .map(|n| pnp_sketch::format::load_path(&dir.path().join(format!("{n}.json"))).unwrap())
+        .collect();
+    assert!(copies.contains(&first_work) && copies.contains(&second_work));
+    // A third editor, started while both run, offers nothing.
+    let third = harness(EditorApp::new(line_drawing(), None, options.clone()));
+    assert!(!third.state().recovery_offered());
+    drop(third);
+    // The second one dies; the next start offers exactly its work.
+    drop(second);
+    let mut next = harness(EditorApp::new(line_drawing(), None, options.clone()));
+    assert!(next.state().recovery_offered());
+    next.get_by_label("Recover").click();
+    next.run();
+    assert_eq!(next.state().document(), &second_work);
+    // The first one's copy is still there, untouched, until it exits
+    // cleanly.
+    let on_disk = || -> Vec<Drawing> {
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .filter_map(Result::ok)
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "json"))
+            .map(|p| pnp_sketch::format::load_path(&p).unwrap())
+            .collect()
+    };
+    assert!(on_disk().contains(&first_work));
+    first.state_mut().shutdown();
+    assert!(!on_disk().contains(&first_work));
 }
 
 #[test]

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use super::edit::Touched;
-use super::{AppOptions, Edit, EditorApp};
+use super::{Edit, EditorApp};
 use crate::doc::Drawing;
 pub use crate::doc::{BACKGROUND_KEY, Background, background_rect_canvas};
 use crate::format;
@@ -191,8 +191,10 @@ pub struct FileState {
     close_now: bool,
     last_autosave: Option<f64>,
     recovery_written: bool,
-    /// Where this run writes its recovery copy.
+    /// Where this run writes its recovery copy (its slot's drawing).
     pub(crate) recovery_path: Option<PathBuf>,
+    /// This run's recovery slot, locked while it lives.
+    recovery_slot: Option<format::RecoverySlot>,
     /// The loaded background image.
     pub background: Option<BackgroundTexture>,
 }
@@ -238,13 +240,21 @@ impl FileState {
         }
     }
 
-    /// Looks for a recovery copy left by an unclean exit.
-    pub fn offer_recovery(&mut self, options: &AppOptions) {
-        if let Some(path) = &options.recovery_path
-            && path.is_file()
-        {
+    /// Claims this run's recovery slot in `dir`; a slot that holds a copy
+    /// left by an unclean exit is offered.
+    ///
+    /// # Errors
+    /// A one-line message when no slot can be claimed (autosave is off then).
+    pub fn claim_recovery_slot(&mut self, dir: &Path) -> Result<(), String> {
+        let (slot, orphan) = format::RecoverySlot::claim(dir)
+            .map_err(|e| format!("recovery folder {}: {e}", dir.display()))?;
+        let path = slot.drawing_path();
+        if orphan {
             self.recovery_offer = Some(path.clone());
         }
+        self.recovery_path = Some(path);
+        self.recovery_slot = Some(slot);
+        Ok(())
     }
 
     /// A clean exit: the recovery copy is not needed any more.
@@ -531,7 +541,7 @@ impl EditorApp {
 
     /// Writes the recovery copy every [`AUTOSAVE_SECONDS`] while dirty.
     pub(crate) fn autosave(&mut self, ctx: &egui::Context) {
-        let Some(recovery) = self.options.recovery_path.clone() else {
+        let Some(recovery) = self.files.recovery_path.clone() else {
             return;
         };
         if self.files.recovery_offer.is_some() || !self.doc.is_dirty() {

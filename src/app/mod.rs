@@ -233,9 +233,11 @@ pub struct FrameStats {
 /// Where the editor keeps its files outside the document.
 #[derive(Debug, Clone, Default)]
 pub struct AppOptions {
-    /// Where the autosaved recovery copy goes; `None` turns autosave and
-    /// recovery off (tests).
-    pub recovery_path: Option<PathBuf>,
+    /// The folder of the recovery slots ([`crate::format::RecoverySlot`]):
+    /// each running editor autosaves into its own slot, and a copy left by
+    /// one that did not exit cleanly is offered at the next start. `None`
+    /// turns autosave and recovery off (tests).
+    pub recovery_dir: Option<PathBuf>,
     /// Print `trace screen_from_canvas ax bx ay by` on stdout whenever the
     /// mapping from canvas units to window pixels changes (physical pixels:
     /// `x_px = ax·x + bx`, `y_px = ay·y + by`). Set by `PNP_SKETCH_TRACE=1`.
@@ -271,8 +273,11 @@ impl EditorApp {
             options,
         };
         app.view.active = (!app.doc.drawing().curves.is_empty()).then_some(0);
-        app.files.recovery_path = app.options.recovery_path.clone();
-        app.files.offer_recovery(&app.options);
+        if let Some(dir) = app.options.recovery_dir.clone()
+            && let Err(e) = app.files.claim_recovery_slot(&dir)
+        {
+            app.ui.status = Some(format!("Autosave is off: {e}"));
+        }
         app
     }
 
@@ -863,7 +868,7 @@ impl eframe::App for EframeApp {
 pub fn run(path: Option<PathBuf>) -> Result<(), String> {
     let (drawing, bound, error) = files::initial_document(path);
     let options = AppOptions {
-        recovery_path: crate::format::recovery_path(),
+        recovery_dir: crate::format::recovery_dir(),
         trace: std::env::var("PNP_SKETCH_TRACE").is_ok_and(|v| v == "1"),
     };
     let native = eframe::NativeOptions {

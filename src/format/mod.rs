@@ -19,6 +19,7 @@ mod csv;
 mod error;
 mod json;
 mod obj;
+mod recovery;
 mod svg;
 
 use std::fs;
@@ -30,6 +31,7 @@ pub use csv::{CSV_HEADER, to_csv_string};
 pub use error::{LoadError, LoadProblem, Location, SaveError, SaveProblem};
 pub use json::{MAX_M, VERSION, from_json_str, from_json_value, to_json_string};
 pub use obj::{from_obj_str, to_obj_string};
+pub use recovery::{MAX_SLOTS, RecoverySlot};
 pub use svg::{SVG_METADATA_ID, from_svg_str, xml_escape, xml_escape_text};
 
 use crate::doc::Drawing;
@@ -210,12 +212,12 @@ fn sync_dir(_dir: &Path) -> std::io::Result<()> {
     Ok(())
 }
 
-/// Where the editor keeps its autosaved recovery copy:
-/// `<platform data dir>/pnp-sketch/recovery.json` (for example
-/// `~/.local/share/pnp-sketch/recovery.json` on Linux). `None` where the
-/// platform has no home folder.
+/// The folder of the editor's recovery slots ([`RecoverySlot`]):
+/// `<platform data dir>/pnp-sketch/recovery` (for example
+/// `~/.local/share/pnp-sketch/recovery` on Linux). `None` where the platform
+/// has no home folder.
 #[must_use]
-pub fn recovery_path() -> Option<PathBuf> {
+pub fn recovery_dir() -> Option<PathBuf> {
     directories::ProjectDirs::from("", "", "pnp-sketch")
-        .map(|dirs| dirs.data_dir().join("recovery.json"))
+        .map(|dirs| dirs.data_dir().join("recovery"))
 }
