@@ -342,7 +342,7 @@ struct DyadicChain {
 }
 
 /// [`DyadicChain`] by half-angle steps: `e(σ/2), e(σ/4), …` (no trigonometry).
-#[inline]
+#[inline(always)]
 fn dyadic_chain(e: glam::DVec2, levels: u32, lanes: usize) -> DyadicChain {
     let first = half_angle(e);
     let mut step = first;
@@ -404,7 +404,7 @@ impl Average for Circle {
     /// bracket is `1 / (N·Π_{k=2}^{L+1} cos(σ/2^k))` (by
     /// `sin x = 2^L sin(x/2^L) Π_{k=1}^{L} cos(x/2^k)`): no trigonometry, and
     /// exact at `σ = 0`.
-    #[inline]
+    #[inline(always)]
     fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut [Pnp]) -> Option<()> {
         let e = rotation_between(a.n, b.n)?;
         let count = out.len();
@@ -464,7 +464,7 @@ struct Lane {
 /// hold one quantity of all lanes in vector registers, and each move writes
 /// `L` consecutive samples. The arithmetic is `lane_step.rotate(v)` term for
 /// term.
-#[inline]
+#[inline(always)]
 fn arc_lanes<const L: usize>(lanes: [Lane; L], lane_step: glam::DVec2, out: &mut [Pnp]) {
     let (c, s) = (lane_step.x, lane_step.y);
     let mut px = lanes.map(|l| l.p.x);
@@ -490,7 +490,7 @@ fn arc_lanes<const L: usize>(lanes: [Lane; L], lane_step: glam::DVec2, out: &mut
 }
 
 /// [`arc_lanes`] for a straight edge: the chord stays, the normals turn.
-#[inline]
+#[inline(always)]
 fn line_lanes<const L: usize>(
     lanes: [(glam::DVec2, glam::DVec2); L],
     chord: glam::DVec2,
@@ -571,7 +571,7 @@ impl Average for Linear {
     /// Points evenly along the chord (`a.p + k·(b.p − a.p)/N`, accumulated),
     /// normals turned by `R(σ/N)` per step (all `a`'s normal where the normals
     /// are opposite, as the recursion gives).
-    #[inline]
+    #[inline(always)]
     fn edge_samples(a: &Pnp, b: &Pnp, levels: u32, out: &mut [Pnp]) -> Option<()> {
         let count = out.len();
         let lanes = LANES.min(count);
@@ -617,20 +617,53 @@ fn sample_edges<A: Average>(
 ) -> Result<(), usize> {
     let n = src.len();
     let edges = if closed { n } else { n - 1 };
-    let next = |i: usize| &src[if i + 1 == n { 0 } else { i + 1 }];
     let count = 1usize << levels;
     // One thread: splitting the edges across threads needs the whole output
     // filled first, which costs more than the threads save here (measured).
-    for (i, a) in src[..edges].iter().enumerate() {
-        // Room for the edge's samples, filled while it is in cache.
-        let start = out.len();
-        out.resize(start + count, *a);
-        A::edge_samples(a, next(i), levels, &mut out[start..]).ok_or(i)?;
-    }
+    // Compiled for the widest vector instructions this processor has
+    // (pulp's runtime dispatch), so the lanes of `arc_lanes`/`line_lanes`
+    // fill whole vector registers. Only exact operations are used (no fused
+    // multiply-add), so every processor gets the same bits.
+    pulp::Arch::new().dispatch(SampleEdges::<A> {
+        src,
+        edges,
+        levels,
+        count,
+        out,
+        average: std::marker::PhantomData,
+    })?;
     if !closed {
         out.push(src[n - 1]);
     }
     Ok(())
+}
+
+/// The edge loop of [`sample_edges`], as a [`pulp::WithSimd`] operation so
+/// that it is compiled once per instruction set and inlined into each.
+struct SampleEdges<'a, A> {
+    src: &'a [Pnp],
+    edges: usize,
+    levels: u32,
+    count: usize,
+    out: &'a mut Vec<Pnp>,
+    average: std::marker::PhantomData<A>,
+}
+
+impl<A: Average> pulp::WithSimd for SampleEdges<'_, A> {
+    type Output = Result<(), usize>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let n = self.src.len();
+        for (i, a) in self.src[..self.edges].iter().enumerate() {
+            let b = &self.src[if i + 1 == n { 0 } else { i + 1 }];
+            // Room for the edge's samples, filled while it is in cache.
+            let start = self.out.len();
+            self.out.resize(start + self.count, *a);
+            A::edge_samples(a, b, self.levels, &mut self.out[start..]).ok_or(i)?;
+        }
+        Ok(())
+    }
 }
 
 /// A failed average: (step, index in that step's input).
