@@ -615,6 +615,17 @@ fn sample_edges<A: Average>(
     levels: u32,
     out: &mut Vec<Pnp>,
 ) -> Result<(), usize> {
+    sample_edges_on::<A>(pulp::Arch::new(), src, closed, levels, out)
+}
+
+/// [`sample_edges`] compiled for the instruction set of `arch`.
+fn sample_edges_on<A: Average>(
+    arch: pulp::Arch,
+    src: &[Pnp],
+    closed: bool,
+    levels: u32,
+    out: &mut Vec<Pnp>,
+) -> Result<(), usize> {
     let n = src.len();
     let edges = if closed { n } else { n - 1 };
     let count = 1usize << levels;
@@ -624,7 +635,7 @@ fn sample_edges<A: Average>(
     // (pulp's runtime dispatch), so the lanes of `arc_lanes`/`line_lanes`
     // fill whole vector registers. Only exact operations are used (no fused
     // multiply-add), so every processor gets the same bits.
-    pulp::Arch::new().dispatch(SampleEdges::<A> {
+    arch.dispatch(SampleEdges::<A> {
         src,
         edges,
         levels,
@@ -988,6 +999,34 @@ mod tests {
                             );
                         }
                     }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn m1_sampling_gives_the_same_bits_with_and_without_vector_instructions() {
+        for closed in [false, true] {
+            let data = wobbly(37, 11);
+            for levels in 1..=8 {
+                let run = |arch: pulp::Arch, linear: bool| {
+                    let mut out = Vec::new();
+                    let r = if linear {
+                        sample_edges_on::<Linear>(arch, &data, closed, levels, &mut out)
+                    } else {
+                        sample_edges_on::<Circle>(arch, &data, closed, levels, &mut out)
+                    };
+                    r.unwrap();
+                    out.iter()
+                        .map(|q| [q.p.x, q.p.y, q.n.x, q.n.y].map(f64::to_bits))
+                        .collect::<Vec<_>>()
+                };
+                for linear in [false, true] {
+                    assert_eq!(
+                        run(pulp::Arch::new(), linear),
+                        run(pulp::Arch::Scalar, linear),
+                        "closed={closed} levels={levels} linear={linear}"
+                    );
                 }
             }
         }
