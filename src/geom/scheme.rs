@@ -339,6 +339,11 @@ struct DyadicChain {
     lane_step: glam::DVec2,
     /// `Π_{k=2}^{L+1} cos(σ/2^k)` (with `L` here the levels).
     cos_product: f64,
+    /// `e(σL/2N)`, half a lane step.
+    lane_half: glam::DVec2,
+    /// `Π_{k=2}^{q+1} cos(σ/2^k)` with `2^q = N/L`, the bracket of a lane
+    /// step's chord.
+    lane_cos_product: f64,
 }
 
 /// [`DyadicChain`] by half-angle steps: `e(σ/2), e(σ/4), …` (no trigonometry).
@@ -350,11 +355,15 @@ fn dyadic_chain(e: glam::DVec2, levels: u32, lanes: usize) -> DyadicChain {
     // e(σ·L/N) = e(σ / 2^(levels − log2 L)).
     let lane_level = levels.saturating_sub(lanes.trailing_zeros());
     let mut lane_step = if lane_level == 0 { e } else { first };
+    let (mut lane_half, mut lane_cos_product) = (first, 1.0);
     for level in 2..=levels {
         step = half_angle(step);
         cos_product *= step.x;
         if level == lane_level {
             lane_step = step;
+        }
+        if level == lane_level + 1 {
+            (lane_half, lane_cos_product) = (step, cos_product);
         }
     }
     let half_step = half_angle(step);
@@ -364,6 +373,8 @@ fn dyadic_chain(e: glam::DVec2, levels: u32, lanes: usize) -> DyadicChain {
         half_step,
         lane_step,
         cos_product: cos_product * half_step.x,
+        lane_half,
+        lane_cos_product,
     }
 }
 
@@ -416,16 +427,15 @@ impl Average for Circle {
         // sample l (reached by l single steps) and moves by the chord of L
         // steps, `C₀ = Δ₀ + … + Δ_{L−1}` turned by `R(lδ)`; its chord and
         // normal turn by `R(Lδ)` per move.
-        let mut first = Lane {
+        // C₀, the chord of an arc of Lδ = σ/2^q from p₀, in closed form:
+        // [sin(σ/2^(q+1)) / sin(σ/2)]·R(−σ/2 + σ/2^(q+1))·(p₁ − p₀), whose
+        // bracket is 1 / (2^q Π_{k=2}^{q+1} cos(σ/2^k)).
+        let lane_bracket = lanes as f64 / (count as f64 * chain.lane_cos_product);
+        let first = Lane {
             p: a.p,
             n: a.n,
-            chord: glam::DVec2::ZERO,
+            chord: lane_bracket * conj(chain.first).rotate(chain.lane_half).rotate(b.p - a.p),
         };
-        let mut delta = chord;
-        for _ in 0..lanes {
-            first.chord += delta;
-            delta = chain.step.rotate(delta);
-        }
         let mut lane = [first; LANES];
         let mut single = chord;
         for l in 1..lanes {
