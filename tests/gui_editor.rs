@@ -11,9 +11,14 @@ use pnp_sketch::doc::{Curve, Drawing};
 use pnp_sketch::geom::{self, DVec2, Pnp, Scheme, circle_average};
 
 fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    harness_with_step(app, 1.0 / 60.0)
+}
+
+/// The editor in a harness whose clock advances `dt` seconds per frame.
+fn harness_with_step(app: EditorApp, dt: f32) -> Harness<'static, EditorApp> {
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])
-        .with_step_dt(1.0 / 60.0)
+        .with_step_dt(dt)
         .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
     h.run();
     h
@@ -71,6 +76,19 @@ fn line_drawing() -> Drawing {
     }
 }
 
+/// The curve the editor shows for `curve` is a fresh refinement of its
+/// control pairs at the shown levels.
+fn assert_shows_a_fresh_refinement(h: &Harness<'_, EditorApp>, curve: usize) {
+    let c = &h.state().document().curves[curve];
+    let levels = h.state().cache(curve).unwrap().modified.levels;
+    assert_eq!(
+        h.state().refined(curve).unwrap(),
+        geom::refine(&c.pnps, c.closed, c.scheme, levels)
+            .unwrap()
+            .as_slice()
+    );
+}
+
 fn point(h: &Harness<'_, EditorApp>, curve: usize, index: usize) -> Pnp {
     h.state().document().curves[curve].pnps[index]
 }
@@ -103,14 +121,7 @@ fn dragging_a_point_moves_it_by_the_dragged_amount_and_changes_the_curve() {
     // The curve was recomputed from the moved point.
     let curve_after = h.state().refined(0).unwrap();
     assert_ne!(curve_after, curve_before.as_slice());
-    let c = &h.state().document().curves[0];
-    let levels = h.state().cache(0).unwrap().modified.levels;
-    assert_eq!(
-        curve_after,
-        geom::refine(&c.pnps, c.closed, c.scheme, levels)
-            .unwrap()
-            .as_slice()
-    );
+    assert_shows_a_fresh_refinement(&h, 0);
     // The whole drag is one undo step.
     press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
     assert_eq!(h.state().document(), &before);
@@ -195,14 +206,7 @@ fn undo_and_redo_restore_exactly() {
         assert_eq!(h.state().document(), &states[k + 1]);
     }
     // And the refined curve matches the restored document.
-    let c = &h.state().document().curves[0];
-    let levels = h.state().cache(0).unwrap().modified.levels;
-    assert_eq!(
-        h.state().refined(0).unwrap(),
-        geom::refine(&c.pnps, c.closed, c.scheme, levels)
-            .unwrap()
-            .as_slice()
-    );
+    assert_shows_a_fresh_refinement(&h, 0);
 }
 
 #[test]
@@ -601,14 +605,7 @@ fn autosave_writes_a_recovery_copy_that_the_next_start_offers() {
         recovery_dir: Some(slots.clone()),
         trace: false,
     };
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .with_step_dt(1.0)
-        .build_ui_state(
-            |ui, app: &mut EditorApp| app.show(ui),
-            EditorApp::new(line_drawing(), None, options.clone()),
-        );
-    h.run();
+    let mut h = slow_clock(EditorApp::new(line_drawing(), None, options.clone()));
     assert!(!h.state().recovery_offered());
     press(&mut h, Key::J);
     assert!(h.state().is_dirty());
@@ -636,12 +633,7 @@ fn autosave_writes_a_recovery_copy_that_the_next_start_offers() {
 
 /// An editor whose clock runs a second per frame, so autosave comes soon.
 fn slow_clock(app: EditorApp) -> Harness<'static, EditorApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .with_step_dt(1.0)
-        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
-    h.run();
-    h
+    harness_with_step(app, 1.0)
 }
 
 #[test]

@@ -4,7 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::Path;
-use std::process::Command;
+use std::process::{Command, Output};
 
 use base64::Engine as _;
 use pnp_sketch::doc::Drawing;
@@ -12,6 +12,22 @@ use pnp_sketch::format::from_json_str;
 use pnp_sketch::render::{BackgroundImage, Layers, RenderOptions, Size, prepare, render_png};
 
 const BIN: &str = env!("CARGO_BIN_EXE_pnp-sketch");
+
+/// `pnp-sketch render FILE -o OUT ARGS…`, run from the system's temporary
+/// folder (so that relative paths cannot resolve by accident).
+fn render_cli(file: &Path, out: &Path, args: &[&str]) -> Output {
+    Command::new(BIN)
+        .current_dir(std::env::temp_dir())
+        .args([
+            "render",
+            file.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ])
+        .args(args)
+        .output()
+        .unwrap()
+}
 
 /// A 10-unit square polygon with a 20×20-pixel background at 0.5 units per
 /// pixel, so that the image covers the square `[0, 10]²` exactly, at opacity
@@ -159,15 +175,7 @@ fn the_cli_renders_the_background_from_the_drawing_s_folder_and_warns_without_it
     .unwrap();
     let png = dir.path().join("out.png");
     // Missing image: a warning that names it, and the picture without it.
-    let out = Command::new(BIN)
-        .args([
-            "render",
-            file.to_str().unwrap(),
-            "-o",
-            png.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let out = render_cli(&file, &png, &[]);
     assert!(out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -177,18 +185,7 @@ fn the_cli_renders_the_background_from_the_drawing_s_folder_and_warns_without_it
     assert!(png.exists());
     // Present (next to the drawing, run from elsewhere): painted.
     write_image(dir.path());
-    let out = Command::new(BIN)
-        .current_dir(std::env::temp_dir())
-        .args([
-            "render",
-            file.to_str().unwrap(),
-            "-o",
-            png.to_str().unwrap(),
-            "--scale",
-            "10",
-        ])
-        .output()
-        .unwrap();
+    let out = render_cli(&file, &png, &["--scale", "10"]);
     assert!(
         out.status.success(),
         "{}",
@@ -206,16 +203,7 @@ fn the_cli_renders_the_background_from_the_drawing_s_folder_and_warns_without_it
         "no background pixel in the CLI picture"
     );
     // --no-background leaves it out.
-    let out = Command::new(BIN)
-        .args([
-            "render",
-            file.to_str().unwrap(),
-            "-o",
-            png.to_str().unwrap(),
-            "--no-background",
-        ])
-        .output()
-        .unwrap();
+    let out = render_cli(&file, &png, &["--no-background"]);
     assert!(out.status.success());
     let img = image::open(&png).unwrap().to_rgba8();
     assert!(!img.pixels().any(|p| near(p.0, [255, 128, 128, 255])));

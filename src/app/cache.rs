@@ -721,16 +721,21 @@ mod tests {
         Pnp::new(DVec2::new(x, y), DVec2::new(nx, ny)).unwrap()
     }
 
-    #[test]
-    fn auto_levels_hold_still_during_a_drag_at_the_same_zoom() {
-        let mut curve = Curve::new(
+    /// Three points 10 units apart on a line, normals up.
+    fn three_in_a_row() -> Curve {
+        Curve::new(
             false,
             vec![
                 pnp(0.0, 0.0, 0.0, 1.0),
                 pnp(10.0, 0.0, 0.0, 1.0),
                 pnp(20.0, 0.0, 0.0, 1.0),
             ],
-        );
+        )
+    }
+
+    #[test]
+    fn auto_levels_hold_still_during_a_drag_at_the_same_zoom() {
+        let mut curve = three_in_a_row();
         let mut cache = CurveCache::default();
         let before = cache.levels_for(&curve, 1.0, false, Change::Unknown);
         assert_eq!(before, resolve_levels(&curve, 1.0));
@@ -756,14 +761,7 @@ mod tests {
 
     #[test]
     fn a_held_level_follows_after_the_drag_even_in_a_frame_without_edits() {
-        let mut curve = Curve::new(
-            false,
-            vec![
-                pnp(0.0, 0.0, 0.0, 1.0),
-                pnp(10.0, 0.0, 0.0, 1.0),
-                pnp(20.0, 0.0, 0.0, 1.0),
-            ],
-        );
+        let mut curve = three_in_a_row();
         let mut cache = CurveCache::default();
         let before = cache.levels_for(&curve, 1.0, false, Change::Unknown);
         // An idle frame gives the same answer without looking.

@@ -500,6 +500,8 @@ fn arc_lanes<const L: usize>(lanes: [Lane; L], lane_step: glam::DVec2, out: &mut
 }
 
 /// [`arc_lanes`] for a straight edge: the chord stays, the normals turn.
+/// (Kept apart: one function for both, with a per-lane chord that the line
+/// does not turn, measured LLR m=1 20 % slower.)
 #[inline(always)]
 fn line_lanes<const L: usize>(
     lanes: [(glam::DVec2, glam::DVec2); L],
