@@ -731,12 +731,12 @@ fn a_background_image_is_kept_relative_to_the_document() {
     assert!(h.state().error_message().is_none());
     assert!(shows(&png), "the background is not in the export");
     // Unticked, it is left out.
-    h.state_mut().export_options_mut().background = false;
+    h.state_mut().export_options_mut().layers.background = false;
     h.state_mut().export_to(&png);
     assert!(!shows(&png));
     // An image gone from disk: the export is still written, without it, and
     // the status bar names the image.
-    h.state_mut().export_options_mut().background = true;
+    h.state_mut().export_options_mut().layers.background = true;
     std::fs::remove_file(&img_path).unwrap();
     h.state_mut().export_to(&png);
     assert!(h.state().error_message().is_none());

@@ -125,18 +125,8 @@ pub struct ExportOptions {
     pub transparent: bool,
     /// Antialiased drawing.
     pub antialias: bool,
-    /// Include the modified curves.
-    pub modified: bool,
-    /// Include the linear curves.
-    pub linear: bool,
-    /// Include the control polygons.
-    pub control_polygon: bool,
-    /// Include the control normals.
-    pub control_normals: bool,
-    /// Include the refined normals.
-    pub refined_normals: bool,
-    /// Include the background image (PNG and SVG).
-    pub background: bool,
+    /// What the PNG and SVG include (the render layers).
+    pub layers: crate::render::Layers,
 }
 
 impl Default for ExportOptions {
@@ -147,12 +137,10 @@ impl Default for ExportOptions {
             height: 1200,
             transparent: false,
             antialias: true,
-            modified: true,
-            linear: false,
-            control_polygon: true,
-            control_normals: true,
-            refined_normals: false,
-            background: true,
+            layers: crate::render::Layers {
+                control_normals: true,
+                ..crate::render::Layers::default()
+            },
         }
     }
 }

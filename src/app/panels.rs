@@ -817,12 +817,12 @@ fn export_options(app: &mut EditorApp, ui: &mut egui::Ui, path: &mut String) {
         });
         ui.horizontal_wrapped(|ui| {
             ui.label("Include");
-            ui.checkbox(&mut o.modified, "modified curves");
-            ui.checkbox(&mut o.linear, "linear curves");
-            ui.checkbox(&mut o.control_polygon, "control polygons");
-            ui.checkbox(&mut o.control_normals, "control normals");
-            ui.checkbox(&mut o.refined_normals, "refined normals");
-            ui.checkbox(&mut o.background, "background image");
+            ui.checkbox(&mut o.layers.modified, "modified curves");
+            ui.checkbox(&mut o.layers.linear, "linear curves");
+            ui.checkbox(&mut o.layers.control_polygon, "control polygons");
+            ui.checkbox(&mut o.layers.control_normals, "control normals");
+            ui.checkbox(&mut o.layers.refined_normals, "refined normals");
+            ui.checkbox(&mut o.layers.background, "background image");
         });
     } else {
         ui.label("The refined pairs of every curve, as shown now.");
@@ -839,10 +839,10 @@ fn export_options(app: &mut EditorApp, ui: &mut egui::Ui, path: &mut String) {
 /// Returns what was left out of the picture, if anything (a background image
 /// that cannot be read: the rest is exported without it).
 pub fn export(app: &EditorApp, path: &Path) -> Result<Option<String>, String> {
-    use crate::render::{BackgroundImage, Layers, RenderOptions, Size, render_png, render_svg};
+    use crate::render::{BackgroundImage, RenderOptions, Size, render_png, render_svg};
     let o = &app.files.export;
     let drawing = app.doc.drawing();
-    let wants_background = o.background && o.format != ExportFormat::Csv;
+    let wants_background = o.layers.background && o.format != ExportFormat::Csv;
     let (background, left_out) = if wants_background {
         let dir = app.doc.path.as_deref().and_then(Path::parent);
         match BackgroundImage::load(drawing, dir) {
@@ -859,14 +859,7 @@ pub fn export(app: &EditorApp, path: &Path) -> Result<Option<String>, String> {
         },
         transparent: o.transparent,
         antialias: o.antialias,
-        layers: Layers {
-            modified: o.modified,
-            linear: o.linear,
-            control_polygon: o.control_polygon,
-            control_normals: o.control_normals,
-            refined_normals: o.refined_normals,
-            background: o.background,
-        },
+        layers: o.layers,
         background,
         ..RenderOptions::default()
     };
