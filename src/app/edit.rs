@@ -14,7 +14,7 @@ use thiserror::Error;
 
 use super::cache::Change;
 use crate::doc::{Curve, Drawing, Levels};
-use crate::geom::{self, DVec2, GeomError, Pnp, Scheme};
+use crate::geom::{self, DVec2, GeomError, MAX_M, Pnp, Scheme};
 
 pub use crate::doc::BACKGROUND_KEY;
 
@@ -101,7 +101,7 @@ pub enum EditError {
     /// The naive normals could not be computed.
     #[error("naive normals: {0}")]
     Naive(GeomError),
-    /// MLR needs `m` in `1..=8` in the editor.
+    /// MLR needs `m` in `1..=MAX_M` in the editor.
     #[error("MLR degree m must be between 1 and 8")]
     BadScheme,
 }
@@ -167,7 +167,7 @@ pub enum Edit {
         /// Whether it is closed.
         closed: bool,
     },
-    /// Set the scheme of a curve (MLR with `m` in `1..=8`, or M4Pt).
+    /// Set the scheme of a curve (MLR with `m` in `1..=MAX_M`, or M4Pt).
     SetScheme {
         /// The curve.
         curve: usize,
@@ -374,7 +374,7 @@ impl Edit {
             Self::SetClosed { curve, closed } => curve_mut(drawing, *curve)?.closed = *closed,
             Self::SetScheme { curve, scheme } => {
                 match scheme {
-                    Scheme::Mlr { m } if (1..=8).contains(m) => {}
+                    Scheme::Mlr { m } if (1..=MAX_M).contains(m) => {}
                     Scheme::M4pt => {}
                     _ => return Err(EditError::BadScheme),
                 }

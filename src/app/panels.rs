@@ -10,7 +10,7 @@ use super::canvas::{self, Hit};
 use super::files::{Background, DialogKind, ExportFormat, Pending};
 use super::{Edit, EditorApp, SHORTCUTS, Tool};
 use crate::doc::Levels;
-use crate::geom::{DVec2, Pnp, Scheme};
+use crate::geom::{DVec2, MAX_M, Pnp, Scheme};
 
 /// Runtime state of the panels (never persisted).
 #[derive(Debug, Clone, Default)]
@@ -357,7 +357,7 @@ fn active_section(app: &mut EditorApp, ui: &mut egui::Ui) {
             .labelled_by(label.id);
         if let Scheme::Mlr { m } = scheme {
             let mut m = m;
-            if ui.add(egui::Slider::new(&mut m, 1..=8).text("m")).changed() {
+            if ui.add(egui::Slider::new(&mut m, 1..=MAX_M).text("m")).changed() {
                 scheme = Scheme::Mlr { m };
             }
         }

@@ -9,8 +9,7 @@ use crate::geom::{DVec2, GeomError, Pnp, Scheme, naive_normals};
 /// The format version this module reads and writes.
 pub const VERSION: u64 = 1;
 
-/// The largest `m` a file may give for MLR.
-pub const MAX_M: u32 = 8;
+pub use crate::geom::MAX_M;
 
 /// Curve keys this module interprets; all others go to [`Curve::extra`].
 pub(crate) const CURVE_KEYS: [&str; 7] = [
@@ -138,7 +137,7 @@ fn curve_from_value(value: Value, ci: usize) -> Result<Curve, Failure> {
     let m = match obj.shift_remove("m") {
         None | Some(Value::Null) => None,
         Some(v) => match v.as_u64() {
-            Some(m @ 1..=8) => Some(m as u32),
+            Some(m) if (1..=u64::from(MAX_M)).contains(&m) => Some(m as u32),
             _ => {
                 return Err(invalid(
                     here,

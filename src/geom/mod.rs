@@ -34,4 +34,4 @@ pub use glam::DVec2;
 pub use incremental::{RefinedSpan, refine_update};
 pub use naive::naive_normals;
 pub use pnp::Pnp;
-pub use scheme::{MAX_REFINED_PAIRS, Scheme, refine, refined_len};
+pub use scheme::{MAX_M, MAX_REFINED_PAIRS, Scheme, refine, refined_len};

@@ -71,6 +71,10 @@ use super::{GeomError, Pnp};
 /// The largest refined polygon [`refine`] will build: 2²⁶ pairs (2 GiB).
 pub const MAX_REFINED_PAIRS: usize = 1 << 26;
 
+/// The largest degree `m` of MLR and LLR that files, the command line and the
+/// editor accept (the schemes themselves take any `m ≥ 1`).
+pub const MAX_M: u32 = 8;
+
 /// A subdivision scheme for point-normal pairs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Scheme {
