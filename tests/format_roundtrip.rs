@@ -1,5 +1,6 @@
 //! Round trips exact to the bit: JSON → drawing → JSON, the SVG-embedded
-//! document, and OBJ export → import.
+//! document, and OBJ export → import. The one change a writer makes is that
+//! `-0.0` comes back as `0.0`.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use proptest::prelude::*;
@@ -12,10 +13,12 @@ use pnp_sketch::format::{
 use pnp_sketch::geom::{DVec2, Pnp, Scheme};
 use pnp_sketch::render::{Layers, RenderOptions, Size, render_svg};
 
-/// Whether two drawings are equal with every `f64` compared by its bits (so
-/// that `-0.0` and `0.0` differ).
+/// Whether `b` is `a` read back from a file: every `f64` compared by its bits
+/// (so that `-0.0` and `0.0` differ), except that a `-0.0` of `a` must come
+/// back as `0.0` (the writers write it so).
 fn same_bits(a: &Drawing, b: &Drawing) -> bool {
-    let bits = |q: &Pnp| [q.p.x, q.p.y, q.n.x, q.n.y].map(f64::to_bits);
+    let written = |x: f64| if x == 0.0 { 0.0 } else { x };
+    let bits = |q: &Pnp| [q.p.x, q.p.y, q.n.x, q.n.y].map(|x| written(x).to_bits());
     a.extra == b.extra
         && a.curves.len() == b.curves.len()
         && a.curves.iter().zip(&b.curves).all(|(c, d)| {
@@ -26,6 +29,11 @@ fn same_bits(a: &Drawing, b: &Drawing) -> bool {
                 && c.extra == d.extra
                 && c.pnps.len() == d.pnps.len()
                 && c.pnps.iter().zip(&d.pnps).all(|(p, q)| bits(p) == bits(q))
+                && d.pnps.iter().all(|q| {
+                    [q.p.x, q.p.y, q.n.x, q.n.y]
+                        .iter()
+                        .all(|x| !(*x == 0.0 && x.is_sign_negative()))
+                })
         })
 }
 

@@ -317,7 +317,7 @@ fn naive_failure(e: GeomError, ci: usize, len: usize) -> Failure {
 /// Writes `drawing` as a pretty v1 JSON document ending in a newline.
 ///
 /// Numbers are written so that they read back to the same `f64`, bit for bit
-/// (shortest round-trip form). Each `[x, y]` sits on one line. Keys of
+/// (shortest round-trip form), except that `-0.0` is written as `0.0`. Each `[x, y]` sits on one line. Keys of
 /// `extra` that collide with interpreted keys are skipped. A non-finite
 /// coordinate (which JSON cannot hold) is written as `null`, which
 /// [`from_json_str`] rejects; [`save_path_atomic`](super::save_path_atomic)
@@ -414,8 +414,13 @@ fn vec_list(vs: impl ExactSizeIterator<Item = DVec2>) -> String {
 }
 
 /// The shortest decimal that reads back to `x` exactly (`1.0`, `0.1`,
-/// `1e300`), or `null` for NaN and infinities.
+/// `1e300`), or `null` for NaN and infinities. `-0.0` is written as `0.0`:
+/// the sign of a zero means nothing in a drawing, and a `-0.0` in a file
+/// only puzzles its reader (and its diffs). Every writer of this crate (JSON,
+/// OBJ, CSV, and the SVG's embedded document) writes numbers through here.
 pub(crate) fn write_f64(out: &mut String, x: f64) {
+    // `-0.0 == 0.0`, so this maps both zeros to `+0.0` and nothing else.
+    let x = if x == 0.0 { 0.0 } else { x };
     match Number::from_f64(x) {
         Some(n) => out.push_str(&n.to_string()),
         None => out.push_str("null"),
@@ -438,6 +443,8 @@ fn write_value(out: &mut String, value: &Value, depth: usize) {
     match value {
         Value::Null => out.push_str("null"),
         Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
+        // A float zero of either sign, as `write_f64` writes it.
+        Value::Number(n) if n.is_f64() && n.as_f64() == Some(0.0) => out.push_str("0.0"),
         Value::Number(n) => out.push_str(&n.to_string()),
         Value::String(s) => write_string(out, s),
         Value::Array(items) if items.is_empty() => out.push_str("[]"),
