@@ -184,8 +184,10 @@ pub fn run(cli: Cli) -> ExitCode {
     }
 }
 
+/// The drawing at `path`; one without any point is an error, so that
+/// `refine` and `render` never succeed with an empty result.
 fn load(path: &Path) -> Result<Drawing, String> {
-    format::load_path(path).map_err(|e| e.to_string())
+    format::load_path_with_points(path).map_err(|e| e.to_string())
 }
 
 fn refine(args: &RefineArgs) -> Result<(), String> {

@@ -472,11 +472,9 @@ fn bad_arguments_are_usage_errors() {
     // --m with a 4-point scheme.
     let out = run(&["refine", f, "--scheme", "l4pt", "--m", "2", "--levels", "1"]);
     assert_eq!(out.status.code(), Some(1));
-    // An empty drawing refines to just the header.
+    // A drawing without points is an error, not a bare CSV header
+    // (tests/cli_other_tools.rs checks the message).
     let out = run(&["refine", f, "--scheme", "l4pt", "--levels", "1"]);
-    assert!(out.status.success());
-    assert_eq!(
-        String::from_utf8(out.stdout).unwrap(),
-        "curve,index,x,y,nx,ny\n"
-    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
 }

@@ -345,7 +345,7 @@ fn obj_settings_lines_carry_scheme_levels_and_closedness() {
 }
 
 #[test]
-fn load_path_picks_the_reader_by_extension() {
+fn load_path_picks_the_reader_by_extension_then_content() {
     let dir = tempfile::tempdir().unwrap();
     let obj = dir.path().join("a.OBJ");
     std::fs::write(&obj, "v 0 0\nv 1 0\n").unwrap();
@@ -353,7 +353,12 @@ fn load_path_picks_the_reader_by_extension() {
     let txt = dir.path().join("a.txt");
     std::fs::write(&txt, "v 0 0\nv 1 0\nv 2 1\n").unwrap();
     assert_eq!(load_path(&txt).unwrap().curves[0].pnps.len(), 3);
-    let json = dir.path().join("a.pnp");
+    // An extension that names no kind: the content decides (OBJ-style text
+    // here; tests/format_other_tools.rs has the other kinds).
+    let other = dir.path().join("a.pnp");
+    std::fs::write(&other, "v 0 0\n").unwrap();
+    assert_eq!(load_path(&other).unwrap().curves[0].pnps.len(), 1);
+    let json = dir.path().join("a.json");
     std::fs::write(&json, "v 0 0\n").unwrap();
     assert!(matches!(
         load_path(&json).unwrap_err().problem,

@@ -5,6 +5,8 @@ use std::fmt;
 
 use thiserror::Error;
 
+use super::FileKind;
+
 /// Where in a file a problem is. Every part is optional; the [`Display`](fmt::Display)
 /// joins the known ones: `line 3, column 7`, `curve 2, point 5`,
 /// `line 12, curve 1, point 3`.
@@ -157,6 +159,23 @@ pub enum LoadProblem {
     /// An SVG without an embedded pnp-sketch document.
     #[error("no embedded pnp-sketch document (only SVGs exported by pnp-sketch can be opened)")]
     NoEmbeddedDocument,
+    /// The file holds no points at all: OBJ-style text without a point line
+    /// (always an error), or, for [`load_path_with_points`](super::load_path_with_points)
+    /// (the `refine` and `render` commands), a v1 document whose curves are
+    /// all empty. The kind is the reader that found nothing.
+    #[error("no points {}", no_points_hint(.0))]
+    NoPoints(FileKind),
+}
+
+/// What [`LoadProblem::NoPoints`] adds for each kind of file.
+fn no_points_hint(kind: &FileKind) -> &'static str {
+    match kind {
+        FileKind::Obj => {
+            "(read as OBJ-style text, which gives points as `v x y` lines or as lines of two numbers `x y`)"
+        }
+        FileKind::Json => "(the drawing has no curve with a point)",
+        FileKind::Svg => "(the embedded drawing has no curve with a point)",
+    }
 }
 
 /// A failed load: the file (as the caller named it), where, and what.

@@ -2,14 +2,18 @@
 //!
 //! * File format v1, JSON ([`from_json_str`], [`to_json_string`]); the
 //!   specification is `docs/file-format.md`.
-//! * OBJ-style point-normal text, `v x y` / `vn nx ny` ([`from_obj_str`],
-//!   [`to_obj_string`]).
+//! * OBJ-style point-normal text, `v x y` / `vn nx ny`, and the bare `x y`
+//!   lines Conis saves ([`from_obj_str`], [`to_obj_string`]).
 //! * The document embedded in an SVG exported by [`crate::render::render_svg`]
 //!   ([`from_svg_str`]).
 //! * The CSV of refined pairs ([`to_csv_string`]).
-//! * Files: [`load_path`] picks the reader by extension, [`save_path_atomic`]
+//! * Files: [`load_path`] picks the reader by extension, or by content when
+//!   the extension names none ([`FileKind`]); [`save_path_atomic`]
 //!   and [`write_atomic`] replace a file atomically (a crash leaves the old or
 //!   the new file, never a torn one).
+//!
+//! Every writer puts out numbers as the shortest decimal that reads back to
+//! the same `f64`, and `-0.0` as `0.0`.
 //!
 //! Every error is a [`LoadError`] or [`SaveError`] whose `Display` is one line
 //! naming the file and, where they apply, the line and column or the curve
@@ -30,38 +34,84 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub use csv::{CSV_HEADER, to_csv_string};
 pub use error::{LoadError, LoadProblem, Location, SaveError, SaveProblem};
 pub use json::{MAX_M, VERSION, from_json_str, from_json_value, to_json_string};
-pub use obj::{from_obj_str, to_obj_string};
+pub use obj::{OBJ_HEADER, from_obj_str, to_obj_string};
 pub use recovery::{MAX_SLOTS, RecoverySlot};
 pub use svg::{SVG_METADATA_ID, from_svg_str, xml_escape, xml_escape_text};
 
 use crate::doc::Drawing;
 
-/// The kinds of file [`load_path`] reads, chosen by extension.
+/// The kinds of file [`load_path`] reads: chosen by the extension where it
+/// names one ([`FileKind::from_extension`]), by the content otherwise
+/// ([`FileKind::from_content`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FileKind {
-    /// File format v1 (any extension not listed below, usually `.json`).
+    /// File format v1 (`.json`).
     Json,
-    /// OBJ-style point-normal text (`.obj`, `.txt`).
+    /// OBJ-style point-normal text, and the bare `x y` lines of Conis
+    /// (`.obj`, `.txt`).
     Obj,
     /// An SVG exported by pnp-sketch, read through its embedded document (`.svg`).
     Svg,
 }
 
 impl FileKind {
-    /// The kind of `path`, by its extension (case-insensitive).
+    /// The kind `path`'s extension names (case-insensitive): `.json`,
+    /// `.obj` or `.txt`, `.svg`. `None` for no extension or another one.
     #[must_use]
-    pub fn of(path: &Path) -> Self {
+    pub fn from_extension(path: &Path) -> Option<Self> {
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase);
         match ext.as_deref() {
-            Some("obj" | "txt") => Self::Obj,
-            Some("svg") => Self::Svg,
-            _ => Self::Json,
+            Some("json") => Some(Self::Json),
+            Some("obj" | "txt") => Some(Self::Obj),
+            Some("svg") => Some(Self::Svg),
+            _ => None,
         }
     }
+
+    /// The kind of a file's text, for a file whose extension names none.
+    /// After any byte-order mark and white space, the first character
+    /// decides:
+    ///
+    /// * `{` or `[`: v1 JSON (a JSON document starts so; an array is then
+    ///   refused by the JSON reader with its own message);
+    /// * `<`: SVG (XML starts so: `<?xml`, `<svg`, `<!--`, `<!DOCTYPE`; an
+    ///   XML file that is no pnp-sketch SVG is refused for lacking the
+    ///   embedded document);
+    /// * anything else, and empty text: OBJ-style text, which also reads bare
+    ///   `x y` lines (empty text is then refused for holding no points).
+    ///
+    /// These are exclusive: no OBJ-style line starts with `{`, `[` or `<`.
+    ///
+    /// ```
+    /// use pnp_sketch::format::FileKind;
+    /// assert_eq!(FileKind::from_content("\n  {\"version\": 1"), FileKind::Json);
+    /// assert_eq!(FileKind::from_content("<?xml version=\"1.0\"?>"), FileKind::Svg);
+    /// assert_eq!(FileKind::from_content("1.5 2\n3 4\n"), FileKind::Obj);
+    /// ```
+    #[must_use]
+    pub fn from_content(text: &str) -> Self {
+        let text = text.strip_prefix(BOM).unwrap_or(text);
+        match text.trim_start().chars().next() {
+            Some('{' | '[') => Self::Json,
+            Some('<') => Self::Svg,
+            _ => Self::Obj,
+        }
+    }
+
+    /// The kind a save to `path` writes: the one its extension names, v1 JSON
+    /// for any other extension or none. (Loading looks at the content
+    /// instead, see [`load_path`].)
+    #[must_use]
+    pub fn of(path: &Path) -> Self {
+        Self::from_extension(path).unwrap_or(Self::Json)
+    }
 }
+
+/// The byte-order mark some editors put at the start of UTF-8 text.
+const BOM: char = '\u{feff}';
 
 /// Parses `text` as a file of `kind`; `source` names it in errors.
 ///
@@ -75,14 +125,47 @@ pub fn from_str_kind(text: &str, kind: FileKind, source: &str) -> Result<Drawing
     }
 }
 
-/// Loads a drawing from `path`: OBJ-style text for `.obj`/`.txt`, the embedded
-/// document for `.svg`, file format v1 JSON otherwise.
+/// Loads a drawing from `path`. The reader is the one the extension names
+/// (`.json`, `.obj`/`.txt`, `.svg`, see [`FileKind::from_extension`]); for
+/// any other extension or none, the one the content names
+/// ([`FileKind::from_content`]). A known extension is not second-guessed: a
+/// `.json` file holding OBJ text gets the JSON reader's error, which says
+/// where the text stops being JSON. A byte-order mark at the start is
+/// skipped.
+///
+/// A v1 document without points (`"curves": []`, as the editor saves a new
+/// drawing) loads as an empty drawing; OBJ-style text without points is an
+/// error ([`LoadProblem::NoPoints`]). [`load_path_with_points`] refuses both.
 ///
 /// # Errors
 /// A [`LoadError`] whose `file` is `path` as displayed: [`LoadProblem::Io`]
 /// for a missing or unreadable file (or one that is not UTF-8), and the
 /// reader's errors otherwise.
 pub fn load_path(path: &Path) -> Result<Drawing, LoadError> {
+    load_kind(path).map(|(drawing, _)| drawing)
+}
+
+/// [`load_path`], refusing a drawing that holds no points at all: the
+/// `refine` and `render` commands would otherwise write an empty result
+/// and succeed.
+///
+/// # Errors
+/// Those of [`load_path`], and [`LoadProblem::NoPoints`] naming the file when
+/// no curve has a point.
+pub fn load_path_with_points(path: &Path) -> Result<Drawing, LoadError> {
+    let (drawing, kind) = load_kind(path)?;
+    if drawing.curves.iter().all(|c| c.pnps.is_empty()) {
+        return Err(LoadError::new(
+            &path.display().to_string(),
+            Location::FILE,
+            LoadProblem::NoPoints(kind),
+        ));
+    }
+    Ok(drawing)
+}
+
+/// The drawing at `path` and the kind of reader that read it.
+fn load_kind(path: &Path) -> Result<(Drawing, FileKind), LoadError> {
     let source = path.display().to_string();
     let bytes = fs::read(path)
         .map_err(|e| LoadError::new(&source, Location::FILE, LoadProblem::Io(io_message(&e))))?;
@@ -96,7 +179,9 @@ pub fn load_path(path: &Path) -> Result<Drawing, LoadError> {
             )),
         )
     })?;
-    from_str_kind(&text, FileKind::of(path), &source)
+    let text = text.strip_prefix(BOM).unwrap_or(&text);
+    let kind = FileKind::from_extension(path).unwrap_or_else(|| FileKind::from_content(text));
+    from_str_kind(text, kind, &source).map(|drawing| (drawing, kind))
 }
 
 /// The operating system's message without Rust's `(os error N)` suffix.

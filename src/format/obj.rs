@@ -27,9 +27,19 @@
 //!   puts one after each `o` line). Other tools skip it as a comment. Without
 //!   it, a curve gets the defaults of [`Curve::new`] and is closed when its
 //!   last point repeats its first; with `closed=false` a repeated point stays.
-//! * Blank lines, other `#` comments and every other keyword (`l`, `f`, `s`,
-//!   …) are ignored.
+//! * Blank lines, other `#` comments, `%` comments (which Conis uses) and
+//!   every other keyword (`l`, `f`, `s`, …) are ignored.
+//! * A line that starts with a number (a digit, `+`, `-` or `.`) is a point
+//!   without its `v`: Conis saves a curve without normals as bare `x y`
+//!   lines. Such a line is read as a `v` line, so the rules above hold for
+//!   it: naive normals, closed when the last point repeats the first (which is
+//!   how Conis writes a closed curve), open otherwise.
+//! * Text that holds no point at all is an error ([`LoadProblem::NoPoints`]),
+//!   except pnp-sketch's own text: a file that starts with [`OBJ_HEADER`],
+//!   the line [`to_obj_string`] writes first, is an empty drawing (which is
+//!   what it writes for one).
 
+use super::FileKind;
 use super::error::{LoadError, LoadProblem, Location};
 use super::json::MAX_M;
 use super::json::{pairs, write_f64};
@@ -55,6 +65,11 @@ struct Settings {
     levels: Option<Levels>,
     closed: Option<bool>,
 }
+
+/// The first line of [`to_obj_string`]'s text, which marks pnp-sketch's own
+/// files (see the [module docs](self)).
+pub const OBJ_HEADER: &str =
+    "# pnp-sketch point-normal text: per curve, v x y lines then vn nx ny lines";
 
 /// The comment prefix of the settings line.
 const SETTINGS_PREFIX: &str = "pnp-sketch:";
@@ -127,7 +142,9 @@ fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
 /// # Errors
 /// A [`LoadError`] naming `source`, the line, and the curve and point where
 /// they apply: a malformed `v`/`vn` line, a non-finite number, a zero normal,
-/// a `vn` count that is neither 0 nor the `v` count, naive-normal failures.
+/// a `vn` count that is neither 0 nor the `v` count, naive-normal failures,
+/// and [`LoadProblem::NoPoints`] for text without a point (other than
+/// pnp-sketch's own empty text).
 pub fn from_obj_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
     let err = |location, problem| LoadError::new(source, location, problem);
     let mut groups: Vec<Group> = vec![Group {
@@ -147,12 +164,16 @@ pub fn from_obj_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
             }
             continue;
         }
-        if content.is_empty() {
+        if content.is_empty() || content.starts_with('%') {
             continue;
         }
-        let (keyword, rest) = content
-            .split_once(char::is_whitespace)
-            .unwrap_or((content, ""));
+        let (keyword, rest) = if starts_with_number(content) {
+            ("v", content)
+        } else {
+            content
+                .split_once(char::is_whitespace)
+                .unwrap_or((content, ""))
+        };
         let rest = rest.trim();
         let Some(current) = groups.last_mut() else {
             continue;
@@ -238,10 +259,19 @@ pub fn from_obj_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
         }
         curves.push(curve);
     }
+    let own = text.lines().next().map(str::trim_end) == Some(OBJ_HEADER);
+    if curves.is_empty() && !own {
+        return Err(err(Location::FILE, LoadProblem::NoPoints(FileKind::Obj)));
+    }
     Ok(Drawing {
         curves,
         ..Drawing::default()
     })
+}
+
+/// Whether `line` starts as a number does (a bare `x y` point line).
+fn starts_with_number(line: &str) -> bool {
+    line.starts_with(|c: char| c.is_ascii_digit() || matches!(c, '+' | '-' | '.'))
 }
 
 /// Two (or three, the third ignored) finite numbers.
@@ -269,13 +299,13 @@ fn parse_vec(rest: &str) -> Result<DVec2, LoadProblem> {
 /// Writes `drawing` as OBJ-style point-normal text (see the [module docs](self)):
 /// per curve an `o NAME` line (control characters in the name become spaces, and it is trimmed), its
 /// `v` lines and its `vn` lines, a closed curve repeating its first pair at
-/// the end. Empty curves are left out. Numbers round-trip bit for bit through
-/// [`from_obj_str`].
+/// the end, after the line [`OBJ_HEADER`]. Empty curves are left out. Numbers
+/// round-trip bit for bit through [`from_obj_str`], except that `-0.0` is
+/// written as `0.0`.
 #[must_use]
 pub fn to_obj_string(drawing: &Drawing) -> String {
-    let mut out = String::from(
-        "# pnp-sketch point-normal text: per curve, v x y lines then vn nx ny lines\n",
-    );
+    let mut out = String::from(OBJ_HEADER);
+    out.push('\n');
     for curve in drawing.curves.iter().filter(|c| !c.pnps.is_empty()) {
         let name: String = curve
             .name
