@@ -77,9 +77,18 @@ impl Levels {
 
 /// The number of control edges of a polygon of `n` pairs: edge `j` runs from
 /// pair `j` to pair `j + 1`, and a closed polygon's last edge back to pair 0.
+///
+/// A closed polygon of fewer than three pairs has no closing edge (its
+/// closing edge would retrace edge 0, or be a single pair's zero-length
+/// loop): it is drawn, hit-tested and checked as an open one. This is the one
+/// rule the refine cache, the degenerate-edge check and the canvas share.
 #[must_use]
 pub fn edge_count(n: usize, closed: bool) -> usize {
-    if closed { n } else { n.saturating_sub(1) }
+    if closed && n > 2 {
+        n
+    } else {
+        n.saturating_sub(1)
+    }
 }
 
 /// The length of control edge `edge` (see [`edge_count`]), in canvas units.
@@ -243,6 +252,7 @@ pub fn background_rect_canvas(bg: &Background, size: [usize; 2]) -> (DVec2, DVec
     let h = size[1] as f64 * bg.scale;
     (DVec2::new(bg.x, bg.y - h), DVec2::new(bg.x + w, bg.y))
 }
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -267,5 +277,27 @@ mod tests {
         assert!(capped >= 1);
         assert_eq!(Levels::Fixed(2).resolve(&pnps, false, scheme, 4.0, 10), 2);
         assert_eq!(Levels::Auto.resolve(&pnps, false, scheme, f64::NAN, 10), 0);
+    }
+
+    #[test]
+    fn a_closed_polygon_needs_three_pairs_for_a_closing_edge() {
+        assert_eq!(edge_count(0, false), 0);
+        assert_eq!(edge_count(1, true), 0);
+        assert_eq!(edge_count(2, true), 1);
+        assert_eq!(edge_count(2, false), 1);
+        assert_eq!(edge_count(3, true), 3);
+        assert_eq!(edge_count(3, false), 2);
+        let two = [
+            Pnp {
+                p: DVec2::ZERO,
+                n: DVec2::Y,
+            },
+            Pnp {
+                p: DVec2::X,
+                n: DVec2::Y,
+            },
+        ];
+        assert_eq!(longest_edge(&two, true), Some((1.0, 0)));
+        assert_eq!(longest_edge(&two[..1], true), None);
     }
 }

@@ -582,7 +582,7 @@ fn export_writes_csv_of_the_shown_curve_and_a_png_of_the_asked_size() {
     // PNG of an exact size.
     {
         let o = h.state_mut().export_options_mut();
-        o.format = pnp_sketch::app::files::ExportFormat::Png;
+        o.format = pnp_sketch::app::export::ExportFormat::Png;
         o.width = 321;
         o.height = 123;
         o.transparent = true;
@@ -700,7 +700,7 @@ fn a_background_image_is_kept_relative_to_the_document() {
     h.state_mut().choose_background(&img_path);
     h.run();
     assert_eq!(h.state().background_size(), Some([40, 20]));
-    let bg = pnp_sketch::app::files::Background::of(h.state().document()).unwrap();
+    let bg = pnp_sketch::doc::Background::of(h.state().document()).unwrap();
     assert_eq!(bg.path, "trace.png");
     assert!(bg.scale > 0.0 && bg.opacity > 0.0 && bg.opacity <= 1.0);
     press_cmd(&mut h, Modifiers::COMMAND, Key::S);
@@ -713,7 +713,7 @@ fn a_background_image_is_kept_relative_to_the_document() {
     let mut h = harness(EditorApp::new(saved, Some(file), AppOptions::default()));
     assert_eq!(h.state().background_size(), Some([40, 20]));
     // The export paints it, blended with its opacity over the white page.
-    let opacity = pnp_sketch::app::files::Background::of(h.state().document())
+    let opacity = pnp_sketch::doc::Background::of(h.state().document())
         .unwrap()
         .opacity;
     let blend = |c: u8| (f64::from(c) * opacity + 255.0 * (1.0 - opacity)).round();
@@ -726,7 +726,7 @@ fn a_background_image_is_kept_relative_to_the_document() {
             .any(|p| (0..3).all(|k| (f64::from(p[k]) - want[k]).abs() <= 2.0))
     };
     let png = dir.path().join("export.png");
-    h.state_mut().export_options_mut().format = pnp_sketch::app::files::ExportFormat::Png;
+    h.state_mut().export_options_mut().format = pnp_sketch::app::export::ExportFormat::Png;
     h.state_mut().export_to(&png);
     assert!(h.state().error_message().is_none());
     assert!(shows(&png), "the background is not in the export");

@@ -364,7 +364,7 @@ fn nothing_grows_per_frame_over_five_thousand_frames() {
 
 #[test]
 fn dashes_follow_egui_s_pattern_with_one_shape_per_dash() {
-    use pnp_sketch::app::canvas::dashes;
+    use pnp_sketch::app::canvas::polyline::dashes;
     let _guard = serial();
     // A wavy polyline of short segments, as the linear curve is.
     let pts: Vec<Pos2> = (0..400)
@@ -425,7 +425,7 @@ fn painted_circles(h: &Harness<'_, EditorApp>, radius: f32) -> Vec<Pos2> {
 
 #[test]
 fn a_dense_active_polygon_marks_its_points_thinned_and_all_of_them_when_zoomed_in() {
-    use pnp_sketch::app::canvas::MARKER_SPACING_POINTS;
+    use pnp_sketch::app::canvas::paint::MARKER_SPACING_POINTS;
     use pnp_sketch::doc::{Curve, Drawing};
     use pnp_sketch::geom::{DVec2, Pnp};
     let _guard = serial();

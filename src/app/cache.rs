@@ -8,6 +8,7 @@
 //! culling boxes ([`ChunkBox`]) of the chunks that hold them; see
 //! [`CurveCache::plan`] for the precise rule.
 
+use super::document::Touched;
 use crate::doc::{Curve, Levels, edge_count, edge_length, longest_edge};
 use crate::geom::{self, DVec2, GeomError, Pnp, RefinedSpan, Scheme};
 
@@ -232,10 +233,10 @@ struct Key {
 }
 
 /// What the caller knows of how a curve changed since its cache's last
-/// update (see [`CurveCache::plan_with`]). The editor learns it from the
-/// edits it applies ([`Touched`](super::edit::Touched)), so that a frame in
-/// which one pair of one polygon moved does not compare every pair of every
-/// polygon.
+/// update (see [`CurveCache::plan_with`]). The cache learns it from the
+/// document's record of what its edits may have touched ([`Change::of`] a
+/// [`Touched`]), so that a frame in which one pair of one polygon moved does
+/// not compare every pair of every polygon.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Change {
     /// Nothing changed.
@@ -244,6 +245,20 @@ pub enum Change {
     Pair(usize),
     /// Not known: every pair is compared.
     Unknown,
+}
+
+impl Change {
+    /// What `touched`, the document's record since the last frame, says of
+    /// how curve `curve` changed.
+    #[must_use]
+    pub fn of(touched: Touched, curve: usize) -> Self {
+        match touched {
+            Touched::Nothing => Self::Nothing,
+            Touched::Pair { curve: c, index } if c == curve => Self::Pair(index),
+            Touched::Pair { curve: c, .. } | Touched::Curve(c) if c != curve => Self::Nothing,
+            Touched::Pair { .. } | Touched::Curve(_) | Touched::Anything => Self::Unknown,
+        }
+    }
 }
 
 /// What [`CurveCache::update`] did.
@@ -334,9 +349,7 @@ impl Longest {
         if changed >= n {
             return Self::of(curve);
         }
-        let before = changed
-            .checked_sub(1)
-            .or((curve.closed && n > 0).then(|| n - 1));
+        let before = changed.checked_sub(1).or((edges == n).then(|| n - 1));
         let after = (changed < edges).then_some(changed);
         let mut best: Option<(f64, usize)> = None;
         for edge in [before, after].into_iter().flatten() {
@@ -624,19 +637,10 @@ fn changed_pairs<'a>(old: &'a [Pnp], new: &'a [Pnp]) -> impl Iterator<Item = usi
 pub fn edge_issues(pnps: &[Pnp], closed: bool) -> Vec<EdgeIssue> {
     let scale = coord_scale(pnps);
     let mut out = Vec::new();
-    for edge in 0..issue_edges(pnps.len(), closed) {
+    for edge in 0..edge_count(pnps.len(), closed) {
         push_edge_issues(pnps, edge, scale, &mut out);
     }
     out
-}
-
-/// The number of control edges [`edge_issues`] looks at.
-fn issue_edges(n: usize, closed: bool) -> usize {
-    if closed && n > 2 {
-        n
-    } else {
-        n.saturating_sub(1)
-    }
 }
 
 /// The size of the coordinates (at least 1), which scales the coincidence
@@ -694,7 +698,7 @@ fn update_edge_issues(
         return;
     }
     let n = pnps.len();
-    let edges = issue_edges(n, closed);
+    let edges = edge_count(n, closed);
     let touched = [
         changed.checked_sub(1).or((edges == n).then(|| n - 1)),
         (changed < edges).then_some(changed),

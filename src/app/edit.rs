@@ -1,22 +1,17 @@
-//! Edits: commands applied to the document, and the undo history.
+//! Edits: the commands that change a drawing.
 //!
 //! Every change the editor makes to a [`Drawing`] is an [`Edit`] applied by
 //! [`Edit::apply`], which validates everything first and leaves the drawing
-//! untouched when it fails. The [`History`] records each applied edit with a
-//! snapshot of the drawing before it: undo restores the snapshot exactly, redo
-//! applies the same edit again. A *gesture* (a whole drag) is recorded as one
-//! step: its edits must be absolute (each one, applied to the state before the
-//! gesture, gives the state after it), which holds for [`Edit::SetPnp`] and
-//! [`Edit::SetPnps`].
+//! untouched when it fails. The commands know nothing of the undo history
+//! ([`super::document::History`]) or of the curve caches: the document
+//! records what an edit may have changed ([`super::document::Touched`]), and
+//! the caches learn it from there.
 
 use serde_json::Value;
 use thiserror::Error;
 
-use super::cache::Change;
 use crate::doc::{Curve, Drawing, Levels};
 use crate::geom::{self, DVec2, GeomError, MAX_M, Pnp, Scheme};
-
-pub use crate::doc::BACKGROUND_KEY;
 
 /// A line in canvas space, for reflections.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,7 +97,7 @@ pub enum EditError {
     #[error("naive normals: {0}")]
     Naive(GeomError),
     /// MLR needs `m` in `1..=MAX_M` in the editor.
-    #[error("MLR degree m must be between 1 and 8")]
+    #[error("MLR degree m must be between 1 and {MAX_M}")]
     BadScheme,
 }
 
@@ -204,7 +199,7 @@ pub enum Edit {
         indices: Option<Vec<usize>>,
     },
     /// Set or clear a top-level key of [`Drawing::extra`] (the background
-    /// image lives under [`BACKGROUND_KEY`]).
+    /// image lives under [`crate::doc::BACKGROUND_KEY`]).
     SetExtra {
         /// The key.
         key: String,
@@ -213,64 +208,51 @@ pub enum Edit {
     },
 }
 
-/// Which part of a drawing some edits may have changed: what the curve caches
-/// need to know to avoid comparing every pair of every polygon each frame.
-///
-/// It is conservative: it may name more than changed, never less. Combining
-/// two records with [`Touched::and`] names everything either names.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Touched {
-    /// No curve changed (the drawing's `extra` keys may have).
-    #[default]
-    Nothing,
-    /// At most pair `index` of curve `curve` changed; the curve has the same
-    /// length and settings, and no other curve changed.
-    Pair {
-        /// The curve.
-        curve: usize,
-        /// The pair.
-        index: usize,
-    },
-    /// Only this curve changed (in any way, its length and settings included).
-    Curve(usize),
-    /// Anything may have changed, curves added or removed included.
-    Anything,
-}
-
-impl Touched {
-    /// What is known of how curve `curve` changed.
-    #[must_use]
-    pub fn change_of(self, curve: usize) -> Change {
-        match self {
-            Self::Nothing => Change::Nothing,
-            Self::Pair { curve: c, index } if c == curve => Change::Pair(index),
-            Self::Pair { curve: c, .. } | Self::Curve(c) if c != curve => Change::Nothing,
-            Self::Pair { .. } | Self::Curve(_) | Self::Anything => Change::Unknown,
-        }
-    }
-
-    /// What `self` and then `other` may have changed together.
-    #[must_use]
-    pub fn and(self, other: Self) -> Self {
-        use Touched::{Anything, Curve, Nothing, Pair};
-        let curve_of = |t: Self| match t {
-            Pair { curve, .. } | Curve(curve) => Some(curve),
-            Nothing | Anything => None,
-        };
-        match (self, other) {
-            (Nothing, t) | (t, Nothing) => t,
-            (Anything, _) | (_, Anything) => Anything,
-            (a, b) if a == b => a,
-            (a, b) => match (curve_of(a), curve_of(b)) {
-                (Some(x), Some(y)) if x == y => Curve(x),
-                _ => Anything,
-            },
-        }
-    }
-}
-
 fn checked(pnp: Pnp) -> Result<Pnp, EditError> {
     Pnp::new(pnp.p, pnp.n).map_err(EditError::Invalid)
+}
+
+/// `pnps`, each changed by `f` and checked (the first invalid one is the
+/// error).
+fn mapped(pnps: &[Pnp], f: impl Fn(Pnp) -> Pnp) -> Result<Vec<Pnp>, EditError> {
+    pnps.iter().map(|q| checked(f(*q))).collect()
+}
+
+/// Every index in `indices` is a point of `c` (curve `curve`), or the first
+/// that is not is the error.
+fn check_indices(curve: usize, c: &Curve, indices: &[usize]) -> Result<(), EditError> {
+    match indices.iter().find(|&&i| i >= c.pnps.len()) {
+        Some(&bad) => Err(EditError::NoSuchPoint { curve, index: bad }),
+        None => Ok(()),
+    }
+}
+
+/// Sets the naive normals of the points `indices` of `c` (curve `curve`),
+/// or of all its points when `indices` is `None`.
+fn set_naive_normals(
+    curve: usize,
+    c: &mut Curve,
+    indices: Option<&[usize]>,
+) -> Result<(), EditError> {
+    let points: Vec<DVec2> = c.pnps.iter().map(|q| q.p).collect();
+    let normals = geom::naive_normals(&points, c.closed).map_err(EditError::Naive)?;
+    if normals.len() != c.pnps.len() {
+        return Err(EditError::Naive(GeomError::ZeroLengthEdge { index: 0 }));
+    }
+    match indices {
+        None => {
+            for (q, n) in c.pnps.iter_mut().zip(normals) {
+                q.n = n;
+            }
+        }
+        Some(indices) => {
+            check_indices(curve, c, indices)?;
+            for &i in indices {
+                c.pnps[i].n = normals[i];
+            }
+        }
+    }
+    Ok(())
 }
 
 fn curve_mut(drawing: &mut Drawing, curve: usize) -> Result<&mut Curve, EditError> {
@@ -281,29 +263,6 @@ fn curve_mut(drawing: &mut Drawing, curve: usize) -> Result<&mut Curve, EditErro
 }
 
 impl Edit {
-    /// What applying the edit may change (whether or not it succeeds).
-    #[must_use]
-    pub fn touches(&self) -> Touched {
-        match self {
-            Self::SetPnp { curve, index, .. } => Touched::Pair {
-                curve: *curve,
-                index: *index,
-            },
-            Self::SetPnps { curve, .. }
-            | Self::InsertPnp { curve, .. }
-            | Self::DeletePnps { curve, .. }
-            | Self::Rename { curve, .. }
-            | Self::SetClosed { curve, .. }
-            | Self::SetScheme { curve, .. }
-            | Self::SetLevels { curve, .. }
-            | Self::Reflect { curve, .. }
-            | Self::Translate { curve, .. }
-            | Self::NaiveNormals { curve, .. } => Touched::Curve(*curve),
-            Self::AddCurve { .. } | Self::DeleteCurve { .. } => Touched::Anything,
-            Self::SetExtra { .. } => Touched::Nothing,
-        }
-    }
-
     /// Applies the edit to `drawing`, or changes nothing and says why not.
     ///
     /// # Errors
@@ -320,11 +279,7 @@ impl Edit {
                 *slot = pnp;
             }
             Self::SetPnps { curve, pnps } => {
-                let pnps = pnps
-                    .iter()
-                    .map(|q| checked(*q))
-                    .collect::<Result<Vec<_>, _>>()?;
-                curve_mut(drawing, *curve)?.pnps = pnps;
+                curve_mut(drawing, *curve)?.pnps = mapped(pnps, |q| q)?;
             }
             Self::InsertPnp { curve, index, pnp } => {
                 let pnp = checked(*pnp)?;
@@ -339,12 +294,7 @@ impl Edit {
             }
             Self::DeletePnps { curve, indices } => {
                 let c = curve_mut(drawing, *curve)?;
-                if let Some(&bad) = indices.iter().find(|&&i| i >= c.pnps.len()) {
-                    return Err(EditError::NoSuchPoint {
-                        curve: *curve,
-                        index: bad,
-                    });
-                }
+                check_indices(*curve, c, indices)?;
                 let mut keep = vec![true; c.pnps.len()];
                 for &i in indices {
                     keep[i] = false;
@@ -357,11 +307,7 @@ impl Edit {
                     return Err(EditError::NoSuchCurve(*index));
                 }
                 let mut curve = curve.clone();
-                curve.pnps = curve
-                    .pnps
-                    .iter()
-                    .map(|q| checked(*q))
-                    .collect::<Result<_, _>>()?;
+                curve.pnps = mapped(&curve.pnps, |q| q)?;
                 drawing.curves.insert(*index, curve);
             }
             Self::DeleteCurve { curve } => {
@@ -389,60 +335,23 @@ impl Edit {
                     return Err(EditError::DegenerateLine);
                 }
                 let c = curve_mut(drawing, *curve)?;
-                let pnps = c
-                    .pnps
-                    .iter()
-                    .map(|q| {
-                        checked(Pnp {
-                            p: line.reflect_point(q.p),
-                            n: line.reflect_vector(q.n),
-                        })
-                    })
-                    .collect::<Result<Vec<_>, _>>()?;
-                c.pnps = pnps;
+                c.pnps = mapped(&c.pnps, |q| Pnp {
+                    p: line.reflect_point(q.p),
+                    n: line.reflect_vector(q.n),
+                })?;
             }
             Self::Translate {
                 curve,
                 delta_canvas,
             } => {
                 let c = curve_mut(drawing, *curve)?;
-                let pnps = c
-                    .pnps
-                    .iter()
-                    .map(|q| {
-                        checked(Pnp {
-                            p: q.p + *delta_canvas,
-                            n: q.n,
-                        })
-                    })
-                    .collect::<Result<Vec<_>, _>>()?;
-                c.pnps = pnps;
+                c.pnps = mapped(&c.pnps, |q| Pnp {
+                    p: q.p + *delta_canvas,
+                    n: q.n,
+                })?;
             }
             Self::NaiveNormals { curve, indices } => {
-                let c = curve_mut(drawing, *curve)?;
-                let points: Vec<DVec2> = c.pnps.iter().map(|q| q.p).collect();
-                let normals = geom::naive_normals(&points, c.closed).map_err(EditError::Naive)?;
-                if normals.len() != c.pnps.len() {
-                    return Err(EditError::Naive(GeomError::ZeroLengthEdge { index: 0 }));
-                }
-                match indices {
-                    None => {
-                        for (q, n) in c.pnps.iter_mut().zip(normals) {
-                            q.n = n;
-                        }
-                    }
-                    Some(indices) => {
-                        if let Some(&bad) = indices.iter().find(|&&i| i >= c.pnps.len()) {
-                            return Err(EditError::NoSuchPoint {
-                                curve: *curve,
-                                index: bad,
-                            });
-                        }
-                        for &i in indices {
-                            c.pnps[i].n = normals[i];
-                        }
-                    }
-                }
+                set_naive_normals(*curve, curve_mut(drawing, *curve)?, indices.as_deref())?;
             }
             Self::SetExtra { key, value } => match value {
                 Some(v) => {
@@ -454,151 +363,6 @@ impl Edit {
             },
         }
         Ok(())
-    }
-}
-
-/// One recorded step: the edit and the drawing just before it.
-#[derive(Debug, Clone)]
-struct Step {
-    edit: Edit,
-    before: Drawing,
-}
-
-/// A gesture in progress: the state before it and its latest edit.
-#[derive(Debug, Clone)]
-struct Gesture {
-    before: Drawing,
-    last: Option<Edit>,
-}
-
-/// Undo and redo stacks.
-#[derive(Debug, Clone, Default)]
-pub struct History {
-    undo: Vec<Step>,
-    redo: Vec<Step>,
-    gesture: Option<Gesture>,
-}
-
-impl History {
-    /// How many steps undo keeps.
-    pub const LIMIT: usize = 1000;
-
-    /// Applies `edit` to `drawing` and records it as one undo step.
-    ///
-    /// # Errors
-    /// Whatever [`Edit::apply`] returns; nothing is recorded then.
-    pub fn apply(&mut self, drawing: &mut Drawing, edit: Edit) -> Result<(), EditError> {
-        self.end_gesture(drawing);
-        let before = drawing.clone();
-        edit.apply(drawing)?;
-        if *drawing != before {
-            self.push(Step { edit, before });
-        }
-        Ok(())
-    }
-
-    fn push(&mut self, step: Step) {
-        self.undo.push(step);
-        if self.undo.len() > Self::LIMIT {
-            self.undo.remove(0);
-        }
-        self.redo.clear();
-    }
-
-    /// Starts a gesture: the edits until [`History::end_gesture`] become one
-    /// undo step.
-    pub fn begin_gesture(&mut self, drawing: &Drawing) {
-        self.end_gesture(drawing);
-        self.gesture = Some(Gesture {
-            before: drawing.clone(),
-            last: None,
-        });
-    }
-
-    /// Applies an absolute edit within the current gesture (starting one if
-    /// needed).
-    ///
-    /// # Errors
-    /// Whatever [`Edit::apply`] returns; the drawing is unchanged then.
-    pub fn gesture_edit(&mut self, drawing: &mut Drawing, edit: Edit) -> Result<(), EditError> {
-        if self.gesture.is_none() {
-            self.begin_gesture(drawing);
-        }
-        edit.apply(drawing)?;
-        if let Some(g) = self.gesture.as_mut() {
-            g.last = Some(edit);
-        }
-        Ok(())
-    }
-
-    /// Whether a gesture is in progress.
-    #[must_use]
-    pub fn in_gesture(&self) -> bool {
-        self.gesture.is_some()
-    }
-
-    /// Ends the current gesture, recording it as one step if it changed the
-    /// drawing.
-    pub fn end_gesture(&mut self, drawing: &Drawing) {
-        if let Some(Gesture {
-            before,
-            last: Some(edit),
-        }) = self.gesture.take()
-            && before != *drawing
-        {
-            self.push(Step { edit, before });
-        }
-    }
-
-    /// Undoes the last step. Returns whether there was one.
-    pub fn undo(&mut self, drawing: &mut Drawing) -> bool {
-        self.end_gesture(drawing);
-        match self.undo.pop() {
-            Some(step) => {
-                *drawing = step.before.clone();
-                self.redo.push(step);
-                true
-            }
-            None => false,
-        }
-    }
-
-    /// Redoes the last undone step. Returns whether there was one.
-    pub fn redo(&mut self, drawing: &mut Drawing) -> bool {
-        self.end_gesture(drawing);
-        match self.redo.pop() {
-            Some(step) => {
-                let mut after = step.before.clone();
-                if step.edit.apply(&mut after).is_err() {
-                    // Cannot happen: the edit succeeded on this very state.
-                    self.redo.push(step);
-                    return false;
-                }
-                *drawing = after;
-                self.undo.push(step);
-                true
-            }
-            None => false,
-        }
-    }
-
-    /// Whether there is something to undo.
-    #[must_use]
-    pub fn can_undo(&self) -> bool {
-        !self.undo.is_empty() || self.gesture.as_ref().is_some_and(|g| g.last.is_some())
-    }
-
-    /// Whether there is something to redo.
-    #[must_use]
-    pub fn can_redo(&self) -> bool {
-        !self.redo.is_empty()
-    }
-
-    /// Forgets everything (a new document was opened).
-    pub fn clear(&mut self) {
-        self.undo.clear();
-        self.redo.clear();
-        self.gesture = None;
     }
 }
 
@@ -681,158 +445,5 @@ mod tests {
         .unwrap();
         let xs: Vec<_> = d.curves[0].pnps.iter().map(|q| q.p).collect();
         assert_eq!(xs, vec![DVec2::new(0.0, 0.0), DVec2::new(1.0, 1.0)]);
-    }
-
-    #[test]
-    fn undo_redo_and_gestures_are_exact() {
-        let mut d = square();
-        let mut h = History::default();
-        let start = d.clone();
-        h.apply(
-            &mut d,
-            Edit::Translate {
-                curve: 0,
-                delta_canvas: DVec2::new(0.1, 0.2),
-            },
-        )
-        .unwrap();
-        let moved = d.clone();
-        // A gesture of many absolute edits is one step.
-        for k in 1..=10 {
-            let pnp = pnp(1.0 + 0.01 * f64::from(k), 0.0, 1.0, -1.0);
-            h.gesture_edit(
-                &mut d,
-                Edit::SetPnp {
-                    curve: 0,
-                    index: 1,
-                    pnp,
-                },
-            )
-            .unwrap();
-        }
-        h.end_gesture(&d);
-        let dragged = d.clone();
-        assert_eq!(d.curves[0].pnps[1].p, DVec2::new(1.1, 0.0));
-        assert!(h.undo(&mut d));
-        assert_eq!(d, moved);
-        assert!(h.undo(&mut d));
-        assert_eq!(d, start);
-        assert!(!h.undo(&mut d));
-        assert!(h.redo(&mut d));
-        assert_eq!(d, moved);
-        assert!(h.redo(&mut d));
-        assert_eq!(d, dragged);
-        assert!(!h.redo(&mut d));
-    }
-
-    /// Whether `after` differs from `before` only as `change` allows.
-    fn allowed(before: &Curve, after: &Curve, change: Change) -> bool {
-        match change {
-            Change::Unknown => true,
-            Change::Nothing => before == after,
-            Change::Pair(k) => {
-                let mut b = before.clone();
-                if let (Some(slot), Some(q)) = (b.pnps.get_mut(k), after.pnps.get(k)) {
-                    *slot = *q;
-                }
-                b == *after
-            }
-        }
-    }
-
-    #[test]
-    fn every_edit_touches_at_most_what_it_says() {
-        let mut two = square();
-        let mut second = two.curves[0].clone();
-        second.name = "second".into();
-        two.curves.push(second);
-        let line = Line::horizontal(DVec2::new(0.0, 0.3));
-        let edits = [
-            Edit::SetPnp {
-                curve: 1,
-                index: 2,
-                pnp: pnp(0.5, 0.5, 1.0, 0.0),
-            },
-            Edit::SetPnps {
-                curve: 0,
-                pnps: vec![pnp(0.0, 0.0, 0.0, 1.0); 4],
-            },
-            Edit::InsertPnp {
-                curve: 1,
-                index: 0,
-                pnp: pnp(-1.0, 0.0, 0.0, 1.0),
-            },
-            Edit::DeletePnps {
-                curve: 0,
-                indices: vec![1],
-            },
-            Edit::SetClosed {
-                curve: 1,
-                closed: false,
-            },
-            Edit::Rename {
-                curve: 0,
-                name: "renamed".into(),
-            },
-            Edit::SetScheme {
-                curve: 0,
-                scheme: Scheme::M4pt,
-            },
-            Edit::SetLevels {
-                curve: 1,
-                levels: Levels::Fixed(2),
-            },
-            Edit::Reflect { curve: 0, line },
-            Edit::Translate {
-                curve: 1,
-                delta_canvas: DVec2::new(1.0, 2.0),
-            },
-            Edit::NaiveNormals {
-                curve: 0,
-                indices: None,
-            },
-            Edit::SetExtra {
-                key: "note".into(),
-                value: Some(Value::from("hello")),
-            },
-        ];
-        for edit in &edits {
-            let mut d = two.clone();
-            edit.apply(&mut d).unwrap();
-            assert_ne!(d, two, "{edit:?} changed nothing: a useless case");
-            let touched = edit.touches();
-            assert_ne!(touched, Touched::Anything, "{edit:?}");
-            for (i, (before, after)) in two.curves.iter().zip(&d.curves).enumerate() {
-                assert!(
-                    allowed(before, after, touched.change_of(i)),
-                    "{edit:?} changed curve {i} beyond {touched:?}"
-                );
-            }
-        }
-        // Adding or removing curves shifts indices: anything.
-        let add = Edit::AddCurve {
-            index: 0,
-            curve: two.curves[0].clone(),
-        };
-        assert_eq!(add.touches(), Touched::Anything);
-        assert_eq!(Edit::DeleteCurve { curve: 0 }.touches(), Touched::Anything);
-    }
-
-    #[test]
-    fn touched_records_combine_conservatively() {
-        let p = |curve, index| Touched::Pair { curve, index };
-        assert_eq!(Touched::Nothing.and(p(1, 2)), p(1, 2));
-        assert_eq!(p(1, 2).and(p(1, 2)), p(1, 2));
-        assert_eq!(p(1, 2).and(p(1, 3)), Touched::Curve(1));
-        assert_eq!(p(1, 2).and(Touched::Curve(1)), Touched::Curve(1));
-        assert_eq!(p(1, 2).and(p(0, 2)), Touched::Anything);
-        assert_eq!(Touched::Curve(0).and(Touched::Nothing), Touched::Curve(0));
-        assert_eq!(Touched::Anything.and(Touched::Nothing), Touched::Anything);
-        assert_eq!(p(1, 2).change_of(1), Change::Pair(2));
-        assert_eq!(p(1, 2).change_of(0), Change::Nothing);
-        assert_eq!(Touched::Curve(1).change_of(1), Change::Unknown);
-        assert_eq!(Touched::Curve(1).change_of(2), Change::Nothing);
-        assert_eq!(Touched::Anything.change_of(0), Change::Unknown);
-        assert_eq!(Touched::Nothing.change_of(0), Change::Nothing);
     }
 }

@@ -1,79 +1,17 @@
 //! The document's file side: open, save, the discard prompt, the in-app path
-//! entry with recent files, dropped files, autosave and recovery, export and
-//! the background image.
+//! entry with recent files, dropped files, autosave and recovery, and choosing
+//! the background image. Export is in [`super::export`].
 
 use std::path::{Path, PathBuf};
 
-use super::edit::Touched;
+use super::document::Document;
 use super::{Edit, EditorApp};
 use crate::doc::Drawing;
-pub use crate::doc::{BACKGROUND_KEY, Background, background_rect_canvas};
+use crate::doc::{BACKGROUND_KEY, Background};
 use crate::format;
 
 /// How often a dirty drawing is copied to the recovery file, in seconds.
 pub const AUTOSAVE_SECONDS: f64 = 30.0;
-
-/// The drawing with its file and the state last saved.
-#[derive(Debug, Clone)]
-///
-/// The drawing is changed only through [`Document::drawing_mut`] and
-/// [`Document::edit_mut`], which record what may have changed (a
-/// [`Touched`]) for the curve caches.
-pub struct Document {
-    drawing: Drawing,
-    /// The file it is bound to (Ctrl+S writes there).
-    pub path: Option<PathBuf>,
-    saved: Drawing,
-    touched: Touched,
-}
-
-impl Document {
-    /// A clean document.
-    #[must_use]
-    pub fn new(drawing: Drawing, path: Option<PathBuf>) -> Self {
-        Self {
-            saved: drawing.clone(),
-            drawing,
-            path,
-            touched: Touched::Anything,
-        }
-    }
-
-    /// The drawing being edited.
-    #[must_use]
-    pub fn drawing(&self) -> &Drawing {
-        &self.drawing
-    }
-
-    /// The drawing, for a change that may touch anything (undo, redo, a
-    /// recovered file).
-    pub fn drawing_mut(&mut self) -> &mut Drawing {
-        self.touched = Touched::Anything;
-        &mut self.drawing
-    }
-
-    /// The drawing, for applying `edit` (which is recorded as touching what
-    /// [`Edit::touches`] says).
-    pub fn edit_mut(&mut self, edit: &Edit) -> &mut Drawing {
-        self.touched = self.touched.and(edit.touches());
-        &mut self.drawing
-    }
-
-    /// What may have changed since the last call (then: nothing).
-    pub fn take_touched(&mut self) -> Touched {
-        std::mem::take(&mut self.touched)
-    }
-
-    /// Whether the drawing differs from the state last saved or opened.
-    #[must_use]
-    pub fn is_dirty(&self) -> bool {
-        self.drawing != self.saved
-    }
-
-    fn mark_saved(&mut self) {
-        self.saved = self.drawing.clone();
-    }
-}
 
 /// An action that would discard unsaved changes, waiting on the prompt.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,50 +39,6 @@ pub enum DialogKind {
     Background,
 }
 
-/// What an export writes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ExportFormat {
-    /// A PNG picture (CPU rendering).
-    Png,
-    /// An SVG with the document embedded.
-    Svg,
-    /// The refined pairs as CSV.
-    Csv,
-}
-
-/// The export options.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ExportOptions {
-    /// The format.
-    pub format: ExportFormat,
-    /// Picture width in pixels.
-    pub width: u32,
-    /// Picture height in pixels.
-    pub height: u32,
-    /// Transparent instead of white background.
-    pub transparent: bool,
-    /// Antialiased drawing.
-    pub antialias: bool,
-    /// What the PNG and SVG include (the render layers).
-    pub layers: crate::render::Layers,
-}
-
-impl Default for ExportOptions {
-    fn default() -> Self {
-        Self {
-            format: ExportFormat::Png,
-            width: 1600,
-            height: 1200,
-            transparent: false,
-            antialias: true,
-            layers: crate::render::Layers {
-                control_normals: true,
-                ..crate::render::Layers::default()
-            },
-        }
-    }
-}
-
 /// An open path dialog.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PathDialog {
@@ -154,16 +48,6 @@ pub struct PathDialog {
     pub text: String,
 }
 
-/// A loaded background texture.
-pub struct BackgroundTexture {
-    /// The absolute path it was loaded from.
-    pub path: PathBuf,
-    /// The texture, or the load error.
-    pub texture: Result<egui::TextureHandle, String>,
-    /// Image size in pixels.
-    pub size: [usize; 2],
-}
-
 /// Runtime state of the file side (never persisted).
 #[derive(Default)]
 pub struct FileState {
@@ -171,8 +55,6 @@ pub struct FileState {
     pub pending: Option<Pending>,
     /// The open path dialog.
     pub dialog: Option<PathDialog>,
-    /// The export options of this session.
-    pub export: ExportOptions,
     /// A recovery copy left by an unclean exit, offered to the user.
     pub recovery_offer: Option<PathBuf>,
     allow_close: bool,
@@ -183,8 +65,6 @@ pub struct FileState {
     pub(crate) recovery_path: Option<PathBuf>,
     /// This run's recovery slot, locked while it lives.
     recovery_slot: Option<format::RecoverySlot>,
-    /// The loaded background image.
-    pub background: Option<BackgroundTexture>,
 }
 
 impl std::fmt::Debug for FileState {
@@ -198,6 +78,26 @@ impl std::fmt::Debug for FileState {
 
 fn sidecar(recovery: &Path) -> PathBuf {
     recovery.with_extension("path")
+}
+
+/// Removes the recovery copy `recovery` and its sidecar; files already gone
+/// are fine.
+///
+/// # Errors
+/// A one-line message naming the file that cannot be removed.
+fn remove_recovery_copy(recovery: &Path) -> Result<(), String> {
+    for path in [recovery.to_path_buf(), sidecar(recovery)] {
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(format!(
+                    "{}: cannot remove the recovery copy: {e}",
+                    path.display()
+                ));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 impl FileState {
@@ -246,20 +146,25 @@ impl FileState {
     }
 
     /// A clean exit: the recovery copy is not needed any more.
-    pub fn clean_exit(&mut self) {
+    ///
+    /// # Errors
+    /// A one-line message when this run's copy cannot be removed.
+    pub fn clean_exit(&mut self) -> Result<(), String> {
         // Only remove what this run wrote; an offered copy the user did not
         // answer stays for the next start.
         if self.recovery_written {
-            self.remove_recovery_files();
+            self.remove_recovery_files()
+        } else {
+            Ok(())
         }
     }
 
-    fn remove_recovery_files(&mut self) {
-        if let Some(path) = self.recovery_path.clone() {
-            let _ = std::fs::remove_file(&path);
-            let _ = std::fs::remove_file(sidecar(&path));
-        }
+    fn remove_recovery_files(&mut self) -> Result<(), String> {
         self.recovery_written = false;
+        match self.recovery_path.clone() {
+            Some(path) => remove_recovery_copy(&path),
+            None => Ok(()),
+        }
     }
 }
 
@@ -386,8 +291,10 @@ impl EditorApp {
                     self.history.clear();
                 }
                 self.settings.remember(path);
-                self.ui.status = Some(format!("Saved {}", path.display()));
-                self.files.after_save();
+                self.ui.status = Some(match self.files.after_save() {
+                    Ok(()) => format!("Saved {}", path.display()),
+                    Err(e) => format!("Saved {}; {e}", path.display()),
+                });
                 true
             }
             Err(e) => {
@@ -425,7 +332,7 @@ impl EditorApp {
     /// Sets the background image to `file`, or changes its placement.
     pub fn set_background(&mut self, bg: Option<Background>) {
         let value = bg.map(|b| b.to_value());
-        let _ = self.apply(Edit::SetExtra {
+        self.try_apply(Edit::SetExtra {
             key: BACKGROUND_KEY.into(),
             value,
         });
@@ -453,7 +360,7 @@ impl EditorApp {
             Ok((w, _)) => {
                 let width = self
                     .doc
-                    .drawing
+                    .drawing()
                     .bounds()
                     .map_or(4.0, |(lo, hi)| (hi.x - lo.x).max(1e-6));
                 bg.scale = width / f64::from(w.max(1));
@@ -464,44 +371,6 @@ impl EditorApp {
             }
         }
         self.set_background(Some(bg));
-    }
-
-    /// Loads the background texture when the document names a new image.
-    pub(crate) fn sync_background(&mut self, ctx: &egui::Context) {
-        let Some(bg) = Background::of(self.doc.drawing()) else {
-            self.files.background = None;
-            return;
-        };
-        let abs = self.resolve_relative(&bg.path);
-        if self
-            .files
-            .background
-            .as_ref()
-            .is_some_and(|t| t.path == abs)
-        {
-            return;
-        }
-        let loaded = image::open(&abs).map_err(|e| format!("{}: {e}", abs.display()));
-        let (texture, size) = match loaded {
-            Ok(img) => {
-                let rgba = img.to_rgba8();
-                let size = [rgba.width() as usize, rgba.height() as usize];
-                let color = egui::ColorImage::from_rgba_unmultiplied(size, rgba.as_raw());
-                (
-                    Ok(ctx.load_texture("background", color, egui::TextureOptions::LINEAR)),
-                    size,
-                )
-            }
-            Err(e) => {
-                self.ui.status = Some(format!("Background image: {e}"));
-                (Err(e), [0, 0])
-            }
-        };
-        self.files.background = Some(BackgroundTexture {
-            path: abs,
-            texture,
-            size,
-        });
     }
 
     /// Opens the first dropped file: a drawing, or a PNG/JPEG as background.
@@ -544,8 +413,11 @@ impl EditorApp {
             return;
         }
         self.files.last_autosave = Some(now);
-        if let Some(dir) = recovery.parent() {
-            let _ = std::fs::create_dir_all(dir);
+        if let Some(dir) = recovery.parent()
+            && let Err(e) = std::fs::create_dir_all(dir)
+        {
+            self.ui.status = Some(format!("Autosave failed: {}: {e}", dir.display()));
+            return;
         }
         let text = format::to_json_string(self.doc.drawing());
         match format::write_atomic(&recovery, text.as_bytes()) {
@@ -556,8 +428,11 @@ impl EditorApp {
                     .as_ref()
                     .map(|p| p.display().to_string())
                     .unwrap_or_default();
-                let _ = format::write_atomic(&sidecar(&recovery), origin.as_bytes());
                 self.files.recovery_written = true;
+                if let Err(e) = format::write_atomic(&sidecar(&recovery), origin.as_bytes()) {
+                    // The copy is there; only its original path is lost.
+                    self.ui.status = Some(format!("Autosave: {e}"));
+                }
             }
             Err(e) => self.ui.status = Some(format!("Autosave failed: {e}")),
         }
@@ -580,15 +455,17 @@ impl EditorApp {
             }
             Err(e) => self.ui.error = Some(e.to_string()),
         }
-        let _ = std::fs::remove_file(&path);
-        let _ = std::fs::remove_file(sidecar(&path));
+        if let Err(e) = remove_recovery_copy(&path) {
+            self.ui.status = Some(e);
+        }
     }
 
     /// Throws the offered recovery copy away.
     pub fn discard_recovery(&mut self) {
-        if let Some(path) = self.files.recovery_offer.take() {
-            let _ = std::fs::remove_file(&path);
-            let _ = std::fs::remove_file(sidecar(&path));
+        if let Some(path) = self.files.recovery_offer.take()
+            && let Err(e) = remove_recovery_copy(&path)
+        {
+            self.ui.error = Some(e);
         }
     }
 
@@ -614,30 +491,20 @@ impl EditorApp {
             DialogKind::Background => self.choose_background(&path),
         }
     }
-
-    /// Exports to `path` with the current export options.
-    pub fn export_to(&mut self, path: &Path) {
-        let result = super::panels::export(self, path);
-        match result {
-            Ok(None) => self.ui.status = Some(format!("Exported {}", path.display())),
-            Ok(Some(left_out)) => {
-                self.ui.status = Some(format!(
-                    "Exported {} without the background: {left_out}",
-                    path.display()
-                ));
-            }
-            Err(e) => self.ui.error = Some(e),
-        }
-    }
 }
 
 impl FileState {
     /// After a save: the recovery copy of this run is stale.
-    fn after_save(&mut self) {
-        if self.recovery_written {
-            self.remove_recovery_files();
-        }
+    ///
+    /// # Errors
+    /// A one-line message when the stale copy cannot be removed.
+    fn after_save(&mut self) -> Result<(), String> {
         self.last_autosave = None;
+        if self.recovery_written {
+            self.remove_recovery_files()
+        } else {
+            Ok(())
+        }
     }
 }
 

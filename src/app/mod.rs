@@ -4,7 +4,7 @@
 //! The parts, each apart from the others:
 //!
 //! * the **document**: a [`Drawing`] with its file path and the state last
-//!   saved ([`files`]), changed only by [`Edit`]s through the [`History`];
+//!   saved ([`document`]), changed only by [`Edit`]s through the [`History`];
 //! * the **view**: the [`Camera`], the selection, the hover and the drag in
 //!   progress ([`View`]), plus the persisted [`Settings`];
 //! * the **widgets**: the canvas ([`canvas`]) and the panels ([`panels`]),
@@ -19,22 +19,29 @@
 pub mod cache;
 pub mod camera;
 pub mod canvas;
+pub mod document;
 pub mod edit;
 pub mod example;
+pub mod export;
 pub mod files;
+pub mod keymap;
 pub mod panels;
 pub mod settings;
+pub mod tools;
+pub mod view;
 
-use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use egui::{Pos2, Rect};
 
 pub use cache::{CurveCache, EdgeIssue, Problem, Refined};
 pub use camera::Camera;
-pub use edit::{Edit, EditError, History, Line};
-pub use files::{Document, Pending};
+pub use document::{Document, History, Touched};
+pub use edit::{Edit, EditError, Line};
+pub use files::Pending;
 pub use settings::Settings;
+pub use tools::{Drag, Tool};
+pub use view::View;
 
 use crate::doc::Drawing;
 use crate::geom::{DVec2, Pnp};
@@ -45,177 +52,6 @@ pub const PARALLEL_MIN_PAIRS: usize = 100_000;
 
 /// The application name, which starts every window title.
 pub const APP_NAME: &str = "pnp-sketch";
-
-/// Every keyboard shortcut, as the help overlay lists them: (keys, action).
-pub const SHORTCUTS: &[(&str, &str)] = &[
-    ("Ctrl+N", "New drawing"),
-    ("Ctrl+O", "Open a file (path entry, recent files, Browse…)"),
-    ("Ctrl+S", "Save (to the open file)"),
-    ("Ctrl+Shift+S", "Save as…"),
-    ("Ctrl+E", "Export PNG / SVG / CSV"),
-    ("Ctrl+Z", "Undo"),
-    ("Ctrl+Shift+Z, Ctrl+Y", "Redo"),
-    (
-        "Esc",
-        "Back to the Edit tool, clear the selection, close dialogs",
-    ),
-    ("V", "Edit tool: drag points, rotate normals at their tips"),
-    ("E", "Extend tool: click to add points at the nearer end"),
-    (
-        "I",
-        "Insert tool: click an edge or the curve to insert a point",
-    ),
-    ("M", "Move tool: drag a whole polygon"),
-    ("R", "Reflect tool: click two points of the mirror line"),
-    ("P", "New polygon: click to place its first point"),
-    (
-        "Double-click",
-        "Insert a point on an edge or the curve (Edit tool)",
-    ),
-    ("Shift+click", "Add a point to the selection"),
-    (
-        "Shift+drag",
-        "On empty canvas: add the points in a rectangle to the selection",
-    ),
-    ("Ctrl+A", "Select every point of the active polygon"),
-    (
-        "Drag a selected point",
-        "Move all the selected points together",
-    ),
-    ("Shift (rotating)", "Snap the normal to 15° steps"),
-    ("Delete, Backspace", "Delete the selected points"),
-    ("C", "Close or open the active polygon"),
-    ("Ctrl+D", "Duplicate the active polygon"),
-    ("Ctrl+Delete", "Delete the active polygon"),
-    (
-        "H",
-        "Reflect the active polygon top-bottom (horizontal line)",
-    ),
-    ("J", "Reflect the active polygon left-right (vertical line)"),
-    ("N", "Naive normals (selected points, or the whole polygon)"),
-    ("Tab", "Make the next polygon active"),
-    ("L", "Toggle the linear overlay (dashed)"),
-    ("B", "Toggle side-by-side: modified left, linear right"),
-    ("G", "Toggle the grid"),
-    ("F", "Fit the drawing to the view"),
-    ("Wheel", "Zoom at the cursor"),
-    ("Middle-drag, Space+drag", "Pan"),
-    ("F1, ?", "This help"),
-];
-
-/// The editing tool the canvas is in.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub enum Tool {
-    /// Select, drag points, rotate normals; double-click inserts.
-    #[default]
-    Edit,
-    /// Click to add points at the nearer end of the active open polygon.
-    Extend,
-    /// Click on an edge (or its stretch of curve) to insert a point.
-    Insert,
-    /// Drag a whole polygon.
-    Move,
-    /// Click two points of a mirror line; the active polygon is reflected.
-    Reflect {
-        /// The first point, once clicked.
-        first_canvas: Option<DVec2>,
-    },
-    /// The next click starts a new polygon there.
-    NewPolygon,
-}
-
-impl Tool {
-    /// The tool's name as the toolbar shows it.
-    #[must_use]
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::Edit => "Edit",
-            Self::Extend => "Extend",
-            Self::Insert => "Insert",
-            Self::Move => "Move",
-            Self::Reflect { .. } => "Reflect",
-            Self::NewPolygon => "New polygon",
-        }
-    }
-}
-
-/// What a drag in progress is doing.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub enum Drag {
-    /// Nothing.
-    #[default]
-    None,
-    /// Moving one point; `grab_canvas` is the point minus the press position.
-    Point {
-        /// The curve.
-        curve: usize,
-        /// The point.
-        index: usize,
-        /// Point position minus the press position, in canvas units.
-        grab_canvas: DVec2,
-    },
-    /// Rotating one normal by its tip handle.
-    Normal {
-        /// The curve.
-        curve: usize,
-        /// The point.
-        index: usize,
-    },
-    /// Moving a whole polygon.
-    Curve {
-        /// The curve.
-        curve: usize,
-        /// Its pairs when the drag started.
-        start: Vec<Pnp>,
-        /// Where the drag started, in canvas units.
-        press_canvas: DVec2,
-    },
-    /// Moving the selected points of one polygon together (a drag on one of
-    /// several selected points).
-    Points {
-        /// The curve.
-        curve: usize,
-        /// Its pairs when the drag started.
-        start: Vec<Pnp>,
-        /// The points that move.
-        indices: Vec<usize>,
-        /// Where the drag started, in canvas units.
-        press_canvas: DVec2,
-    },
-    /// Selecting the active polygon's points inside a rectangle (Shift+drag
-    /// on empty canvas).
-    Select {
-        /// Where the drag started, on the screen.
-        from_screen: Pos2,
-        /// Where the pointer is now, on the screen.
-        to_screen: Pos2,
-    },
-    /// Panning the view.
-    Pan,
-}
-
-/// The view state: everything about how the document is looked at, nothing
-/// that is saved in it.
-#[derive(Debug, Clone, Default)]
-pub struct View {
-    /// The camera both halves of the side-by-side view share.
-    pub camera: Camera,
-    /// The active polygon.
-    pub active: Option<usize>,
-    /// The selected points of the active polygon.
-    pub selected: BTreeSet<usize>,
-    /// The current tool.
-    pub tool: Tool,
-    /// The drag in progress.
-    pub drag: Drag,
-    /// The cursor, in canvas units, when it is over the canvas.
-    pub cursor_canvas: Option<DVec2>,
-    /// The screen rectangles of the views drawn last frame: one, or two in the
-    /// side-by-side view (modified first).
-    pub viewports_screen: Vec<Rect>,
-    /// Whether the camera has been framed on the document yet.
-    pub fitted: bool,
-}
 
 /// What was drawn in the last frame (for the status bar and tests).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -254,6 +90,7 @@ pub struct EditorApp {
     stats: FrameStats,
     ui: panels::UiState,
     files: files::FileState,
+    export: export::ExportOptions,
     options: AppOptions,
 }
 
@@ -270,6 +107,7 @@ impl EditorApp {
             stats: FrameStats::default(),
             ui: panels::UiState::default(),
             files: files::FileState::default(),
+            export: export::ExportOptions::default(),
             options,
         };
         app.view.active = (!app.doc.drawing().curves.is_empty()).then_some(0);
@@ -283,8 +121,13 @@ impl EditorApp {
 
     /// What the window does on a clean exit: the recovery copy of this run is
     /// removed (eframe calls this from `on_exit`).
+    ///
+    /// A copy that cannot be removed is named on stderr: the window is gone,
+    /// and the next start offers the copy again.
     pub fn shutdown(&mut self) {
-        self.files.clean_exit();
+        if let Err(e) = self.files.clean_exit() {
+            eprintln!("{APP_NAME}: {e}");
+        }
     }
 
     /// Whether a recovery copy from an unclean exit is being offered.
@@ -294,14 +137,14 @@ impl EditorApp {
     }
 
     /// The export options, to change (the export dialog edits them).
-    pub fn export_options_mut(&mut self) -> &mut files::ExportOptions {
-        &mut self.files.export
+    pub fn export_options_mut(&mut self) -> &mut export::ExportOptions {
+        &mut self.export
     }
 
     /// The size in pixels of the loaded background image, if one is loaded.
     #[must_use]
     pub fn background_size(&self) -> Option<[usize; 2]> {
-        self.files
+        self.view
             .background
             .as_ref()
             .filter(|b| b.texture.is_ok())
@@ -451,9 +294,28 @@ impl EditorApp {
     /// becomes one undo step when the gesture ends.
     ///
     /// # Errors
-    /// Whatever [`Edit::apply`] returns; the drawing is unchanged then.
+    /// Whatever [`Edit::apply`] returns; the drawing is unchanged then, and
+    /// the status bar shows why.
     pub fn gesture_edit(&mut self, edit: Edit) -> Result<(), EditError> {
-        self.history.gesture_edit(self.doc.edit_mut(&edit), edit)
+        let result = self.history.gesture_edit(self.doc.edit_mut(&edit), edit);
+        if let Err(e) = &result {
+            self.ui.status = Some(e.to_string());
+        }
+        result
+    }
+
+    /// Applies `edit` as [`EditorApp::apply`] does, for the widgets: a
+    /// refused edit is shown in the status bar there, which is all a widget
+    /// does with it. Returns whether the edit was applied.
+    pub fn try_apply(&mut self, edit: Edit) -> bool {
+        self.apply(edit).is_ok()
+    }
+
+    /// Applies `edit` within the current gesture as
+    /// [`EditorApp::gesture_edit`] does (which shows a refusal in the status
+    /// bar). Returns whether the edit was applied.
+    pub fn try_gesture_edit(&mut self, edit: Edit) -> bool {
+        self.gesture_edit(edit).is_ok()
     }
 
     /// Undoes the last edit (Ctrl+Z).
@@ -543,14 +405,14 @@ impl EditorApp {
         let curves = &self.doc.drawing().curves;
         self.caches.resize_with(curves.len(), CurveCache::default);
         let ppu = self.view.camera.points_per_unit * f64::from(pixels_per_point);
-        let hold = !matches!(self.view.drag, Drag::None | Drag::Pan | Drag::Select { .. });
+        let hold = self.view.drag.edits();
         let mut work: Vec<(&mut CurveCache, &crate::doc::Curve, u32, cache::Update)> = self
             .caches
             .iter_mut()
             .zip(curves)
             .enumerate()
             .map(|(i, (cache, curve))| {
-                let change = touched.change_of(i);
+                let change = cache::Change::of(touched, i);
                 let levels = cache.levels_for(curve, ppu, hold, change);
                 let plan = cache.plan_with(curve, levels, change);
                 (cache, curve, levels, plan)
@@ -583,11 +445,11 @@ impl EditorApp {
         let ctx = ui.ctx().clone();
         self.files.handle_close_request(&ctx, &self.doc);
         self.handle_dropped_files(&ctx);
-        self.handle_shortcuts(&ctx);
+        keymap::handle_shortcuts(self, &ctx);
         self.autosave(&ctx);
 
-        panels::menu_bar(self, ui);
-        panels::status_bar(self, ui);
+        panels::menu_bar::show(self, ui);
+        panels::status_bar::show(self, ui);
         if self.settings.show_side_panel {
             panels::side_panel(self, ui);
         }
@@ -595,7 +457,7 @@ impl EditorApp {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| canvas::show(self, ui));
 
-        panels::dialogs(self, &ctx);
+        panels::dialogs::show(self, &ctx);
         self.files.finish_frame(&ctx, &mut self.doc);
         self.sync_title(&ctx);
     }
@@ -624,107 +486,6 @@ impl EditorApp {
         if self.ui.trace_sent.as_deref() != Some(line.as_str()) {
             println!("{line}");
             self.ui.trace_sent = Some(line);
-        }
-    }
-
-    fn handle_shortcuts(&mut self, ctx: &egui::Context) {
-        use egui::{Key, KeyboardShortcut as S, Modifiers as M};
-        let cmd = M::COMMAND;
-        let cmd_shift = M::COMMAND | M::SHIFT;
-        let pressed = |s: S| ctx.input_mut(|i| i.consume_shortcut(&s));
-        // The most specific first: Ctrl+Shift+S before Ctrl+S.
-        if pressed(S::new(cmd_shift, Key::S)) {
-            self.files.open_dialog(files::DialogKind::SaveAs, &self.doc);
-        } else if pressed(S::new(cmd, Key::S)) {
-            self.save();
-        }
-        if pressed(S::new(cmd_shift, Key::Z)) || pressed(S::new(cmd, Key::Y)) {
-            self.redo();
-        } else if pressed(S::new(cmd, Key::Z)) {
-            self.undo();
-        }
-        if pressed(S::new(cmd, Key::N)) {
-            self.request(Pending::New);
-        }
-        if pressed(S::new(cmd, Key::O)) {
-            self.files.open_dialog(files::DialogKind::Open, &self.doc);
-        }
-        if pressed(S::new(cmd, Key::E)) {
-            self.files.open_dialog(files::DialogKind::Export, &self.doc);
-        }
-        if pressed(S::new(cmd, Key::D)) {
-            self.duplicate_active();
-        }
-        if pressed(S::new(cmd, Key::A)) {
-            self.select_all();
-        }
-        if pressed(S::new(cmd, Key::Delete)) {
-            self.delete_active();
-        }
-        if pressed(S::new(M::NONE, Key::F1)) || pressed(S::new(M::NONE, Key::Questionmark)) {
-            self.ui.show_help = !self.ui.show_help;
-        }
-        if pressed(S::new(M::NONE, Key::Escape)) {
-            if self.ui.show_help || self.ui.error.is_some() || self.files.dialog.is_some() {
-                self.ui.show_help = false;
-                self.ui.error = None;
-                self.files.dialog = None;
-            } else {
-                self.view.tool = Tool::Edit;
-                self.view.selected.clear();
-            }
-        }
-        // Plain keys only while no text field has the keyboard.
-        if ctx.egui_wants_keyboard_input() {
-            return;
-        }
-        let key = |k: Key| ctx.input_mut(|i| i.consume_key(M::NONE, k));
-        let tools = [
-            (Key::V, Tool::Edit),
-            (Key::E, Tool::Extend),
-            (Key::I, Tool::Insert),
-            (Key::M, Tool::Move),
-            (Key::R, Tool::Reflect { first_canvas: None }),
-            (Key::P, Tool::NewPolygon),
-        ];
-        for (k, tool) in tools {
-            if key(k) {
-                self.view.tool = tool;
-            }
-        }
-        if key(Key::Delete) || key(Key::Backspace) {
-            self.delete_selected();
-        }
-        if key(Key::C) {
-            self.toggle_closed();
-        }
-        if key(Key::H) {
-            self.reflect_active(true);
-        }
-        if key(Key::J) {
-            self.reflect_active(false);
-        }
-        if key(Key::N) {
-            self.naive_normals(!self.view.selected.is_empty());
-        }
-        if key(Key::Tab) {
-            let n = self.doc.drawing().curves.len();
-            if n > 0 {
-                self.view.active = Some(self.view.active.map_or(0, |a| (a + 1) % n));
-                self.view.selected.clear();
-            }
-        }
-        if key(Key::L) {
-            self.settings.show_linear = !self.settings.show_linear;
-        }
-        if key(Key::B) {
-            self.settings.side_by_side = !self.settings.side_by_side;
-        }
-        if key(Key::G) {
-            self.settings.show_grid = !self.settings.show_grid;
-        }
-        if key(Key::F) {
-            self.view.fitted = false;
         }
     }
 
@@ -763,7 +524,7 @@ impl EditorApp {
     pub fn toggle_closed(&mut self) {
         if let Some(curve) = self.active_curve() {
             let closed = !self.doc.drawing().curves[curve].closed;
-            let _ = self.apply(Edit::SetClosed { curve, closed });
+            self.try_apply(Edit::SetClosed { curve, closed });
         }
     }
 
@@ -783,7 +544,7 @@ impl EditorApp {
         } else {
             Line::vertical(centroid)
         };
-        let _ = self.apply(Edit::Reflect { curve, line });
+        self.try_apply(Edit::Reflect { curve, line });
     }
 
     /// Sets the naive normals of the selected points (`selected_only`) or of
@@ -791,7 +552,7 @@ impl EditorApp {
     pub fn naive_normals(&mut self, selected_only: bool) {
         if let Some(curve) = self.active_curve() {
             let indices = selected_only.then(|| self.view.selected.iter().copied().collect());
-            let _ = self.apply(Edit::NaiveNormals { curve, indices });
+            self.try_apply(Edit::NaiveNormals { curve, indices });
         }
     }
 
@@ -821,6 +582,33 @@ impl EditorApp {
         if let Some(curve) = self.active_curve()
             && self.apply(Edit::DeleteCurve { curve }).is_ok()
         {
+            self.view.selected.clear();
+        }
+    }
+
+    /// Opens one of the path dialogs, prefilled from the document's path.
+    pub fn open_dialog(&mut self, kind: files::DialogKind) {
+        self.files.open_dialog(kind, &self.doc);
+    }
+
+    /// Esc: closes the help and the dialogs if one is open, else goes back
+    /// to the Edit tool and clears the selection.
+    pub fn escape(&mut self) {
+        if self.ui.show_help || self.ui.error.is_some() || self.files.dialog.is_some() {
+            self.ui.show_help = false;
+            self.ui.error = None;
+            self.files.dialog = None;
+        } else {
+            self.view.tool = Tool::Edit;
+            self.view.selected.clear();
+        }
+    }
+
+    /// Tab: makes the next polygon active.
+    pub fn next_polygon(&mut self) {
+        let n = self.doc.drawing().curves.len();
+        if n > 0 {
+            self.view.active = Some(self.view.active.map_or(0, |a| (a + 1) % n));
             self.view.selected.clear();
         }
     }

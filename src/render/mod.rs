@@ -577,9 +577,24 @@ pub fn render_svg(drawing: &Drawing, options: &RenderOptions) -> Result<String, 
     Ok(prepare(drawing, options)?.to_svg(drawing))
 }
 
-/// Colours and sizes shared by the PNG and SVG painters (the editor's light
-/// palette).
+/// Colours and sizes shared by the PNG and SVG painters. The colours are the
+/// light palette, defined here once: the editor's light theme uses them too
+/// (`app/canvas/palette.rs`).
 pub(crate) mod style {
+    /// Canvas background.
+    pub const BACKGROUND: [u8; 3] = [0xfb, 0xfb, 0xf8];
+    /// Minor grid lines.
+    pub const GRID_MINOR: [u8; 3] = [0xee, 0xee, 0xea];
+    /// Major grid lines (every fifth).
+    pub const GRID_MAJOR: [u8; 3] = [0xdf, 0xdf, 0xda];
+    /// The axes.
+    pub const AXIS: [u8; 3] = [0xc4, 0xc4, 0xbe];
+    /// Selected points and the marks of a gesture in progress.
+    pub const SELECTED: [u8; 3] = [0xe0, 0x8a, 0x00];
+    /// Degenerate edges.
+    pub const PROBLEM: [u8; 3] = [0xe0, 0x1e, 0x37];
+    /// Labels on the canvas.
+    pub const TEXT: [u8; 3] = [0x55, 0x5c, 0x66];
     /// Curve colours, cycled by curve index.
     pub const CURVES: [[u8; 3]; 6] = [
         [0x1f, 0x6f, 0xd6],

@@ -1,0 +1,133 @@
+//! The canvas widget: each frame it lays out the viewports (one, or two side
+//! by side), handles the input ([`input`]: the current tool turns it into
+//! edits), brings the refine caches up to date and paints ([`paint`]).
+//!
+//! * [`hit`]: what is under the pointer;
+//! * [`input`]: zoom, pan, and the press/drag/click state machine;
+//! * [`paint`]: curves, controls, grid, background;
+//! * [`palette`]: the colours;
+//! * [`polyline`]: pure screen-space helpers (culling runs, decimation,
+//!   dashes, finite screen points).
+
+pub mod hit;
+pub mod input;
+pub mod paint;
+pub mod palette;
+pub mod polyline;
+
+use egui::{Pos2, Rect, Sense, Stroke};
+
+use super::cache::Problem;
+use super::camera::Camera;
+use super::tools::{self, Drag};
+use super::{EditorApp, FrameStats};
+use crate::doc::{Background, background_rect_canvas};
+use palette::Palette;
+
+/// The canvas: fills `ui`'s remaining space.
+pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let rect = ui.available_rect_before_wrap();
+    let response = ui.allocate_rect(rect, Sense::click_and_drag());
+    let viewports = if app.settings.side_by_side {
+        let mid = rect.center().x;
+        vec![
+            Rect::from_min_max(rect.min, Pos2::new(mid - 1.0, rect.max.y)),
+            Rect::from_min_max(Pos2::new(mid + 1.0, rect.min.y), rect.max),
+        ]
+    } else {
+        vec![rect]
+    };
+    app.view.viewports_screen.clone_from(&viewports);
+    if !app.view.fitted && rect.width() > 1.0 {
+        fit(app);
+    }
+    let ctx = ui.ctx().clone();
+    app.sync_background(&ctx);
+    input::interact(app, ui, &response);
+    app.update_caches(ctx.pixels_per_point());
+
+    let palette = Palette::new(ui.visuals().dark_mode);
+    let mut stats = FrameStats::default();
+    for (k, vp) in viewports.iter().enumerate() {
+        let painter = ui.painter_at(*vp);
+        let linear_view = k == 1;
+        paint::paint_view(app, &painter, *vp, linear_view, palette, &mut stats);
+    }
+    if let Drag::Select {
+        from_screen,
+        to_screen,
+    } = app.view.drag
+    {
+        tools::edit::paint_select_rect(&ui.painter_at(rect), from_screen, to_screen, palette);
+    }
+    if viewports.len() == 2 {
+        ui.painter().vline(
+            rect.center().x,
+            rect.y_range(),
+            Stroke::new(2.0, palette.grid_major),
+        );
+    }
+    app.stats = stats;
+    app.ui.issue = issue_message(app);
+}
+
+/// Frames the whole drawing (and its background image) in the main viewport.
+pub fn fit(app: &mut EditorApp) {
+    let vp = app.viewport();
+    let mut bounds = app.doc.drawing().bounds();
+    if let (Some(bg), Some(tex)) = (Background::of(app.doc.drawing()), &app.view.background)
+        && tex.texture.is_ok()
+    {
+        let (lo, hi) = background_rect_canvas(&bg, tex.size);
+        bounds = Some(match bounds {
+            Some((a, b)) => (a.min(lo), b.max(hi)),
+            None => (lo, hi),
+        });
+    }
+    match bounds {
+        Some(b) => app.view.camera.fit(vp, b),
+        None => app.view.camera = Camera::default(),
+    }
+    app.view.fitted = true;
+}
+
+/// The status-bar message about degenerate data, if any.
+fn issue_message(app: &EditorApp) -> Option<String> {
+    for (c, cache) in app.caches.iter().enumerate() {
+        if let Some(issue) = cache.issues.first() {
+            let n = app
+                .doc
+                .drawing()
+                .curves
+                .get(c)
+                .map_or(0, |k| k.pnps.len())
+                .max(1);
+            let what = match issue.problem {
+                Problem::OppositeNormals => "opposite normals (θ = π)",
+                Problem::CoincidentPoints => "coincident points",
+            };
+            return Some(format!(
+                "Polygon {}, edge {}–{}: {what}{}",
+                c + 1,
+                issue.edge,
+                (issue.edge + 1) % n,
+                if cache.modified.error.is_some() {
+                    format!(
+                        "; the modified curve is shown at level {}",
+                        cache.modified.levels
+                    )
+                } else {
+                    String::new()
+                }
+            ));
+        }
+        if let Some(e) = &cache.modified.error {
+            return Some(format!(
+                "Polygon {}: {e}; shown at level {}",
+                c + 1,
+                cache.modified.levels
+            ));
+        }
+    }
+    None
+}

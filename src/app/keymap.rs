@@ -1,0 +1,403 @@
+//! The keymap: every keyboard shortcut, written once. The one table
+//! ([`ENTRIES`]) drives the shortcut handling ([`handle_shortcuts`]), the
+//! help overlay (F1) and the key hints on menus and buttons
+//! ([`Action::keys_text`]). A tool's key is its own
+//! ([`crate::app::tools::ToolBehaviour::key`]).
+
+use egui::{Key, KeyboardShortcut, Modifiers};
+
+use super::EditorApp;
+use super::files::{DialogKind, Pending};
+use super::tools::Tool;
+
+/// Something a key does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Action {
+    /// Start a new drawing.
+    New,
+    /// Open a file.
+    Open,
+    /// Save to the open file.
+    Save,
+    /// Save under a new name.
+    SaveAs,
+    /// Export.
+    Export,
+    /// Undo.
+    Undo,
+    /// Redo.
+    Redo,
+    /// Back to the Edit tool, clear the selection, close dialogs.
+    Escape,
+    /// Pick a tool.
+    Tool(Tool),
+    /// Select every point of the active polygon.
+    SelectAll,
+    /// Delete the selected points.
+    DeleteSelected,
+    /// Close or open the active polygon.
+    ToggleClosed,
+    /// Duplicate the active polygon.
+    Duplicate,
+    /// Delete the active polygon.
+    DeleteActive,
+    /// Reflect the active polygon top-bottom.
+    ReflectTopBottom,
+    /// Reflect the active polygon left-right.
+    ReflectLeftRight,
+    /// Naive normals.
+    NaiveNormals,
+    /// Make the next polygon active.
+    NextPolygon,
+    /// Toggle the linear overlay.
+    ToggleLinear,
+    /// Toggle side-by-side.
+    ToggleSideBySide,
+    /// Toggle the grid.
+    ToggleGrid,
+    /// Fit the drawing to the view.
+    Fit,
+    /// Toggle the help overlay.
+    Help,
+}
+
+/// One row of the keymap: keys that run an action, or a pointer gesture that
+/// the help lists.
+#[derive(Debug, Clone, Copy)]
+pub enum Entry {
+    /// Keys and what they do.
+    Keys {
+        /// The action.
+        action: Action,
+        /// Its keys; the first is the one menus show.
+        keys: &'static [KeyboardShortcut],
+        /// The help line.
+        help: &'static str,
+    },
+    /// The tools' keys and help lines (from the tools themselves).
+    Tools,
+    /// A pointer gesture: how, and what it does.
+    Gesture(&'static str, &'static str),
+}
+
+const fn plain(key: Key) -> KeyboardShortcut {
+    KeyboardShortcut::new(Modifiers::NONE, key)
+}
+
+const fn cmd(key: Key) -> KeyboardShortcut {
+    KeyboardShortcut::new(Modifiers::COMMAND, key)
+}
+
+const fn cmd_shift(key: Key) -> KeyboardShortcut {
+    KeyboardShortcut::new(
+        Modifiers {
+            alt: false,
+            ctrl: false,
+            shift: true,
+            mac_cmd: false,
+            command: true,
+        },
+        key,
+    )
+}
+
+const fn keys(action: Action, keys: &'static [KeyboardShortcut], help: &'static str) -> Entry {
+    Entry::Keys { action, keys, help }
+}
+
+/// Every shortcut and gesture, in the help overlay's order.
+pub const ENTRIES: &[Entry] = &[
+    keys(Action::New, &[cmd(Key::N)], "New drawing"),
+    keys(
+        Action::Open,
+        &[cmd(Key::O)],
+        "Open a file (path entry, recent files, Browse…)",
+    ),
+    keys(Action::Save, &[cmd(Key::S)], "Save (to the open file)"),
+    keys(Action::SaveAs, &[cmd_shift(Key::S)], "Save as…"),
+    keys(Action::Export, &[cmd(Key::E)], "Export PNG / SVG / CSV"),
+    keys(Action::Undo, &[cmd(Key::Z)], "Undo"),
+    keys(Action::Redo, &[cmd_shift(Key::Z), cmd(Key::Y)], "Redo"),
+    keys(
+        Action::Escape,
+        &[plain(Key::Escape)],
+        "Back to the Edit tool, clear the selection, close dialogs",
+    ),
+    Entry::Tools,
+    Entry::Gesture(
+        "Double-click",
+        "Insert a point on an edge or the curve (Edit tool)",
+    ),
+    Entry::Gesture("Shift+click", "Add a point to the selection"),
+    Entry::Gesture(
+        "Shift+drag",
+        "On empty canvas: add the points in a rectangle to the selection",
+    ),
+    keys(
+        Action::SelectAll,
+        &[cmd(Key::A)],
+        "Select every point of the active polygon",
+    ),
+    Entry::Gesture(
+        "Drag a selected point",
+        "Move all the selected points together",
+    ),
+    Entry::Gesture("Shift (rotating)", "Snap the normal to 15° steps"),
+    keys(
+        Action::DeleteSelected,
+        &[plain(Key::Delete), plain(Key::Backspace)],
+        "Delete the selected points",
+    ),
+    keys(
+        Action::ToggleClosed,
+        &[plain(Key::C)],
+        "Close or open the active polygon",
+    ),
+    keys(
+        Action::Duplicate,
+        &[cmd(Key::D)],
+        "Duplicate the active polygon",
+    ),
+    keys(
+        Action::DeleteActive,
+        &[cmd(Key::Delete)],
+        "Delete the active polygon",
+    ),
+    keys(
+        Action::ReflectTopBottom,
+        &[plain(Key::H)],
+        "Reflect the active polygon top-bottom (horizontal line)",
+    ),
+    keys(
+        Action::ReflectLeftRight,
+        &[plain(Key::J)],
+        "Reflect the active polygon left-right (vertical line)",
+    ),
+    keys(
+        Action::NaiveNormals,
+        &[plain(Key::N)],
+        "Naive normals (selected points, or the whole polygon)",
+    ),
+    keys(
+        Action::NextPolygon,
+        &[plain(Key::Tab)],
+        "Make the next polygon active",
+    ),
+    keys(
+        Action::ToggleLinear,
+        &[plain(Key::L)],
+        "Toggle the linear overlay (dashed)",
+    ),
+    keys(
+        Action::ToggleSideBySide,
+        &[plain(Key::B)],
+        "Toggle side-by-side: modified left, linear right",
+    ),
+    keys(Action::ToggleGrid, &[plain(Key::G)], "Toggle the grid"),
+    keys(Action::Fit, &[plain(Key::F)], "Fit the drawing to the view"),
+    Entry::Gesture("Wheel", "Zoom at the cursor"),
+    Entry::Gesture("Middle-drag, Space+drag", "Pan"),
+    keys(
+        Action::Help,
+        &[plain(Key::F1), plain(Key::Questionmark)],
+        "This help",
+    ),
+];
+
+/// How a key is written in the help and on menus.
+#[must_use]
+pub fn key_text(shortcut: KeyboardShortcut) -> String {
+    let mut text = String::new();
+    if shortcut.modifiers.command || shortcut.modifiers.ctrl {
+        text.push_str("Ctrl+");
+    }
+    if shortcut.modifiers.alt {
+        text.push_str("Alt+");
+    }
+    if shortcut.modifiers.shift {
+        text.push_str("Shift+");
+    }
+    text.push_str(match shortcut.logical_key {
+        Key::Escape => "Esc",
+        Key::Questionmark => "?",
+        k => k.name(),
+    });
+    text
+}
+
+impl Action {
+    /// The action's keys (a tool's is the tool's own).
+    #[must_use]
+    pub fn keys(self) -> Vec<KeyboardShortcut> {
+        if let Self::Tool(tool) = self {
+            return vec![plain(tool.behaviour().key())];
+        }
+        ENTRIES
+            .iter()
+            .find_map(|e| match e {
+                Entry::Keys { action, keys, .. } if *action == self => Some(keys.to_vec()),
+                _ => None,
+            })
+            .unwrap_or_default()
+    }
+
+    /// The action's first key as menus show it (`Ctrl+Z`); empty when it has
+    /// none.
+    #[must_use]
+    pub fn keys_text(self) -> String {
+        self.keys()
+            .first()
+            .map(|&k| key_text(k))
+            .unwrap_or_default()
+    }
+
+    /// Whether the action's keys work while a text field has the keyboard
+    /// (the ones with Ctrl, Escape and the help).
+    fn works_while_typing(self, shortcut: KeyboardShortcut) -> bool {
+        !shortcut.modifiers.is_none() || matches!(self, Self::Escape | Self::Help)
+    }
+}
+
+/// The help overlay's rows: keys, what they do.
+#[must_use]
+pub fn help_rows() -> Vec<(String, &'static str)> {
+    let mut rows = Vec::new();
+    for entry in ENTRIES {
+        match *entry {
+            Entry::Keys { keys, help, .. } => {
+                let text: Vec<String> = keys.iter().map(|&k| key_text(k)).collect();
+                rows.push((text.join(", "), help));
+            }
+            Entry::Tools => {
+                for tool in Tool::ALL {
+                    let b = tool.behaviour();
+                    rows.push((key_text(plain(b.key())), b.help()));
+                }
+            }
+            Entry::Gesture(how, help) => rows.push((how.to_owned(), help)),
+        }
+    }
+    rows
+}
+
+/// Every (key, action) binding, the most specific first (Ctrl+Shift+S before
+/// Ctrl+S, which egui would also match on Ctrl+Shift+S).
+fn bindings() -> Vec<(KeyboardShortcut, Action)> {
+    let mut all: Vec<(KeyboardShortcut, Action)> = Vec::new();
+    for entry in ENTRIES {
+        match *entry {
+            Entry::Keys { action, keys, .. } => {
+                all.extend(keys.iter().map(|&k| (k, action)));
+            }
+            Entry::Tools => {
+                all.extend(Tool::ALL.map(|t| (plain(t.behaviour().key()), Action::Tool(t))));
+            }
+            Entry::Gesture(..) => {}
+        }
+    }
+    let modifier_count = |k: &KeyboardShortcut| {
+        let m = k.modifiers;
+        usize::from(m.command || m.ctrl) + usize::from(m.shift) + usize::from(m.alt)
+    };
+    all.sort_by_key(|(k, _)| std::cmp::Reverse(modifier_count(k)));
+    all
+}
+
+/// Runs the actions of this frame's key presses. Keys without Ctrl work only
+/// while no text field has the keyboard.
+pub fn handle_shortcuts(app: &mut EditorApp, ctx: &egui::Context) {
+    let typing = ctx.egui_wants_keyboard_input();
+    let mut actions: Vec<Action> = Vec::new();
+    for (shortcut, action) in bindings() {
+        if typing && !action.works_while_typing(shortcut) {
+            continue;
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&shortcut)) && !actions.contains(&action) {
+            actions.push(action);
+        }
+    }
+    for action in actions {
+        run(app, action);
+    }
+}
+
+/// Runs `action`.
+pub fn run(app: &mut EditorApp, action: Action) {
+    match action {
+        Action::New => app.request(Pending::New),
+        Action::Open => app.open_dialog(DialogKind::Open),
+        Action::Save => {
+            app.save();
+        }
+        Action::SaveAs => app.open_dialog(DialogKind::SaveAs),
+        Action::Export => app.open_dialog(DialogKind::Export),
+        Action::Undo => {
+            app.undo();
+        }
+        Action::Redo => {
+            app.redo();
+        }
+        Action::Escape => app.escape(),
+        Action::Tool(tool) => app.view.tool = tool,
+        Action::SelectAll => app.select_all(),
+        Action::DeleteSelected => app.delete_selected(),
+        Action::ToggleClosed => app.toggle_closed(),
+        Action::Duplicate => app.duplicate_active(),
+        Action::DeleteActive => app.delete_active(),
+        Action::ReflectTopBottom => app.reflect_active(true),
+        Action::ReflectLeftRight => app.reflect_active(false),
+        Action::NaiveNormals => app.naive_normals(!app.view.selected.is_empty()),
+        Action::NextPolygon => app.next_polygon(),
+        Action::ToggleLinear => app.settings.show_linear = !app.settings.show_linear,
+        Action::ToggleSideBySide => app.settings.side_by_side = !app.settings.side_by_side,
+        Action::ToggleGrid => app.settings.show_grid = !app.settings.show_grid,
+        Action::Fit => app.view.fitted = false,
+        Action::Help => app.ui.show_help = !app.ui.show_help,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_key_is_bound_once() {
+        let all = bindings();
+        for (i, (a, _)) in all.iter().enumerate() {
+            for (b, _) in &all[i + 1..] {
+                assert!(
+                    a.modifiers != b.modifiers || a.logical_key != b.logical_key,
+                    "{} is bound twice",
+                    key_text(*a)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn keys_are_written_as_the_help_always_wrote_them() {
+        assert_eq!(Action::Redo.keys_text(), "Ctrl+Shift+Z");
+        assert_eq!(Action::ToggleGrid.keys_text(), "G");
+        assert_eq!(Action::Tool(Tool::Edit).keys_text(), "V");
+        let rows = help_rows();
+        let row = |keys: &str| rows.iter().find(|r| r.0 == keys).map(|r| r.1);
+        assert_eq!(row("Ctrl+Shift+Z, Ctrl+Y"), Some("Redo"));
+        assert_eq!(row("F1, ?"), Some("This help"));
+        assert_eq!(row("Delete, Backspace"), Some("Delete the selected points"));
+        assert_eq!(row("Ctrl+Delete"), Some("Delete the active polygon"));
+        assert_eq!(row("Esc").map(|h| h.starts_with("Back to")), Some(true));
+        assert_eq!(
+            row("R"),
+            Some("Reflect tool: click two points of the mirror line")
+        );
+        assert_eq!(rows.len(), 37);
+    }
+
+    #[test]
+    fn the_most_specific_binding_is_tried_first() {
+        let all = bindings();
+        let at = |k: KeyboardShortcut| all.iter().position(|(b, _)| *b == k);
+        assert!(at(cmd_shift(Key::S)) < at(cmd(Key::S)));
+        assert!(at(cmd_shift(Key::Z)) < at(cmd(Key::Z)));
+    }
+}

@@ -1,0 +1,27 @@
+//! The side panel's view settings (the persisted [`crate::app::Settings`]).
+
+use super::menu_bar::keyed;
+use crate::app::EditorApp;
+use crate::app::keymap::Action;
+
+/// The view settings.
+pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
+    ui.heading("View");
+    let s = &mut app.settings;
+    ui.checkbox(
+        &mut s.show_linear,
+        keyed("Linear overlay, dashed", Action::ToggleLinear),
+    );
+    ui.checkbox(
+        &mut s.side_by_side,
+        keyed("Side by side", Action::ToggleSideBySide),
+    );
+    ui.checkbox(&mut s.show_control_polygon, "Control polygon");
+    ui.checkbox(&mut s.show_control_normals, "Control normals");
+    ui.checkbox(&mut s.show_refined_normals, "Refined normals");
+    ui.checkbox(&mut s.show_grid, keyed("Grid", Action::ToggleGrid));
+    ui.add(egui::Slider::new(&mut s.normal_length, 8.0..=120.0).text("normal length"));
+    if ui.button(keyed("Fit to view", Action::Fit)).clicked() {
+        app.view.fitted = false;
+    }
+}

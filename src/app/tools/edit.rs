@@ -1,0 +1,268 @@
+//! The Edit tool (V): select points, drag them, rotate normals by the handle
+//! at their tips (Shift snaps to 15°), Shift+drag a selection rectangle,
+//! double-click an edge or its curve to insert a point.
+//!
+//! The point, points and normal drags live here; the other tools start them
+//! too when a point or a handle is grabbed ([`grab`]).
+
+use egui::{CursorIcon, Pos2, Rect, Stroke};
+
+use super::{Drag, Pointer, ToolBehaviour, insert};
+use crate::app::canvas::hit::{Hit, viewport_at};
+use crate::app::canvas::palette::Palette;
+use crate::app::canvas::polyline::finite_screen;
+use crate::app::{Edit, EditorApp};
+use crate::geom::{DVec2, Pnp};
+
+/// The Edit tool.
+#[derive(Debug, Clone, Copy)]
+pub struct EditTool;
+
+impl ToolBehaviour for EditTool {
+    fn key(&self) -> egui::Key {
+        egui::Key::V
+    }
+
+    fn label(&self) -> &'static str {
+        "Edit"
+    }
+
+    fn help(&self) -> &'static str {
+        "Edit tool: drag points, rotate normals at their tips"
+    }
+
+    fn cursor(&self, hit: Option<Hit>) -> CursorIcon {
+        match hit {
+            Some(Hit::Point { .. }) => CursorIcon::Grab,
+            Some(Hit::Handle { .. }) => CursorIcon::Crosshair,
+            _ => CursorIcon::Default,
+        }
+    }
+
+    fn click(&self, app: &mut EditorApp, at: Pointer) {
+        select_click(app, at);
+    }
+
+    fn double_click(&self, app: &mut EditorApp, at: Pointer) {
+        if let Some(hit @ (Hit::Edge { .. } | Hit::Curve { .. })) = at.hit {
+            insert::insert_at(app, hit);
+        }
+    }
+
+    fn start_drag(&self, app: &mut EditorApp, at: Pointer) -> Drag {
+        match grab(app, at) {
+            Some(drag) => drag,
+            None if at.hit.is_none() && at.shift => Drag::Select {
+                from_screen: at.pos_screen,
+                to_screen: at.pos_screen,
+            },
+            None => Drag::Pan,
+        }
+    }
+}
+
+/// A click with the Edit or Move tool: a point or handle selects its point
+/// (Shift toggles it in the active polygon's selection), an edge or curve
+/// makes its polygon active, empty canvas clears the selection (unless
+/// Shift).
+pub fn select_click(app: &mut EditorApp, at: Pointer) {
+    match at.hit {
+        Some(Hit::Point { curve, index } | Hit::Handle { curve, index }) => {
+            let same = app.view.active == Some(curve);
+            app.set_active(curve);
+            if at.shift && same {
+                if !app.view.selected.remove(&index) {
+                    app.view.selected.insert(index);
+                }
+            } else {
+                app.view.selected = [index].into();
+            }
+        }
+        Some(h) => {
+            app.set_active(h.curve());
+            if !at.shift {
+                app.view.selected.clear();
+            }
+        }
+        None => {
+            if !at.shift {
+                app.view.selected.clear();
+            }
+        }
+    }
+}
+
+/// Grabs the point or normal handle under the pointer, if there is one: one
+/// point, all the selected points (when the grabbed one is among several
+/// selected), or the normal. The gesture (one undo step) starts here.
+pub fn grab(app: &mut EditorApp, at: Pointer) -> Option<Drag> {
+    match at.hit? {
+        Hit::Point { curve, index } => {
+            app.set_active(curve);
+            if !app.view.selected.contains(&index) {
+                app.view.selected = [index].into();
+            }
+            app.history.begin_gesture(app.doc.drawing());
+            let pnps = &app.doc.drawing().curves[curve].pnps;
+            Some(if app.view.selected.len() > 1 {
+                Drag::Points {
+                    curve,
+                    start: pnps.clone(),
+                    indices: app.view.selected.iter().copied().collect(),
+                    press_canvas: at.pos_canvas,
+                }
+            } else {
+                Drag::Point {
+                    curve,
+                    index,
+                    grab_canvas: pnps[index].p - at.pos_canvas,
+                }
+            })
+        }
+        Hit::Handle { curve, index } => {
+            app.set_active(curve);
+            app.view.selected = [index].into();
+            app.history.begin_gesture(app.doc.drawing());
+            Some(Drag::Normal { curve, index })
+        }
+        Hit::Edge { .. } | Hit::Curve { .. } => None,
+    }
+}
+
+/// The edit a point, points or normal drag makes with the pointer at
+/// `pos_canvas` (`None` for other drags, a point that is gone, or a normal
+/// dragged onto its own point).
+pub fn drag_edit(app: &EditorApp, pos_canvas: DVec2, shift: bool) -> Option<Edit> {
+    let pnp_at = |curve: usize, index: usize| {
+        app.doc
+            .drawing()
+            .curves
+            .get(curve)
+            .and_then(|c| c.pnps.get(index))
+            .copied()
+    };
+    match &app.view.drag {
+        Drag::Point {
+            curve,
+            index,
+            grab_canvas,
+        } => {
+            let old = pnp_at(*curve, *index)?;
+            Some(Edit::SetPnp {
+                curve: *curve,
+                index: *index,
+                pnp: Pnp {
+                    p: pos_canvas + *grab_canvas,
+                    n: old.n,
+                },
+            })
+        }
+        Drag::Normal { curve, index } => {
+            let old = pnp_at(*curve, *index)?;
+            Some(Edit::SetPnp {
+                curve: *curve,
+                index: *index,
+                pnp: Pnp {
+                    p: old.p,
+                    n: rotated_normal(old.p, pos_canvas, shift)?,
+                },
+            })
+        }
+        Drag::Points {
+            curve,
+            start,
+            indices,
+            press_canvas,
+        } => {
+            let delta = pos_canvas - *press_canvas;
+            let mut pnps = start.clone();
+            for &i in indices {
+                if let Some(q) = pnps.get_mut(i) {
+                    q.p += delta;
+                }
+            }
+            Some(Edit::SetPnps {
+                curve: *curve,
+                pnps,
+            })
+        }
+        _ => None,
+    }
+}
+
+/// The normal of the point at `p_canvas` whose handle is dragged to
+/// `pointer_canvas`: the unit direction from the point to the pointer,
+/// snapped to 15° steps with `snap`; `None` when the pointer is on the point
+/// (or not finite).
+#[must_use]
+pub fn rotated_normal(p_canvas: DVec2, pointer_canvas: DVec2, snap: bool) -> Option<DVec2> {
+    let dir = pointer_canvas - p_canvas;
+    if dir.length().partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return None;
+    }
+    let mut angle = dir.y.atan2(dir.x);
+    if snap {
+        let step = 15f64.to_radians();
+        angle = (angle / step).round() * step;
+    }
+    Some(DVec2::from_angle(angle))
+}
+
+/// Adds the active polygon's points inside `rect_screen` (in the viewport
+/// where the selection was drawn) to the selection.
+pub fn select_in(app: &mut EditorApp, rect_screen: Rect) {
+    let Some(c) = app.view.active else {
+        return;
+    };
+    let vp = viewport_at(app, rect_screen.center());
+    let Some(curve) = app.doc.drawing().curves.get(c) else {
+        return;
+    };
+    let inside: Vec<usize> = curve
+        .pnps
+        .iter()
+        .enumerate()
+        .filter(|(_, q)| {
+            finite_screen(&app.view.camera, vp, q.p).is_some_and(|p| rect_screen.contains(p))
+        })
+        .map(|(i, _)| i)
+        .collect();
+    let count = inside.len();
+    app.view.selected.extend(inside);
+    app.ui.status = Some(format!(
+        "{count} point{} added to the selection ({} selected)",
+        if count == 1 { "" } else { "s" },
+        app.view.selected.len()
+    ));
+}
+
+/// Paints the selection rectangle of a Shift+drag over the whole canvas.
+pub fn paint_select_rect(painter: &egui::Painter, from: Pos2, to: Pos2, palette: Palette) {
+    let r = Rect::from_two_pos(from, to);
+    painter.rect_filled(r, 0.0, palette.selected.gamma_multiply(0.08));
+    painter.rect_stroke(
+        r,
+        0.0,
+        Stroke::new(1.0, palette.selected),
+        egui::StrokeKind::Inside,
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_dragged_handle_points_the_normal_at_the_pointer() {
+        let p = DVec2::new(1.0, 2.0);
+        let n = rotated_normal(p, DVec2::new(1.0, 5.0), false);
+        assert_eq!(n, Some(DVec2::Y));
+        // 40° snaps to 45°.
+        let (s, c) = 40f64.to_radians().sin_cos();
+        let snapped = rotated_normal(p, p + DVec2::new(c, s), true);
+        let want = DVec2::from_angle(45f64.to_radians());
+        assert!(snapped.is_some_and(|n| (n - want).length() < 1e-15));
+        assert_eq!(rotated_normal(p, p, false), None);
+        assert_eq!(rotated_normal(p, DVec2::new(f64::NAN, 0.0), false), None);
+    }
+}

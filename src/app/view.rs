@@ -1,0 +1,100 @@
+//! The view state: everything about how the document is looked at, nothing
+//! that is saved in it. The camera, the active polygon and the selection,
+//! the current tool and the drag in progress, what is under the pointer, the
+//! viewports of the last frame and the loaded background texture.
+
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+
+use egui::Rect;
+
+use super::EditorApp;
+use super::camera::Camera;
+use super::canvas::hit::Hit;
+use super::tools::{Drag, Tool};
+use crate::doc::Background;
+use crate::geom::DVec2;
+
+/// The view state (never persisted).
+#[derive(Debug, Clone, Default)]
+pub struct View {
+    /// The camera both halves of the side-by-side view share.
+    pub camera: Camera,
+    /// The active polygon.
+    pub active: Option<usize>,
+    /// The selected points of the active polygon.
+    pub selected: BTreeSet<usize>,
+    /// The current tool.
+    pub tool: Tool,
+    /// The drag in progress.
+    pub drag: Drag,
+    /// The viewport the drag in progress started in.
+    pub drag_viewport: Option<Rect>,
+    /// What is under the pointer.
+    pub hover: Option<Hit>,
+    /// The cursor, in canvas units, when it is over the canvas.
+    pub cursor_canvas: Option<DVec2>,
+    /// The screen rectangles of the views drawn last frame: one, or two in the
+    /// side-by-side view (modified first).
+    pub viewports_screen: Vec<Rect>,
+    /// Whether the camera has been framed on the document yet.
+    pub fitted: bool,
+    /// The loaded background image, if the document names one.
+    pub background: Option<BackgroundTexture>,
+}
+
+/// A loaded background texture.
+#[derive(Clone)]
+pub struct BackgroundTexture {
+    /// The absolute path it was loaded from.
+    pub path: PathBuf,
+    /// The texture, or the load error.
+    pub texture: Result<egui::TextureHandle, String>,
+    /// Image size in pixels.
+    pub size: [usize; 2],
+}
+
+impl std::fmt::Debug for BackgroundTexture {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BackgroundTexture")
+            .field("path", &self.path)
+            .field("size", &self.size)
+            .field("loaded", &self.texture.is_ok())
+            .finish()
+    }
+}
+
+impl EditorApp {
+    /// Loads the background texture when the document names a new image.
+    pub(crate) fn sync_background(&mut self, ctx: &egui::Context) {
+        let Some(bg) = Background::of(self.doc.drawing()) else {
+            self.view.background = None;
+            return;
+        };
+        let abs = self.resolve_relative(&bg.path);
+        if self.view.background.as_ref().is_some_and(|t| t.path == abs) {
+            return;
+        }
+        let loaded = image::open(&abs).map_err(|e| format!("{}: {e}", abs.display()));
+        let (texture, size) = match loaded {
+            Ok(img) => {
+                let rgba = img.to_rgba8();
+                let size = [rgba.width() as usize, rgba.height() as usize];
+                let color = egui::ColorImage::from_rgba_unmultiplied(size, rgba.as_raw());
+                (
+                    Ok(ctx.load_texture("background", color, egui::TextureOptions::LINEAR)),
+                    size,
+                )
+            }
+            Err(e) => {
+                self.ui.status = Some(format!("Background image: {e}"));
+                (Err(e), [0, 0])
+            }
+        };
+        self.view.background = Some(BackgroundTexture {
+            path: abs,
+            texture,
+            size,
+        });
+    }
+}
