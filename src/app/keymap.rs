@@ -390,7 +390,65 @@ mod tests {
             row("R"),
             Some("Reflect tool: click two points of the mirror line")
         );
-        assert_eq!(rows.len(), 37);
+        // The help lists exactly what it listed when the keys were a
+        // hand-written table.
+        let before: &[(&str, &str)] = &[
+            ("Ctrl+N", "New drawing"),
+            ("Ctrl+O", "Open a file (path entry, recent files, Browse…)"),
+            ("Ctrl+S", "Save (to the open file)"),
+            ("Ctrl+Shift+S", "Save as…"),
+            ("Ctrl+E", "Export PNG / SVG / CSV"),
+            ("Ctrl+Z", "Undo"),
+            ("Ctrl+Shift+Z, Ctrl+Y", "Redo"),
+            (
+                "Esc",
+                "Back to the Edit tool, clear the selection, close dialogs",
+            ),
+            ("V", "Edit tool: drag points, rotate normals at their tips"),
+            ("E", "Extend tool: click to add points at the nearer end"),
+            (
+                "I",
+                "Insert tool: click an edge or the curve to insert a point",
+            ),
+            ("M", "Move tool: drag a whole polygon"),
+            ("R", "Reflect tool: click two points of the mirror line"),
+            ("P", "New polygon: click to place its first point"),
+            (
+                "Double-click",
+                "Insert a point on an edge or the curve (Edit tool)",
+            ),
+            ("Shift+click", "Add a point to the selection"),
+            (
+                "Shift+drag",
+                "On empty canvas: add the points in a rectangle to the selection",
+            ),
+            ("Ctrl+A", "Select every point of the active polygon"),
+            (
+                "Drag a selected point",
+                "Move all the selected points together",
+            ),
+            ("Shift (rotating)", "Snap the normal to 15° steps"),
+            ("Delete, Backspace", "Delete the selected points"),
+            ("C", "Close or open the active polygon"),
+            ("Ctrl+D", "Duplicate the active polygon"),
+            ("Ctrl+Delete", "Delete the active polygon"),
+            (
+                "H",
+                "Reflect the active polygon top-bottom (horizontal line)",
+            ),
+            ("J", "Reflect the active polygon left-right (vertical line)"),
+            ("N", "Naive normals (selected points, or the whole polygon)"),
+            ("Tab", "Make the next polygon active"),
+            ("L", "Toggle the linear overlay (dashed)"),
+            ("B", "Toggle side-by-side: modified left, linear right"),
+            ("G", "Toggle the grid"),
+            ("F", "Fit the drawing to the view"),
+            ("Wheel", "Zoom at the cursor"),
+            ("Middle-drag, Space+drag", "Pan"),
+            ("F1, ?", "This help"),
+        ];
+        let now: Vec<(&str, &str)> = rows.iter().map(|(k, h)| (k.as_str(), *h)).collect();
+        assert_eq!(now, before);
     }
 
     #[test]

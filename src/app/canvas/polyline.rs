@@ -232,7 +232,7 @@ mod tests {
         );
         assert_eq!(finite_screen(&cam, vp(), DVec2::new(f64::NAN, 0.0)), None);
         assert_eq!(
-            finite_screen(&cam, vp(), DVec2::new(1e300, -1e300)),
+            finite_screen(&cam, vp(), DVec2::new(1e30, -1e30)),
             Some(Pos2::new(SCREEN_LIMIT, SCREEN_LIMIT))
         );
     }

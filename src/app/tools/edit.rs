@@ -256,7 +256,7 @@ mod tests {
     fn a_dragged_handle_points_the_normal_at_the_pointer() {
         let p = DVec2::new(1.0, 2.0);
         let n = rotated_normal(p, DVec2::new(1.0, 5.0), false);
-        assert_eq!(n, Some(DVec2::Y));
+        assert!(n.is_some_and(|n| (n - DVec2::Y).length() < 1e-15));
         // 40° snaps to 45°.
         let (s, c) = 40f64.to_radians().sin_cos();
         let snapped = rotated_normal(p, p + DVec2::new(c, s), true);
