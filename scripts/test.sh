@@ -1,10 +1,18 @@
 #!/usr/bin/env bash
 # The whole test suite: what the README's test command runs and CI calls.
-#   1. every unit, integration and doc test, in debug (dependencies at opt-level 2);
-#   2. that the geometry library and CLI build alone, without the GUI feature;
-#   3. the real-window test (release build, Xvfb, xdotool).
+#   1. clippy on every target (lib, bins, tests, benches, examples) with
+#      warnings denied, with and without the default `gui` feature: this also
+#      compiles the benchmarks, which no other step builds;
+#   2. every unit, integration and doc test, in debug (dependencies at opt-level 2);
+#   3. the library's and the CLI's tests without the GUI feature (the build
+#      that ships as the headless library is tested, not only checked);
+#   4. the real-window test (release build, Xvfb, xdotool).
+# Killed-process tests (atomic saves, crash recovery of an editor killed with
+# SIGKILL) run in step 2, headless, with child processes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+cargo clippy --all-targets -- -D warnings
+cargo clippy --no-default-features --all-targets -- -D warnings
 cargo test
-cargo check --no-default-features --lib --bins
+cargo test --no-default-features --lib --tests
 bash scripts/real-window-test.sh

@@ -22,6 +22,12 @@
 //! # Ok::<(), pnp_sketch::geom::GeomError>(())
 //! ```
 
+/// The README's Rust blocks, compiled and run as doctests (`cargo test --doc`),
+/// so that its library snippet cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 #[cfg(feature = "gui")]
 pub mod app;
 pub mod doc;

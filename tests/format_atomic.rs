@@ -1,7 +1,24 @@
-//! Atomic saves under SIGKILL: a child process saves two drawings in turn,
-//! again and again, and the test kills it many times at random moments. The
-//! file must always be one of the two documents, complete.
+//! Atomic saves under SIGKILL.
+//!
+//! * Deterministic: a writer (the CLI's `save-loop` and every `-o`) is killed
+//!   inside `write_atomic`'s window, paused by the debug-build fault point
+//!   between writing the temporary file and the rename
+//!   (`tests/common/atomic.rs`). The old file must be intact.
+//! * At random: a child process saves two drawings in turn, again and again,
+//!   and the test kills it many times at random moments. The file must always
+//!   be one of the two documents, complete.
+//!
+//! Against plain `fs::write`, tried on purpose: with the body of
+//! `write_atomic` replaced by `fs::write(path, bytes)`, every deterministic
+//! test here fails ("exited without pausing at write_atomic's fault point":
+//! the file was replaced in place and no window exists); with
+//! `fs::write(&target, bytes)` put before the fault point (the new bytes
+//! written in place, then the pause), they fail with "changed before the
+//! rename". The random test caught neither in some runs.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
+
+#[path = "common/atomic.rs"]
+mod atomic;
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -135,4 +152,81 @@ fn the_saver_finishes_when_asked_to() {
         to_json_string(&a)
     );
     assert_eq!(temp_files(dir.path()), 0);
+}
+
+/// A `save-loop` of one save, killed between writing its temporary file and
+/// the rename: the old document is intact, and the temporary file held the
+/// new one complete.
+#[test]
+fn a_save_killed_before_the_rename_leaves_the_old_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = circle("A", 50, 3.0);
+    let b = circle("B", 80, 7.0);
+    let src_b = dir.path().join("b.json");
+    save_path_atomic(&src_b, &b).unwrap();
+    let target = dir.path().join("drawing.json");
+    save_path_atomic(&target, &a).unwrap();
+    let text_a = to_json_string(&a);
+    let mut cmd = Command::new(BIN);
+    cmd.arg("save-loop")
+        .arg(&target)
+        .arg(&src_b)
+        .args(["--count", "1"]);
+    let tmp = atomic::kill_in_window_keeps_old(
+        cmd,
+        &dir.path().join("marker"),
+        &target,
+        Some(text_a.as_bytes()),
+        "save-loop",
+    );
+    assert_eq!(String::from_utf8(tmp).unwrap(), to_json_string(&b));
+    // A later save replaces the file, the stale temporary file beside it
+    // notwithstanding.
+    save_path_atomic(&target, &b).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(&target).unwrap(),
+        to_json_string(&b)
+    );
+}
+
+/// Every `-o` of the CLI (refine to CSV and JSON, render to PNG and SVG)
+/// writes through `write_atomic`: killed in its window, the old output file
+/// is intact.
+#[test]
+fn every_cli_output_goes_through_write_atomic() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("in.json");
+    save_path_atomic(&input, &circle("C", 12, 2.0)).unwrap();
+    let cases: [(&str, &[&str]); 4] = [
+        (
+            "out.csv",
+            &["refine", "--scheme", "mlr", "--m", "3", "--levels", "2"],
+        ),
+        (
+            "out.json",
+            &[
+                "refine", "--scheme", "m4pt", "--levels", "2", "--format", "json",
+            ],
+        ),
+        ("out.png", &["render", "--width", "64"]),
+        ("out.svg", &["render"]),
+    ];
+    for (k, (name, args)) in cases.into_iter().enumerate() {
+        let target = dir.path().join(name);
+        let old = format!("old {name}\n");
+        std::fs::write(&target, &old).unwrap();
+        let mut cmd = Command::new(BIN);
+        cmd.arg(args[0])
+            .arg(&input)
+            .args(&args[1..])
+            .arg("-o")
+            .arg(&target);
+        atomic::kill_in_window_keeps_old(
+            cmd,
+            &dir.path().join(format!("marker{k}")),
+            &target,
+            Some(old.as_bytes()),
+            &format!("{args:?} -o {name}"),
+        );
+    }
 }

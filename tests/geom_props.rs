@@ -8,7 +8,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use pnp_sketch::geom::{DVec2, Pnp, Scheme, circle_average, refine};
+use pnp_sketch::geom::{DVec2, MAX_M, Pnp, Scheme, circle_average, refine};
 use proptest::prelude::*;
 
 /// Cases per property: the cheap single-average properties.
@@ -267,7 +267,8 @@ proptest! {
 
     /// Circle reproduction: samples of a circle at irregular angles (gaps below
     /// 1.5 rad), open or closed, refine to points on that circle with radial
-    /// normals, for MLR m = 1..4 and M4Pt.
+    /// normals, for MLR with every m the files and the editor accept
+    /// (1..=`MAX_M`) and M4Pt.
     #[test]
     fn modified_schemes_reproduce_circles(
         centre in point(),
@@ -298,7 +299,7 @@ proptest! {
             });
         }
         let tol = 1e-11 * (1.0 + centre.length() + radius);
-        for scheme in MODIFIED {
+        for scheme in (1..=MAX_M).map(|m| Scheme::Mlr { m }).chain([Scheme::M4pt]) {
             let out = refine(&data, closed, scheme, levels).unwrap();
             for q in &out {
                 let r = q.p - centre;

@@ -14,9 +14,10 @@
 //! All 12 ϱ numbers (the arc, which is what this crate computes) and 9 of the
 //! 12 ρ numbers agree with the print after rounding to 5 decimals. The other
 //! three are ρ of the two cubic rows (max ρ of both, mean ρ of the first):
-//! there our least-squares circle is the converged minimum (checked below: the
-//! residual gradient vanishes and every nearby circle is worse, from many
-//! starts), and it differs from the printed values by 1–2 units in the fifth
+//! there our least-squares circle is the converged minimum (checked in
+//! `table_1_fits_are_converged_minima`: the objective's gradient is below
+//! 10⁻¹⁰, 16 far starts converge to the same circle, and every circle on a
+//! grid around it is worse), and it differs from the printed values by 1–2 units in the fifth
 //! decimal, the size a least-squares solver stopped at a loose tolerance
 //! leaves on these two badly fitting rows (objective 34.4 and 1.17, against
 //! ≤ 0.61 on the other rows). Those three are checked to 2.5·10⁻⁵ and listed
@@ -92,10 +93,14 @@ fn fit_circle(points: &[DVec2]) -> (DVec2, f64) {
         }
     }
     let [d, e, f] = solve3(ata, atb);
-    let mut c = DVec2::new(-d / 2.0, -e / 2.0);
-    let mut r = (c.length_squared() - f).sqrt();
-    // Gauss–Newton on the residuals |xᵢ − c| − r.
-    for _ in 0..100 {
+    let c = DVec2::new(-d / 2.0, -e / 2.0);
+    let r = (c.length_squared() - f).sqrt();
+    gauss_newton(points, c, r)
+}
+
+/// Gauss–Newton on the residuals `|xᵢ − c| − r`, from the circle `(c, r)`.
+fn gauss_newton(points: &[DVec2], mut c: DVec2, mut r: f64) -> (DVec2, f64) {
+    for _ in 0..200 {
         let mut jtj = [[0.0; 3]; 3];
         let mut jtr = [0.0; 3];
         for p in points {
@@ -118,6 +123,20 @@ fn fit_circle(points: &[DVec2]) -> (DVec2, f64) {
         }
     }
     (c, r)
+}
+
+/// The gradient `(∂F/∂cₓ, ∂F/∂c_y, ∂F/∂r)` of `F(c, r) = Σ (|xᵢ − c| − r)²`.
+fn gradient(points: &[DVec2], c: DVec2, r: f64) -> [f64; 3] {
+    let mut g = [0.0; 3];
+    for p in points {
+        let v = *p - c;
+        let dist = v.length();
+        let res = dist - r;
+        g[0] -= 2.0 * res * v.x / dist;
+        g[1] -= 2.0 * res * v.y / dist;
+        g[2] -= 2.0 * res;
+    }
+    g
 }
 
 /// The centre of the circle through three points.
@@ -298,9 +317,10 @@ fn arc_distance_clamps_to_the_ends() {
 
 #[test]
 fn table_1_fits_are_converged_minima() {
-    // For every row, the fitted circle beats every circle on a grid around it
-    // (centre within ±radius, radius re-optimised), so the fit is no saddle
-    // or early stop.
+    // For every row: the gradient of the objective vanishes at the fitted
+    // circle, Gauss–Newton from 16 far starts finds the same circle, and the
+    // fit beats every circle on a grid around it (centre within ±radius,
+    // radius re-optimised), so it is no saddle or early stop.
     let rows: [(Curve, f64, f64); 6] = [
         (ellipse, 5.0 / 8.0 * PI, PI),
         (ellipse, 12.0 / 16.0 * PI, 15.0 / 16.0 * PI),
@@ -317,6 +337,24 @@ fn table_1_fits_are_converged_minima() {
         let best_radius = |c: DVec2| pts.iter().map(|x| (*x - c).length()).sum::<f64>() / 101.0;
         let (c, r) = fit_circle(&pts);
         let at_fit = objective(c, r);
+        // First-order condition: the gradient vanishes (to rounding: each of
+        // its 101 terms is of size |residual| ≤ 2·max ρ).
+        let g = gradient(&pts, c, r);
+        let g_len = g.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!(g_len < 1e-10, "row {k}: gradient {g:?} at the fit");
+        // Many starts, far from the fit (centre moved by a third of the
+        // radius in 8 directions, radius scaled by 0.8 and 1.25): Gauss–Newton
+        // lands on the same circle every time.
+        for dir in 0..8 {
+            for scale in [0.8, 1.25] {
+                let start = c + DVec2::from_angle(dir as f64 * PI / 4.0) * r / 3.0;
+                let (c2, r2) = gauss_newton(&pts, start, r * scale);
+                assert!(
+                    (c2 - c).length() < 1e-9 * r && (r2 - r).abs() < 1e-9 * r,
+                    "row {k}: start {dir}/{scale} ends at {c2:?}, {r2} instead of {c:?}, {r}"
+                );
+            }
+        }
         for dx in -12..=12 {
             for dy in -12..=12 {
                 for scale in [1e-4, 1e-2, 0.08] {

@@ -6,7 +6,7 @@
 use egui::{Key, Modifiers, Pos2, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use pnp_sketch::app::{AppOptions, EditorApp, Pending};
+use pnp_sketch::app::{AppOptions, EditorApp, Pending, Problem};
 use pnp_sketch::doc::{Curve, Drawing};
 use pnp_sketch::geom::{self, DVec2, Pnp, Scheme, circle_average};
 
@@ -211,7 +211,11 @@ fn undo_and_redo_restore_exactly() {
 
 #[test]
 fn inserting_on_an_edge_uses_the_circle_average_normal() {
-    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    let mut h = harness(EditorApp::new(
+        turning_drawing(),
+        None,
+        AppOptions::default(),
+    ));
     let (a, b) = (point(&h, 0, 1), point(&h, 0, 2));
     let t = 0.3;
     let at = h.state().screen_from_canvas(a.p.lerp(b.p, t));
@@ -234,9 +238,23 @@ fn inserting_on_an_edge_uses_the_circle_average_normal() {
     assert_eq!(c.pnps[3], b);
 }
 
+/// [`line_drawing`] with normals that turn from pair to pair, so that the
+/// circle average's normal differs from the linear one and from either end's.
+fn turning_drawing() -> Drawing {
+    let mut d = line_drawing();
+    for (q, nx) in d.curves[0].pnps.iter_mut().zip([-0.5, 0.2, 0.7, -0.3]) {
+        q.n = DVec2::new(nx, 1.0).normalize();
+    }
+    d
+}
+
 #[test]
 fn double_click_on_the_curve_inserts_a_point() {
-    let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    let mut h = harness(EditorApp::new(
+        turning_drawing(),
+        None,
+        AppOptions::default(),
+    ));
     // Hide the control polygon so that the click can only hit the curve.
     h.state_mut().settings_mut().show_control_polygon = false;
     h.run();
@@ -256,11 +274,12 @@ fn double_click_on_the_curve_inserts_a_point() {
     h.run();
     let c = &h.state().document().curves[0];
     assert_eq!(c.pnps.len(), 5, "one point inserted");
-    let inserted = c
-        .pnps
-        .iter()
-        .find(|q| !line_drawing().curves[0].pnps.contains(q))
-        .unwrap();
+    let old = &turning_drawing().curves[0].pnps;
+    let k = (0..5).find(|&k| !old.contains(&c.pnps[k])).unwrap();
+    let inserted = c.pnps[k];
+    assert!(k > 0 && k < 4, "inserted inside, at {k}");
+    // The others are untouched, in order.
+    assert_eq!([&c.pnps[..k], &c.pnps[k + 1..]].concat(), *old);
     let ppu = h.state().camera().points_per_unit;
     // The new point is on the curve where it was clicked.
     let nearest = refined
@@ -268,6 +287,18 @@ fn double_click_on_the_curve_inserts_a_point() {
         .map(|q| (q.p - inserted.p).length())
         .fold(f64::INFINITY, f64::min);
     assert!(nearest * ppu < 1.0);
+    // Its normal is the circle average of its edge's pairs at the parameter
+    // of its projection onto the edge.
+    let (a, b) = (old[k - 1], old[k]);
+    let t = ((inserted.p - a.p).dot(b.p - a.p) / (b.p - a.p).length_squared()).clamp(0.0, 1.0);
+    let want = circle_average(a, b, t).unwrap().n;
+    assert!(
+        (inserted.n - want).length() < 1e-12,
+        "normal {:?}, circle average at t = {t}: {want:?}",
+        inserted.n
+    );
+    // Not merely one of the end normals.
+    assert!((inserted.n - a.n).length() > 1e-3 && (inserted.n - b.n).length() > 1e-3);
 }
 
 #[test]
@@ -527,25 +558,57 @@ fn the_discard_prompt_guards_new() {
     assert_eq!(h.state().window_title(), "pnp-sketch — untitled");
 }
 
+/// The issues of curve 0's cache, as (edge, problem).
+fn issues(h: &Harness<'_, EditorApp>) -> Vec<(usize, Problem)> {
+    h.state()
+        .cache(0)
+        .unwrap()
+        .issues
+        .iter()
+        .map(|i| (i.edge, i.problem))
+        .collect()
+}
+
 #[test]
-fn degenerate_data_is_highlighted_and_nothing_else_breaks() {
+fn opposite_normals_alone_are_highlighted_and_nothing_else_breaks() {
     let mut d = line_drawing();
-    // Opposite normals on edge 1–2.
+    // Opposite normals on edge 1–2; no two points coincide.
     d.curves[0].pnps[2].n = DVec2::new(0.0, -1.0);
     let mut h = harness(EditorApp::new(d, None, AppOptions::default()));
-    assert!(h.state().stats().highlighted_edges >= 1);
+    assert_eq!(issues(&h), vec![(1, Problem::OppositeNormals)]);
+    assert_eq!(h.state().stats().highlighted_edges, 1);
     let c = h.state().cache(0).unwrap();
     assert!(c.modified.error.is_some());
     assert!(c.modified.pnps.iter().all(Pnp::is_finite));
     assert!(!c.linear.pnps.is_empty());
-    // Drag point 3 onto point 2: coincident points, still no panic or NaN.
-    let p2 = h.state().screen_from_canvas(point(&h, 0, 2).p);
-    let p3 = h.state().screen_from_canvas(point(&h, 0, 3).p);
-    drag(&mut h, p3, p2);
-    assert!(h.state().document().is_finite());
-    assert!(h.state().stats().highlighted_edges >= 1);
     press(&mut h, Key::F1);
     h.get_by_label("Keyboard shortcuts");
+}
+
+#[test]
+fn coincident_points_alone_are_highlighted_and_nothing_else_breaks() {
+    // Points 2 and 3 coincide; every normal is the same, so no edge has
+    // opposite normals.
+    let mut d = line_drawing();
+    d.curves[0].pnps[3].p = d.curves[0].pnps[2].p;
+    let mut h = harness(EditorApp::new(d, None, AppOptions::default()));
+    assert_eq!(issues(&h), vec![(2, Problem::CoincidentPoints)]);
+    assert_eq!(h.state().stats().highlighted_edges, 1);
+    assert!(
+        h.state()
+            .cache(0)
+            .unwrap()
+            .modified
+            .pnps
+            .iter()
+            .all(Pnp::is_finite)
+    );
+    // Dragging the doubled point away clears the highlight.
+    let at = h.state().screen_from_canvas(point(&h, 0, 3).p);
+    drag(&mut h, at, at + Vec2::new(30.0, 20.0));
+    assert!(h.state().document().is_finite());
+    assert_eq!(issues(&h), vec![]);
+    assert_eq!(h.state().stats().highlighted_edges, 0);
 }
 
 #[test]
@@ -607,12 +670,27 @@ fn autosave_writes_a_recovery_copy_that_the_next_start_offers() {
     };
     let mut h = slow_clock(EditorApp::new(line_drawing(), None, options.clone()));
     assert!(!h.state().recovery_offered());
-    press(&mut h, Key::J);
+    // One frame at a time (a second each): the frame that makes the drawing
+    // dirty starts the clock, and the copy appears exactly 30 frames later.
+    h.key_press(Key::J);
+    h.step();
     assert!(h.state().is_dirty());
-    h.run_steps(10);
-    assert!(!recovery.exists(), "not before 30 s");
-    h.run_steps(25);
-    assert!(recovery.exists(), "written after 30 s of unsaved changes");
+    let now = |h: &Harness<'_, EditorApp>| h.ctx.input(|i| i.time);
+    let dirty_at = now(&h);
+    let mut written_at = None;
+    for _ in 0..40 {
+        h.step();
+        if recovery.exists() {
+            written_at = Some(now(&h));
+            break;
+        }
+    }
+    assert_eq!(
+        written_at.map(|t| t - dirty_at),
+        Some(pnp_sketch::app::files::AUTOSAVE_SECONDS),
+        "the recovery copy is written {} s after the first unsaved change",
+        pnp_sketch::app::files::AUTOSAVE_SECONDS
+    );
     let dirty = h.state().document().clone();
     assert_eq!(pnp_sketch::format::load_path(&recovery).unwrap(), dirty);
     // The process dies here (no shutdown). The next start offers the copy.
@@ -929,4 +1007,208 @@ fn the_name_field_renames_the_active_polygon_in_one_undo_step() {
     press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
     assert_eq!(h.state().document().curves[0].name, "");
     assert_eq!(h.state().document(), &line_drawing());
+}
+
+#[path = "common/atomic.rs"]
+mod atomic;
+
+/// Which editor writer [`editor_writer_child`] runs.
+const WRITER_ENV: &str = "PNP_SKETCH_TEST_WRITER";
+/// The folder it writes in.
+const WRITER_DIR_ENV: &str = "PNP_SKETCH_TEST_WRITER_DIR";
+
+/// The child half of [`every_editor_writer_goes_through_write_atomic`]: run
+/// as its own process with the fault point armed, it makes the editor write
+/// one file (and is killed while doing so). Without its variables it does
+/// nothing.
+#[test]
+#[ignore = "a child process of every_editor_writer_goes_through_write_atomic"]
+fn editor_writer_child() {
+    let (Some(writer), Some(dir)) = (
+        std::env::var_os(WRITER_ENV),
+        std::env::var_os(WRITER_DIR_ENV),
+    ) else {
+        return;
+    };
+    let dir = std::path::PathBuf::from(dir);
+    let writer = writer.to_str().unwrap();
+    match writer {
+        "save-json" | "save-obj" => {
+            let ext = &writer[5..];
+            let file = dir.join(format!("drawing.{ext}"));
+            let mut h = harness(EditorApp::new(
+                line_drawing(),
+                Some(file),
+                AppOptions::default(),
+            ));
+            press(&mut h, Key::J);
+            press_cmd(&mut h, Modifiers::COMMAND, Key::S);
+        }
+        "export-png" | "export-svg" | "export-csv" => {
+            let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+            let format = match writer {
+                "export-png" => pnp_sketch::app::files::ExportFormat::Png,
+                "export-svg" => pnp_sketch::app::files::ExportFormat::Svg,
+                _ => pnp_sketch::app::files::ExportFormat::Csv,
+            };
+            h.state_mut().export_options_mut().format = format;
+            let ext = &writer[7..];
+            h.state_mut().export_to(&dir.join(format!("export.{ext}")));
+        }
+        "work-then-wait" => {
+            // Unsaved work, autosaved; then the editor idles like a user's
+            // would, until it is killed.
+            let options = AppOptions {
+                recovery_dir: Some(dir.join("data")),
+                trace: false,
+            };
+            let mut h = slow_clock(EditorApp::new(line_drawing(), None, options));
+            press(&mut h, Key::J);
+            h.run_steps(40);
+            assert!(h.state().is_dirty());
+            loop {
+                h.step();
+                std::thread::sleep(std::time::Duration::from_millis(50));
+            }
+        }
+        "autosave" => {
+            let options = AppOptions {
+                recovery_dir: Some(dir.join("data")),
+                trace: false,
+            };
+            let mut h = slow_clock(EditorApp::new(line_drawing(), None, options));
+            press(&mut h, Key::J);
+            h.run_steps(40);
+        }
+        _ => panic!("unknown writer {writer}"),
+    }
+    // The fault point never returns: reaching this line means that the
+    // writer did not go through write_atomic.
+}
+
+/// Every file the editor writes goes through `write_atomic`: Ctrl+S to JSON
+/// and to OBJ, Export to PNG, SVG and CSV, and the autosave copy. Each runs
+/// in a child process (this test binary, [`editor_writer_child`]) paused by
+/// the fault point between writing its temporary file and the rename, and
+/// SIGKILLed there: the old file must be intact. A writer that wrote some
+/// other way would exit without pausing, and fail this test.
+#[test]
+fn every_editor_writer_goes_through_write_atomic() {
+    let exe = std::env::current_exe().unwrap();
+    for (writer, file) in [
+        ("save-json", "drawing.json"),
+        ("save-obj", "drawing.obj"),
+        ("export-png", "export.png"),
+        ("export-svg", "export.svg"),
+        ("export-csv", "export.csv"),
+        ("autosave", "data/0.json"),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join(file);
+        // The old file; autosave has none (an old copy in the slot would be
+        // offered for recovery, which holds autosave back).
+        let old = (writer != "autosave").then(|| format!("old {file}\n"));
+        if let Some(old) = &old {
+            std::fs::write(&target, old).unwrap();
+        }
+        let mut cmd = std::process::Command::new(&exe);
+        cmd.args([
+            "--exact",
+            "editor_writer_child",
+            "--ignored",
+            "--test-threads",
+            "1",
+        ])
+        .env(WRITER_ENV, writer)
+        .env(WRITER_DIR_ENV, dir.path());
+        let tmp = atomic::kill_in_window_keeps_old(
+            cmd,
+            &dir.path().join("marker"),
+            &target,
+            old.as_deref().map(str::as_bytes),
+            writer,
+        );
+        // What was about to replace it is the complete new file.
+        match writer {
+            "save-json" | "autosave" => {
+                let text = String::from_utf8(tmp).unwrap();
+                let d = pnp_sketch::format::from_json_str(&text, writer).unwrap();
+                assert_eq!(d.curves[0].pnps.len(), line_drawing().curves[0].pnps.len());
+                assert_ne!(d, line_drawing(), "{writer}: the edit is in the new file");
+            }
+            "save-obj" => {
+                let text = String::from_utf8(tmp).unwrap();
+                pnp_sketch::format::from_obj_str(&text, writer).unwrap();
+            }
+            "export-png" => {
+                image::load_from_memory(&tmp).unwrap();
+            }
+            "export-svg" => {
+                let text = String::from_utf8(tmp).unwrap();
+                assert_eq!(
+                    pnp_sketch::format::from_svg_str(&text, writer).unwrap(),
+                    line_drawing()
+                );
+            }
+            _ => {
+                let text = String::from_utf8(tmp).unwrap();
+                assert!(text.starts_with("curve,index,x,y,nx,ny"), "{text}");
+            }
+        }
+    }
+}
+
+/// Crash recovery with a real crash: an editor in a child process (this test
+/// binary, [`editor_writer_child`]) has unsaved, autosaved work and is killed
+/// with SIGKILL. While it runs, a second editor offers nothing (the slot is
+/// alive); after the kill, a new editor offers its copy and recovers exactly
+/// its work.
+#[test]
+fn an_editor_killed_with_sigkill_is_recovered_by_the_next_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let options = AppOptions {
+        recovery_dir: Some(dir.path().join("data")),
+        trace: false,
+    };
+    let copy = dir.path().join("data/0.json");
+    // The work the child does: line_drawing mirrored left–right (J).
+    let mut reference = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
+    press(&mut reference, Key::J);
+    let work = reference.state().document().clone();
+    assert_ne!(work, line_drawing());
+
+    let mut child = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "editor_writer_child",
+            "--ignored",
+            "--test-threads",
+            "1",
+        ])
+        .env(WRITER_ENV, "work-then-wait")
+        .env(WRITER_DIR_ENV, dir.path())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while pnp_sketch::format::load_path(&copy).ok().as_ref() != Some(&work) {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the editor exited by itself"
+        );
+        assert!(start.elapsed().as_secs() < 300, "no recovery copy in 300 s");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    // Alive: its slot is taken, and nothing is offered.
+    let alive = harness(EditorApp::new(line_drawing(), None, options.clone()));
+    assert!(!alive.state().recovery_offered());
+    drop(alive);
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let mut next = harness(EditorApp::new(line_drawing(), None, options));
+    assert!(next.state().recovery_offered());
+    next.get_by_label("Recover").click();
+    next.run();
+    assert_eq!(next.state().document(), &work);
+    assert!(next.state().is_dirty(), "recovered work is unsaved");
 }

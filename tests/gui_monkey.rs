@@ -1,12 +1,17 @@
 //! A monkey test: thousands of random pointer and key events over the example
-//! drawing, from a fixed seed. The editor must never panic, and the document
-//! and every refined curve must stay finite.
+//! drawing, from a fixed seed. The editor must never panic, the document and
+//! every refined curve must stay finite, every curve cache must equal a fresh
+//! refinement of its control pairs at the end, and undoing everything must
+//! return to the drawing the history started from (the example), redoing
+//! everything to the drawing before the undos.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use egui::{Event, Key, Modifiers, PointerButton, Pos2, Vec2};
 use egui_kittest::Harness;
 use pnp_sketch::app::EditorApp;
-use pnp_sketch::geom::Pnp;
+use pnp_sketch::app::cache::resolve_levels;
+use pnp_sketch::doc::Levels;
+use pnp_sketch::geom::{Pnp, refine};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -63,6 +68,42 @@ fn assert_finite(app: &EditorApp, step: usize) {
     assert!(cam.center_canvas.is_finite() && cam.points_per_unit.is_finite());
 }
 
+/// Every curve's cache (modified and linear twin) holds exactly a fresh
+/// `refine` of the curve's control pairs at the levels it shows, and an Auto
+/// curve that refined without error shows the levels its zoom asks for.
+fn assert_caches_are_fresh(h: &Harness<'_, EditorApp>, when: &str) {
+    let app = h.state();
+    let ppu = app.camera().points_per_unit * f64::from(h.ctx.pixels_per_point());
+    for (c, curve) in app.document().curves.iter().enumerate() {
+        let cache = app.cache(c).unwrap();
+        for (which, refined, scheme) in [
+            ("modified", &cache.modified, curve.scheme),
+            ("linear", &cache.linear, curve.scheme.twin()),
+        ] {
+            if refined.pnps.is_empty() {
+                assert!(
+                    refined.error.is_some() || curve.pnps.len() < 2,
+                    "{when}: curve {c} {which}: empty without an error"
+                );
+                continue;
+            }
+            let fresh = refine(&curve.pnps, curve.closed, scheme, refined.levels).unwrap();
+            assert!(
+                fresh == refined.pnps,
+                "{when}: curve {c} {which}: the cache is not a fresh refinement at level {}",
+                refined.levels
+            );
+            if refined.error.is_none() && which == "modified" && curve.levels == Levels::Auto {
+                assert_eq!(
+                    refined.levels,
+                    resolve_levels(curve, ppu),
+                    "{when}: curve {c}: levels"
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn thousands_of_random_events_never_break_the_editor() {
     // Nothing the monkey does may write into the working tree.
@@ -84,6 +125,10 @@ fn thousands_of_random_events_never_break_the_editor() {
     let mut down: Option<PointerButton> = None;
     let events = 2500;
     let mut changes = 0;
+    // Where a full undo must land: the example, unless the monkey confirmed
+    // a new drawing (Ctrl+N), which starts the history again.
+    let mut history_start = h.state().document().clone();
+    let mut restarts = 0;
     for step in 0..events {
         let roll: u32 = rng.gen_range(0..100);
         match roll {
@@ -146,6 +191,10 @@ fn thousands_of_random_events_never_break_the_editor() {
         h.step();
         assert_finite(h.state(), step);
         changes += usize::from(h.state().document() != &before);
+        if !h.state().can_undo() && h.state().document() != &history_start {
+            history_start = h.state().document().clone();
+            restarts += 1;
+        }
     }
     if let Some(button) = down {
         h.event(Event::PointerButton {
@@ -157,12 +206,31 @@ fn thousands_of_random_events_never_break_the_editor() {
     }
     h.run();
     assert_finite(h.state(), events);
-    // The monkey did edit, and undo goes all the way back without trouble.
+    assert_caches_are_fresh(&h, "after the run");
     assert!(changes > 50, "only {changes} events changed the drawing");
+    let before_undos = h.state().document().clone();
     let mut undone = 0;
     while h.state_mut().undo() {
         undone += 1;
     }
-    eprintln!("{changes} events changed the drawing; {undone} undo steps");
+    h.run();
+    eprintln!("{changes} events changed the drawing; {undone} undo steps; {restarts} new drawings");
+    assert!(undone > 10, "only {undone} undo steps");
     assert_finite(h.state(), events);
+    assert!(
+        h.state().document() == &history_start,
+        "a full undo does not return to where the history started"
+    );
+    assert_caches_are_fresh(&h, "after a full undo");
+    let mut redone = 0;
+    while h.state_mut().redo() {
+        redone += 1;
+    }
+    h.run();
+    assert_eq!(redone, undone, "redo steps");
+    assert!(
+        h.state().document() == &before_undos,
+        "a full redo does not return to the drawing before the undos"
+    );
+    assert_caches_are_fresh(&h, "after a full redo");
 }

@@ -11,9 +11,11 @@ use std::sync::Mutex;
 
 use egui::{Event, Modifiers, Pos2, Rect, Shape, Vec2};
 use egui_kittest::Harness;
-use pnp_sketch::app::cache::{Update, segment_count};
+use pnp_sketch::app::cache::{AUTO_BUDGET, Update, segment_count};
 use pnp_sketch::app::example::stress_drawing;
 use pnp_sketch::app::{AppOptions, CurveCache, EditorApp};
+use pnp_sketch::doc::Levels;
+use pnp_sketch::geom::refined_len;
 
 /// The memory test reads the process's RSS: the tests of this file run one
 /// at a time so that none allocates while another measures.
@@ -53,12 +55,57 @@ fn levels(h: &Harness<'_, EditorApp>) -> Vec<u32> {
         .collect()
 }
 
+/// What the README promises for Auto levels, checked exactly: each curve is
+/// refined to the smallest depth at which its longest control edge, halved
+/// once per level, is at most half a pixel (the budget and `AUTO_MAX` may
+/// stop it earlier). Computed here from the document and the camera, not by
+/// the code under test. The refined segments themselves are then half a
+/// pixel on average, and the longest at most one pixel.
+fn assert_half_pixel_depth(h: &Harness<'_, EditorApp>, when: &str) {
+    let pixels_per_unit = h.state().camera().points_per_unit * f64::from(h.ctx.pixels_per_point());
+    for (c, curve) in h.state().document().curves.iter().enumerate() {
+        let p = &curve.pnps;
+        let closing = if curve.closed { p.len() } else { p.len() - 1 };
+        let longest_px = (0..closing)
+            .map(|j| p[j].p.distance(p[(j + 1) % p.len()].p))
+            .fold(0.0, f64::max)
+            * pixels_per_unit;
+        let mut want = 0;
+        while longest_px / f64::from(1u32 << want) > 0.5 && want < Levels::AUTO_MAX {
+            want += 1;
+        }
+        while want > 1 && refined_len(p.len(), curve.closed, curve.scheme, want) > AUTO_BUDGET {
+            want -= 1;
+        }
+        let cache = h.state().cache(c).unwrap();
+        assert_eq!(
+            cache.modified.levels, want,
+            "{when}, curve {c}: longest control edge {longest_px} px"
+        );
+        let lengths: Vec<f64> = cache
+            .modified
+            .pnps
+            .windows(2)
+            .map(|w| w[0].p.distance(w[1].p) * pixels_per_unit)
+            .collect();
+        let mean = lengths.iter().sum::<f64>() / lengths.len() as f64;
+        let longest = lengths.iter().copied().fold(0.0, f64::max);
+        eprintln!("{when}, curve {c}: level {want}, mean {mean:.3} px, longest {longest:.3} px");
+        assert!(mean <= 0.5, "{when}, curve {c}: mean segment {mean} px");
+        assert!(
+            longest <= 1.0,
+            "{when}, curve {c}: longest segment {longest} px"
+        );
+    }
+}
+
 #[test]
 fn auto_depth_refines_more_when_zooming_in_and_less_when_zooming_out() {
     let _guard = serial();
     let mut h = harness(EditorApp::with_example());
     let centre = h.state().viewport().center();
     let start = levels(&h);
+    assert_half_pixel_depth(&h, "at the start");
     let ppu0 = h.state().camera().points_per_unit;
     for _ in 0..6 {
         wheel(&mut h, centre, 120.0);
@@ -66,15 +113,16 @@ fn auto_depth_refines_more_when_zooming_in_and_less_when_zooming_out() {
     let ppu_in = h.state().camera().points_per_unit;
     assert!(ppu_in > 4.0 * ppu0, "zoomed in: {ppu0} -> {ppu_in}");
     let zoomed_in = levels(&h);
+    assert_half_pixel_depth(&h, "zoomed in");
     for _ in 0..14 {
         wheel(&mut h, centre, -120.0);
     }
     let ppu_out = h.state().camera().points_per_unit;
     assert!(ppu_out < ppu0 / 4.0, "zoomed out: {ppu0} -> {ppu_out}");
     let zoomed_out = levels(&h);
+    assert_half_pixel_depth(&h, "zoomed out");
     for c in 0..start.len() {
-        // Each zoom by 2^k moves the half-pixel depth by about k levels
-        // (unless the pair budget caps it).
+        // Each zoom by 2^k moves the half-pixel depth by about k levels.
         assert!(
             zoomed_in[c] > start[c],
             "curve {c}: {start:?} -> {zoomed_in:?}"
@@ -83,17 +131,6 @@ fn auto_depth_refines_more_when_zooming_in_and_less_when_zooming_out() {
             zoomed_out[c] < start[c],
             "curve {c}: {start:?} -> {zoomed_out:?}"
         );
-        // The refined segments stay about half a pixel or less where the
-        // budget allows: the longest one is a few pixels at most.
-        let cache = h.state().cache(c).unwrap();
-        let longest = cache
-            .modified
-            .pnps
-            .windows(2)
-            .map(|w| w[0].p.distance(w[1].p))
-            .fold(0.0, f64::max)
-            * ppu_out;
-        assert!(longest < 4.0, "curve {c}: {longest} px");
     }
 }
 

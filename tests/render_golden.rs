@@ -1,62 +1,19 @@
-//! Golden images: the CPU renderer against small committed PNGs in
-//! `tests/golden/`.
-//!
-//! Tolerance: a pixel matches when every RGBA channel is within 8 of the
-//! golden value (of 255); an image matches when at most 0.5% of its pixels
-//! do not (room for floating-point differences in antialiasing across
-//! machines, none for a changed drawing). Regenerate with
-//! `UPDATE_GOLDEN=1 cargo test --test render_golden`, then look at every
-//! changed PNG before committing it.
+//! Golden images: the CPU renderer against committed PNGs in
+//! `tests/golden/`, compared by the shared harness `tests/common/golden.rs`
+//! (its docs give the tolerance and the pixel budget). Bless changed images
+//! with `bash scripts/bless-golden.sh`, then look at every changed PNG before
+//! committing it.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
+
+#[path = "common/golden.rs"]
+mod golden;
 
 use std::path::PathBuf;
 
+use golden::check;
 use pnp_sketch::format::{from_json_str, load_path};
-use pnp_sketch::render::{Layers, RenderOptions, Size, render_png};
-
-const CHANNEL_TOLERANCE: u8 = 8;
-const MAX_BAD_FRACTION: f64 = 0.005;
-
-fn golden_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
-}
-
-fn check(name: &str, png: &[u8]) {
-    let path = golden_dir().join(format!("{name}.png"));
-    if std::env::var_os("UPDATE_GOLDEN").is_some() {
-        std::fs::create_dir_all(golden_dir()).unwrap();
-        std::fs::write(&path, png).unwrap();
-        return;
-    }
-    let want = image::load_from_memory(&std::fs::read(&path).unwrap_or_else(|e| {
-        panic!(
-            "{}: {e} (run with UPDATE_GOLDEN=1 to create it)",
-            path.display()
-        )
-    }))
-    .unwrap()
-    .to_rgba8();
-    let got = image::load_from_memory(png).unwrap().to_rgba8();
-    assert_eq!(got.dimensions(), want.dimensions(), "{name}: size");
-    let bad = got
-        .pixels()
-        .zip(want.pixels())
-        .filter(|(a, b)| {
-            a.0.iter()
-                .zip(b.0.iter())
-                .any(|(x, y)| x.abs_diff(*y) > CHANNEL_TOLERANCE)
-        })
-        .count();
-    let total = (got.width() * got.height()) as f64;
-    if bad as f64 > MAX_BAD_FRACTION * total {
-        let out = std::env::temp_dir().join(format!("{name}.actual.png"));
-        std::fs::write(&out, png).unwrap();
-        panic!(
-            "{name}: {bad} of {total} pixels differ (actual written to {})",
-            out.display()
-        );
-    }
-}
+use pnp_sketch::geom::DVec2;
+use pnp_sketch::render::{Layers, RenderOptions, Size, prepare, render_png};
 
 fn asset(name: &str) -> pnp_sketch::doc::Drawing {
     load_path(
@@ -67,7 +24,7 @@ fn asset(name: &str) -> pnp_sketch::doc::Drawing {
     .unwrap()
 }
 
-fn small(width: u32, height: u32) -> RenderOptions {
+fn sized(width: u32, height: u32) -> RenderOptions {
     RenderOptions {
         size: Size::Pixels { width, height },
         ..RenderOptions::default()
@@ -90,7 +47,7 @@ fn square_with_every_layer() {
             refined_normals: true,
             background: false,
         },
-        ..small(120, 100)
+        ..sized(480, 400)
     };
     check("square-all-layers", &render_png(&d, &options).unwrap());
 }
@@ -103,7 +60,7 @@ fn figure6_with_linear_twins() {
             control_normals: true,
             ..Layers::default()
         },
-        ..small(200, 90)
+        ..sized(800, 360)
     };
     check(
         "figure6",
@@ -119,7 +76,7 @@ fn mickey_transparent_curves_only() {
             control_polygon: false,
             ..Layers::default()
         },
-        ..small(140, 120)
+        ..sized(560, 480)
     };
     check(
         "mickey-transparent",
@@ -135,7 +92,7 @@ fn uneven_edges_without_antialiasing() {
             linear: true,
             ..Layers::default()
         },
-        ..small(160, 90)
+        ..sized(640, 360)
     };
     check(
         "figure10-aliased",
@@ -155,9 +112,64 @@ fn a_bad_curve_is_skipped_and_the_rest_drawn() {
         "bad.json",
     )
     .unwrap();
-    let scene = pnp_sketch::render::prepare(&d, &small(120, 60)).unwrap();
+    let scene = prepare(&d, &sized(480, 240)).unwrap();
     assert_eq!(scene.skipped.len(), 1);
     assert_eq!(scene.skipped[0].curve, 0);
     assert!(scene.skipped[0].to_string().contains("opposite normals"));
     check("skipped-curve", &scene.to_png().unwrap());
+}
+
+/// The budget is tight enough: moving one control point of the Mickey drawing
+/// by one pixel (the frame held fixed) changes a short stretch of one curve,
+/// and the comparison with the golden image must fail. With a budget that
+/// grows with the image, as 0.5 % of it did, this passed.
+#[test]
+fn moving_one_point_by_one_pixel_fails_the_comparison() {
+    let options = RenderOptions {
+        transparent: true,
+        layers: Layers {
+            control_polygon: false,
+            ..Layers::default()
+        },
+        ..sized(560, 480)
+    };
+    let drawing = asset("mickey.json");
+    let frame = prepare(&drawing, &options).unwrap().frame;
+    let want = golden::load_golden("mickey-transparent");
+    // Unmoved, it passes (the same scene `mickey_transparent_curves_only` checks).
+    let same = prepare(&drawing, &options).unwrap().to_png().unwrap();
+    assert!(golden::compare(&golden::decode(&same), &want).passes());
+    for (curve, index, dir) in [(0, 3, DVec2::X), (1, 2, DVec2::Y), (2, 5, DVec2::NEG_X)] {
+        let mut moved = drawing.clone();
+        moved.curves[curve].pnps[index].p += dir / frame.pixels_per_unit;
+        let mut scene = prepare(&moved, &options).unwrap();
+        scene.frame = frame;
+        let got = golden::decode(&scene.to_png().unwrap());
+        let c = golden::compare(&got, &want);
+        eprintln!(
+            "curve {curve} point {index} moved by one pixel: {} bad pixels (budget {})",
+            c.bad,
+            golden::MAX_BAD_PIXELS
+        );
+        assert!(
+            !c.passes(),
+            "curve {curve} point {index} moved by one pixel, yet only {} pixels differ",
+            c.bad
+        );
+    }
+}
+
+/// `UPDATE_GOLDEN=1` once rewrote the goldens and passed without comparing;
+/// it is now refused, so an old habit cannot bless a change unseen.
+#[test]
+fn update_golden_is_refused() {
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", "square_with_every_layer", "--test-threads", "1"])
+        .env("UPDATE_GOLDEN", "1")
+        .output()
+        .unwrap();
+    assert!(!out.status.success(), "UPDATE_GOLDEN=1 passed");
+    let text =
+        String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
+    assert!(text.contains("bless-golden.sh"), "{text}");
 }

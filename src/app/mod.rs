@@ -470,6 +470,13 @@ impl EditorApp {
         done
     }
 
+    /// Whether there is an edit to undo: `false` right after the document
+    /// was opened or replaced (the history starts there).
+    #[must_use]
+    pub fn can_undo(&self) -> bool {
+        self.history.can_undo()
+    }
+
     /// The message of the error dialog, when one is open (for example after a
     /// failed load).
     #[must_use]

@@ -133,9 +133,44 @@ pub fn save_path_atomic(path: &Path, drawing: &Drawing) -> Result<(), SaveError>
 /// complete. A symbolic link at `path` is followed (its target is replaced).
 /// An existing file's permissions are kept.
 ///
+/// Every file pnp-sketch writes goes through here: the editor's Save (JSON
+/// and OBJ), Export (PNG, SVG, CSV), the autosave copy and its sidecar, and
+/// the CLI's `-o`. Debug builds have a test-only fault point between the
+/// fsync of the temporary file and the rename: see [`PAUSE_BEFORE_RENAME_ENV`].
+///
 /// # Errors
 /// [`SaveProblem::Io`] naming the failed step; the temporary file is removed
 /// and `path` is unchanged.
+/// The test-only fault point of [`write_atomic`], read in debug builds only
+/// (`cfg(debug_assertions)`; release builds never look at it).
+///
+/// When this environment variable names a file, the first [`write_atomic`]
+/// of the process stops after writing and syncing its temporary file, just
+/// before the rename: it writes the temporary file's path into the named
+/// file and then sleeps forever. A test kills the process inside that window
+/// and checks that the old file is intact (`tests/format_atomic.rs`, and the
+/// editor's writers in `tests/gui_editor.rs`).
+pub const PAUSE_BEFORE_RENAME_ENV: &str = "PNP_SKETCH_PAUSE_BEFORE_RENAME";
+
+/// See [`PAUSE_BEFORE_RENAME_ENV`].
+#[cfg(debug_assertions)]
+fn pause_before_rename(tmp_path: &Path) {
+    let Some(marker) = std::env::var_os(PAUSE_BEFORE_RENAME_ENV) else {
+        return;
+    };
+    match fs::write(&marker, tmp_path.as_os_str().as_encoded_bytes()) {
+        Ok(()) => loop {
+            std::thread::sleep(std::time::Duration::from_secs(3600));
+        },
+        // The test waiting for the marker reports the missing file; go on
+        // with the save.
+        Err(e) => eprintln!(
+            "{PAUSE_BEFORE_RENAME_ENV}: cannot write {}: {e}",
+            std::path::Path::new(&marker).display()
+        ),
+    }
+}
+
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SaveError> {
     let fail = |problem| SaveError {
         file: path.display().to_string(),
@@ -191,6 +226,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SaveError> {
         }
         file.sync_all().map_err(io("syncing the temporary file"))?;
         drop(file);
+        #[cfg(debug_assertions)]
+        pause_before_rename(&tmp_path);
         fs::rename(&tmp_path, &target).map_err(io("renaming the temporary file"))
     })();
     if let Err(e) = written {
