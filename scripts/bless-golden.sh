@@ -19,7 +19,7 @@ log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 for t in "${tests[@]}"; do
   # Failing comparisons are what blessing is for: keep going.
-  if ! cargo test --no-default-features --test "$t" -- --nocapture --test-threads 1 >>"$log" 2>&1; then
+  if ! cargo test --test "$t" -- --nocapture --test-threads 1 >>"$log" 2>&1; then
     if ! grep -q '^test result:' "$log"; then
       cat "$log" >&2
       echo "bless-golden: $t did not build or run; nothing blessed" >&2
@@ -39,7 +39,7 @@ for actual in "$out"/*.actual.png; do
     continue
   else
     line=$(grep "^golden $name:" "$log" | tail -n1 || true)
-    echo "bless-golden: CHANGED  $golden (${line#golden $name: })"
+    echo "bless-golden: CHANGED  $golden (${line:+${line#golden $name: }}${line:-size changed or not compared})"
     [ -e "$out/$name.diff.png" ] && echo "bless-golden:          diff: $out/$name.diff.png"
   fi
   cp "$actual" "$golden"
