@@ -572,11 +572,15 @@ fn issues(h: &Harness<'_, EditorApp>) -> Vec<(usize, Problem)> {
 #[test]
 fn opposite_normals_alone_are_highlighted_and_nothing_else_breaks() {
     let mut d = line_drawing();
-    // Opposite normals on edge 1–2; no two points coincide.
+    // Point 2's normal turned down: opposite normals on edges 1–2 and 2–3;
+    // no two points coincide.
     d.curves[0].pnps[2].n = DVec2::new(0.0, -1.0);
     let mut h = harness(EditorApp::new(d, None, AppOptions::default()));
-    assert_eq!(issues(&h), vec![(1, Problem::OppositeNormals)]);
-    assert_eq!(h.state().stats().highlighted_edges, 1);
+    assert_eq!(
+        issues(&h),
+        vec![(1, Problem::OppositeNormals), (2, Problem::OppositeNormals)]
+    );
+    assert_eq!(h.state().stats().highlighted_edges, 2);
     let c = h.state().cache(0).unwrap();
     assert!(c.modified.error.is_some());
     assert!(c.modified.pnps.iter().all(Pnp::is_finite));
@@ -672,11 +676,15 @@ fn autosave_writes_a_recovery_copy_that_the_next_start_offers() {
     assert!(!h.state().recovery_offered());
     // One frame at a time (a second each): the frame that makes the drawing
     // dirty starts the clock, and the copy appears exactly 30 frames later.
+    let now = |h: &Harness<'_, EditorApp>| h.ctx.input(|i| i.time);
+    h.step();
+    assert!(!h.state().is_dirty());
+    // `step` runs one frame per queued event: the key-down frame, one second
+    // after this one, makes the drawing dirty.
+    let dirty_at = now(&h) + 1.0;
     h.key_press(Key::J);
     h.step();
     assert!(h.state().is_dirty());
-    let now = |h: &Harness<'_, EditorApp>| h.ctx.input(|i| i.time);
-    let dirty_at = now(&h);
     let mut written_at = None;
     for _ in 0..40 {
         h.step();

@@ -127,20 +127,6 @@ pub fn save_path_atomic(path: &Path, drawing: &Drawing) -> Result<(), SaveError>
     write_atomic(path, to_json_string(drawing).as_bytes())
 }
 
-/// Replaces the file at `path` by `bytes` atomically: writes a temporary file
-/// in the same folder, fsyncs it, renames it over `path`, then fsyncs the
-/// folder. A crash at any moment leaves either the old file or the new one,
-/// complete. A symbolic link at `path` is followed (its target is replaced).
-/// An existing file's permissions are kept.
-///
-/// Every file pnp-sketch writes goes through here: the editor's Save (JSON
-/// and OBJ), Export (PNG, SVG, CSV), the autosave copy and its sidecar, and
-/// the CLI's `-o`. Debug builds have a test-only fault point between the
-/// fsync of the temporary file and the rename: see [`PAUSE_BEFORE_RENAME_ENV`].
-///
-/// # Errors
-/// [`SaveProblem::Io`] naming the failed step; the temporary file is removed
-/// and `path` is unchanged.
 /// The test-only fault point of [`write_atomic`], read in debug builds only
 /// (`cfg(debug_assertions)`; release builds never look at it).
 ///
@@ -171,6 +157,20 @@ fn pause_before_rename(tmp_path: &Path) {
     }
 }
 
+/// Replaces the file at `path` by `bytes` atomically: writes a temporary file
+/// in the same folder, fsyncs it, renames it over `path`, then fsyncs the
+/// folder. A crash at any moment leaves either the old file or the new one,
+/// complete. A symbolic link at `path` is followed (its target is replaced).
+/// An existing file's permissions are kept.
+///
+/// Every file pnp-sketch writes goes through here: the editor's Save (JSON
+/// and OBJ), Export (PNG, SVG, CSV), the autosave copy and its sidecar, and
+/// the CLI's `-o`. Debug builds have a test-only fault point between the
+/// fsync of the temporary file and the rename: see [`PAUSE_BEFORE_RENAME_ENV`].
+///
+/// # Errors
+/// [`SaveProblem::Io`] naming the failed step; the temporary file is removed
+/// and `path` is unchanged.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SaveError> {
     let fail = |problem| SaveError {
         file: path.display().to_string(),
