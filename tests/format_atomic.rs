@@ -14,7 +14,8 @@
 //! the file was replaced in place and no window exists); with
 //! `fs::write(&target, bytes)` put before the fault point (the new bytes
 //! written in place, then the pause), they fail with "changed before the
-//! rename". The random test caught neither in some runs.
+//! rename". (The random test below failed too in those runs, but only
+//! where a kill happened to land inside the write.)
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 #[path = "common/atomic.rs"]

@@ -59,8 +59,9 @@ fn levels(h: &Harness<'_, EditorApp>) -> Vec<u32> {
 /// refined to the smallest depth at which its longest control edge, halved
 /// once per level, is at most half a pixel (the budget and `AUTO_MAX` may
 /// stop it earlier). Computed here from the document and the camera, not by
-/// the code under test. The refined segments themselves are then half a
-/// pixel on average, and the longest at most one pixel.
+/// the code under test. Where neither cap stopped it, the refined segments
+/// themselves are then at most half a pixel on average, and at most one
+/// pixel each.
 fn assert_half_pixel_depth(h: &Harness<'_, EditorApp>, when: &str) {
     let pixels_per_unit = h.state().camera().points_per_unit * f64::from(h.ctx.pixels_per_point());
     for (c, curve) in h.state().document().curves.iter().enumerate() {
@@ -77,6 +78,7 @@ fn assert_half_pixel_depth(h: &Harness<'_, EditorApp>, when: &str) {
         while want > 1 && refined_len(p.len(), curve.closed, curve.scheme, want) > AUTO_BUDGET {
             want -= 1;
         }
+        let capped = longest_px / f64::from(1u32 << want) > 0.5;
         let cache = h.state().cache(c).unwrap();
         assert_eq!(
             cache.modified.levels, want,
@@ -90,12 +92,14 @@ fn assert_half_pixel_depth(h: &Harness<'_, EditorApp>, when: &str) {
             .collect();
         let mean = lengths.iter().sum::<f64>() / lengths.len() as f64;
         let longest = lengths.iter().copied().fold(0.0, f64::max);
-        eprintln!("{when}, curve {c}: level {want}, mean {mean:.3} px, longest {longest:.3} px");
-        assert!(mean <= 0.5, "{when}, curve {c}: mean segment {mean} px");
-        assert!(
-            longest <= 1.0,
-            "{when}, curve {c}: longest segment {longest} px"
+        eprintln!(
+            "{when}, curve {c}: level {want}{}, mean {mean:.3} px, longest {longest:.3} px",
+            if capped { " (capped)" } else { "" }
         );
+        if !capped {
+            assert!(mean <= 0.5, "{when}, curve {c}: mean segment {mean} px");
+            assert!(longest <= 1.0, "{when}, curve {c}: longest segment {longest} px");
+        }
     }
 }
 
