@@ -98,7 +98,10 @@ fn assert_half_pixel_depth(h: &Harness<'_, EditorApp>, when: &str) {
         );
         if !capped {
             assert!(mean <= 0.5, "{when}, curve {c}: mean segment {mean} px");
-            assert!(longest <= 1.0, "{when}, curve {c}: longest segment {longest} px");
+            assert!(
+                longest <= 1.0,
+                "{when}, curve {c}: longest segment {longest} px"
+            );
         }
     }
 }
