@@ -5,8 +5,10 @@
 //!   between writing the temporary file and the rename
 //!   (`tests/common/atomic.rs`). The old file must be intact.
 //! * At random: a child process saves two drawings in turn, again and again,
-//!   and the test kills it many times at random moments. The file must always
-//!   be one of the two documents, complete.
+//!   and the test kills it many times at random moments once it is saving.
+//!   The file must always be one of the two documents, complete. (This one
+//!   catches a torn write only by chance; the deterministic tests are the
+//!   guard.)
 //!
 //! Against plain `fs::write`, tried on purpose: with the body of
 //! `write_atomic` replaced by `fs::write(path, bytes)`, every deterministic
@@ -79,10 +81,12 @@ fn a_killed_save_leaves_the_old_or_the_new_file() {
     save_path_atomic(&target, &a).unwrap();
 
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed);
-    let mut seen_a = 0;
-    let mut seen_b = 0;
     let kills = 60;
     for round in 0..kills {
+        // Each round starts from A, so that B in the file proves the saver is
+        // well into its loop (its second save at least) when it is killed,
+        // however slow the machine is to start it.
+        save_path_atomic(&target, &a).unwrap();
         let mut child = Command::new(BIN)
             .arg("save-loop")
             .arg(&target)
@@ -92,35 +96,32 @@ fn a_killed_save_leaves_the_old_or_the_new_file() {
             .stderr(Stdio::piped())
             .spawn()
             .unwrap();
-        // Let it run a random while: from before its first save to many saves in.
-        std::thread::sleep(Duration::from_micros(rng.gen_range(500..25_000)));
+        let started = std::time::Instant::now();
+        while std::fs::read_to_string(&target).unwrap() != text_b {
+            assert!(
+                child.try_wait().unwrap().is_none(),
+                "round {round}: the saver exited by itself"
+            );
+            assert!(
+                started.elapsed() < Duration::from_secs(60),
+                "round {round}: the saver never wrote B"
+            );
+            std::thread::sleep(Duration::from_micros(200));
+        }
+        // Then a random while more, to land the kill anywhere in a save.
+        std::thread::sleep(Duration::from_micros(rng.gen_range(0..5_000)));
         // `Child::kill` is SIGKILL on Unix: no chance to clean up.
-        let exited_early = child.try_wait().unwrap();
-        assert!(
-            exited_early.is_none(),
-            "round {round}: the saver exited by itself: {exited_early:?}"
-        );
         child.kill().unwrap();
         child.wait().unwrap();
         let now = std::fs::read_to_string(&target).unwrap();
-        if now == text_a {
-            seen_a += 1;
-        } else if now == text_b {
-            seen_b += 1;
-        } else {
-            panic!(
-                "round {round}: torn file of {} bytes (A has {}, B has {})",
-                now.len(),
-                text_a.len(),
-                text_b.len()
-            );
-        }
+        assert!(
+            now == text_a || now == text_b,
+            "round {round}: torn file of {} bytes (A has {}, B has {})",
+            now.len(),
+            text_a.len(),
+            text_b.len()
+        );
     }
-    // The kills landed at different moments: both documents were found.
-    assert!(
-        seen_a > 0 && seen_b > 0,
-        "A {seen_a} times, B {seen_b} times"
-    );
     // Killed saves may leave temporary files beside the target, never in
     // place of it; a later save does not trip over them.
     let leftovers = temp_files(&work);
