@@ -12,7 +12,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use pnp_sketch::doc::{Drawing, Levels};
 use pnp_sketch::format;
-use pnp_sketch::geom::Scheme;
+use pnp_sketch::geom::{MAX_M, SchemeKind};
 use pnp_sketch::render::{self, Layers, RenderOptions, Size};
 
 /// Sketch 2D curves from point-normal pairs (Lipovetsky & Dyn's circle-average
@@ -50,17 +50,22 @@ pub enum Command {
     },
 }
 
-/// The schemes `refine` can apply.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum SchemeArg {
-    /// Modified Lane–Riesenfeld (circle average).
-    Mlr,
-    /// Modified 4-point (circle average).
-    M4pt,
-    /// Linear Lane–Riesenfeld (uniform B-spline of degree m).
-    Llr,
-    /// Linear 4-point (Dyn–Levin–Gregory).
-    L4pt,
+/// A scheme named on the command line: every [`SchemeKind`], each listed in
+/// `--help` with its one-line summary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SchemeArg(pub SchemeKind);
+
+impl ValueEnum for SchemeArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        static ALL: std::sync::LazyLock<Vec<SchemeArg>> =
+            std::sync::LazyLock::new(|| SchemeKind::ALL.into_iter().map(SchemeArg).collect());
+        &ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let info = self.0.info();
+        Some(clap::builder::PossibleValue::new(info.name).help(info.summary))
+    }
 }
 
 /// The output formats of `refine`.
@@ -81,7 +86,7 @@ pub struct RefineArgs {
     #[arg(long, value_enum)]
     pub scheme: SchemeArg,
     /// The degree of MLR/LLR (1 to 8).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=8))]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_M)))]
     pub m: Option<u32>,
     /// How many levels to refine by.
     #[arg(long)]
@@ -189,13 +194,7 @@ fn load(path: &Path) -> Result<Drawing, String> {
 }
 
 fn refine(args: &RefineArgs) -> Result<(), String> {
-    let scheme = match (args.scheme, args.m) {
-        (SchemeArg::Mlr, m) => Scheme::Mlr { m: m.unwrap_or(3) },
-        (SchemeArg::Llr, m) => Scheme::Llr { m: m.unwrap_or(3) },
-        (SchemeArg::M4pt, None) => Scheme::M4pt,
-        (SchemeArg::L4pt, None) => Scheme::L4pt,
-        (_, Some(_)) => return Err("--m applies only to --scheme mlr and llr".into()),
-    };
+    let scheme = args.scheme.0.with_m(args.m).map_err(|e| format!("--{e}"))?;
     let source = args.file.display().to_string();
     let mut drawing = load(&args.file)?;
     for (ci, curve) in drawing.curves.iter_mut().enumerate() {

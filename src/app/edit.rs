@@ -14,7 +14,7 @@ use thiserror::Error;
 
 use super::cache::Change;
 use crate::doc::{Curve, Drawing, Levels};
-use crate::geom::{self, DVec2, GeomError, MAX_M, Pnp, Scheme};
+use crate::geom::{self, DVec2, GeomError, Pnp, Scheme};
 
 pub use crate::doc::BACKGROUND_KEY;
 
@@ -101,8 +101,9 @@ pub enum EditError {
     /// The naive normals could not be computed.
     #[error("naive normals: {0}")]
     Naive(GeomError),
-    /// MLR needs `m` in `1..=MAX_M` in the editor.
-    #[error("MLR degree m must be between 1 and 8")]
+    /// Not a curve's own scheme ([`SchemeInfo::own`](crate::geom::SchemeInfo::own)),
+    /// or a degree `m` outside its range.
+    #[error("not a curve's scheme, or its degree m is not between 1 and 8")]
     BadScheme,
 }
 
@@ -167,7 +168,7 @@ pub enum Edit {
         /// Whether it is closed.
         closed: bool,
     },
-    /// Set the scheme of a curve (MLR with `m` in `1..=MAX_M`, or M4Pt).
+    /// Set the scheme of a curve (one of [`SchemeKind::own`](crate::geom::SchemeKind::own), `m` in its range).
     SetScheme {
         /// The curve.
         curve: usize,
@@ -373,10 +374,14 @@ impl Edit {
             Self::Rename { curve, name } => curve_mut(drawing, *curve)?.name.clone_from(name),
             Self::SetClosed { curve, closed } => curve_mut(drawing, *curve)?.closed = *closed,
             Self::SetScheme { curve, scheme } => {
-                match scheme {
-                    Scheme::Mlr { m } if (1..=MAX_M).contains(m) => {}
-                    Scheme::M4pt => {}
-                    _ => return Err(EditError::BadScheme),
+                let info = scheme.info();
+                let m_fits = match (scheme.degree(), &info.m_range) {
+                    (Some(m), Some(range)) => range.contains(&m),
+                    (None, None) => true,
+                    (Some(_), None) | (None, Some(_)) => false,
+                };
+                if !info.own || !m_fits {
+                    return Err(EditError::BadScheme);
                 }
                 curve_mut(drawing, *curve)?.scheme = *scheme;
             }

@@ -10,7 +10,7 @@ use super::canvas::{self, Hit};
 use super::files::{Background, DialogKind, ExportFormat, Pending};
 use super::{Edit, EditorApp, SHORTCUTS, Tool};
 use crate::doc::Levels;
-use crate::geom::{DVec2, MAX_M, Pnp, Scheme};
+use crate::geom::{DEFAULT_M, DVec2, Pnp, Scheme, SchemeKind};
 
 /// Runtime state of the panels (never persisted).
 #[derive(Debug, Clone, Default)]
@@ -218,13 +218,6 @@ pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
 }
 
-fn scheme_label(s: Scheme) -> &'static str {
-    match s {
-        Scheme::Mlr { .. } | Scheme::Llr { .. } => "MLR",
-        Scheme::M4pt | Scheme::L4pt => "M4Pt",
-    }
-}
-
 /// The side panel: polygons, the active polygon's settings, the inspector,
 /// view settings and the background image.
 pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
@@ -347,19 +340,21 @@ fn active_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         let label = ui.label("Scheme");
         egui::ComboBox::from_id_salt("scheme")
-            .selected_text(scheme_label(scheme))
+            .selected_text(scheme.info().label)
             .show_ui(ui, |ui| {
-                let m = scheme.degree().unwrap_or(3);
-                ui.selectable_value(&mut scheme, Scheme::Mlr { m }, "MLR");
-                ui.selectable_value(&mut scheme, Scheme::M4pt, "M4Pt");
+                let m = scheme.degree().unwrap_or(DEFAULT_M);
+                for kind in SchemeKind::own() {
+                    let info = kind.info();
+                    ui.selectable_value(&mut scheme, kind.scheme(m), info.label)
+                        .on_hover_text(info.summary);
+                }
             })
             .response
             .labelled_by(label.id);
-        if let Scheme::Mlr { m } = scheme {
-            let mut m = m;
-            if ui.add(egui::Slider::new(&mut m, 1..=MAX_M).text("m")).changed() {
-                scheme = Scheme::Mlr { m };
-            }
+        if let (Some(mut m), Some(range)) = (scheme.degree(), scheme.info().m_range)
+            && ui.add(egui::Slider::new(&mut m, range).text("m")).changed()
+        {
+            scheme = scheme.kind().scheme(m);
         }
     });
     if scheme != c.scheme {

@@ -4,7 +4,7 @@ use serde_json::{Number, Value};
 
 use super::error::{LoadError, LoadProblem, Location};
 use crate::doc::{Curve, Drawing, Levels};
-use crate::geom::{DVec2, GeomError, Pnp, Scheme, naive_normals};
+use crate::geom::{DVec2, GeomError, Pnp, Scheme, SchemeKind, SchemeParamError, naive_normals};
 
 /// The format version this module reads and writes.
 pub const VERSION: u64 = 1;
@@ -146,29 +146,40 @@ fn curve_from_value(value: Value, ci: usize) -> Result<Curve, Failure> {
             }
         },
     };
-    let scheme = match obj.shift_remove("scheme") {
-        None | Some(Value::Null) => Scheme::Mlr { m: m.unwrap_or(3) },
-        Some(Value::String(s)) => match s.as_str() {
-            "mlr" => Scheme::Mlr { m: m.unwrap_or(3) },
-            "m4pt" if m.is_some() => {
-                return Err(invalid(
-                    here,
-                    "\"m\" applies only to the scheme \"mlr\", not \"m4pt\"",
-                ));
-            }
-            "m4pt" => Scheme::M4pt,
-            "llr" | "l4pt" => {
+    let own = || SchemeKind::list(SchemeKind::own(), true);
+    let kind = match obj.shift_remove("scheme") {
+        None | Some(Value::Null) => SchemeKind::Mlr,
+        Some(Value::String(s)) => match SchemeKind::from_name(&s) {
+            Some(kind) if kind.info().own => kind,
+            Some(_) => {
                 return Err(invalid(
                     here,
                     format!(
-                        "\"scheme\" \"{s}\" is a linear twin; give \"mlr\" or \"m4pt\" (the twin is drawn for comparison)"
+                        "\"scheme\" \"{s}\" is a linear twin; give {} (the twin is drawn for comparison)",
+                        own()
                     ),
                 ));
             }
-            _ => return Err(invalid(here, "\"scheme\" must be \"mlr\" or \"m4pt\"")),
+            None => return Err(invalid(here, format!("\"scheme\" must be {}", own()))),
         },
-        Some(_) => return Err(invalid(here, "\"scheme\" must be \"mlr\" or \"m4pt\"")),
+        Some(_) => return Err(invalid(here, format!("\"scheme\" must be {}", own()))),
     };
+    let scheme = kind.with_m(m).map_err(|e| match e {
+        SchemeParamError::TakesNoM { scheme } => invalid(
+            here,
+            format!(
+                "\"m\" applies only to the scheme {}, not \"{scheme}\"",
+                SchemeKind::list(
+                    SchemeKind::own().filter(|k| k.info().m_range.is_some()),
+                    true
+                )
+            ),
+        ),
+        SchemeParamError::MOutOfRange { low, high, .. } => invalid(
+            here,
+            format!("\"m\" must be an integer from {low} to {high}"),
+        ),
+    })?;
     let levels = match obj.shift_remove("levels") {
         None | Some(Value::Null) => Levels::Auto,
         Some(Value::String(s)) if s == "auto" => Levels::Auto,

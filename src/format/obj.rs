@@ -34,7 +34,7 @@ use super::error::{LoadError, LoadProblem, Location};
 use super::json::MAX_M;
 use super::json::{pairs, write_f64};
 use crate::doc::{Curve, Drawing, Levels};
-use crate::geom::{DVec2, Scheme};
+use crate::geom::{DVec2, Scheme, SchemeKind, SchemeParamError};
 
 #[derive(Default)]
 struct Group {
@@ -102,13 +102,29 @@ fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
             _ => return Err(bad(&format!("unknown key {key:?}"))),
         }
     }
+    let own = || SchemeKind::list(SchemeKind::own(), false);
     out.scheme = match (scheme, m) {
         (None, None) => None,
-        (None | Some("mlr"), m) => Some(Scheme::Mlr { m: m.unwrap_or(3) }),
-        (Some("m4pt"), None) => Some(Scheme::M4pt),
-        (Some("m4pt"), Some(_)) => return Err(bad("m applies only to mlr")),
-        (Some(other), _) => {
-            return Err(bad(&format!("scheme must be mlr or m4pt, not {other:?}")));
+        (scheme, m) => {
+            let kind = match scheme.map(|name| (name, SchemeKind::from_name(name))) {
+                None => SchemeKind::Mlr,
+                Some((_, Some(kind))) if kind.info().own => kind,
+                Some((other, _)) => {
+                    return Err(bad(&format!("scheme must be {}, not {other:?}", own())));
+                }
+            };
+            Some(kind.with_m(m).map_err(|e| match e {
+                SchemeParamError::TakesNoM { .. } => bad(&format!(
+                    "m applies only to {}",
+                    SchemeKind::list(
+                        SchemeKind::own().filter(|k| k.info().m_range.is_some()),
+                        false
+                    )
+                )),
+                SchemeParamError::MOutOfRange { low, high, .. } => {
+                    bad(&format!("m must be an integer from {low} to {high}"))
+                }
+            })?)
         }
     };
     Ok(out)

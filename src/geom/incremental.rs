@@ -36,6 +36,8 @@
 //!
 //! (The closed global polygon's smoothing steps each shift its indices by half
 //! an edge, which is the `m − 1`; the open rule repeats the ends instead.)
+//! Each scheme states its row as a [`LevelSupport`](super::LevelSupport)
+//! ([`Scheme::support`]), so the planner has no case of its own.
 
 use std::ops::Range;
 
@@ -142,26 +144,23 @@ fn plan(
     let (mut len, mut v0, mut v1) = (w.len as i128, 0i128, w.len as i128 - 1);
     let (mut a0, mut a1) = (changed_local as i128, changed_local as i128);
     let mut offset = w.start as i128;
+    let sup = scheme.support();
+    let [extra, valid_lo, valid_hi, affected_lo, affected_hi, shift] = [
+        sup.open_extra,
+        sup.valid_lo,
+        sup.valid_hi,
+        sup.affected_lo,
+        sup.affected_hi,
+        sup.closed_shift,
+    ]
+    .map(|x| x as i128);
     for _ in 0..levels {
-        match scheme.degree() {
-            Some(m) => {
-                let m = i128::from(m);
-                len = 2 * len - 1 + (m - 1);
-                v0 = if w.at_start { 0 } else { 2 * v0 + m - 1 };
-                v1 = if w.at_end { len - 1 } else { 2 * v1 };
-                a0 = (2 * a0 - 1).max(0);
-                a1 = (2 * a1 + m).min(len - 1);
-                offset = 2 * offset - if closed { m - 1 } else { 0 };
-            }
-            None => {
-                len = 2 * len - 1;
-                v0 = if w.at_start { 0 } else { 2 * v0 + 2 };
-                v1 = if w.at_end { len - 1 } else { 2 * v1 - 2 };
-                a0 = (2 * a0 - 3).max(0);
-                a1 = (2 * a1 + 3).min(len - 1);
-                offset *= 2;
-            }
-        }
+        len = 2 * len - 1 + extra;
+        v0 = if w.at_start { 0 } else { 2 * v0 + valid_lo };
+        v1 = if w.at_end { len - 1 } else { 2 * v1 - valid_hi };
+        a0 = (2 * a0 - affected_lo).max(0);
+        a1 = (2 * a1 + affected_hi).min(len - 1);
+        offset = 2 * offset - if closed { shift } else { 0 };
     }
     (v0 <= a0 && a1 <= v1).then(|| Plan {
         copy: a0 as usize..a1 as usize + 1,
@@ -305,24 +304,13 @@ mod tests {
             .collect()
     }
 
-    const SCHEMES: [Scheme; 9] = [
-        Scheme::Mlr { m: 1 },
-        Scheme::Mlr { m: 2 },
-        Scheme::Mlr { m: 3 },
-        Scheme::Mlr { m: 4 },
-        Scheme::M4pt,
-        Scheme::Llr { m: 1 },
-        Scheme::Llr { m: 2 },
-        Scheme::Llr { m: 3 },
-        Scheme::L4pt,
-    ];
 
     #[test]
     fn incremental_equals_full_recompute_bit_for_bit() {
         for (seed, n) in [3usize, 5, 8, 13, 30, 64].into_iter().enumerate() {
             let old = wobbly(n, seed as u64);
             for closed in [false, true] {
-                for scheme in SCHEMES {
+                for scheme in Scheme::every(4) {
                     for levels in 0..=5 {
                         let refined = refine(&old, closed, scheme, levels).unwrap();
                         let some: Vec<usize> = if n <= 13 {
@@ -362,7 +350,7 @@ mod tests {
     fn large_polygons_rewrite_only_a_small_window() {
         let old = wobbly(500, 9);
         for closed in [false, true] {
-            for scheme in SCHEMES {
+            for scheme in Scheme::every(4) {
                 for levels in [0, 5] {
                     let mut fine = refine(&old, closed, scheme, levels).unwrap();
                     for changed in [0, 1, 2, 250, 498, 499] {

@@ -16,12 +16,14 @@
 //! * [`average`]: the circle average `P₀ ⊙_ω P₁`, the geodesic average of
 //!   normals, and the linear average used by the linear twins;
 //! * [`naive`]: the paper's naive initial normals (section 3.3);
+//! * [`describe`]: schemes as data, [`SchemeKind`] and its [`SchemeInfo`];
 //! * [`scheme`]: the subdivision schemes MLR, M4Pt, LLR and L4Pt, and [`refine`];
 //! * [`incremental`]: [`refine_update`], which recomputes only the part of a
 //!   refined polygon that one changed control pair affects;
 //! * [`error`]: the typed error [`GeomError`].
 
 pub mod average;
+pub mod describe;
 pub mod error;
 pub mod incremental;
 pub mod naive;
@@ -34,4 +36,5 @@ pub use glam::DVec2;
 pub use incremental::{RefinedSpan, refine_update};
 pub use naive::naive_normals;
 pub use pnp::Pnp;
-pub use scheme::{MAX_M, MAX_REFINED_PAIRS, Scheme, refine, refined_len};
+pub use describe::{DEFAULT_M, LevelSupport, MAX_M, SchemeInfo, SchemeKind, SchemeParamError};
+pub use scheme::{MAX_REFINED_PAIRS, Scheme, refine, refined_len};

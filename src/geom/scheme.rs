@@ -71,10 +71,6 @@ use super::{GeomError, Pnp};
 /// The largest refined polygon [`refine`] will build: 2²⁶ pairs (2 GiB).
 pub const MAX_REFINED_PAIRS: usize = 1 << 26;
 
-/// The largest degree `m` of MLR and LLR that files, the command line and the
-/// editor accept (the schemes themselves take any `m ≥ 1`).
-pub const MAX_M: u32 = 8;
-
 /// A subdivision scheme for point-normal pairs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Scheme {
@@ -97,8 +93,8 @@ pub enum Scheme {
 }
 
 impl Scheme {
-    /// The scheme with the same structure and the other average: MLR ↔ LLR
-    /// (same `m`) and M4Pt ↔ L4Pt.
+    /// The scheme it is compared with by default ([`SchemeInfo::twin`](super::SchemeInfo::twin)):
+    /// MLR ↔ LLR (same `m`) and M4Pt ↔ L4Pt.
     ///
     /// ```
     /// use pnp_sketch::geom::Scheme;
@@ -107,30 +103,23 @@ impl Scheme {
     /// ```
     #[must_use]
     pub fn twin(self) -> Self {
-        match self {
-            Self::Mlr { m } => Self::Llr { m },
-            Self::Llr { m } => Self::Mlr { m },
-            Self::M4pt => Self::L4pt,
-            Self::L4pt => Self::M4pt,
-        }
+        // The twin keeps the degree where it has one.
+        self.info()
+            .twin
+            .scheme(self.degree().unwrap_or(super::DEFAULT_M))
     }
 
     /// Whether this is a linear twin (LLR or L4Pt).
     #[must_use]
     pub fn is_linear(self) -> bool {
-        matches!(self, Self::Llr { .. } | Self::L4pt)
+        self.info().linear
     }
 
-    /// The lowercase name used by the file format and the CLI:
-    /// `mlr`, `m4pt`, `llr` or `l4pt`.
+    /// The lowercase name used by the file format and the CLI
+    /// ([`SchemeInfo::name`](super::SchemeInfo::name)).
     #[must_use]
     pub fn name(self) -> &'static str {
-        match self {
-            Self::Mlr { .. } => "mlr",
-            Self::M4pt => "m4pt",
-            Self::Llr { .. } => "llr",
-            Self::L4pt => "l4pt",
-        }
+        self.info().name
     }
 
     /// The degree `m` of a Lane–Riesenfeld scheme, `None` for the 4-point ones.
@@ -145,11 +134,10 @@ impl Scheme {
 
 impl fmt::Display for Scheme {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::Mlr { m } => write!(f, "MLR m={m}"),
-            Self::M4pt => f.write_str("M4Pt"),
-            Self::Llr { m } => write!(f, "LLR m={m}"),
-            Self::L4pt => f.write_str("L4Pt"),
+        f.write_str(self.info().label)?;
+        match self.degree() {
+            Some(m) => write!(f, " m={m}"),
+            None => Ok(()),
         }
     }
 }
@@ -168,20 +156,9 @@ pub fn refined_len(n: usize, closed: bool, scheme: Scheme, levels: u32) -> usize
     if n < 2 {
         return n;
     }
-    let extra = match (closed, scheme.degree()) {
-        (true, _) => None,
-        (false, Some(m)) => Some(m.saturating_sub(1) as usize),
-        (false, None) => Some(0),
-    };
     let mut len = n;
     for _ in 0..levels {
-        len = match extra {
-            None => len.saturating_mul(2),
-            Some(extra) => len
-                .saturating_mul(2)
-                .saturating_sub(1)
-                .saturating_add(extra),
-        };
+        len = scheme.level_len(len, closed);
         if len == usize::MAX {
             break;
         }
