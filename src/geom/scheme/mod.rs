@@ -1,0 +1,272 @@
+//! The subdivision schemes: the modified Lane–Riesenfeld algorithm (MLR), the
+//! modified 4-point scheme (M4Pt), and their linear twins LLR and L4Pt.
+//!
+//! The code is split along the schemes' parts: `kernels` holds the two
+//! averages (circle and linear) with their lanes, `lane_riesenfeld` the
+//! MLR/LLR levels, `four_point` the 4-point levels.
+//!
+//! # One level of each scheme
+//!
+//! Write `⊙` for the circle average (modified schemes) or the linear average
+//! (linear twins, see [`linear_average`](super::linear_average)); the two
+//! families run the very same code with the average swapped.
+//!
+//! **MLR / LLR of degree `m ≥ 1`** (the paper's Algorithm 1). From the pairs
+//! `Pᵢ` of one level:
+//!
+//! ```text
+//! Q⁰₂ᵢ = Pᵢ,   Q⁰₂ᵢ₊₁ = Pᵢ ⊙_½ Pᵢ₊₁                (midpoint insertion)
+//! Qᵏᵢ  = Qᵏ⁻¹ᵢ ⊙_½ Qᵏ⁻¹ᵢ₊₁,   k = 1, …, m − 1      (smoothing steps)
+//! ```
+//!
+//! and the next level is `Qᵐ⁻¹`. LLR of degree `m` is the uniform B-spline of
+//! degree `m`; `m = 1` keeps the polygon, `m = 3` is the cubic B-spline.
+//!
+//! **M4Pt / L4Pt** (Algorithm 2):
+//!
+//! ```text
+//! P'₂ᵢ = Pᵢ,   P'₂ᵢ₊₁ = (Pᵢ ⊙_{−⅛} Pᵢ₋₁) ⊙_½ (Pᵢ₊₁ ⊙_{−⅛} Pᵢ₊₂)
+//! ```
+//!
+//! With the linear average this is the classic 4-point scheme with weights
+//! `(−1/16, 9/16, 9/16, −1/16)`.
+//!
+//! # Closed and open polygons
+//!
+//! A closed polygon of `n` pairs is periodic (indices mod `n`) and has `n`
+//! edges; each level doubles it to `2n` pairs. Under MLR the smoothing steps
+//! shift the parametrisation by half an edge each, so the first refined pair is
+//! not the first control pair; the curve is the same.
+//!
+//! The paper treats bi-infinite data only. For an **open** polygon of `n ≥ 2`
+//! pairs this crate uses the following rule, which keeps both ends and never
+//! leaves a circle:
+//!
+//! * **MLR/LLR:** before every smoothing step the end pairs are repeated, so
+//!   the step keeps `Q₀` and `Q_last` and averages every neighbouring couple in
+//!   between. A level maps `n` pairs to `2n − 1 + (m − 1)`. The first and last
+//!   refined pairs are always `P₀` and `Pₙ₋₁`, so the limit curve starts at the
+//!   first control point and ends at the last, tangent to the first and last
+//!   edge's arc. Every new pair is a circle average of pairs, so data sampled
+//!   from a circle stays on it, for every `m`.
+//! * **M4Pt/L4Pt:** each level adds a ghost pair beyond each end,
+//!   `P₋₁ = P₀ ⊙_{−1} P₁` and `Pₙ = Pₙ₋₁ ⊙_{−1} Pₙ₋₂`: the neighbour reflected
+//!   through the end pair along their circle (for the linear twin,
+//!   `2P₀ − P₁`). Ghosts of circle data lie on that circle. A level maps `n`
+//!   pairs to `2n − 1`, and the scheme interpolates, so the ends stay.
+//!
+//! Fewer than two pairs cannot be refined: they come back unchanged (but
+//! validated and normalised).
+//!
+//! # Cost and limits
+//!
+//! [`refine`] allocates the output once; [`refined_len`] predicts its length.
+//! Outputs above [`MAX_REFINED_PAIRS`] are refused with
+//! [`GeomError::TooManyPairs`] instead of exhausting memory.
+
+use std::fmt;
+
+mod four_point;
+mod kernels;
+mod lane_riesenfeld;
+#[cfg(test)]
+mod tests;
+
+use super::pnp::validated;
+use super::{GeomError, Pnp};
+use four_point::four_point_level;
+use kernels::{Circle, Linear};
+use lane_riesenfeld::{lane_riesenfeld_fused, sample_edges};
+
+/// The largest refined polygon [`refine`] will build: 2²⁶ pairs (2 GiB).
+pub const MAX_REFINED_PAIRS: usize = 1 << 26;
+
+/// A subdivision scheme for point-normal pairs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum Scheme {
+    /// The modified Lane–Riesenfeld algorithm of degree `m ≥ 1` (circle average).
+    Mlr {
+        /// Degree: 1 inserts arc midpoints, each further step smooths once.
+        m: u32,
+    },
+    /// The modified 4-point scheme (circle average), interpolating.
+    M4pt,
+    /// The linear Lane–Riesenfeld algorithm of degree `m ≥ 1`: the uniform
+    /// B-spline of degree `m`.
+    Llr {
+        /// Degree of the B-spline.
+        m: u32,
+    },
+    /// The linear 4-point scheme of Dyn, Levin and Gregory, weights
+    /// `(−1/16, 9/16, 9/16, −1/16)`.
+    L4pt,
+}
+
+impl Scheme {
+    /// The scheme it is compared with by default ([`SchemeInfo::twin`](super::SchemeInfo::twin)):
+    /// MLR ↔ LLR (same `m`) and M4Pt ↔ L4Pt.
+    ///
+    /// ```
+    /// use pnp_sketch::geom::Scheme;
+    /// assert_eq!(Scheme::Mlr { m: 3 }.twin(), Scheme::Llr { m: 3 });
+    /// assert_eq!(Scheme::L4pt.twin(), Scheme::M4pt);
+    /// ```
+    #[must_use]
+    pub fn twin(self) -> Self {
+        // The twin keeps the degree where it has one.
+        self.info()
+            .twin
+            .scheme(self.degree().unwrap_or(super::DEFAULT_M))
+    }
+
+    /// Whether this is a linear twin (LLR or L4Pt).
+    #[must_use]
+    pub fn is_linear(self) -> bool {
+        self.info().linear
+    }
+
+    /// The lowercase name used by the file format and the CLI
+    /// ([`SchemeInfo::name`](super::SchemeInfo::name)).
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        self.info().name
+    }
+
+    /// The degree `m` of a Lane–Riesenfeld scheme, `None` for the 4-point ones.
+    #[must_use]
+    pub fn degree(self) -> Option<u32> {
+        match self {
+            Self::Mlr { m } | Self::Llr { m } => Some(m),
+            Self::M4pt | Self::L4pt => None,
+        }
+    }
+}
+
+impl fmt::Display for Scheme {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.info().label)?;
+        match self.degree() {
+            Some(m) => write!(f, " m={m}"),
+            None => Ok(()),
+        }
+    }
+}
+
+/// The number of pairs [`refine`] returns for `n` control pairs (saturating at
+/// `usize::MAX`).
+///
+/// ```
+/// use pnp_sketch::geom::{refined_len, Scheme};
+/// assert_eq!(refined_len(5, true, Scheme::Mlr { m: 3 }, 2), 20);
+/// assert_eq!(refined_len(5, false, Scheme::M4pt, 2), 17);
+/// assert_eq!(refined_len(5, false, Scheme::Mlr { m: 3 }, 1), 11);
+/// ```
+#[must_use]
+pub fn refined_len(n: usize, closed: bool, scheme: Scheme, levels: u32) -> usize {
+    if n < 2 {
+        return n;
+    }
+    let mut len = n;
+    for _ in 0..levels {
+        len = scheme.level_len(len, closed);
+        if len == usize::MAX {
+            break;
+        }
+    }
+    len
+}
+
+/// Refines the polygon `pnps` by `levels` levels of `scheme`.
+///
+/// The normals are normalised first. See the [module documentation](self)
+/// for the schemes and the rule at the ends of an open polygon.
+///
+/// ```
+/// use pnp_sketch::geom::{refine, DVec2, Pnp, Scheme};
+/// // Six pairs on a circle of radius 2, with radial normals.
+/// let circle: Vec<Pnp> = (0..6)
+///     .map(|i| {
+///         let n = DVec2::from_angle(i as f64 * std::f64::consts::TAU / 6.0);
+///         Pnp::new(2.0 * n, n)
+///     })
+///     .collect::<Result<_, _>>()?;
+/// for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt] {
+///     let fine = refine(&circle, true, scheme, 4)?;
+///     assert_eq!(fine.len(), 6 * 16);
+///     // Circles are reproduced.
+///     assert!(fine.iter().all(|q| (q.p.length() - 2.0).abs() < 1e-12));
+/// }
+/// # Ok::<(), pnp_sketch::geom::GeomError>(())
+/// ```
+///
+/// # Errors
+/// * [`GeomError::NonFinite`] or [`GeomError::ZeroNormal`] for a bad input
+///   pair, with its index;
+/// * [`GeomError::InvalidDegree`] for `m = 0`;
+/// * [`GeomError::TooManyPairs`] when the output would exceed
+///   [`MAX_REFINED_PAIRS`];
+/// * [`GeomError::RefineOppositeNormals`] where a circle average meets
+///   opposite normals, with the level, step and index. The linear twins never
+///   return it.
+pub fn refine(
+    pnps: &[Pnp],
+    closed: bool,
+    scheme: Scheme,
+    levels: u32,
+) -> Result<Vec<Pnp>, GeomError> {
+    if scheme.degree() == Some(0) {
+        return Err(GeomError::InvalidDegree);
+    }
+    let mut cur = validated(pnps)?;
+    let total = refined_len(cur.len(), closed, scheme, levels);
+    if total > MAX_REFINED_PAIRS {
+        return Err(GeomError::TooManyPairs {
+            requested: total,
+            limit: MAX_REFINED_PAIRS,
+        });
+    }
+    if cur.len() < 2 || levels == 0 {
+        return Ok(cur);
+    }
+    if let Some(1) = scheme.degree() {
+        // m = 1 needs no level-by-level recursion: see `arc_samples`.
+        let mut out = Vec::with_capacity(total);
+        let result = if scheme.is_linear() {
+            sample_edges::<Linear>(&cur, closed, levels, &mut out)
+        } else {
+            sample_edges::<Circle>(&cur, closed, levels, &mut out)
+        };
+        result.map_err(|index| GeomError::RefineOppositeNormals {
+            level: 1,
+            step: 0,
+            index,
+        })?;
+        return Ok(out);
+    }
+    cur.reserve(total - cur.len());
+    let mut next = Vec::with_capacity(total);
+    for level in 1..=levels {
+        let result = match scheme {
+            Scheme::Mlr { m } => lane_riesenfeld_fused::<Circle>(&cur, closed, m, &mut next),
+            Scheme::Llr { m } => lane_riesenfeld_fused::<Linear>(&cur, closed, m, &mut next),
+            Scheme::M4pt => four_point_level::<Circle>(&cur, closed, &mut next),
+            Scheme::L4pt => four_point_level::<Linear>(&cur, closed, &mut next),
+        };
+        result.map_err(|(step, index)| GeomError::RefineOppositeNormals { level, step, index })?;
+        std::mem::swap(&mut cur, &mut next);
+    }
+    Ok(cur)
+}
+
+/// Levels at least this long are built by several threads when rayon has
+/// more than one: closed MLR/LLR levels with m ≥ 2 and all 4-point levels
+/// (measured faster on 2 cores for both averages). The m = 1 sampling stays
+/// on one thread: it needs its output filled up front to split it, which
+/// costs more than the threads save.
+const PARALLEL_MIN_PAIRS: usize = 1 << 16;
+
+/// A failed average: (step, index in that step's input).
+type StepError = (u32, usize);
+
+/// Where a kernel writes its pairs, in order.
+type Put<'a> = &'a mut dyn FnMut(Pnp);

@@ -1,0 +1,443 @@
+//! Tests of the schemes, kernel by kernel against references built from the
+//! public averages, and of [`refine`] as a whole.
+
+use super::four_point::four_point_level;
+use super::kernels::{Average, Circle, Linear};
+use super::lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_level, sample_edges_on};
+use super::*;
+use crate::geom::pnp::validated;
+use glam::DVec2;
+use std::f64::consts::TAU;
+
+fn circle(k: usize, radius: f64, from: f64, to: f64) -> Vec<Pnp> {
+    (0..k)
+        .map(|i| {
+            let t = from + (to - from) * i as f64 / (k - 1) as f64;
+            let n = DVec2::from_angle(t);
+            Pnp {
+                p: radius * n + DVec2::new(1.0, -2.0),
+                n,
+            }
+        })
+        .collect()
+}
+
+fn on_circle(q: &[Pnp], radius: f64) -> bool {
+    q.iter().all(|q| {
+        let r = q.p - DVec2::new(1.0, -2.0);
+        (r.length() - radius).abs() < 1e-12 && (q.n - r.normalize()).length() < 1e-12
+    })
+}
+
+/// A wobbly polygon with normals turning by up to ±1.4 rad per vertex.
+fn wobbly(k: usize, seed: u64) -> Vec<Pnp> {
+    let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut angle = next() * TAU;
+    (0..k)
+        .map(|_| {
+            angle += (next() - 0.5) * 2.8;
+            Pnp {
+                p: DVec2::new(next() * 20.0 - 10.0, next() * 20.0 - 10.0),
+                n: DVec2::from_angle(angle),
+            }
+        })
+        .collect()
+}
+
+/// `levels` levels of the recursive m = 1 step, the reference for the
+/// direct edge sampling.
+fn recursive_m1<A: Average>(data: &[Pnp], closed: bool, levels: u32) -> Vec<Pnp> {
+    let mut cur = data.to_vec();
+    let mut next = Vec::new();
+    for _ in 0..levels {
+        lane_riesenfeld_level::<A>(&cur, closed, 1, &mut next).unwrap();
+        std::mem::swap(&mut cur, &mut next);
+    }
+    cur
+}
+
+#[test]
+fn m1_direct_sampling_equals_the_recursion() {
+    for seed in 0..40 {
+        let data = wobbly(3 + seed as usize % 6, seed);
+        for closed in [false, true] {
+            for levels in 1..=10 {
+                for (direct, reference) in [
+                    (
+                        refine(&data, closed, Scheme::Mlr { m: 1 }, levels).unwrap(),
+                        recursive_m1::<Circle>(&data, closed, levels),
+                    ),
+                    (
+                        refine(&data, closed, Scheme::Llr { m: 1 }, levels).unwrap(),
+                        recursive_m1::<Linear>(&data, closed, levels),
+                    ),
+                ] {
+                    assert_eq!(direct.len(), reference.len());
+                    for (j, (x, y)) in direct.iter().zip(&reference).enumerate() {
+                        assert!(
+                            (x.p - y.p).length() < 1e-12 * 10.0 && (x.n - y.n).length() < 1e-12,
+                            "seed {seed} closed {closed} level {levels} pair {j}: {x:?} vs {y:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn m1_sampling_gives_the_same_bits_with_and_without_vector_instructions() {
+    for closed in [false, true] {
+        let data = wobbly(37, 11);
+        for levels in 1..=8 {
+            let run = |arch: pulp::Arch, linear: bool| {
+                let mut out = Vec::new();
+                let r = if linear {
+                    sample_edges_on::<Linear>(arch, &data, closed, levels, &mut out)
+                } else {
+                    sample_edges_on::<Circle>(arch, &data, closed, levels, &mut out)
+                };
+                r.unwrap();
+                out.iter()
+                    .map(|q| [q.p.x, q.p.y, q.n.x, q.n.y].map(f64::to_bits))
+                    .collect::<Vec<_>>()
+            };
+            for linear in [false, true] {
+                assert_eq!(
+                    run(pulp::Arch::new(), linear),
+                    run(pulp::Arch::Scalar, linear),
+                    "closed={closed} levels={levels} linear={linear}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn fused_lane_riesenfeld_equals_the_multi_pass_level_bit_for_bit() {
+    for seed in 0..30 {
+        let data = validated(&wobbly(2 + seed as usize % 7, seed)).unwrap();
+        for closed in [false, true] {
+            for m in 1..=7 {
+                let (mut fused, mut multi) = (Vec::new(), Vec::new());
+                let a = lane_riesenfeld_fused::<Circle>(&data, closed, m, &mut fused);
+                let b = lane_riesenfeld_level::<Circle>(&data, closed, m, &mut multi);
+                assert_eq!(a, b);
+                if a.is_ok() {
+                    assert_eq!(fused, multi, "seed {seed} closed {closed} m {m}");
+                }
+                let (mut fused, mut multi) = (Vec::new(), Vec::new());
+                lane_riesenfeld_fused::<Linear>(&data, closed, m, &mut fused).unwrap();
+                lane_riesenfeld_level::<Linear>(&data, closed, m, &mut multi).unwrap();
+                assert_eq!(fused, multi, "linear seed {seed} closed {closed} m {m}");
+            }
+        }
+    }
+}
+
+/// Long enough for the threaded paths (above `PARALLEL_MIN_PAIRS`).
+fn long_polygon() -> Vec<Pnp> {
+    let k = PARALLEL_MIN_PAIRS / 2 + 1234;
+    (0..k)
+        .map(|i| {
+            let t = i as f64 / k as f64 * TAU;
+            Pnp {
+                p: (10.0 + (37.0 * t).sin()) * DVec2::from_angle(t),
+                n: DVec2::from_angle(t + 0.3 * (11.0 * t).cos()),
+            }
+        })
+        .collect()
+}
+
+/// The first index where two refined polygons differ (or their lengths).
+fn first_difference(a: &[Pnp], b: &[Pnp]) -> Option<usize> {
+    (a.len() != b.len())
+        .then_some(usize::MAX)
+        .or_else(|| a.iter().zip(b).position(|(x, y)| x != y))
+}
+
+#[test]
+fn threaded_paths_equal_the_serial_kernels() {
+    let data = long_polygon();
+    // refine normalises its input; the serial references get it normalised.
+    let normalised = validated(&data).unwrap();
+    for closed in [false, true] {
+        for m in [2, 3] {
+            let mut serial = Vec::new();
+            lane_riesenfeld_level::<Circle>(&normalised, closed, m, &mut serial).unwrap();
+            let threaded = refine(&data, closed, Scheme::Mlr { m }, 1).unwrap();
+            assert_eq!(first_difference(&threaded, &serial), None, "m={m}");
+            let mut serial = Vec::new();
+            lane_riesenfeld_level::<Linear>(&normalised, closed, m, &mut serial).unwrap();
+            let threaded = refine(&data, closed, Scheme::Llr { m }, 1).unwrap();
+            assert_eq!(first_difference(&threaded, &serial), None, "LLR m={m}");
+        }
+        let threaded = refine(&data, closed, Scheme::L4pt, 1).unwrap();
+        let serial = four_point_reference(&normalised, closed, true);
+        assert_eq!(first_difference(&threaded, &serial), None, "L4Pt");
+        let threaded = refine(&data, closed, Scheme::M4pt, 1).unwrap();
+        let serial = four_point_reference(&normalised, closed, false);
+        assert_eq!(first_difference(&threaded, &serial), None, "M4Pt");
+        let direct = refine(&data, closed, Scheme::Mlr { m: 1 }, 2).unwrap();
+        let reference = recursive_m1::<Circle>(&normalised, closed, 2);
+        assert_eq!(direct.len(), reference.len());
+        for (x, y) in direct.iter().zip(&reference) {
+            assert!((x.p - y.p).length() < 1e-12 && (x.n - y.n).length() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn threaded_paths_report_the_first_opposite_normals() {
+    let mut data = long_polygon();
+    for i in [30_000, 20_000] {
+        data[i + 1].n = -data[i].n;
+    }
+    for scheme in [Scheme::Mlr { m: 1 }, Scheme::Mlr { m: 3 }, Scheme::M4pt] {
+        let Err(GeomError::RefineOppositeNormals { level, step, index }) =
+            refine(&data, true, scheme, 1)
+        else {
+            panic!("{scheme}: no error");
+        };
+        assert_eq!((level, step), (1, 0), "{scheme}");
+        // M4Pt meets edge 20 000 → 20 001 first from the new pair of
+        // edge 19 999 (its right −⅛ average).
+        let expected = if scheme == Scheme::M4pt {
+            19_999
+        } else {
+            20_000
+        };
+        assert_eq!(index, expected, "{scheme}");
+    }
+}
+
+#[test]
+fn m1_direct_sampling_reports_opposite_normals_like_the_recursion() {
+    let mut data = wobbly(5, 7);
+    data[3].n = -data[2].n;
+    assert_eq!(
+        refine(&data, false, Scheme::Mlr { m: 1 }, 3),
+        Err(GeomError::RefineOppositeNormals {
+            level: 1,
+            step: 0,
+            index: 2
+        })
+    );
+    // The linear twin keeps the first pair's normal along that edge.
+    let fine = refine(&data, false, Scheme::Llr { m: 1 }, 3).unwrap();
+    let reference = recursive_m1::<Linear>(&data, false, 3);
+    assert!(fine[16..24].iter().all(|q| q.n == data[2].n));
+    for (x, y) in fine.iter().zip(&reference) {
+        assert!((x.p - y.p).length() < 1e-12 && (x.n - y.n).length() < 1e-12);
+    }
+}
+
+/// One 4-point level from the public averages, the reference for the
+/// shared-chain kernel.
+fn four_point_reference(src: &[Pnp], closed: bool, linear: bool) -> Vec<Pnp> {
+    use crate::geom::{circle_average, linear_average};
+    let avg = |a: Pnp, b: Pnp, w: f64| {
+        if linear {
+            linear_average(a, b, w)
+        } else {
+            circle_average(a, b, w).unwrap()
+        }
+    };
+    let n = src.len();
+    let at = |k: isize| -> Pnp {
+        if k < 0 {
+            if closed {
+                src[n - 1]
+            } else {
+                avg(src[0], src[1], -1.0)
+            }
+        } else if (k as usize) < n {
+            src[k as usize]
+        } else if closed {
+            src[k as usize - n]
+        } else {
+            avg(src[n - 1], src[n - 2], -1.0)
+        }
+    };
+    let edges = if closed { n } else { n - 1 };
+    let mut out = Vec::new();
+    for i in 0..edges as isize {
+        out.push(at(i));
+        let left = avg(at(i), at(i - 1), -0.125);
+        let right = avg(at(i + 1), at(i + 2), -0.125);
+        out.push(avg(left, right, 0.5));
+    }
+    if !closed {
+        out.push(src[n - 1]);
+    }
+    out
+}
+
+#[test]
+fn four_point_kernel_equals_the_public_averages_bit_for_bit() {
+    for seed in 0..40 {
+        // refine normalises its input; so does the reference's input.
+        let data = wobbly(2 + seed as usize % 7, seed);
+        let normalised = validated(&data).unwrap();
+        for closed in [false, true] {
+            for (scheme, linear) in [(Scheme::M4pt, false), (Scheme::L4pt, true)] {
+                let Ok(fine) = refine(&data, closed, scheme, 1) else {
+                    continue;
+                };
+                assert_eq!(fine, four_point_reference(&normalised, closed, linear));
+            }
+        }
+    }
+}
+
+#[test]
+fn lengths_match_refined_len() {
+    let data = circle(7, 1.0, 0.0, 3.0);
+    for closed in [false, true] {
+        for scheme in [
+            Scheme::Mlr { m: 1 },
+            Scheme::Mlr { m: 4 },
+            Scheme::M4pt,
+            Scheme::Llr { m: 2 },
+            Scheme::L4pt,
+        ] {
+            for levels in 0..4 {
+                let out = refine(&data, closed, scheme, levels).unwrap();
+                assert_eq!(out.len(), refined_len(7, closed, scheme, levels));
+            }
+        }
+    }
+}
+
+#[test]
+fn open_ends_are_kept_and_arcs_reproduced() {
+    let data = circle(5, 3.0, 0.2, 2.5);
+    for scheme in [
+        Scheme::Mlr { m: 1 },
+        Scheme::Mlr { m: 2 },
+        Scheme::Mlr { m: 5 },
+        Scheme::M4pt,
+    ] {
+        let out = refine(&data, false, scheme, 5).unwrap();
+        // The ends are the (normalised) end pairs, bit for bit.
+        let first = Pnp::new(data[0].p, data[0].n).unwrap();
+        let last = Pnp::new(data[4].p, data[4].n).unwrap();
+        assert_eq!(out[0], first, "{scheme}");
+        assert_eq!(out[out.len() - 1], last, "{scheme}");
+        assert!(on_circle(&out, 3.0), "{scheme}");
+    }
+}
+
+#[test]
+fn closed_circles_reproduced() {
+    let data: Vec<Pnp> = circle(9, 2.0, 0.0, TAU)[..8].to_vec();
+    for m in 1..=6 {
+        assert!(on_circle(
+            &refine(&data, true, Scheme::Mlr { m }, 4).unwrap(),
+            2.0
+        ));
+    }
+    assert!(on_circle(
+        &refine(&data, true, Scheme::M4pt, 4).unwrap(),
+        2.0
+    ));
+}
+
+#[test]
+fn two_pair_polygons() {
+    let data = circle(2, 1.0, 0.0, 1.0);
+    for closed in [false, true] {
+        for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::L4pt] {
+            let out = refine(&data, closed, scheme, 3).unwrap();
+            assert!(out.iter().all(Pnp::is_finite));
+        }
+    }
+    assert!(on_circle(
+        &refine(&data, false, Scheme::M4pt, 3).unwrap(),
+        1.0
+    ));
+}
+
+#[test]
+fn errors() {
+    let data = circle(4, 1.0, 0.0, 1.0);
+    assert_eq!(
+        refine(&data, true, Scheme::Mlr { m: 0 }, 1),
+        Err(GeomError::InvalidDegree)
+    );
+    let mut bad = data.clone();
+    bad[2].n = DVec2::ZERO;
+    assert_eq!(
+        refine(&bad, true, Scheme::M4pt, 1),
+        Err(GeomError::ZeroNormal { index: 2 })
+    );
+    bad[2].n = DVec2::new(f64::NAN, 1.0);
+    assert_eq!(
+        refine(&bad, true, Scheme::M4pt, 1),
+        Err(GeomError::NonFinite { index: 2 })
+    );
+    assert!(matches!(
+        refine(&data, true, Scheme::Mlr { m: 1 }, 40),
+        Err(GeomError::TooManyPairs { .. })
+    ));
+    // Opposite normals on edge 1 → 2.
+    let mut opp = data.clone();
+    opp[2].n = -opp[1].n;
+    assert_eq!(
+        refine(&opp, false, Scheme::Mlr { m: 3 }, 2),
+        Err(GeomError::RefineOppositeNormals {
+            level: 1,
+            step: 0,
+            index: 1
+        })
+    );
+    assert!(refine(&opp, false, Scheme::Llr { m: 3 }, 2).is_ok());
+    assert!(refine(&opp, false, Scheme::L4pt, 2).is_ok());
+    assert!(matches!(
+        refine(&opp, false, Scheme::M4pt, 2),
+        Err(GeomError::RefineOppositeNormals { level: 1, .. })
+    ));
+}
+
+#[test]
+fn linear_points_ignore_normals() {
+    let pts = [
+        DVec2::ZERO,
+        DVec2::new(1.0, 2.0),
+        DVec2::new(3.0, 1.0),
+        DVec2::new(4.0, -1.0),
+    ];
+    let with = |angles: [f64; 4]| -> Vec<DVec2> {
+        let data: Vec<Pnp> = pts
+            .iter()
+            .zip(angles)
+            .map(|(&p, a)| Pnp {
+                p,
+                n: DVec2::from_angle(a),
+            })
+            .collect();
+        refine(&data, false, Scheme::L4pt, 3)
+            .unwrap()
+            .iter()
+            .map(|q| q.p)
+            .collect()
+    };
+    assert_eq!(with([0.0, 1.0, 2.0, 3.0]), with([3.0, -1.0, 0.5, 0.0]));
+}
+
+#[test]
+fn l4pt_weights() {
+    let pts = [0.0, 1.0, 5.0, 2.0].map(|y| Pnp {
+        p: DVec2::new(0.0, y),
+        n: DVec2::X,
+    });
+    let out = refine(&pts, true, Scheme::L4pt, 1).unwrap();
+    // Edge 1 → 2: −1/16·0 + 9/16·1 + 9/16·5 − 1/16·2.
+    assert_eq!(out[3].p.y, (9.0 + 45.0 - 2.0) / 16.0);
+}
