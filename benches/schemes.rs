@@ -68,16 +68,17 @@ fn averages(c: &mut Criterion) {
 
 const LEVELS: u32 = 6;
 
-const SCHEMES: [Scheme; 6] = [
+const SCHEMES: [Scheme; 7] = [
     Scheme::Mlr { m: 1 },
     Scheme::Llr { m: 1 },
     Scheme::Mlr { m: 3 },
     Scheme::Llr { m: 3 },
     Scheme::M4pt,
     Scheme::L4pt,
+    Scheme::Ds4pt,
 ];
 
-/// The id of a scheme in bench names: `mlr1`, `llr3`, `m4pt`, …
+/// The id of a scheme in bench names: `mlr1`, `llr3`, `m4pt`, `ds4pt`, …
 fn id(scheme: Scheme) -> String {
     match scheme.degree() {
         Some(m) => format!("{}{m}", scheme.name()),
@@ -165,6 +166,7 @@ fn interleaved(rounds: usize) {
             (Scheme::Mlr { m: 1 }, Scheme::Llr { m: 1 }),
             (Scheme::Mlr { m: 3 }, Scheme::Llr { m: 3 }),
             (Scheme::M4pt, Scheme::L4pt),
+            (Scheme::Ds4pt, Scheme::L4pt),
         ] {
             let mut best = [f64::INFINITY; 2];
             for _ in 0..rounds {

@@ -4,7 +4,7 @@ use serde_json::{Number, Value};
 
 use super::error::{LoadError, LoadProblem, Location};
 use crate::doc::{Curve, Drawing, Levels};
-use crate::geom::{DVec2, GeomError, Pnp, Scheme, SchemeKind, SchemeParamError, naive_normals};
+use crate::geom::{DVec2, GeomError, Pnp, SchemeKind, SchemeParamError, naive_normals};
 
 /// The format version this module reads and writes.
 pub const VERSION: u64 = 1;

@@ -19,6 +19,8 @@
 //! offset        2·off − closed_shift  (closed),  2·off  (open)
 //! ```
 //!
+//! and after the last level both intervals move by `final_reach`.
+//!
 //! where *valid* are the window's pairs computed with the global arithmetic
 //! (not touched by the window's artificial ends) and *affected* those that
 //! depend on one changed control pair (see [`incremental`](super::incremental)).
@@ -46,6 +48,8 @@ pub enum SchemeKind {
     Llr,
     /// [`Scheme::L4pt`].
     L4pt,
+    /// [`Scheme::Ds4pt`].
+    Ds4pt,
 }
 
 /// What the rest of the program needs to know about one scheme.
@@ -64,19 +68,19 @@ pub struct SchemeInfo {
     /// The scheme it is compared with by default: the same structure with the
     /// other average.
     pub twin: SchemeKind,
-    /// Whether its output depends on the input normals (the linear twins'
-    /// points do not, but their normals do).
+    /// Whether its points depend on the input normals (the linear twins' and
+    /// Ds4pt's do not; their output normals still do).
     pub reads_normals: bool,
     /// Whether it uses the linear average (a linear twin).
     pub linear: bool,
     /// Whether a curve may be drawn with it as its own scheme (the modified
-    /// schemes); the linear twins serve only as comparisons.
+    /// schemes and Ds4pt); the linear twins serve only as comparisons.
     pub own: bool,
 }
 
 impl SchemeKind {
     /// Every scheme, in the order the editor and the help list them.
-    pub const ALL: [Self; 4] = [Self::Mlr, Self::M4pt, Self::Llr, Self::L4pt];
+    pub const ALL: [Self; 5] = [Self::Mlr, Self::M4pt, Self::Ds4pt, Self::Llr, Self::L4pt];
 
     /// The description of this scheme.
     #[must_use]
@@ -126,6 +130,19 @@ impl SchemeKind {
                 reads_normals: false,
                 linear: true,
                 own: false,
+            },
+            Self::Ds4pt => SchemeInfo {
+                kind: self,
+                name: "ds4pt",
+                label: "DS4Pt",
+                summary: "Dodgson–Sabin circle-preserving 4-point, on the points alone",
+                m_range: None,
+                // Its linear counterpart: evenly spaced collinear points get
+                // the same midpoints.
+                twin: Self::L4pt,
+                reads_normals: false,
+                linear: false,
+                own: true,
             },
         }
     }
@@ -181,6 +198,7 @@ impl SchemeKind {
             Self::M4pt => Scheme::M4pt,
             Self::Llr => Scheme::Llr { m },
             Self::L4pt => Scheme::L4pt,
+            Self::Ds4pt => Scheme::Ds4pt,
         }
     }
 
@@ -257,6 +275,9 @@ pub struct LevelSupport {
     pub affected_hi: usize,
     /// A closed level shifts the indices back by this much (`2·off − shift`).
     pub closed_shift: usize,
+    /// After the last level, each output pair also reads this many
+    /// neighbours on either side (valid shrinks and affected grows by it).
+    pub final_reach: usize,
 }
 
 impl Scheme {
@@ -289,6 +310,7 @@ impl Scheme {
             Self::M4pt => SchemeKind::M4pt,
             Self::Llr { .. } => SchemeKind::Llr,
             Self::L4pt => SchemeKind::L4pt,
+            Self::Ds4pt => SchemeKind::Ds4pt,
         }
     }
 
@@ -312,15 +334,19 @@ impl Scheme {
                     affected_lo: 1,
                     affected_hi: m as usize,
                     closed_shift: s,
+                    final_reach: 0,
                 }
             }
-            Self::M4pt | Self::L4pt => LevelSupport {
+            Self::M4pt | Self::L4pt | Self::Ds4pt => LevelSupport {
                 open_extra: 0,
                 valid_lo: 2,
                 valid_hi: 2,
                 affected_lo: 3,
                 affected_hi: 3,
                 closed_shift: 0,
+                // Ds4pt's normals are the circles through each output pair
+                // and its two neighbours.
+                final_reach: usize::from(self == Self::Ds4pt),
             },
         }
     }

@@ -59,6 +59,22 @@ pub enum GeomError {
         /// Index of the vertex.
         index: usize,
     },
+    /// Two points that the Dodgson–Sabin scheme needs apart coincide:
+    /// neighbours, or two apart along the polygon, so that no circle passes
+    /// through the three ([`refine`](super::refine) with
+    /// [`Scheme::Ds4pt`](super::Scheme::Ds4pt)).
+    #[error(
+        "points {index} and {other} coincide at level {level} (level 0: the control points), so no circle passes through them and their neighbour"
+    )]
+    CoincidentPoints {
+        /// The level whose points they are: 0 for the control points, `k`
+        /// for the output of `k` levels.
+        level: u32,
+        /// The first point's index in that level.
+        index: usize,
+        /// The second point's index.
+        other: usize,
+    },
     /// MLR or LLR with `m = 0` ([`refine`](super::refine)).
     #[error("the Lane–Riesenfeld degree m must be at least 1")]
     InvalidDegree,

@@ -162,6 +162,17 @@ fn plan(
         a1 = (2 * a1 + affected_hi).min(len - 1);
         offset = 2 * offset - if closed { shift } else { 0 };
     }
+    let reach = sup.final_reach as i128;
+    if levels > 0 && reach > 0 {
+        if !w.at_start {
+            v0 += reach;
+        }
+        if !w.at_end {
+            v1 -= reach;
+        }
+        a0 = (a0 - reach).max(0);
+        a1 = (a1 + reach).min(len - 1);
+    }
     (v0 <= a0 && a1 <= v1).then(|| Plan {
         copy: a0 as usize..a1 as usize + 1,
         offset,
@@ -303,7 +314,6 @@ mod tests {
             })
             .collect()
     }
-
 
     #[test]
     fn incremental_equals_full_recompute_bit_for_bit() {

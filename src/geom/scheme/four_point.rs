@@ -1,6 +1,9 @@
-//! The 4-point levels: M4Pt and its linear twin L4Pt.
+//! The 4-point levels: M4Pt and its linear twin L4Pt, and the Dodgson–Sabin
+//! circle-preserving rule (Ds4pt).
 
 use super::kernels::Average;
+use glam::DVec2;
+
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
 
 /// One level of M4Pt/L4Pt from `src` (at least 2 pairs) into `out`.
@@ -85,4 +88,209 @@ pub(super) fn four_point_level<A: Average>(
         out.push(src[n - 1]);
     }
     Ok(())
+}
+
+/// Two points that the Dodgson–Sabin rule needs apart coincide: the indices
+/// of both in that level's points.
+pub(super) type Coincident = (usize, usize);
+
+/// `levels ≥ 1` levels of the Dodgson–Sabin circle-preserving 4-point rule
+/// on the points of `src` (at least 2 pairs), then the output normals; see
+/// the [module documentation](super) for the rule.
+///
+/// `Err((level, (i, j)))` names the first coincident points `i` and `j`, in
+/// the points of `level` (0: the control points).
+pub(super) fn dodgson_sabin(
+    src: &[Pnp],
+    closed: bool,
+    levels: u32,
+    total: usize,
+) -> Result<Vec<Pnp>, (u32, Coincident)> {
+    let mut cur: Vec<DVec2> = Vec::with_capacity(total);
+    cur.extend(src.iter().map(|q| q.p));
+    let mut next = Vec::with_capacity(total);
+    for level in 0..levels {
+        dodgson_sabin_level(&cur, closed, &mut next).map_err(|e| (level, e))?;
+        std::mem::swap(&mut cur, &mut next);
+    }
+    circle_normals(&cur, closed, src, levels).map_err(|e| (levels, e))
+}
+
+/// The signed curvature `κ(p, q, r)` of the circle through three points and
+/// the chord `|r − p|`, or the first two of them that coincide (as indices
+/// `ip, iq, ir`).
+#[inline(always)]
+fn menger(
+    p: DVec2,
+    q: DVec2,
+    r: DVec2,
+    [ip, iq, ir]: [usize; 3],
+) -> Result<(f64, f64), Coincident> {
+    let (a, b, c) = (q - p, r - q, r - p);
+    let (la, lb, lc) = (a.length(), b.length(), c.length());
+    if la == 0.0 {
+        return Err((ip, iq));
+    }
+    if lb == 0.0 {
+        return Err((iq, ir));
+    }
+    if lc == 0.0 {
+        return Err((ip, ir));
+    }
+    Ok((2.0 * a.perp_dot(b) / (la * lb * lc), lc))
+}
+
+/// The point on the circle of curvature `kappa` through `b` and `c` whose
+/// projection on the chord lies `lambda·|bc|/2` from its midpoint (step 3 of
+/// the rule), with `root = √(1 − κ²|bc|²/4)` already known.
+#[inline(always)]
+fn on_arc(b: DVec2, c: DVec2, kappa: f64, lambda: f64, root: f64) -> DVec2 {
+    let d = c - b;
+    let delta = d.length_squared();
+    let f_a = 1.0 / (1.0 + root);
+    let l2 = lambda * lambda;
+    let f_b = l2 / (1.0 + (1.0 - l2 * kappa * kappa * delta * 0.25).max(0.0).sqrt());
+    (b + c) * 0.5 + (0.5 * lambda) * d - (kappa * delta.sqrt() * 0.25 * (f_a - f_b)) * d.perp()
+}
+
+/// One level of the Dodgson–Sabin rule from the points `src` into `out`.
+fn dodgson_sabin_level(
+    src: &[DVec2],
+    closed: bool,
+    out: &mut Vec<DVec2>,
+) -> Result<(), Coincident> {
+    let n = src.len();
+    out.clear();
+    let edges = if closed { n } else { n - 1 };
+    if n < 3 {
+        // No circle through three points: midpoints.
+        for i in 0..edges {
+            out.push(src[i]);
+            out.push((src[i] + src[(i + 1) % n]) * 0.5);
+        }
+        if !closed {
+            out.push(src[n - 1]);
+        }
+        return Ok(());
+    }
+    let wrap = |k: usize| if k >= n { k - n } else { k };
+    // κ and |p_{i+1} − p_{i−1}| at vertex i, which has both neighbours.
+    let vertex = |i: usize| -> Result<(f64, f64), Coincident> {
+        let (h, j) = (if i == 0 { n - 1 } else { i - 1 }, wrap(i + 1));
+        menger(src[h], src[i], src[j], [h, i, j])
+    };
+    // An end edge of an open polygon: the arc midpoint of the end circle.
+    let end_edge = |b: DVec2, c: DVec2, kappa: f64| {
+        let s = kappa * kappa * (c - b).length_squared() * 0.25;
+        on_arc(b, c, kappa, 0.0, (1.0 - s).max(0.0).sqrt())
+    };
+    // An inner edge b → c between the vertices with (κ, chord) `kb`, `kc`.
+    let inner = |b: DVec2, c: DVec2, (k_b, ac): (f64, f64), (k_c, bd): (f64, f64)| {
+        let sum = ac + bd;
+        let kappa = (k_b * bd + k_c * ac) / sum;
+        let s = kappa * kappa * (c - b).length_squared() * 0.25;
+        let root = (1.0 - s).max(0.0).sqrt();
+        let h = s / (1.0 + root);
+        let lambda = ((ac - bd) / sum) / (1.0 - 2.0 * h * ac * bd / (sum * sum));
+        on_arc(b, c, kappa, lambda, root)
+    };
+    if closed {
+        let first = vertex(0)?;
+        let mut this = first;
+        for i in 0..n {
+            let after = if i + 1 == n { first } else { vertex(i + 1)? };
+            out.push(src[i]);
+            out.push(inner(src[i], src[wrap(i + 1)], this, after));
+            this = after;
+        }
+    } else {
+        // Vertices 1 … n − 2 have both neighbours; the end edges take the
+        // circle of the nearest one.
+        let mut this = vertex(1)?;
+        out.push(src[0]);
+        out.push(end_edge(src[0], src[1], this.0));
+        for i in 1..n - 2 {
+            let after = vertex(i + 1)?;
+            out.push(src[i]);
+            out.push(inner(src[i], src[i + 1], this, after));
+            this = after;
+        }
+        out.push(src[n - 2]);
+        out.push(end_edge(src[n - 2], src[n - 1], this.0));
+        out.push(src[n - 1]);
+    }
+    Ok(())
+}
+
+/// The output pairs of [`dodgson_sabin`]: each refined point `x` with the
+/// normal of the circle through it and its two neighbours `y` (before) and
+/// `z` (after), at an open end the circle through the three end points. Its
+/// tangent in the direction `y → x → z` is
+///
+/// ```text
+/// t ∝ (x − y)·|z − x|² + (z − x)·|x − y|²
+/// ```
+///
+/// (the chord directions weighted crosswise; on a line, the line), and the
+/// normal is `t` turned clockwise, flipped where needed to the side of the
+/// input normal of the nearest control pair (refined pair `j` of `levels`
+/// levels lies nearest to control pair `round(j / 2^levels)`, halves down).
+/// With fewer than three control pairs every normal is the edge normal of the
+/// first edge, to that side.
+fn circle_normals(
+    pts: &[DVec2],
+    closed: bool,
+    control: &[Pnp],
+    levels: u32,
+) -> Result<Vec<Pnp>, Coincident> {
+    let n = pts.len();
+    let nc = control.len();
+    let half = (1usize << levels) >> 1;
+    let side = |j: usize, rho: DVec2| -> Pnp {
+        let i = (j + half.saturating_sub(1)) >> levels;
+        let i = if i >= nc { i - nc } else { i };
+        let n = if rho.dot(control[i].n) < 0.0 {
+            -rho
+        } else {
+            rho
+        };
+        Pnp { p: pts[j], n }
+    };
+    if nc < 3 {
+        let d = control[1].p - control[0].p;
+        let len = d.length();
+        if len == 0.0 {
+            return Err((0, 1));
+        }
+        let rho = DVec2::new(d.y, -d.x) / len;
+        return Ok((0..n).map(|j| side(j, rho)).collect());
+    }
+    let wrap = |k: usize| if k >= n { k - n } else { k };
+    (0..n)
+        .map(|j| {
+            let (iy, iz) = if closed {
+                (if j == 0 { n - 1 } else { j - 1 }, wrap(j + 1))
+            } else if j == 0 {
+                (2, 1)
+            } else if j == n - 1 {
+                (n - 2, n - 3)
+            } else {
+                (j - 1, j + 1)
+            };
+            let (y, x, z) = (pts[iy], pts[j], pts[iz]);
+            let (a, b) = (x - y, z - x);
+            let t = a * b.length_squared() + b * a.length_squared();
+            let len = t.length();
+            if len == 0.0 || !len.is_finite() {
+                return Err(if a == DVec2::ZERO {
+                    (iy.min(j), iy.max(j))
+                } else if b == DVec2::ZERO {
+                    (j.min(iz), j.max(iz))
+                } else {
+                    (iy.min(iz), iy.max(iz))
+                });
+            }
+            Ok(side(j, DVec2::new(t.y, -t.x) / len))
+        })
+        .collect()
 }

@@ -31,6 +31,34 @@
 //! With the linear average this is the classic 4-point scheme with weights
 //! `(−1/16, 9/16, 9/16, −1/16)`.
 //!
+//! **Ds4pt**, the circle-preserving 4-point scheme of Sabin and Dodgson
+//! (2005), refines the *points* alone and reproduces every circle from
+//! unevenly spaced samples. With `κ(p, q, r) = 2 (q − p) × (r − q) /
+//! (|q − p| |r − p| |r − q|)` the signed curvature of the circle through three
+//! points and `J` the turn by +90°, the new point between `b = Pᵢ` and
+//! `c = Pᵢ₊₁` (neighbours `a = Pᵢ₋₁`, `d = Pᵢ₊₂`) is
+//!
+//! ```text
+//! κ̄ = (κ(a,b,c)·|bd| + κ(b,c,d)·|ac|) / (|ac| + |bd|)
+//! μ = |ac|/|bd|,  s = κ̄²|bc|²/4,  H = s / (1 + √(1 − s))
+//! λ = ((μ − 1)/(μ + 1)) / (1 − 2Hμ/(μ + 1)²)
+//! D = c − b,  δ = |D|²
+//! f_a = 1 / (1 + √(1 − κ̄²δ/4)),  f_b = λ² / (1 + √(1 − λ²κ̄²δ/4))
+//! new = (b + c)/2 + (λ/2)·D − κ̄·(|D|/4)·(f_a − f_b)·J(D)
+//! ```
+//!
+//! the point on the circle of curvature `κ̄` through `b` and `c` whose
+//! projection on the chord lies `λ|bc|/2` from its midpoint. Both roots have
+//! non-negative arguments in exact arithmetic (rounding is clamped to 0), and
+//! `|λ| < 1`. Collinear points give `κ̄ = 0` and stay on their line; evenly
+//! spaced ones give `λ = 0`, the midpoint. The input normals are not read for
+//! the points: the output normals are those of the circle through each refined
+//! point and its two neighbours, turned to the side of the input normal of the
+//! nearest control pair (so exactly radial on circle data). Two points that a
+//! circle needs apart (neighbours, or two apart) that coincide are
+//! [`GeomError::CoincidentPoints`]. A polygon of two pairs has no circle: it
+//! gets the midpoints and the edge normal.
+//!
 //! # Closed and open polygons
 //!
 //! A closed polygon of `n` pairs is periodic (indices mod `n`) and has `n`
@@ -54,6 +82,9 @@
 //!   through the end pair along their circle (for the linear twin,
 //!   `2P₀ − P₁`). Ghosts of circle data lie on that circle. A level maps `n`
 //!   pairs to `2n − 1`, and the scheme interpolates, so the ends stay.
+//! * **Ds4pt:** the first and last edges use the circle through the three end
+//!   points with `λ = 0` (the midpoint of that circle's arc over the edge), and
+//!   the end normals that circle's. A level maps `n` pairs to `2n − 1`.
 //!
 //! Fewer than two pairs cannot be refined: they come back unchanged (but
 //! validated and normalised).
@@ -74,7 +105,7 @@ mod tests;
 
 use super::pnp::validated;
 use super::{GeomError, Pnp};
-use four_point::four_point_level;
+use four_point::{dodgson_sabin, four_point_level};
 use kernels::{Circle, Linear};
 use lane_riesenfeld::{lane_riesenfeld_fused, sample_edges};
 
@@ -100,6 +131,10 @@ pub enum Scheme {
     /// The linear 4-point scheme of Dyn, Levin and Gregory, weights
     /// `(−1/16, 9/16, 9/16, −1/16)`.
     L4pt,
+    /// The circle-preserving 4-point scheme of Sabin and Dodgson, on the
+    /// points alone (interpolating); its normals are the three-point
+    /// circles' (see the [module documentation](self)).
+    Ds4pt,
 }
 
 impl Scheme {
@@ -137,7 +172,7 @@ impl Scheme {
     pub fn degree(self) -> Option<u32> {
         match self {
             Self::Mlr { m } | Self::Llr { m } => Some(m),
-            Self::M4pt | Self::L4pt => None,
+            Self::M4pt | Self::L4pt | Self::Ds4pt => None,
         }
     }
 }
@@ -217,7 +252,7 @@ pub fn refine(
     if scheme.degree() == Some(0) {
         return Err(GeomError::InvalidDegree);
     }
-    let mut cur = validated(pnps)?;
+    let cur = validated(pnps)?;
     let total = refined_len(cur.len(), closed, scheme, levels);
     if total > MAX_REFINED_PAIRS {
         return Err(GeomError::TooManyPairs {
@@ -243,16 +278,46 @@ pub fn refine(
         })?;
         return Ok(out);
     }
+    match scheme {
+        Scheme::Mlr { m } => by_levels(cur, closed, levels, total, |src, closed, out| {
+            lane_riesenfeld_fused::<Circle>(src, closed, m, out)
+        }),
+        Scheme::Llr { m } => by_levels(cur, closed, levels, total, |src, closed, out| {
+            lane_riesenfeld_fused::<Linear>(src, closed, m, out)
+        }),
+        Scheme::M4pt => by_levels(cur, closed, levels, total, four_point_level::<Circle>),
+        Scheme::L4pt => by_levels(cur, closed, levels, total, four_point_level::<Linear>),
+        Scheme::Ds4pt => {
+            dodgson_sabin(&cur, closed, levels, total).map_err(|(level, (index, other))| {
+                GeomError::CoincidentPoints {
+                    level,
+                    index,
+                    other,
+                }
+            })
+        }
+    }
+}
+
+/// `levels` levels of `level` from the validated pairs `cur` (at least 2),
+/// with room for `total` pairs.
+fn by_levels(
+    mut cur: Vec<Pnp>,
+    closed: bool,
+    levels: u32,
+    total: usize,
+    level: impl Fn(&[Pnp], bool, &mut Vec<Pnp>) -> Result<(), StepError>,
+) -> Result<Vec<Pnp>, GeomError> {
     cur.reserve(total - cur.len());
     let mut next = Vec::with_capacity(total);
-    for level in 1..=levels {
-        let result = match scheme {
-            Scheme::Mlr { m } => lane_riesenfeld_fused::<Circle>(&cur, closed, m, &mut next),
-            Scheme::Llr { m } => lane_riesenfeld_fused::<Linear>(&cur, closed, m, &mut next),
-            Scheme::M4pt => four_point_level::<Circle>(&cur, closed, &mut next),
-            Scheme::L4pt => four_point_level::<Linear>(&cur, closed, &mut next),
-        };
-        result.map_err(|(step, index)| GeomError::RefineOppositeNormals { level, step, index })?;
+    for level_index in 1..=levels {
+        level(&cur, closed, &mut next).map_err(|(step, index)| {
+            GeomError::RefineOppositeNormals {
+                level: level_index,
+                step,
+                index,
+            }
+        })?;
         std::mem::swap(&mut cur, &mut next);
     }
     Ok(cur)

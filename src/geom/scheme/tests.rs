@@ -1,7 +1,6 @@
 //! Tests of the schemes, kernel by kernel against references built from the
 //! public averages, and of [`refine`] as a whole.
 
-use super::four_point::four_point_level;
 use super::kernels::{Average, Circle, Linear};
 use super::lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_level, sample_edges_on};
 use super::*;
