@@ -15,9 +15,10 @@
 //! * [`pnp`]: the point-normal pair [`Pnp`];
 //! * [`average`]: the circle average `P₀ ⊙_ω P₁`, the geodesic average of
 //!   normals, and the linear average used by the linear twins;
-//! * [`naive`]: the paper's naive initial normals (section 3.3);
+//! * [`naive`]: initial normals, the paper's naive ones (section 3.3) and two
+//!   alternatives ([`NormalsMethod`]);
 //! * [`describe`]: schemes as data, [`SchemeKind`] and its [`SchemeInfo`];
-//! * [`scheme`]: the subdivision schemes MLR, M4Pt, LLR and L4Pt, and [`refine`];
+//! * [`scheme`]: the subdivision schemes MLR, M4Pt, LLR, L4Pt and Ds4pt, and [`refine`];
 //! * [`incremental`]: [`refine_update`], which recomputes only the part of a
 //!   refined polygon that one changed control pair affects;
 //! * [`error`]: the typed error [`GeomError`].
@@ -31,10 +32,10 @@ pub mod pnp;
 pub mod scheme;
 
 pub use average::{circle_average, geodesic_average, linear_average};
+pub use describe::{DEFAULT_M, LevelSupport, MAX_M, SchemeInfo, SchemeKind, SchemeParamError};
 pub use error::GeomError;
 pub use glam::DVec2;
 pub use incremental::{RefinedSpan, refine_update};
-pub use naive::naive_normals;
+pub use naive::{NormalsMethod, initial_normals, naive_normals};
 pub use pnp::Pnp;
-pub use describe::{DEFAULT_M, LevelSupport, MAX_M, SchemeInfo, SchemeKind, SchemeParamError};
 pub use scheme::{MAX_REFINED_PAIRS, Scheme, refine, refined_len};

@@ -1,5 +1,6 @@
-//! The paper's naive initial normals (section 3.3), for a polygon given
-//! without normals.
+//! Initial normals for a polygon given without normals: the paper's naive
+//! normals (section 3.3), the default, and two documented alternatives
+//! ([`NormalsMethod`]).
 //!
 //! For the edge `pᵢ → pᵢ₊₁` with direction `dᵢ = pᵢ₊₁ − pᵢ` and length
 //! `|dᵢ|`, the edge normal `vᵢ` is the unit vector with `vᵢ × dᵢ > 0`, that is
@@ -50,6 +51,17 @@ use super::average::{geodesic_with, rotation_between};
 /// [`GeomError::NonFinite`], [`GeomError::ZeroLengthEdge`] and
 /// [`GeomError::FoldBack`], each naming the index (see the module docs).
 pub fn naive_normals(points: &[DVec2], closed: bool) -> Result<Vec<DVec2>, GeomError> {
+    edge_average(points, closed, |d0, d1| d0 / (d0 + d1))
+}
+
+/// The geodesic average of each vertex's two edge normals with the weight
+/// `weight(|dᵢ₋₁|, |dᵢ|)` towards the second, with the decided cases of the
+/// module docs.
+fn edge_average(
+    points: &[DVec2],
+    closed: bool,
+    weight: impl Fn(f64, f64) -> f64,
+) -> Result<Vec<DVec2>, GeomError> {
     if let Some(index) = points.iter().position(|p| !p.is_finite()) {
         return Err(GeomError::NonFinite { index });
     }
@@ -87,11 +99,129 @@ pub fn naive_normals(points: &[DVec2], closed: bool) -> Result<Vec<DVec2>, GeomE
             match (before, after) {
                 (Some((v0, d0)), Some((v1, d1))) => {
                     let e = rotation_between(v0, v1).ok_or(GeomError::FoldBack { index: i })?;
-                    Ok(geodesic_with(v0, v1, d0 / (d0 + d1), e))
+                    Ok(geodesic_with(v0, v1, weight(d0, d1), e))
                 }
                 (Some((v, _)), None) | (None, Some((v, _))) => Ok(v),
                 (None, None) => Ok(DVec2::Y),
             }
+        })
+        .collect()
+}
+
+/// How to estimate initial normals for a polygon given without them.
+///
+/// All three use the edge normals `vᵢ` of the [module docs](self) (`dᵢ`
+/// turned clockwise, outward for a counter-clockwise polygon) and decide the
+/// same cases: open ends, a single point, [`GeomError::ZeroLengthEdge`] and
+/// [`GeomError::FoldBack`].
+///
+/// On samples of a circle, `Circle` gives exactly radial normals however the
+/// samples are spaced; `Naive` and `Average` do only when they are evenly
+/// spaced.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum NormalsMethod {
+    /// The paper's section 3.3: the geodesic average of the two edge normals,
+    /// weighted towards the shorter edge ([`naive_normals`]).
+    #[default]
+    Naive,
+    /// The geodesic average of the two edge normals with equal weights:
+    /// `GA(vᵢ₋₁, vᵢ; ½)`, the bisector of the vertex's turn.
+    Average,
+    /// The normal of the circle through the point and its two neighbours (at
+    /// an open end, through the three end points; the edge normal for two
+    /// points). With `a = pᵢ − pᵢ₋₁` and `b = pᵢ₊₁ − pᵢ` the circle's tangent
+    /// at `pᵢ` runs along `t = a·|b|² + b·|a|²`, and the normal is `t` turned
+    /// clockwise and normalised (on a straight stretch, the edge normal).
+    Circle,
+}
+
+impl NormalsMethod {
+    /// Every method, for pickers and the command line.
+    pub const ALL: [Self; 3] = [Self::Naive, Self::Average, Self::Circle];
+
+    /// The lowercase name on the command line: `naive`, `average`, `circle`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Naive => "naive",
+            Self::Average => "average",
+            Self::Circle => "circle",
+        }
+    }
+
+    /// One line saying what the method does.
+    #[must_use]
+    pub fn summary(self) -> &'static str {
+        match self {
+            Self::Naive => {
+                "the paper's naive normals: edge normals averaged towards the shorter edge"
+            }
+            Self::Average => "the unweighted average of the two edge normals",
+            Self::Circle => "the normal of the circle through the point and its two neighbours",
+        }
+    }
+}
+
+/// The initial normals of the polygon `points` by `method`, one unit normal
+/// per point.
+///
+/// ```
+/// use pnp_sketch::geom::{initial_normals, DVec2, NormalsMethod};
+/// // Three points on the unit circle, unevenly spaced.
+/// let pts: Vec<DVec2> = [0.0f64, 0.4, 1.5].iter().map(|&a| DVec2::from_angle(a)).collect();
+/// let n = initial_normals(&pts, false, NormalsMethod::Circle)?;
+/// for (p, n) in pts.iter().zip(&n) {
+///     assert!((*n - *p).length() < 1e-15);
+/// }
+/// # Ok::<(), pnp_sketch::geom::GeomError>(())
+/// ```
+///
+/// # Errors
+/// As [`naive_normals`].
+pub fn initial_normals(
+    points: &[DVec2],
+    closed: bool,
+    method: NormalsMethod,
+) -> Result<Vec<DVec2>, GeomError> {
+    match method {
+        NormalsMethod::Naive => naive_normals(points, closed),
+        NormalsMethod::Average => edge_average(points, closed, |_, _| 0.5),
+        NormalsMethod::Circle => circle_normals(points, closed),
+    }
+}
+
+/// The circle normals of [`NormalsMethod::Circle`].
+fn circle_normals(points: &[DVec2], closed: bool) -> Result<Vec<DVec2>, GeomError> {
+    // The checks and the two-point cases are the edge average's.
+    let fallback = edge_average(points, closed, |_, _| 0.5)?;
+    let n = points.len();
+    if n < 3 {
+        return Ok(fallback);
+    }
+    let wrap = |k: usize| if k >= n { k - n } else { k };
+    (0..n)
+        .map(|i| {
+            // Before and after pᵢ along the circle, in the polygon's direction.
+            let (before, after) = if closed {
+                (if i == 0 { n - 1 } else { i - 1 }, wrap(i + 1))
+            } else if i == 0 {
+                (2, 1)
+            } else if i == n - 1 {
+                (n - 2, n - 3)
+            } else {
+                (i - 1, i + 1)
+            };
+            let a = points[i] - points[before];
+            let b = points[after] - points[i];
+            if a == DVec2::ZERO || b == DVec2::ZERO {
+                return Err(GeomError::FoldBack { index: i });
+            }
+            let t = a * b.length_squared() + b * a.length_squared();
+            let len = t.length();
+            if len == 0.0 {
+                return Err(GeomError::FoldBack { index: i });
+            }
+            Ok(DVec2::new(t.y, -t.x) / len)
         })
         .collect()
 }
@@ -150,6 +280,62 @@ mod tests {
         assert_eq!(
             naive_normals(&[DVec2::ZERO, DVec2::X], true),
             Err(GeomError::FoldBack { index: 0 })
+        );
+    }
+
+    /// `k` points on a circle of radius 2 around (1, −1), at `angles`.
+    fn on_circle(angles: &[f64]) -> Vec<DVec2> {
+        angles
+            .iter()
+            .map(|&a| DVec2::new(1.0, -1.0) + 2.0 * DVec2::from_angle(a))
+            .collect()
+    }
+
+    fn radial_error(pts: &[DVec2], normals: &[DVec2]) -> f64 {
+        pts.iter()
+            .zip(normals)
+            .map(|(p, n)| (*n - (*p - DVec2::new(1.0, -1.0)) / 2.0).length())
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn circle_method_is_radial_on_uneven_samples_the_others_only_on_even_ones() {
+        let uneven = on_circle(&[0.0, 0.3, 1.1, 1.6, 2.9, 3.4, 4.8]);
+        let even = on_circle(&(0..7).map(|i| i as f64 * 0.7).collect::<Vec<_>>());
+        for closed in [false, true] {
+            let circle = initial_normals(&uneven, closed, NormalsMethod::Circle).unwrap();
+            assert!(radial_error(&uneven, &circle) < 1e-14, "closed={closed}");
+        }
+        for method in [NormalsMethod::Naive, NormalsMethod::Average] {
+            // Inner vertices only: the open ends take their edge's normal.
+            let n = initial_normals(&even, false, method).unwrap();
+            assert!(radial_error(&even[1..6], &n[1..6]) < 1e-14, "{method:?}");
+            let n = initial_normals(&uneven, false, method).unwrap();
+            assert!(radial_error(&uneven[1..6], &n[1..6]) > 1e-3, "{method:?}");
+        }
+    }
+
+    #[test]
+    fn average_is_the_bisector_whatever_the_edge_lengths() {
+        let pts = [DVec2::ZERO, DVec2::X, DVec2::new(1.0, 3.0)];
+        let n = initial_normals(&pts, false, NormalsMethod::Average).unwrap();
+        let expected = DVec2::from_angle((-45.0f64).to_radians());
+        assert!((n[1] - expected).length() < 1e-15, "{:?}", n[1]);
+    }
+
+    #[test]
+    fn circle_method_on_a_line_is_the_edge_normal_and_names_fold_backs() {
+        let pts = [DVec2::ZERO, DVec2::X, DVec2::new(3.0, 0.0)];
+        let n = initial_normals(&pts, false, NormalsMethod::Circle).unwrap();
+        assert!(
+            n.iter()
+                .all(|n| (*n - DVec2::new(0.0, -1.0)).length() < 1e-15),
+            "{n:?}"
+        );
+        let fold = [DVec2::ZERO, DVec2::new(2.0, 0.0), DVec2::X];
+        assert_eq!(
+            initial_normals(&fold, false, NormalsMethod::Circle),
+            Err(GeomError::FoldBack { index: 1 })
         );
     }
 
