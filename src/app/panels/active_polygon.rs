@@ -10,7 +10,7 @@ use crate::app::keymap::Action;
 use crate::app::tools::Tool;
 use crate::app::{Edit, EditorApp};
 use crate::doc::Levels;
-use crate::geom::{MAX_M, Scheme};
+use crate::geom::{DEFAULT_M, Scheme, SchemeKind};
 
 /// A curve's settings, as the section shows them.
 #[derive(Debug, Clone, Copy)]
@@ -18,13 +18,6 @@ struct CurveSettings {
     closed: bool,
     scheme: Scheme,
     levels: Levels,
-}
-
-fn scheme_label(s: Scheme) -> &'static str {
-    match s {
-        Scheme::Mlr { .. } | Scheme::Llr { .. } => "MLR",
-        Scheme::M4pt | Scheme::L4pt => "M4Pt",
-    }
 }
 
 /// The active polygon's settings and actions.
@@ -96,28 +89,27 @@ fn name_field(app: &mut EditorApp, ui: &mut egui::Ui, curve: usize) {
     }
 }
 
-/// The scheme, and MLR's degree m in `1..=MAX_M`.
+/// The scheme, from every scheme a curve may use, and its degree m where it has one.
 fn scheme_row(app: &mut EditorApp, ui: &mut egui::Ui, curve: usize, now: Scheme) {
     let mut scheme = now;
     ui.horizontal(|ui| {
         let label = ui.label("Scheme");
         egui::ComboBox::from_id_salt("scheme")
-            .selected_text(scheme_label(scheme))
+            .selected_text(scheme.info().label)
             .show_ui(ui, |ui| {
-                let m = scheme.degree().unwrap_or(3);
-                ui.selectable_value(&mut scheme, Scheme::Mlr { m }, "MLR");
-                ui.selectable_value(&mut scheme, Scheme::M4pt, "M4Pt");
+                let m = scheme.degree().unwrap_or(DEFAULT_M);
+                for kind in SchemeKind::own() {
+                    let info = kind.info();
+                    ui.selectable_value(&mut scheme, kind.scheme(m), info.label)
+                        .on_hover_text(info.summary);
+                }
             })
             .response
             .labelled_by(label.id);
-        if let Scheme::Mlr { m } = scheme {
-            let mut m = m;
-            if ui
-                .add(egui::Slider::new(&mut m, 1..=MAX_M).text("m"))
-                .changed()
-            {
-                scheme = Scheme::Mlr { m };
-            }
+        if let (Some(mut m), Some(range)) = (scheme.degree(), scheme.info().m_range)
+            && ui.add(egui::Slider::new(&mut m, range).text("m")).changed()
+        {
+            scheme = scheme.kind().scheme(m);
         }
     });
     if scheme != now {
