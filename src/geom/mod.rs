@@ -19,8 +19,11 @@
 //! * [`scheme`]: the subdivision schemes MLR, M4Pt, LLR and L4Pt, and [`refine`];
 //! * [`incremental`]: [`refine_update`], which recomputes only the part of a
 //!   refined polygon that one changed control pair affects;
+//! * [`analysis`]: curvature, normal deviation, the per-level table with
+//!   the paper's bounds and a summary of a refined curve;
 //! * [`error`]: the typed error [`GeomError`].
 
+pub mod analysis;
 pub mod average;
 pub mod error;
 pub mod incremental;

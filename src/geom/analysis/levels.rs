@@ -1,0 +1,230 @@
+//! The per-level table: the longest edge `e^j`, the largest normal angle
+//! `θ^j`, their ratios to the level before, and the paper's bounds.
+//!
+//! # Measured quantities (the paper's eq. 3 and 4)
+//!
+//! For the pairs `P_i^j = (p_i^j, n_i^j)` of level `j` (a closed polygon
+//! includes its closing edge):
+//!
+//! ```text
+//! e^j = max_i |p_{i+1}^j − p_i^j|            (max_edge)
+//! θ^j = max_i θ(n_i^j, n_{i+1}^j)             (max_normal_angle, radians in [0, π])
+//! ```
+//!
+//! and, for `j ≥ 1`, `edge_ratio = e^j / e^{j−1}` and
+//! `angle_ratio = θ^j / θ^{j−1}` (`None` at level 0, and where the level
+//! before has `e = 0` or `θ = 0`).
+//!
+//! # The bounds, each computed from the data of level `j − 1`
+//!
+//! For row `j ≥ 1` (none at level 0, and none for the linear twins, which the
+//! paper does not bound):
+//!
+//! * **MLR, eq. 12** (Lemma 3.1): `θ^j ≤ θ^{j−1} / 2`. Given as
+//!   [`Bounds::eq12_max_normal_angle`] `= θ^{j−1}/2`, a bound on `max_normal_angle`.
+//! * **MLR of degree m, eq. 13**: `e^j ≤ η^j e^{j−1}` with
+//!   `η^j ≤ ½·(1 / cos(θ^{j−1}/4))^m`. Given as [`Bounds::eq13_edge_ratio`],
+//!   a bound on `edge_ratio`.
+//! * **M4Pt, eq. 23** (Lemma 3.4): `e^j ≤ η e^{j−1}` with
+//!   `η = ½·(1 + f(α_{i−1}) + f(α_{i+1})) / cos(5θ^{j−1}/16) + A`, where
+//!   `α_i = θ(n_i^{j−1}, n_{i+1}^{j−1})`, `f(α) = sin(α/16) / sin(α/2)`
+//!   (`f(0) = 1/8`, its limit) and `A = max_i f(α_i)`. The paper's proof
+//!   bounds the two children of edge `i` by the bracket for that `i`; the
+//!   value given, [`Bounds::eq23_edge_ratio`], is its maximum over the edges
+//!   `i`, so it bounds `edge_ratio`.
+//!
+//! The paper proves these for bi-infinite data. For an open polygon the
+//! ends follow this crate's rule (see [`scheme`](crate::geom::scheme)): the
+//! MLR end pairs are repeated, and the M4Pt ghost pairs copy the end angles,
+//! so `α_{−1} = α_0` and `α_{n−1} = α_{n−2}` here.
+
+use glam::DVec2;
+use serde::Serialize;
+
+use crate::geom::{Pnp, Scheme};
+
+/// One row of the per-level table.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LevelRow {
+    /// The level `j`, 0 for the control polygon.
+    pub level: u32,
+    /// `e^j`, the longest edge.
+    pub max_edge: f64,
+    /// `θ^j`, the largest angle between neighbouring normals (radians).
+    pub max_normal_angle: f64,
+    /// `e^j / e^{j−1}`.
+    pub edge_ratio: Option<f64>,
+    /// `θ^j / θ^{j−1}`.
+    pub angle_ratio: Option<f64>,
+    /// The paper's bounds for this level.
+    pub bounds: Bounds,
+}
+
+/// The paper's bounds for one level, computed from the level before (see
+/// the [module documentation](self)). A bound the paper does not give for
+/// the scheme is `None` and left out of JSON.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct Bounds {
+    /// MLR, eq. 12: `θ^{j−1}/2`, a bound on `max_normal_angle`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eq12_max_normal_angle: Option<f64>,
+    /// MLR, eq. 13: `½·sec(θ^{j−1}/4)^m`, a bound on `edge_ratio`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eq13_edge_ratio: Option<f64>,
+    /// M4Pt, eq. 23: `η^{j−1}`, a bound on `edge_ratio`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eq23_edge_ratio: Option<f64>,
+}
+
+/// The angle `θ(a, b) ∈ [0, π]` between two unit normals.
+#[must_use]
+pub fn normal_angle(a: DVec2, b: DVec2) -> f64 {
+    a.perp_dot(b).atan2(a.dot(b)).abs()
+}
+
+/// The edges of a polygon: `(i, i + 1)`, and `(n − 1, 0)` when closed with
+/// `n ≥ 2`.
+fn edges(len: usize, closed: bool) -> impl Iterator<Item = (usize, usize)> {
+    let count = match (closed, len) {
+        (_, 0 | 1) => 0,
+        (true, _) => len,
+        (false, _) => len - 1,
+    };
+    (0..count).map(move |i| (i, (i + 1) % len))
+}
+
+/// `e^j` and `θ^j` of one level (0 for fewer than two pairs).
+///
+/// The largest angle is found through the chord `|n_{i+1} − n_i| =
+/// 2·sin(θ/2)`, which grows with `θ` on `[0, π]`, and converted once, so the
+/// scan needs no trigonometry per edge.
+#[must_use]
+pub fn level_extent(pnps: &[Pnp], closed: bool) -> (f64, f64) {
+    let (edge2, chord2) = edges(pnps.len(), closed).fold((0.0_f64, 0.0_f64), |(e, c), (i, k)| {
+        (
+            e.max((pnps[k].p - pnps[i].p).length_squared()),
+            c.max((pnps[k].n - pnps[i].n).length_squared()),
+        )
+    });
+    let theta = 2.0 * (0.5 * chord2.sqrt()).min(1.0).asin();
+    (edge2.sqrt(), theta)
+}
+
+/// `f(α) = sin(α/16)/sin(α/2)` of eq. 21, with its limit `1/8` at `α → 0`.
+fn eighth_chord(alpha: f64) -> f64 {
+    if alpha < 1e-6 {
+        // Taylor: 1/8 · (1 + (1/4 − 1/1024)·α²/6 + …); the α² term is
+        // below 1e-13 here.
+        0.125
+    } else {
+        (alpha / 16.0).sin() / (alpha / 2.0).sin()
+    }
+}
+
+/// The bracket of eq. 23 maximised over the edges of level `j − 1`.
+fn eq23(prev: &[Pnp], closed: bool, theta: f64) -> f64 {
+    let n = prev.len();
+    let alpha: Vec<f64> = edges(n, closed)
+        .map(|(i, k)| normal_angle(prev[i].n, prev[k].n))
+        .collect();
+    let f: Vec<f64> = alpha.iter().map(|&a| eighth_chord(a)).collect();
+    let a_max = f.iter().copied().fold(0.0_f64, f64::max);
+    let count = f.len();
+    let side = |i: isize| -> f64 {
+        if count == 0 {
+            0.125
+        } else if closed {
+            f[i.rem_euclid(count as isize) as usize]
+        } else {
+            // The ghost pairs copy the end angles.
+            f[i.clamp(0, count as isize - 1) as usize]
+        }
+    };
+    let worst = (0..count as isize)
+        .map(|i| side(i - 1) + side(i + 1))
+        .fold(0.25_f64, f64::max);
+    0.5 * (1.0 + worst) / (5.0 * theta / 16.0).cos() + a_max
+}
+
+/// The bounds for the level after `prev`, by `scheme`.
+#[must_use]
+pub fn bounds_after(prev: &[Pnp], closed: bool, scheme: Scheme) -> Bounds {
+    let (_, theta) = level_extent(prev, closed);
+    match scheme {
+        Scheme::Mlr { m } => Bounds {
+            eq12_max_normal_angle: Some(theta / 2.0),
+            eq13_edge_ratio: Some(0.5 * (1.0 / (theta / 4.0).cos()).powi(m as i32)),
+            eq23_edge_ratio: None,
+        },
+        Scheme::M4pt => Bounds {
+            eq23_edge_ratio: Some(eq23(prev, closed, theta)),
+            ..Bounds::default()
+        },
+        Scheme::Llr { .. } | Scheme::L4pt => Bounds::default(),
+    }
+}
+
+/// The row of level `level` with pairs `cur`, after the level `prev`.
+#[must_use]
+pub fn level_row(
+    level: u32,
+    cur: &[Pnp],
+    prev: Option<&[Pnp]>,
+    closed: bool,
+    scheme: Scheme,
+) -> LevelRow {
+    let (max_edge, max_normal_angle) = level_extent(cur, closed);
+    let ratio = |now: f64, before: f64| (before > 0.0).then(|| now / before);
+    match prev {
+        None => LevelRow {
+            level,
+            max_edge,
+            max_normal_angle,
+            edge_ratio: None,
+            angle_ratio: None,
+            bounds: Bounds::default(),
+        },
+        Some(prev) => {
+            let (e0, t0) = level_extent(prev, closed);
+            LevelRow {
+                level,
+                max_edge,
+                max_normal_angle,
+                edge_ratio: ratio(max_edge, e0),
+                angle_ratio: ratio(max_normal_angle, t0),
+                bounds: bounds_after(prev, closed, scheme),
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eighth_chord_is_continuous_at_zero() {
+        assert!((eighth_chord(1e-6) - eighth_chord(0.9e-6)).abs() < 1e-13);
+        assert!(
+            (eighth_chord(std::f64::consts::PI) - (std::f64::consts::PI / 16.0).sin()).abs()
+                < 1e-15
+        );
+    }
+
+    #[test]
+    fn straight_data_gives_the_limit_bounds() {
+        let prev: Vec<Pnp> = (0..5)
+            .map(|i| Pnp {
+                p: DVec2::new(i as f64, 0.0),
+                n: DVec2::Y,
+            })
+            .collect();
+        let b = bounds_after(&prev, false, Scheme::M4pt);
+        // eq. 24: η* = ½(1 + ⅛ + ⅛) + ⅛ = 3/4.
+        assert!((b.eq23_edge_ratio.unwrap() - 0.75).abs() < 1e-15);
+        let b = bounds_after(&prev, false, Scheme::Mlr { m: 3 });
+        assert_eq!(b.eq13_edge_ratio, Some(0.5));
+        assert_eq!(b.eq12_max_normal_angle, Some(0.0));
+        assert_eq!(bounds_after(&prev, false, Scheme::L4pt), Bounds::default());
+    }
+}

@@ -1,0 +1,393 @@
+//! Per-sample quantities of a refined polygon: arc length `s_i`, signed
+//! Menger curvature `κ_i`, the three-point-circle tangent `t_i`, its left
+//! normal `N_i` and the normal deviation `δ_i`.
+//!
+//! # Definitions
+//!
+//! For the samples `q_0 … q_{N−1}` (a closed polygon wraps around) with the
+//! edges `u = q_i − q_{i−1}` and `v = q_{i+1} − q_i`:
+//!
+//! ```text
+//! s_0 = 0,  s_i = s_{i−1} + |q_i − q_{i−1}|
+//! κ_i = 2·(u × v) / (|u|·|v|·|u + v|)              (signed Menger curvature)
+//! t_i = (u·|v|² + v·|u|²) / |u·|v|² + v·|u|²|      (tangent of the circle through the three)
+//! N_i = R(π/2)·t_i                                  (left normal)
+//! δ_i = asin(n_i · t_i)                             (normal deviation, radians)
+//! ```
+//!
+//! `κ_i > 0` where the polyline turns counter-clockwise; `1/|κ_i|` is the
+//! radius of the circle through `q_{i−1}, q_i, q_{i+1}`, so both `κ` and `t`
+//! are exact on circle samples however unevenly they are spaced. `δ_i = 0`
+//! means the refined normal is perpendicular to the curve.
+//!
+//! # Degenerate cases (decided)
+//!
+//! * **Ends of an open polygon:** `κ` is `None` at `q_0` and `q_{N−1}`; `t` is
+//!   the direction of the one edge there.
+//! * **Coincident points:** where `u` or `v` is zero, or `u + v` is zero (the
+//!   polyline returns to `q_{i−1}`), `κ_i` is `None`. The tangent then falls
+//!   back to the one non-zero edge; with none (or at a cusp where
+//!   `u·|v|² + v·|u|² = 0`) `t_i`, `N_i` and `δ_i` are `None`.
+//! * **Fewer than three samples:** an open polygon of two has only ends; a
+//!   closed polygon of two has `q_{i−1} = q_{i+1}`, so no curvature either. A
+//!   single sample has neither tangent nor curvature.
+//! * A value that overflows to a non-finite number is `None`, never NaN.
+//!
+//! # Recomputing a part
+//!
+//! Sample `i` depends on `q_{i−1}, q_i, q_{i+1}` and `n_i` only, so
+//! [`Samples::update`] recomputes the samples of an index range (widened by
+//! one on each side) and the arc lengths from there on, and leaves the rest.
+
+use std::ops::Range;
+
+use glam::DVec2;
+
+use crate::geom::Pnp;
+
+/// The per-sample quantities of one refined polygon, index for index.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Samples {
+    /// Whether the polygon is closed.
+    pub closed: bool,
+    /// Arc length `s_i` from `q_0` along the polyline.
+    pub s: Vec<f64>,
+    /// Signed Menger curvature `κ_i` (`None` at open ends and where points
+    /// coincide).
+    pub curvature: Vec<Option<f64>>,
+    /// Unit tangent `t_i` of the three-point circle (`None` where no edge at
+    /// `q_i` has a length).
+    pub tangent: Vec<Option<DVec2>>,
+    /// Normal deviation `δ_i = asin(n_i · t_i)` in radians (`None` where
+    /// `t_i` is).
+    pub normal_deviation: Vec<Option<f64>>,
+    /// The total length of the polyline (the closing edge included when
+    /// closed).
+    pub length: f64,
+}
+
+/// The signed Menger curvature of `a, b, c`, `None` when two of them
+/// coincide or the value is not finite.
+///
+/// ```
+/// use pnp_sketch::geom::{analysis::menger_curvature, DVec2};
+/// // Three points of the counter-clockwise unit circle.
+/// let k = menger_curvature(DVec2::X, DVec2::Y, -DVec2::X).unwrap();
+/// assert!((k - 1.0).abs() < 1e-15);
+/// assert_eq!(menger_curvature(DVec2::X, DVec2::X, DVec2::Y), None);
+/// ```
+#[must_use]
+pub fn menger_curvature(a: DVec2, b: DVec2, c: DVec2) -> Option<f64> {
+    let u = b - a;
+    let v = c - b;
+    let den = u.length() * v.length() * (c - a).length();
+    if den == 0.0 {
+        return None;
+    }
+    let k = 2.0 * u.perp_dot(v) / den;
+    k.is_finite().then_some(k)
+}
+
+/// The unit tangent at `b` of the circle through `a, b, c`,
+/// `∥ u·|v|² + v·|u|²` with `u = b − a`, `v = c − b`; the one non-zero edge's
+/// direction when the other is zero; `None` when both are, or at a cusp.
+#[must_use]
+pub fn circle_tangent(a: DVec2, b: DVec2, c: DVec2) -> Option<DVec2> {
+    let u = b - a;
+    let v = c - b;
+    let t = u * v.length_squared() + v * u.length_squared();
+    unit(t)
+}
+
+fn unit(v: DVec2) -> Option<DVec2> {
+    let len = v.length();
+    (len > 0.0 && len.is_finite()).then(|| v / len)
+}
+
+impl Samples {
+    /// Computes every sample of the refined polygon `q`.
+    #[must_use]
+    pub fn compute(q: &[Pnp], closed: bool) -> Self {
+        let n = q.len();
+        let mut out = Self {
+            closed,
+            s: vec![0.0; n],
+            curvature: vec![None; n],
+            tangent: vec![None; n],
+            normal_deviation: vec![None; n],
+            length: 0.0,
+        };
+        out.fill(q, 0..n);
+        out.fill_arc_length(q, 0);
+        out
+    }
+
+    /// Recomputes the samples that depend on `q[changed]` after those pairs
+    /// changed (same length as before); recomputes everything when the
+    /// length or closedness differs.
+    pub fn update(&mut self, q: &[Pnp], closed: bool, changed: Range<usize>) {
+        let n = q.len();
+        if n != self.s.len() || closed != self.closed {
+            *self = Self::compute(q, closed);
+            return;
+        }
+        if changed.start >= changed.end || n == 0 {
+            return;
+        }
+        let start = changed.start.min(n);
+        let end = changed.end.min(n);
+        if closed {
+            // The neighbours wrap around; `end + 1 − (start − 1)` may exceed
+            // `n`, then some samples are computed twice.
+            for k in 0..(end - start + 2).min(n) {
+                self.fill_one(q, (start + n - 1 + k) % n);
+            }
+        } else {
+            self.fill(q, start.saturating_sub(1)..(end + 1).min(n));
+        }
+        self.fill_arc_length(q, start.saturating_sub(1));
+    }
+
+    /// Fills curvature, tangent and deviation for the indices of `range`.
+    fn fill(&mut self, q: &[Pnp], range: Range<usize>) {
+        for i in range {
+            self.fill_one(q, i);
+        }
+    }
+
+    /// Fills curvature, tangent and deviation of sample `i`.
+    fn fill_one(&mut self, q: &[Pnp], i: usize) {
+        let n = q.len();
+        let (prev, next) = if self.closed {
+            ((i + n - 1) % n, (i + 1) % n)
+        } else {
+            (i.saturating_sub(1), (i + 1).min(n - 1))
+        };
+        let a = q[prev].p;
+        let b = q[i].p;
+        let c = q[next].p;
+        let interior = self.closed || (i > 0 && i + 1 < n);
+        self.curvature[i] = if interior && n >= 3 {
+            menger_curvature(a, b, c)
+        } else {
+            None
+        };
+        // At an open end one of `u`, `v` is zero, so the formula gives the
+        // one edge's direction.
+        let t = circle_tangent(a, b, c);
+        self.tangent[i] = t;
+        self.normal_deviation[i] = t.map(|t| q[i].n.dot(t).clamp(-1.0, 1.0).asin());
+    }
+
+    /// Cumulative arc lengths from index `from` on, and the total length.
+    fn fill_arc_length(&mut self, q: &[Pnp], from: usize) {
+        let n = q.len();
+        if n == 0 {
+            self.length = 0.0;
+            return;
+        }
+        let from = from.min(n - 1);
+        if from == 0 {
+            self.s[0] = 0.0;
+        }
+        for i in from.max(1)..n {
+            self.s[i] = self.s[i - 1] + (q[i].p - q[i - 1].p).length();
+        }
+        self.length = self.s[n - 1]
+            + if self.closed && n >= 2 {
+                (q[0].p - q[n - 1].p).length()
+            } else {
+                0.0
+            };
+    }
+
+    /// The number of samples.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.s.len()
+    }
+
+    /// Whether there are no samples.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.s.is_empty()
+    }
+
+    /// The left normal `N_i = R(π/2)·t_i` of the polyline at sample `i`.
+    #[must_use]
+    pub fn left_normal(&self, i: usize) -> Option<DVec2> {
+        self.tangent.get(i).copied().flatten().map(DVec2::perp)
+    }
+
+    /// The half-length of the edges at sample `i`, `(s_{i+1} − s_{i−1})/2`
+    /// (wrapping when closed; at an open end, half the one edge).
+    #[must_use]
+    pub fn half_span(&self, q: &[Pnp], i: usize) -> f64 {
+        let n = q.len();
+        if n < 2 {
+            return 0.0;
+        }
+        let back = if i > 0 || self.closed {
+            (q[i].p - q[(i + n - 1) % n].p).length()
+        } else {
+            0.0
+        };
+        let ahead = if i + 1 < n || self.closed {
+            (q[(i + 1) % n].p - q[i].p).length()
+        } else {
+            0.0
+        };
+        0.5 * (back + ahead)
+    }
+
+    /// The teeth of a curvature comb: one per sample that has a curvature,
+    /// with its point `q_i`, `κ_i`, left normal `N_i` and whether `κ` changes
+    /// sign (strictly) between it and the next sample that has one (the
+    /// polyline has an inflection there). A tooth is drawn from `q_i` to
+    /// `q_i − scale·κ_i·N_i`: outside a counter-clockwise circle.
+    #[must_use]
+    pub fn comb(&self, q: &[Pnp]) -> Vec<CombTooth> {
+        let mut teeth: Vec<CombTooth> = q
+            .iter()
+            .zip(&self.curvature)
+            .zip(&self.tangent)
+            .filter_map(|((pair, k), t)| {
+                Some(CombTooth {
+                    q: pair.p,
+                    curvature: (*k)?,
+                    normal_left: (*t)?.perp(),
+                    inflection: false,
+                })
+            })
+            .collect();
+        let len = teeth.len();
+        let pairs = if self.closed {
+            len
+        } else {
+            len.saturating_sub(1)
+        };
+        for i in 0..pairs {
+            let next = teeth[(i + 1) % len].curvature;
+            teeth[i].inflection = teeth[i].curvature * next < 0.0;
+        }
+        teeth
+    }
+}
+
+/// One tooth of a curvature comb (see [`Samples::comb`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CombTooth {
+    /// The sample `q_i` the tooth stands on.
+    pub q: DVec2,
+    /// Its signed curvature `κ_i`.
+    pub curvature: f64,
+    /// The polyline's unit left normal `N_i` there.
+    pub normal_left: DVec2,
+    /// Whether `κ` changes sign between this tooth and the next one.
+    pub inflection: bool,
+}
+
+impl CombTooth {
+    /// The tip of the tooth, `q_i − scale·κ_i·N_i`.
+    #[must_use]
+    pub fn tip(&self, scale: f64) -> DVec2 {
+        self.q - scale * self.curvature * self.normal_left
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pnp(x: f64, y: f64) -> Pnp {
+        Pnp {
+            p: DVec2::new(x, y),
+            n: DVec2::Y,
+        }
+    }
+
+    #[test]
+    fn open_ends_have_no_curvature_and_edge_tangents() {
+        let q = [pnp(0.0, 0.0), pnp(1.0, 0.0), pnp(2.0, 1.0)];
+        let s = Samples::compute(&q, false);
+        assert_eq!(s.curvature[0], None);
+        assert_eq!(s.curvature[2], None);
+        assert!(s.curvature[1].unwrap() > 0.0);
+        assert_eq!(s.tangent[0], Some(DVec2::X));
+        let t2 = s.tangent[2].unwrap();
+        assert!((t2 - DVec2::new(1.0, 1.0).normalize()).length() < 1e-15);
+        assert_eq!(s.s, vec![0.0, 1.0, 1.0 + 2f64.sqrt()]);
+    }
+
+    #[test]
+    fn coincident_points_have_no_curvature() {
+        let q = [pnp(0.0, 0.0), pnp(0.0, 0.0), pnp(1.0, 0.0), pnp(1.0, 1.0)];
+        let s = Samples::compute(&q, true);
+        assert_eq!(s.curvature[0], None);
+        assert_eq!(s.curvature[1], None);
+        assert!(s.curvature[2].is_some());
+        // The tangent falls back to the one edge.
+        assert_eq!(s.tangent[1], Some(DVec2::X));
+        let two = Samples::compute(&q[1..3], true);
+        assert_eq!(two.curvature, vec![None, None]);
+        assert_eq!(two.length, 2.0);
+        let one = Samples::compute(&q[..1], true);
+        assert_eq!(one.tangent, vec![None]);
+        assert_eq!(one.normal_deviation, vec![None]);
+    }
+
+    #[test]
+    fn cusp_has_no_tangent() {
+        let q = [pnp(0.0, 0.0), pnp(1.0, 0.0), pnp(0.0, 0.0)];
+        let s = Samples::compute(&q, false);
+        assert_eq!(s.tangent[1], None);
+        assert_eq!(s.curvature[1], None);
+    }
+
+    #[test]
+    fn update_matches_full_compute() {
+        let mut q: Vec<Pnp> = (0..12)
+            .map(|i| {
+                let a = i as f64 * 0.5;
+                pnp(a.cos() * (1.0 + 0.1 * i as f64), a.sin())
+            })
+            .collect();
+        for closed in [false, true] {
+            for range in [0..1, 3..5, 10..12, 11..12, 0..12] {
+                let mut s = Samples::compute(&q, closed);
+                for i in range.clone() {
+                    q[i].p += DVec2::new(0.3, -0.2);
+                }
+                s.update(&q, closed, range.clone());
+                assert_eq!(s, Samples::compute(&q, closed), "{closed} {range:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn comb_marks_inflections_and_points_out_of_ccw_circles() {
+        let q: Vec<Pnp> = (0..8)
+            .map(|i| {
+                let d = DVec2::from_angle(i as f64 * std::f64::consts::TAU / 8.0);
+                Pnp { p: 2.0 * d, n: d }
+            })
+            .collect();
+        let s = Samples::compute(&q, true);
+        for tooth in s.comb(&q) {
+            assert!(!tooth.inflection);
+            assert!(tooth.tip(1.0).length() > 2.0);
+        }
+        let wave = [
+            pnp(0.0, 0.0),
+            pnp(1.0, 1.0),
+            pnp(2.0, 1.0),
+            pnp(3.0, 0.0),
+            pnp(4.0, 0.0),
+            pnp(5.0, 1.0),
+        ];
+        let s = Samples::compute(&wave, false);
+        let flags: Vec<bool> = s.comb(&wave).iter().map(|t| t.inflection).collect();
+        // κ: −, −, +, + at samples 1..=4.
+        assert_eq!(flags, vec![false, true, false, false]);
+    }
+}
