@@ -1,8 +1,10 @@
-//! The command line: `pnp-sketch [FILE]` opens the editor, `pnp-sketch refine`
-//! and `pnp-sketch render` work headless.
+//! The command line: `pnp-sketch [FILE]` opens the editor, `pnp-sketch refine`,
+//! `pnp-sketch analyze` and `pnp-sketch render` work headless.
 //!
 //! Every failure is one line on standard error naming the file (and the curve
 //! and index where they apply), with exit status 1; usage errors exit with 2.
+
+mod analyze;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -33,6 +35,10 @@ pub struct Cli {
 pub enum Command {
     /// Refine every curve of FILE and write the refined pairs as CSV or JSON.
     Refine(RefineArgs),
+    /// Analyse every refined curve of FILE: curvature and normal deviation per
+    /// sample (CSV), or a summary and a per-level table with the paper's
+    /// bounds per curve (JSON).
+    Analyze(analyze::AnalyzeArgs),
     /// Render FILE to a PNG or SVG picture, as the editor's export does.
     Render(RenderArgs),
     /// Test helper: load the SOURCES and save them to FILE in turn,
@@ -136,6 +142,9 @@ pub struct RenderArgs {
     /// Leave out the drawing's background image.
     #[arg(long)]
     pub no_background: bool,
+    /// Also draw curvature combs (of the linear twin too, with --linear).
+    #[arg(long)]
+    pub comb: bool,
 }
 
 impl RenderArgs {
@@ -156,6 +165,7 @@ impl RenderArgs {
                 control_normals: self.normals,
                 refined_normals: self.refined_normals,
                 background: !self.no_background,
+                comb: self.comb,
             },
             ..RenderOptions::default()
         }
@@ -166,6 +176,7 @@ impl RenderArgs {
 pub fn run(cli: Cli) -> ExitCode {
     let result = match cli.command {
         Some(Command::Refine(args)) => refine(&args),
+        Some(Command::Analyze(args)) => analyze::analyze(&args),
         Some(Command::Render(args)) => render_cmd(&args),
         Some(Command::SaveLoop {
             file,

@@ -1,0 +1,140 @@
+//! `pnp-sketch analyze`: the quality of each refined curve, as CSV (one row
+//! per refined sample) or JSON (summary and per-level table per curve).
+//!
+//! The measures are those of [`pnp_sketch::geom::analysis`].
+
+use std::path::PathBuf;
+
+use serde_json::{Map, Number, Value, json};
+
+use pnp_sketch::geom::Scheme;
+use pnp_sketch::geom::analysis::{self, Analysis};
+
+use super::{OutputFormat, SchemeArg, format_of, load, write_output};
+
+/// The CSV header of `analyze`.
+pub const ANALYZE_CSV_HEADER: &str = "curve,index,s,x,y,curvature,normal_deviation";
+
+/// Arguments of `analyze`.
+#[derive(Debug, clap::Args)]
+pub struct AnalyzeArgs {
+    /// The drawing to analyse (v1 JSON, `.obj`/`.txt`, or `.svg` from pnp-sketch).
+    pub file: PathBuf,
+    /// The scheme, applied to every curve (default: each curve's own).
+    #[arg(long, value_enum)]
+    pub scheme: Option<SchemeArg>,
+    /// The degree of MLR/LLR (1 to 8), with --scheme mlr or llr.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=8))]
+    pub m: Option<u32>,
+    /// How many levels to refine by.
+    #[arg(long)]
+    pub levels: u32,
+    /// The output format (default: json if OUT ends in .json, csv otherwise).
+    #[arg(long, value_enum)]
+    pub format: Option<OutputFormat>,
+    /// Write here instead of to standard output (replaced atomically).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+/// The scheme `--scheme` and `--m` ask for, `None` for each curve's own.
+fn scheme_of(args: &AnalyzeArgs) -> Result<Option<Scheme>, String> {
+    Ok(Some(match (args.scheme, args.m) {
+        (None, None) => return Ok(None),
+        (None, Some(_)) => return Err("--m needs --scheme mlr or llr".into()),
+        (Some(SchemeArg::Mlr), m) => Scheme::Mlr { m: m.unwrap_or(3) },
+        (Some(SchemeArg::Llr), m) => Scheme::Llr { m: m.unwrap_or(3) },
+        (Some(SchemeArg::M4pt), None) => Scheme::M4pt,
+        (Some(SchemeArg::L4pt), None) => Scheme::L4pt,
+        (Some(_), Some(_)) => return Err("--m applies only to --scheme mlr and llr".into()),
+    }))
+}
+
+/// Runs `analyze`.
+pub fn analyze(args: &AnalyzeArgs) -> Result<(), String> {
+    let forced = scheme_of(args)?;
+    let source = args.file.display().to_string();
+    let drawing = load(&args.file)?;
+    let mut curves = Vec::with_capacity(drawing.curves.len());
+    for (ci, curve) in drawing.curves.iter().enumerate() {
+        let scheme = forced.unwrap_or(curve.scheme);
+        let a = analysis::analyze(&curve.pnps, curve.closed, scheme, args.levels)
+            .map_err(|e| format!("{source}: curve {ci}: {e}"))?;
+        if let Some(i) = a.refined.iter().position(|q| !q.is_finite()) {
+            return Err(format!(
+                "{source}: curve {ci}: refinement overflowed to a non-finite number at refined pair {i} (the coordinates are too large)"
+            ));
+        }
+        curves.push((scheme, curve.closed, a));
+    }
+    let kind = args
+        .format
+        .or_else(|| args.output.as_deref().map(format_of))
+        .unwrap_or(OutputFormat::Csv);
+    let text = match kind {
+        OutputFormat::Csv => to_csv(&curves),
+        OutputFormat::Json => to_json(&curves, args.levels),
+    };
+    write_output(args.output.as_deref(), text.as_bytes())
+}
+
+/// The shortest decimal that reads back to `x`, as `refine`'s CSV writes it;
+/// empty for a missing or non-finite value.
+fn push_number(out: &mut String, x: Option<f64>) {
+    if let Some(n) = x.and_then(Number::from_f64) {
+        out.push_str(&n.to_string());
+    }
+}
+
+fn to_csv(curves: &[(Scheme, bool, Analysis)]) -> String {
+    let mut out = String::from(ANALYZE_CSV_HEADER);
+    out.push('\n');
+    for (c, (_, _, a)) in curves.iter().enumerate() {
+        let s = &a.samples;
+        for (i, q) in a.refined.iter().enumerate() {
+            out.push_str(&format!("{c},{i},"));
+            push_number(&mut out, Some(s.s[i]));
+            out.push(',');
+            push_number(&mut out, Some(q.p.x));
+            out.push(',');
+            push_number(&mut out, Some(q.p.y));
+            out.push(',');
+            push_number(&mut out, s.curvature[i]);
+            out.push(',');
+            push_number(&mut out, s.normal_deviation[i]);
+            out.push('\n');
+        }
+    }
+    out
+}
+
+fn to_json(curves: &[(Scheme, bool, Analysis)], levels: u32) -> String {
+    let list: Vec<Value> = curves
+        .iter()
+        .enumerate()
+        .map(|(c, (scheme, closed, a))| {
+            let mut o = Map::new();
+            o.insert("curve".into(), c.into());
+            o.insert("scheme".into(), scheme.name().into());
+            o.insert(
+                "m".into(),
+                scheme.degree().map_or(Value::Null, |m| m.into()),
+            );
+            o.insert("levels".into(), levels.into());
+            o.insert("closed".into(), (*closed).into());
+            o.insert(
+                "summary".into(),
+                serde_json::to_value(a.summary).unwrap_or(Value::Null),
+            );
+            o.insert(
+                "levels_table".into(),
+                serde_json::to_value(&a.levels).unwrap_or(Value::Null),
+            );
+            Value::Object(o)
+        })
+        .collect();
+    let mut text =
+        serde_json::to_string_pretty(&json!({ "curves": list })).unwrap_or_else(|_| "{}".into());
+    text.push('\n');
+    text
+}
