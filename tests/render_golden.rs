@@ -89,6 +89,7 @@ fn square_with_every_layer() {
             control_normals: true,
             refined_normals: true,
             background: false,
+            comb: false,
         },
         ..small(120, 100)
     };

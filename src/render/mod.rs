@@ -25,6 +25,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod comb;
 mod raster;
 mod svg;
 
@@ -53,6 +54,9 @@ pub struct Layers {
     pub refined_normals: bool,
     /// The background image, when [`RenderOptions::background`] has one.
     pub background: bool,
+    /// Curvature combs of the drawn curves (the modified one, and the linear
+    /// twin where it is drawn, in its own colour).
+    pub comb: bool,
 }
 
 impl Default for Layers {
@@ -65,6 +69,7 @@ impl Default for Layers {
             control_normals: false,
             refined_normals: false,
             background: true,
+            comb: false,
         }
     }
 }
@@ -619,6 +624,20 @@ pub(crate) mod style {
     pub const REFINED_NORMAL_ALPHA: f64 = 0.6;
     /// The least spacing between drawn refined normals, px.
     pub const REFINED_NORMAL_SPACING: f64 = 5.0;
+    /// The largest comb tooth, as a share of the picture's larger side.
+    pub const COMB_SHARE: f64 = 0.12;
+    /// The least spacing between drawn comb teeth along the curve, px.
+    pub const COMB_SPACING: f64 = 4.0;
+    /// Comb teeth width, px.
+    pub const COMB_WIDTH: f64 = 0.8;
+    /// Comb outline width, px.
+    pub const COMB_OUTLINE_WIDTH: f64 = 1.2;
+    /// Comb opacity.
+    pub const COMB_ALPHA: f64 = 0.7;
+    /// The comparison (linear) curve's comb colour.
+    pub const COMB_COMPARISON: [u8; 3] = [0xc0, 0x26, 0x3a];
+    /// Inflection mark radius, px.
+    pub const INFLECTION_RADIUS: f64 = 3.5;
 
     /// `#rrggbb`.
     pub fn hex(c: [u8; 3]) -> String {

@@ -113,6 +113,61 @@ impl Scene {
         pb.finish()
     }
 
+    /// Paints the curvature combs: teeth, tip outline and inflection marks.
+    fn paint_combs(&self, pixmap: &mut Pixmap) {
+        let aa = self.options.antialias;
+        let s = self.scale();
+        let id = Transform::identity();
+        let pt = |p: DVec2| (p.x as f32, p.y as f32);
+        for comb in self.combs() {
+            let colour = paint(comb.colour, style::COMB_ALPHA, aa);
+            let mut teeth = PathBuilder::new();
+            for &(base, tip) in &comb.teeth {
+                let ((x0, y0), (x1, y1)) = (pt(base), pt(tip));
+                teeth.move_to(x0, y0);
+                teeth.line_to(x1, y1);
+            }
+            if let Some(path) = teeth.finish() {
+                pixmap.stroke_path(&path, &colour, &stroke(style::COMB_WIDTH * s), id, None);
+            }
+            let mut outline = PathBuilder::new();
+            for (i, &tip) in comb.outline.iter().enumerate() {
+                let (x, y) = pt(tip);
+                if i == 0 {
+                    outline.move_to(x, y);
+                } else {
+                    outline.line_to(x, y);
+                }
+            }
+            if comb.closed {
+                outline.close();
+            }
+            if let Some(path) = outline.finish() {
+                pixmap.stroke_path(
+                    &path,
+                    &paint(comb.colour, 1.0, aa),
+                    &stroke(style::COMB_OUTLINE_WIDTH * s),
+                    id,
+                    None,
+                );
+            }
+            let mut marks = PathBuilder::new();
+            for &p in &comb.inflections {
+                let (x, y) = pt(p);
+                marks.push_circle(x, y, (style::INFLECTION_RADIUS * s) as f32);
+            }
+            if let Some(path) = marks.finish() {
+                pixmap.fill_path(
+                    &path,
+                    &paint(comb.colour, 1.0, aa),
+                    FillRule::Winding,
+                    id,
+                    None,
+                );
+            }
+        }
+    }
+
     /// Paints the scene onto a new pixmap.
     ///
     /// # Errors
@@ -179,6 +234,9 @@ impl Scene {
                     );
                 }
             }
+        }
+        if layers.comb {
+            self.paint_combs(&mut pixmap);
         }
         if layers.refined_normals {
             for c in &self.curves {

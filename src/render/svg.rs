@@ -90,14 +90,100 @@ impl Scene {
     /// from) embedded as v1 JSON in `<metadata id="pnp-sketch-document">`.
     ///
     /// Layers are `<g>` elements with the ids `control-polygons`,
-    /// `linear-curves`, `modified-curves`, `refined-normals`,
-    /// `control-normals` and `control-points`, present when enabled; each
-    /// curve's path has an id such as `modified-2`.
+    /// `linear-curves`, `modified-curves`, `curvature-combs`,
+    /// `refined-normals`, `control-normals` and `control-points`, present
+    /// when enabled and not empty; each curve's path has an id such as
+    /// `modified-2`, each comb one such as `comb-curve-2` or
+    /// `comb-comparison-2`.
     #[must_use]
     pub fn to_svg(&self, source: &Drawing) -> String {
-        let (w, h) = (self.frame.width, self.frame.height);
         let s = self.scale();
         let layers = self.options.layers;
+        let mut out = self.svg_head(source);
+        let round = r#"fill="none" stroke-linecap="round" stroke-linejoin="round""#;
+        if layers.control_polygon {
+            let attrs = format!(
+                r#"{round} stroke="{}" stroke-width="{}""#,
+                style::hex(style::CONTROL),
+                num(style::CONTROL_WIDTH * s)
+            );
+            group(
+                &mut out,
+                "control-polygons",
+                &attrs,
+                &self.control_polygons_body(),
+            );
+        }
+        if layers.linear {
+            let attrs = format!(
+                r#"fill="none" stroke-linejoin="round" stroke-width="{}" stroke-dasharray="{} {}" stroke-opacity="{}""#,
+                num(style::LINEAR_WIDTH * s),
+                num(style::DASH[0] * s),
+                num(style::DASH[1] * s),
+                style::LINEAR_ALPHA
+            );
+            group(&mut out, "linear-curves", &attrs, &self.curves_body(true));
+        }
+        if layers.modified {
+            let attrs = format!(r#"{round} stroke-width="{}""#, num(style::CURVE_WIDTH * s));
+            group(
+                &mut out,
+                "modified-curves",
+                &attrs,
+                &self.curves_body(false),
+            );
+        }
+        if layers.comb {
+            group(&mut out, "curvature-combs", round, &self.combs_body());
+        }
+        if layers.refined_normals {
+            let attrs = format!(
+                r#"{round} stroke-width="{}" stroke-opacity="{}""#,
+                num(style::REFINED_NORMAL_WIDTH * s),
+                style::REFINED_NORMAL_ALPHA
+            );
+            group(
+                &mut out,
+                "refined-normals",
+                &attrs,
+                &self.refined_normals_body(),
+            );
+        }
+        if layers.control_normals {
+            let attrs = format!(
+                r#"{round} stroke="{}" stroke-width="{}""#,
+                style::hex(style::NORMAL),
+                num(style::NORMAL_WIDTH * s)
+            );
+            group(
+                &mut out,
+                "control-normals",
+                &attrs,
+                &self.control_normals_body(),
+            );
+        }
+        if layers.control_polygon {
+            let attrs = format!(
+                r#"fill="{}" stroke="{}" stroke-width="{}""#,
+                style::hex(style::POINT_FILL),
+                style::hex(style::CONTROL),
+                num(style::CONTROL_WIDTH * s)
+            );
+            group(
+                &mut out,
+                "control-points",
+                &attrs,
+                &self.control_points_body(),
+            );
+        }
+        out.push_str("</svg>\n");
+        out
+    }
+
+    /// The document up to the first layer: XML declaration, `<svg>`, title,
+    /// the embedded drawing, the white background and the background image.
+    fn svg_head(&self, source: &Drawing) -> String {
+        let (w, h) = (self.frame.width, self.frame.height);
         let mut out = String::new();
         let _ = writeln!(out, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
         let rendering = if self.options.antialias {
@@ -121,166 +207,166 @@ impl Scene {
                 r##"<rect id="background" width="{w}" height="{h}" fill="#ffffff"/>"##
             );
         }
-        if layers.background
+        if self.options.layers.background
             && let Some(bg) = &self.options.background
             && let Some(element) = self.background_element(bg)
         {
             out.push_str(&element);
         }
-        let group = |out: &mut String, id: &str, attrs: String, body: String| {
-            if !body.is_empty() {
-                let _ = writeln!(out, "<g id=\"{id}\" {attrs}>\n{body}</g>");
-            }
-        };
-        let round = r#"fill="none" stroke-linecap="round" stroke-linejoin="round""#;
-        if layers.control_polygon {
-            let mut body = String::new();
-            for c in &self.curves {
-                if let Some(d) = self.path_data(&c.control, c.closed) {
-                    let _ = writeln!(body, "<path id=\"control-{}\" d=\"{d}\"/>", c.index);
-                }
-            }
-            group(
-                &mut out,
-                "control-polygons",
-                format!(
-                    r#"{round} stroke="{}" stroke-width="{}""#,
-                    style::hex(style::CONTROL),
-                    num(style::CONTROL_WIDTH * s)
-                ),
-                body,
-            );
-        }
-        if layers.linear {
-            let mut body = String::new();
-            for c in &self.curves {
-                if let Some(d) = c
-                    .linear
-                    .as_deref()
-                    .and_then(|l| self.path_data(l, c.closed))
-                {
-                    let colour = style::hex(style::CURVES[c.index % style::CURVES.len()]);
-                    let _ = writeln!(
-                        body,
-                        "<path id=\"linear-{}\" stroke=\"{colour}\" d=\"{d}\"/>",
-                        c.index
-                    );
-                }
-            }
-            group(
-                &mut out,
-                "linear-curves",
-                format!(
-                    r#"fill="none" stroke-linejoin="round" stroke-width="{}" stroke-dasharray="{} {}" stroke-opacity="{}""#,
-                    num(style::LINEAR_WIDTH * s),
-                    num(style::DASH[0] * s),
-                    num(style::DASH[1] * s),
-                    style::LINEAR_ALPHA
-                ),
-                body,
-            );
-        }
-        if layers.modified {
-            let mut body = String::new();
-            for c in &self.curves {
-                if let Some(d) = c
-                    .modified
-                    .as_deref()
-                    .and_then(|m| self.path_data(m, c.closed))
-                {
-                    let colour = style::hex(style::CURVES[c.index % style::CURVES.len()]);
-                    let _ = writeln!(
-                        body,
-                        "<path id=\"modified-{}\" stroke=\"{colour}\" d=\"{d}\"/>",
-                        c.index
-                    );
-                }
-            }
-            group(
-                &mut out,
-                "modified-curves",
-                format!(r#"{round} stroke-width="{}""#, num(style::CURVE_WIDTH * s)),
-                body,
-            );
-        }
-        if layers.refined_normals {
-            let mut body = String::new();
-            for c in &self.curves {
-                if let Some(m) = c.modified.as_deref() {
-                    let d = self.normals_data(
-                        m,
-                        style::REFINED_NORMAL_LENGTH * s,
-                        self.refined_normal_stride(m),
-                    );
-                    if !d.is_empty() {
-                        let colour = style::hex(style::CURVES[c.index % style::CURVES.len()]);
-                        let _ = writeln!(
-                            body,
-                            "<path id=\"refined-normals-{}\" stroke=\"{colour}\" d=\"{d}\"/>",
-                            c.index
-                        );
-                    }
-                }
-            }
-            group(
-                &mut out,
-                "refined-normals",
-                format!(
-                    r#"{round} stroke-width="{}" stroke-opacity="{}""#,
-                    num(style::REFINED_NORMAL_WIDTH * s),
-                    style::REFINED_NORMAL_ALPHA
-                ),
-                body,
-            );
-        }
-        if layers.control_normals {
-            let mut body = String::new();
-            for c in &self.curves {
-                let d = self.normals_data(&c.control, style::NORMAL_LENGTH * s, 1);
-                if !d.is_empty() {
-                    let _ = writeln!(body, "<path id=\"control-normals-{}\" d=\"{d}\"/>", c.index);
-                }
-            }
-            group(
-                &mut out,
-                "control-normals",
-                format!(
-                    r#"{round} stroke="{}" stroke-width="{}""#,
-                    style::hex(style::NORMAL),
-                    num(style::NORMAL_WIDTH * s)
-                ),
-                body,
-            );
-        }
-        if layers.control_polygon {
-            let mut body = String::new();
-            let r = num(style::POINT_RADIUS * s);
-            for c in &self.curves {
-                for q in &c.control {
-                    let p = self.frame.pixel_from_canvas(q.p);
-                    if p.is_finite() {
-                        let _ = writeln!(
-                            body,
-                            "<circle cx=\"{}\" cy=\"{}\" r=\"{r}\"/>",
-                            num(p.x),
-                            num(p.y)
-                        );
-                    }
-                }
-            }
-            group(
-                &mut out,
-                "control-points",
-                format!(
-                    r#"fill="{}" stroke="{}" stroke-width="{}""#,
-                    style::hex(style::POINT_FILL),
-                    style::hex(style::CONTROL),
-                    num(style::CONTROL_WIDTH * s)
-                ),
-                body,
-            );
-        }
-        out.push_str("</svg>\n");
         out
+    }
+
+    /// One `<path id="control-N">` per control polygon.
+    fn control_polygons_body(&self) -> String {
+        let mut body = String::new();
+        for c in &self.curves {
+            if let Some(d) = self.path_data(&c.control, c.closed) {
+                let _ = writeln!(body, "<path id=\"control-{}\" d=\"{d}\"/>", c.index);
+            }
+        }
+        body
+    }
+
+    /// One `<path id="linear-N">` (`linear`) or `<path id="modified-N">` per
+    /// refined curve, in the curve's colour.
+    fn curves_body(&self, linear: bool) -> String {
+        let mut body = String::new();
+        let prefix = if linear { "linear" } else { "modified" };
+        for c in &self.curves {
+            let pnps = if linear { &c.linear } else { &c.modified };
+            if let Some(d) = pnps.as_deref().and_then(|m| self.path_data(m, c.closed)) {
+                let colour = style::hex(style::CURVES[c.index % style::CURVES.len()]);
+                let _ = writeln!(
+                    body,
+                    "<path id=\"{prefix}-{}\" stroke=\"{colour}\" d=\"{d}\"/>",
+                    c.index
+                );
+            }
+        }
+        body
+    }
+
+    /// One `<g id="comb-…">` per comb: the teeth, the tip outline and the
+    /// inflection marks.
+    fn combs_body(&self) -> String {
+        let s = self.scale();
+        let mut body = String::new();
+        for comb in self.combs() {
+            let colour = style::hex(comb.colour);
+            let _ = writeln!(body, "<g id=\"comb-{}\" stroke=\"{colour}\">", comb.id);
+            let mut teeth = String::new();
+            for (base, tip) in &comb.teeth {
+                if !teeth.is_empty() {
+                    teeth.push(' ');
+                }
+                let _ = write!(
+                    teeth,
+                    "M{} {} L{} {}",
+                    num(base.x),
+                    num(base.y),
+                    num(tip.x),
+                    num(tip.y)
+                );
+            }
+            if !teeth.is_empty() {
+                let _ = writeln!(
+                    body,
+                    "<path class=\"teeth\" stroke-width=\"{}\" stroke-opacity=\"{}\" d=\"{teeth}\"/>",
+                    num(style::COMB_WIDTH * s),
+                    style::COMB_ALPHA
+                );
+            }
+            let mut outline = String::new();
+            for (i, tip) in comb.outline.iter().enumerate() {
+                let _ = write!(
+                    outline,
+                    "{}{} {}",
+                    if i == 0 { "M" } else { " L" },
+                    num(tip.x),
+                    num(tip.y)
+                );
+            }
+            if comb.closed && !outline.is_empty() {
+                outline.push_str(" Z");
+            }
+            if !outline.is_empty() {
+                let _ = writeln!(
+                    body,
+                    "<path class=\"outline\" stroke-width=\"{}\" d=\"{outline}\"/>",
+                    num(style::COMB_OUTLINE_WIDTH * s)
+                );
+            }
+            for p in &comb.inflections {
+                let _ = writeln!(
+                    body,
+                    "<circle class=\"inflection\" cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"{colour}\" stroke=\"none\"/>",
+                    num(p.x),
+                    num(p.y),
+                    num(style::INFLECTION_RADIUS * s)
+                );
+            }
+            body.push_str("</g>\n");
+        }
+        body
+    }
+
+    /// One `<path id="refined-normals-N">` per modified curve, thinned.
+    fn refined_normals_body(&self) -> String {
+        let length = style::REFINED_NORMAL_LENGTH * self.scale();
+        let mut body = String::new();
+        for c in &self.curves {
+            if let Some(m) = c.modified.as_deref() {
+                let d = self.normals_data(m, length, self.refined_normal_stride(m));
+                if !d.is_empty() {
+                    let colour = style::hex(style::CURVES[c.index % style::CURVES.len()]);
+                    let _ = writeln!(
+                        body,
+                        "<path id=\"refined-normals-{}\" stroke=\"{colour}\" d=\"{d}\"/>",
+                        c.index
+                    );
+                }
+            }
+        }
+        body
+    }
+
+    /// One `<path id="control-normals-N">` per curve.
+    fn control_normals_body(&self) -> String {
+        let length = style::NORMAL_LENGTH * self.scale();
+        let mut body = String::new();
+        for c in &self.curves {
+            let d = self.normals_data(&c.control, length, 1);
+            if !d.is_empty() {
+                let _ = writeln!(body, "<path id=\"control-normals-{}\" d=\"{d}\"/>", c.index);
+            }
+        }
+        body
+    }
+
+    /// One `<circle>` per control point.
+    fn control_points_body(&self) -> String {
+        let r = num(style::POINT_RADIUS * self.scale());
+        let mut body = String::new();
+        for c in &self.curves {
+            for q in &c.control {
+                let p = self.frame.pixel_from_canvas(q.p);
+                if p.is_finite() {
+                    let _ = writeln!(
+                        body,
+                        "<circle cx=\"{}\" cy=\"{}\" r=\"{r}\"/>",
+                        num(p.x),
+                        num(p.y)
+                    );
+                }
+            }
+        }
+        body
+    }
+}
+
+/// Appends `<g id="{id}" {attrs}>…</g>` around `body`, unless it is empty.
+fn group(out: &mut String, id: &str, attrs: &str, body: &str) {
+    if !body.is_empty() {
+        let _ = writeln!(out, "<g id=\"{id}\" {attrs}>\n{body}</g>");
     }
 }

@@ -1,0 +1,209 @@
+//! The curvature comb layer, shared by the PNG and SVG painters.
+//!
+//! For each drawn curve (the modified one, and the comparison curve when it
+//! is drawn) the teeth are `q_i − scale·κ_i·N_i` from
+//! [`Samples::comb`](crate::geom::analysis::Samples::comb), thinned to about
+//! one per [`style::COMB_SPACING`] pixels along the curve; their tips are
+//! joined by an outline, and each sign change of `κ` is marked on the curve.
+//! One automatic `scale` serves the whole scene, so that combs compare: the
+//! largest tooth is [`style::COMB_SHARE`] of the picture's larger side.
+
+use super::{Scene, style};
+use crate::geom::analysis::{CombTooth, Samples};
+use crate::geom::{DVec2, Pnp};
+
+/// The comb of one curve, in pixel space.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct CombPicture {
+    /// `curve-2` or `comparison-2`: which curve (an SVG id suffix).
+    pub id: String,
+    /// The comb's colour.
+    pub colour: [u8; 3],
+    /// The teeth as (base, tip).
+    pub teeth: Vec<(DVec2, DVec2)>,
+    /// The tips joined, closed when the curve is and every tooth is there.
+    pub outline: Vec<DVec2>,
+    /// Whether `outline` closes.
+    pub closed: bool,
+    /// Where `κ` changes sign: the middle between the two teeth's bases.
+    pub inflections: Vec<DVec2>,
+}
+
+/// The teeth of one refined curve, and the curve's closedness.
+struct CurveComb {
+    id: String,
+    colour: [u8; 3],
+    closed: bool,
+    teeth: Vec<CombTooth>,
+    all: bool,
+    length: f64,
+}
+
+impl Scene {
+    fn curve_combs(&self) -> Vec<CurveComb> {
+        let mut out = Vec::new();
+        for c in &self.curves {
+            let colour = style::CURVES[c.index % style::CURVES.len()];
+            let drawn: [(Option<&[Pnp]>, String, [u8; 3]); 2] = [
+                (
+                    c.modified
+                        .as_deref()
+                        .filter(|_| self.options.layers.modified),
+                    format!("curve-{}", c.index),
+                    colour,
+                ),
+                (
+                    c.linear.as_deref(),
+                    format!("comparison-{}", c.index),
+                    style::COMB_COMPARISON,
+                ),
+            ];
+            for (pnps, id, colour) in drawn {
+                let Some(q) = pnps else { continue };
+                let samples = Samples::compute(q, c.closed);
+                let teeth = samples.comb(q);
+                out.push(CurveComb {
+                    id,
+                    colour,
+                    closed: c.closed,
+                    all: teeth.len() == q.len(),
+                    teeth,
+                    length: samples.length,
+                });
+            }
+        }
+        out
+    }
+
+    /// The combs to paint; empty unless the comb layer is on.
+    pub(crate) fn combs(&self) -> Vec<CombPicture> {
+        if !self.options.layers.comb {
+            return Vec::new();
+        }
+        let combs = self.curve_combs();
+        let max_k = combs
+            .iter()
+            .flat_map(|c| c.teeth.iter().map(|t| t.curvature.abs()))
+            .fold(0.0_f64, f64::max);
+        let size_px = f64::from(self.frame.width.max(self.frame.height));
+        let ppu = self.frame.pixels_per_unit;
+        // Canvas units of tooth per unit of curvature.
+        let scale = style::COMB_SHARE * size_px / (ppu * max_k);
+        if !(scale.is_finite() && scale > 0.0) {
+            return Vec::new();
+        }
+        let spacing = style::COMB_SPACING * self.scale();
+        combs
+            .into_iter()
+            .filter_map(|c| {
+                let wanted = (c.length * ppu / spacing).max(1.0);
+                let stride = (c.teeth.len() as f64 / wanted).ceil();
+                let stride = if stride.is_finite() && stride >= 1.0 {
+                    stride as usize
+                } else {
+                    1
+                };
+                let px = |p: DVec2| Some(self.frame.pixel_from_canvas(p)).filter(|p| p.is_finite());
+                let teeth: Vec<(DVec2, DVec2)> = c
+                    .teeth
+                    .iter()
+                    .step_by(stride)
+                    .map(|t| Some((px(t.q)?, px(t.tip(scale))?)))
+                    .collect::<Option<_>>()?;
+                let outline = teeth.iter().map(|&(_, tip)| tip).collect();
+                let n = c.teeth.len();
+                let inflections = (0..n)
+                    .filter(|&i| c.teeth[i].inflection)
+                    .map(|i| px((c.teeth[i].q + c.teeth[(i + 1) % n].q) / 2.0))
+                    .collect::<Option<_>>()?;
+                Some(CombPicture {
+                    id: c.id,
+                    colour: c.colour,
+                    teeth,
+                    outline,
+                    closed: c.closed && c.all,
+                    inflections,
+                })
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::{Layers, RenderOptions, Size, prepare};
+
+    fn scene(json: &str, layers: Layers) -> Scene {
+        let drawing = crate::format::from_json_str(json, "t.json").unwrap();
+        let options = RenderOptions {
+            size: Size::Pixels {
+                width: 400,
+                height: 300,
+            },
+            layers,
+            ..RenderOptions::default()
+        };
+        prepare(&drawing, &options).unwrap()
+    }
+
+    #[test]
+    fn largest_tooth_is_the_share_and_circle_teeth_stand_outside() {
+        let s = scene(
+            r#"{"version": 1, "curves": [{"closed": true, "levels": 4, "points": [[0,0],[2,0],[2,2],[0,2]], "normals": [[-1,-1],[1,-1],[1,1],[-1,1]]}]}"#,
+            Layers {
+                comb: true,
+                ..Layers::default()
+            },
+        );
+        let combs = s.combs();
+        assert_eq!(combs.len(), 1);
+        let c = &combs[0];
+        assert!(c.closed);
+        assert!(c.inflections.is_empty());
+        let longest = c
+            .teeth
+            .iter()
+            .map(|(b, t)| (*t - *b).length())
+            .fold(0.0, f64::max);
+        // Teeth are thinned, so the longest drawn one is at most the share.
+        assert!(longest <= style::COMB_SHARE * 400.0 + 1e-9);
+        assert!(longest >= 0.9 * style::COMB_SHARE * 400.0, "{longest}");
+        // A circle through the four corners: every tip is farther from the
+        // centre than its base.
+        let centre = s.frame.pixel_from_canvas(DVec2::new(1.0, 1.0));
+        for (b, t) in &c.teeth {
+            assert!((*t - centre).length() > (*b - centre).length());
+        }
+        let off = scene(
+            r#"{"version": 1, "curves": [{"closed": true, "points": [[0,0],[2,0],[2,2]]}]}"#,
+            Layers::default(),
+        );
+        assert!(off.combs().is_empty());
+    }
+
+    #[test]
+    fn comparison_curve_gets_its_own_comb_and_a_line_none() {
+        let s = scene(
+            r#"{"version": 1, "curves": [{"closed": false, "scheme": "m4pt", "levels": 4, "points": [[0,0],[1,1],[2,0],[3,1]]}, {"closed": false, "points": [[0,3],[5,3]]}]}"#,
+            Layers {
+                comb: true,
+                linear: true,
+                ..Layers::default()
+            },
+        );
+        let ids: Vec<String> = s.combs().into_iter().map(|c| c.id).collect();
+        // The straight line has no curvature anywhere but still a comb of
+        // zero-length teeth.
+        assert_eq!(ids, ["curve-0", "comparison-0", "curve-1", "comparison-1"]);
+        let combs = s.combs();
+        assert!(!combs[0].inflections.is_empty());
+        assert_eq!(combs[1].colour, style::COMB_COMPARISON);
+        assert!(
+            combs[2]
+                .teeth
+                .iter()
+                .all(|(b, t)| (*b - *t).length() < 1e-9)
+        );
+    }
+}
