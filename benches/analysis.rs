@@ -1,0 +1,58 @@
+//! Criterion bench of `geom::analysis::analyze` against `refine` with the
+//! same arguments (issue 10: at most 1.5×), on 10,000 vertices × 6 levels.
+//!
+//! Run: `cargo bench --no-default-features --bench analysis`; the ratio is
+//! `analyze/…` over `refine/…` of the same scheme from that one run.
+
+// `criterion_group!` generates an undocumented `pub fn benches`.
+#![allow(missing_docs)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use pnp_sketch::geom::analysis::analyze;
+use pnp_sketch::geom::{DVec2, Pnp, Scheme, refine};
+
+/// The closed wobbly circle of the scheme benches: `n` pairs, normals radial
+/// plus a wobble.
+fn polygon(n: usize) -> Vec<Pnp> {
+    (0..n)
+        .map(|i| {
+            let t = i as f64 / n as f64 * std::f64::consts::TAU;
+            let r = 10.0 + 0.8 * (7.0 * t).sin() + 0.3 * (23.0 * t).cos();
+            Pnp {
+                p: r * DVec2::from_angle(t),
+                n: DVec2::from_angle(t + 0.2 * (5.0 * t).sin()),
+            }
+        })
+        .collect()
+}
+
+const LEVELS: u32 = 6;
+const VERTICES: usize = 10_000;
+
+fn analyze_vs_refine(c: &mut Criterion) {
+    let data = polygon(VERTICES);
+    let mut group = c.benchmark_group("analysis");
+    group.sample_size(10);
+    for (name, scheme) in [("mlr3", Scheme::Mlr { m: 3 }), ("m4pt", Scheme::M4pt)] {
+        group.bench_function(BenchmarkId::new("refine", name), |b| {
+            b.iter(|| refine(black_box(&data), true, scheme, LEVELS).map(|r| r.len()))
+        });
+        group.bench_function(BenchmarkId::new("analyze", name), |b| {
+            b.iter(|| {
+                analyze(black_box(&data), true, scheme, LEVELS)
+                    .map(|a| a.summary.self_intersections)
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
+    targets = analyze_vs_refine
+}
+criterion_main!(benches);
