@@ -46,6 +46,7 @@ fn square_with_every_layer() {
             control_normals: true,
             refined_normals: true,
             background: false,
+            comb: false,
         },
         ..sized(480, 400)
     };

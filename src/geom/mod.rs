@@ -21,8 +21,11 @@
 //! * [`scheme`]: the subdivision schemes MLR, M4Pt, LLR, L4Pt and Ds4pt, and [`refine`];
 //! * [`incremental`]: [`refine_update`], which recomputes only the part of a
 //!   refined polygon that one changed control pair affects;
+//! * [`analysis`]: curvature, normal deviation, the per-level table with
+//!   the paper's bounds and a summary of a refined curve;
 //! * [`error`]: the typed error [`GeomError`].
 
+pub mod analysis;
 pub mod average;
 pub mod describe;
 pub mod error;
