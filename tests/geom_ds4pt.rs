@@ -115,12 +115,9 @@ fn collinear_points_stay_on_the_line() {
     for q in &fine {
         let off = (q.p - DVec2::new(1.0, 2.0)).perp_dot(dir);
         assert!(off.abs() < 1e-13, "{q:?}");
-        // The edge normal, to the side of the input's +y.
-        assert!(
-            (q.n - DVec2::new(0.8, -0.6)).length() < 1e-15
-                || (q.n - DVec2::new(-0.8, 0.6)).length() < 1e-15
-        );
-        assert!(q.n.y > 0.0);
+        // The edge normal, to the side of the input's +y (to rounding: the
+        // unit normal of a computed edge is off by a few ulps).
+        assert!((q.n - DVec2::new(-0.8, 0.6)).length() < 1e-13, "{q:?}");
     }
 }
 

@@ -1055,9 +1055,9 @@ fn editor_writer_child() {
         "export-png" | "export-svg" | "export-csv" => {
             let mut h = harness(EditorApp::new(line_drawing(), None, AppOptions::default()));
             let format = match writer {
-                "export-png" => pnp_sketch::app::files::ExportFormat::Png,
-                "export-svg" => pnp_sketch::app::files::ExportFormat::Svg,
-                _ => pnp_sketch::app::files::ExportFormat::Csv,
+                "export-png" => pnp_sketch::app::export::ExportFormat::Png,
+                "export-svg" => pnp_sketch::app::export::ExportFormat::Svg,
+                _ => pnp_sketch::app::export::ExportFormat::Csv,
             };
             h.state_mut().export_options_mut().format = format;
             let ext = &writer[7..];

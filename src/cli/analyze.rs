@@ -39,15 +39,11 @@ pub struct AnalyzeArgs {
 
 /// The scheme `--scheme` and `--m` ask for, `None` for each curve's own.
 fn scheme_of(args: &AnalyzeArgs) -> Result<Option<Scheme>, String> {
-    Ok(Some(match (args.scheme, args.m) {
-        (None, None) => return Ok(None),
-        (None, Some(_)) => return Err("--m needs --scheme mlr or llr".into()),
-        (Some(SchemeArg::Mlr), m) => Scheme::Mlr { m: m.unwrap_or(3) },
-        (Some(SchemeArg::Llr), m) => Scheme::Llr { m: m.unwrap_or(3) },
-        (Some(SchemeArg::M4pt), None) => Scheme::M4pt,
-        (Some(SchemeArg::L4pt), None) => Scheme::L4pt,
-        (Some(_), Some(_)) => return Err("--m applies only to --scheme mlr and llr".into()),
-    }))
+    match (args.scheme, args.m) {
+        (None, None) => Ok(None),
+        (None, Some(_)) => Err("--m needs --scheme (mlr or llr)".into()),
+        (Some(kind), m) => kind.0.with_m(m).map(Some).map_err(|e| format!("--{e}")),
+    }
 }
 
 /// Runs `analyze`.

@@ -160,7 +160,7 @@ pub fn bounds_after(prev: &[Pnp], closed: bool, scheme: Scheme) -> Bounds {
             eq23_edge_ratio: Some(eq23(prev, closed, theta)),
             ..Bounds::default()
         },
-        Scheme::Llr { .. } | Scheme::L4pt => Bounds::default(),
+        Scheme::Llr { .. } | Scheme::L4pt | Scheme::Ds4pt => Bounds::default(),
     }
 }
 
