@@ -39,12 +39,16 @@ struct CurveComb {
     length: f64,
 }
 
+/// One curve a comb may be drawn for: its refined pairs (if drawn), the SVG
+/// id and the colour.
+type Drawn<'a> = (Option<&'a [Pnp]>, String, [u8; 3]);
+
 impl Scene {
     fn curve_combs(&self) -> Vec<CurveComb> {
         let mut out = Vec::new();
         for c in &self.curves {
             let colour = style::CURVES[c.index % style::CURVES.len()];
-            let drawn: [(Option<&[Pnp]>, String, [u8; 3]); 2] = [
+            let drawn: [Drawn<'_>; 2] = [
                 (
                     c.modified
                         .as_deref()
