@@ -585,7 +585,7 @@ pub fn render_svg(drawing: &Drawing, options: &RenderOptions) -> Result<String, 
 /// Colours and sizes shared by the PNG and SVG painters. The colours are the
 /// light palette, defined here once: the editor's light theme uses them too
 /// (`app/canvas/palette.rs`).
-pub(crate) mod style {
+pub mod style {
     /// Canvas background.
     pub const BACKGROUND: [u8; 3] = [0xfb, 0xfb, 0xf8];
     /// Minor grid lines.
