@@ -28,11 +28,13 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     p
 }
 
-/// A closed MLR m=2 square, an open M4Pt zig-zag, and an open LLR polyline.
+/// A closed MLR m=2 square, an open M4Pt zig-zag, and an open MLR m=3
+/// polyline. (A file's curve may no longer name a linear twin such as
+/// "llr": the loader refuses it, so the twins are asked for with --scheme.)
 const DRAWING: &str = r#"{"version": 1, "curves": [
   {"closed": true, "scheme": "mlr", "m": 2, "points": [[0,0],[4,0],[4,3],[0,3]]},
   {"closed": false, "scheme": "m4pt", "points": [[0,0],[1,2],[2,0],[3,2],[4,1]]},
-  {"closed": false, "scheme": "llr", "m": 3, "points": [[0,0],[2,1],[5,1]]}
+  {"closed": false, "scheme": "mlr", "m": 3, "points": [[0,0],[2,1],[5,1]]}
 ]}"#;
 
 /// Rows of a CSV as fields.
@@ -68,7 +70,7 @@ fn csv_rows_match_refine_and_leave_open_ends_empty() {
         let got = rows(&ok(&args), "curve,index,s,x,y,curvature,normal_deviation");
         if scheme.is_none() {
             // Each curve's own scheme: compare curve by curve with refine.
-            for (c, (s, m)) in [("mlr", "2"), ("m4pt", ""), ("llr", "3")]
+            for (c, (s, m)) in [("mlr", "2"), ("m4pt", ""), ("mlr", "3")]
                 .iter()
                 .enumerate()
             {
@@ -160,21 +162,54 @@ fn json_has_the_issue_keys() {
             "distance_to_polygon"
         ]
     );
-    // MLR m=2 of a 4×3 rectangle: area below 12 (it cuts the corners), and
-    // length below the perimeter 14.
+    // MLR m=2 of a 4×3 rectangle: the circle average bends each edge
+    // outwards along the corners' tilted normals, so the convex curve holds
+    // the rectangle (area above 12, length above 14) and stays inside the
+    // circumscribed circle of radius 2.5 (area 6.25π, length 5π). (This once
+    // expected the corners cut as by the linear LLR, area below 12.)
     let area = square["summary"]["area"].as_f64().unwrap();
-    assert!(area > 6.0 && area < 12.0, "{area}");
-    assert!(square["summary"]["length"].as_f64().unwrap() < 14.0);
+    assert!(area > 12.0 && area < 6.25 * std::f64::consts::PI, "{area}");
+    let length = square["summary"]["length"].as_f64().unwrap();
+    assert!(
+        length > 14.0 && length < 5.0 * std::f64::consts::PI,
+        "{length}"
+    );
     assert_eq!(square["summary"]["self_intersections"], 0);
     let table = square["levels_table"].as_array().unwrap();
     assert_eq!(table.len(), 5);
     let row0 = &table[0];
     assert_eq!(row0["level"], 0);
-    // Level 0 is the control rectangle: longest edge 4, normals 90° apart.
+    // Level 0 is the control rectangle: longest edge 4, and the largest
+    // angle θ between neighbouring normals of the initial normals that
+    // `refine --levels 0` writes. (This once assumed 90°, the edge
+    // bisectors' angle; the default initial normals are no longer those.)
     assert_eq!(row0["max_edge"], 4.0);
-    assert!(
-        (row0["max_normal_angle"].as_f64().unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-12
-    );
+    let normals: Vec<(f64, f64)> = rows(
+        &ok(&[
+            "refine",
+            file.to_str().unwrap(),
+            "--levels",
+            "0",
+            "--scheme",
+            "mlr",
+            "--m",
+            "2",
+        ]),
+        "curve,index,x,y,nx,ny",
+    )
+    .into_iter()
+    .filter(|r| r[0] == "0")
+    .map(|r| (r[4].parse().unwrap(), r[5].parse().unwrap()))
+    .collect();
+    assert_eq!(normals.len(), 4);
+    let theta = (0..4)
+        .map(|i| {
+            let (a, b) = (normals[i], normals[(i + 1) % 4]);
+            (a.0 * b.0 + a.1 * b.1).clamp(-1.0, 1.0).acos()
+        })
+        .fold(0.0, f64::max);
+    assert!(theta > 0.5, "{theta}");
+    assert!((row0["max_normal_angle"].as_f64().unwrap() - theta).abs() < 1e-12);
     assert_eq!(row0["edge_ratio"], Value::Null);
     assert_eq!(row0["angle_ratio"], Value::Null);
     assert_eq!(row0["bounds"], serde_json::json!({}));
@@ -183,11 +218,10 @@ fn json_has_the_issue_keys() {
         b.keys().collect::<Vec<_>>(),
         ["eq12_max_normal_angle", "eq13_edge_ratio"]
     );
-    assert!(
-        (b["eq12_max_normal_angle"].as_f64().unwrap() - std::f64::consts::FRAC_PI_4).abs() < 1e-12
-    );
-    // eq. 13 with m = 2 at θ = π/2: ½ / cos²(π/8).
-    let eq13 = 0.5 / (std::f64::consts::PI / 8.0).cos().powi(2);
+    // eq. 12: θ halves.
+    assert!((b["eq12_max_normal_angle"].as_f64().unwrap() - theta / 2.0).abs() < 1e-12);
+    // eq. 13 with m = 2: ½ / cos²(θ/4) (π/8 at θ = π/2).
+    let eq13 = 0.5 / (theta / 4.0).cos().powi(2);
     assert!((b["eq13_edge_ratio"].as_f64().unwrap() - eq13).abs() < 1e-12);
     let zig = &curves[1];
     assert_eq!(zig["scheme"], "m4pt");
@@ -200,11 +234,31 @@ fn json_has_the_issue_keys() {
             .unwrap()
             >= 0.75
     );
-    // The linear twins get no bounds.
+    // The open MLR m=3 curve gets MLR's bounds.
     assert_eq!(
-        curves[2]["levels_table"][1]["bounds"],
-        serde_json::json!({})
+        curves[2]["levels_table"][1]["bounds"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .collect::<Vec<_>>(),
+        ["eq12_max_normal_angle", "eq13_edge_ratio"]
     );
+    // The linear twins get no bounds.
+    let twin: Value = serde_json::from_str(&ok(&[
+        "analyze",
+        file.to_str().unwrap(),
+        "--levels",
+        "2",
+        "--scheme",
+        "llr",
+        "--format",
+        "json",
+    ]))
+    .unwrap();
+    for c in twin["curves"].as_array().unwrap() {
+        assert_eq!(c["scheme"], "llr");
+        assert_eq!(c["levels_table"][1]["bounds"], serde_json::json!({}));
+    }
     // --format wins over the extension.
     let text = ok(&[
         "analyze",
@@ -259,13 +313,21 @@ fn bad_input_fails_with_one_clear_line() {
         l.contains("opposite.json: curve 0: opposite normals"),
         "{l}"
     );
-    let l = failure(
+    // --m without --scheme is a mistake in the arguments, not in the file:
+    // one line, exit 1, and no file named (this once demanded the file name
+    // and the older wording "--scheme mlr or llr").
+    let m = write(
         d,
         "m.json",
-        r#"{"version": 1, "curves": []}"#,
-        &["--m", "2"],
+        r#"{"version": 1, "curves": [{"points": [[0,0],[1,0]]}]}"#,
     );
-    assert!(l.contains("--m needs --scheme mlr or llr"), "{l}");
+    let out = run(&["analyze", m.to_str().unwrap(), "--levels", "2", "--m", "2"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    assert_eq!(
+        String::from_utf8(out.stderr).unwrap(),
+        "pnp-sketch: --m needs --scheme (mlr or llr)\n"
+    );
     let missing = d.join("missing.json");
     let out = run(&["analyze", missing.to_str().unwrap(), "--levels", "1"]);
     assert_eq!(out.status.code(), Some(1));
@@ -280,7 +342,11 @@ fn bad_input_fails_with_one_clear_line() {
 #[test]
 fn bad_arguments_are_usage_errors() {
     let dir = tempfile::tempdir().unwrap();
-    let file = write(dir.path(), "ok.json", r#"{"version": 1, "curves": []}"#);
+    let file = write(
+        dir.path(),
+        "ok.json",
+        r#"{"version": 1, "curves": [{"points": [[0,0],[1,0]]}]}"#,
+    );
     let f = file.to_str().unwrap();
     for args in [
         vec!["analyze", f],
@@ -294,8 +360,17 @@ fn bad_arguments_are_usage_errors() {
         "analyze", f, "--levels", "1", "--scheme", "l4pt", "--m", "2",
     ]);
     assert_eq!(out.status.code(), Some(1));
+    // A drawing without a point is refused as `refine` refuses it (this
+    // once expected a bare header; the shared loader now refuses it).
+    let empty = write(dir.path(), "empty.json", r#"{"version": 1, "curves": []}"#);
+    let out = run(&["analyze", empty.to_str().unwrap(), "--levels", "1"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("empty.json: no points"), "{err}");
+    // The two-point open line: two rows, both ends without curvature.
     assert_eq!(
-        ok(&["analyze", f, "--levels", "1"]),
-        "curve,index,s,x,y,curvature,normal_deviation\n"
+        ok(&["analyze", f, "--levels", "0"]),
+        "curve,index,s,x,y,curvature,normal_deviation\n0,0,0.0,0.0,0.0,,0.0\n0,1,1.0,1.0,0.0,,0.0\n"
     );
 }

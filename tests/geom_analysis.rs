@@ -71,11 +71,38 @@ proptest! {
                     None => prop_assert!(end, "{scheme} sample {i} has no curvature"),
                     Some(kappa) => {
                         prop_assert!(!end);
-                        prop_assert!((kappa * radius - sign).abs() < 1e-9, "{scheme} {i}: κr = {}", kappa * radius);
+                        // The refined points lie on the circle to rounding,
+                        // δ = ε·(|centre| + r) per coordinate; moving q_i by
+                        // δ changes κ by up to about 2δ/(|u|·|v|). Open MLR
+                        // with m ≥ 2 piles samples towards the ends (edges
+                        // down to ~1e-4·r after 4 levels), where that
+                        // conditioning, not the scheme, limits κ; so the
+                        // bound is 1e-9, or 16× that rounding limit where
+                        // the edges are short. (This once demanded 1e-9
+                        // flat and failed there by up to 4e-7.)
+                        let n = a.refined.len();
+                        let q = |j: usize| a.refined[j % n].p;
+                        let u = (q(i) - q(i + n - 1)).length();
+                        let v = (q(i + 1) - q(i)).length();
+                        let rounding = f64::EPSILON * (DVec2::new(cx, cy).length() + radius);
+                        let tol = 1e-9f64.max(16.0 * 2.0 * rounding * radius / (u * v));
+                        prop_assert!((kappa * radius - sign).abs() < tol, "{scheme} {i}: κr = {}, tol {tol}", kappa * radius);
                     }
                 }
                 let d = s.normal_deviation[i].unwrap();
-                prop_assert!(d.abs() < 1e-9, "{scheme} {i}: δ = {d}");
+                // At an open end the issue defines t as the end edge's
+                // direction, a chord, not the circle's tangent: the radial
+                // normal then deviates by half the chord's central angle,
+                // asin(|edge|/2r), exactly. (This once expected δ = 0 there
+                // too, which contradicts that definition.)
+                let want = if end {
+                    let other = if i == 0 { 1 } else { i - 1 };
+                    let edge = (a.refined[other].p - a.refined[i].p).length();
+                    (edge / (2.0 * radius)).asin()
+                } else {
+                    0.0
+                };
+                prop_assert!((d.abs() - want).abs() < 1e-9, "{scheme} {i}: δ = {d}, want ±{want}");
             }
         }
     }
@@ -378,8 +405,25 @@ fn figure10_l4pt_loops_and_m4pt_does_not() {
     let m4pt = analyze(&curve.pnps, curve.closed, Scheme::M4pt, 6).unwrap();
     assert!(l4pt.summary.self_intersections > 0);
     assert_eq!(m4pt.summary.self_intersections, 0);
-    // The loops show in the curvature: L4Pt's largest |κ| is many times M4Pt's.
-    assert!(l4pt.summary.max_abs_curvature > 5.0 * m4pt.summary.max_abs_curvature);
+    // The loop shows in the curvature: the total curvature ∫κ ds
+    // (Σ κ_i·(s_{i+1} − s_{i−1})/2) is 2π times the turning number. M4Pt's
+    // simple closed curve turns once (ccw here); L4Pt's loop turns against
+    // the curve, so its total is 0. (This once expected L4Pt's max |κ| to be
+    // 5× M4Pt's; it is the other way round: M4Pt turns tightly at the short
+    // edges it follows, max |κ| ≈ 724 against ≈ 61 at 6 levels.) The
+    // quadrature's error at 6 levels is below 0.02 turns.
+    let turns = |a: &pnp_sketch::geom::analysis::Analysis| {
+        (0..a.refined.len())
+            .map(|i| a.samples.curvature[i].unwrap() * a.samples.half_span(&a.refined, i))
+            .sum::<f64>()
+            / TAU
+    };
+    assert!(turns(&l4pt).abs() < 0.02, "L4Pt turns {}", turns(&l4pt));
+    assert!(
+        (turns(&m4pt) - 1.0).abs() < 0.02,
+        "M4Pt turns {}",
+        turns(&m4pt)
+    );
 }
 
 /// The summary of a circle against the formulas: length and area of the

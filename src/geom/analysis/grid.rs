@@ -255,9 +255,18 @@ mod tests {
         assert_eq!(SegmentGrid::new(&pts, true).self_intersections(true), 1);
         let square = [v(0.0, 0.0), v(1.0, 0.0), v(1.0, 1.0), v(0.0, 1.0)];
         assert_eq!(SegmentGrid::new(&square, true).self_intersections(true), 0);
+        // Segments 0 ((0,0)–(1,1)) and 2 ((1,0)–(0,1)) cross at (½,½), open
+        // or closed: opening the bow removes only the closing edge
+        // (0,1)–(0,0), which crosses nothing. (This once expected 0 when
+        // open, which miscounted the picture.)
         let bow = [v(0.0, 0.0), v(1.0, 1.0), v(1.0, 0.0), v(0.0, 1.0)];
         assert_eq!(SegmentGrid::new(&bow, true).self_intersections(true), 1);
-        assert_eq!(SegmentGrid::new(&bow, false).self_intersections(false), 0);
+        assert_eq!(SegmentGrid::new(&bow, false).self_intersections(false), 1);
+        // Here the one crossing is made by the closing edge (1,1)–(0,0)
+        // with segment 1 ((0,1)–(1,0)): 1 closed, 0 open.
+        let z = [v(0.0, 0.0), v(0.0, 1.0), v(1.0, 0.0), v(1.0, 1.0)];
+        assert_eq!(SegmentGrid::new(&z, true).self_intersections(true), 1);
+        assert_eq!(SegmentGrid::new(&z, false).self_intersections(false), 0);
     }
 
     #[test]

@@ -95,6 +95,14 @@ pub fn menger_curvature(a: DVec2, b: DVec2, c: DVec2) -> Option<f64> {
 pub fn circle_tangent(a: DVec2, b: DVec2, c: DVec2) -> Option<DVec2> {
     let u = b - a;
     let v = c - b;
+    // With one edge zero the formula is zero too (`0·|v|² + v·0`), so the
+    // one-edge fallback must be taken explicitly.
+    if u == DVec2::ZERO {
+        return unit(v);
+    }
+    if v == DVec2::ZERO {
+        return unit(u);
+    }
     let t = u * v.length_squared() + v * u.length_squared();
     unit(t)
 }
@@ -172,8 +180,8 @@ impl Samples {
         } else {
             None
         };
-        // At an open end one of `u`, `v` is zero, so the formula gives the
-        // one edge's direction.
+        // At an open end one of `u`, `v` is zero, and `circle_tangent`
+        // falls back to the one edge's direction.
         let t = circle_tangent(a, b, c);
         self.tangent[i] = t;
         self.normal_deviation[i] = t.map(|t| q[i].n.dot(t).clamp(-1.0, 1.0).asin());
