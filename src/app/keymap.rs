@@ -9,6 +9,7 @@ use egui::{Key, KeyboardShortcut, Modifiers};
 use super::EditorApp;
 use super::files::{DialogKind, Pending};
 use super::tools::Tool;
+use super::tools::edit as edit_tool;
 
 /// Something a key does.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,6 +60,9 @@ pub enum Action {
     Fit,
     /// Toggle the help overlay.
     Help,
+    /// Nudge the selected points by this many screen points (x right, y
+    /// down), one undo step per nudge.
+    Nudge(i8, i8),
 }
 
 /// One row of the keymap: keys that run an action, or a pointer gesture that
@@ -99,6 +103,10 @@ const fn cmd_shift(key: Key) -> KeyboardShortcut {
         },
         key,
     )
+}
+
+const fn shift(key: Key) -> KeyboardShortcut {
+    KeyboardShortcut::new(Modifiers::SHIFT, key)
 }
 
 const fn keys(action: Action, keys: &'static [KeyboardShortcut], help: &'static str) -> Entry {
@@ -143,6 +151,18 @@ pub const ENTRIES: &[Entry] = &[
         "Move all the selected points together",
     ),
     Entry::Gesture("Shift (rotating)", "Snap the normal to 15° steps"),
+    keys(Action::Nudge(-1, 0), &[plain(Key::ArrowLeft)], ""),
+    keys(Action::Nudge(1, 0), &[plain(Key::ArrowRight)], ""),
+    keys(Action::Nudge(0, -1), &[plain(Key::ArrowUp)], ""),
+    keys(Action::Nudge(0, 1), &[plain(Key::ArrowDown)], ""),
+    keys(Action::Nudge(-10, 0), &[shift(Key::ArrowLeft)], ""),
+    keys(Action::Nudge(10, 0), &[shift(Key::ArrowRight)], ""),
+    keys(Action::Nudge(0, -10), &[shift(Key::ArrowUp)], ""),
+    keys(Action::Nudge(0, 10), &[shift(Key::ArrowDown)], ""),
+    Entry::Gesture(
+        "Arrows, Shift+Arrows",
+        "Nudge the selected points by 1 px (Shift: 10 px); each nudge is one undo step",
+    ),
     keys(
         Action::DeleteSelected,
         &[plain(Key::Delete), plain(Key::Backspace)],
@@ -252,18 +272,22 @@ impl Action {
     }
 
     /// Whether the action's keys work while a text field has the keyboard
-    /// (the ones with Ctrl, Escape and the help).
+    /// (the ones with Ctrl, Escape and the help; Shift alone is typing).
     fn works_while_typing(self, shortcut: KeyboardShortcut) -> bool {
-        !shortcut.modifiers.is_none() || matches!(self, Self::Escape | Self::Help)
+        shortcut.modifiers.command
+            || shortcut.modifiers.ctrl
+            || matches!(self, Self::Escape | Self::Help)
     }
 }
 
-/// The help overlay's rows: keys, what they do.
+/// The help overlay's rows: keys, what they do. Keys with an empty help
+/// line are listed by a gesture row that names them together (the arrows).
 #[must_use]
 pub fn help_rows() -> Vec<(String, &'static str)> {
     let mut rows = Vec::new();
     for entry in ENTRIES {
         match *entry {
+            Entry::Keys { help: "", .. } => {}
             Entry::Keys { keys, help, .. } => {
                 let text: Vec<String> = keys.iter().map(|&k| key_text(k)).collect();
                 rows.push((text.join(", "), help));
@@ -353,6 +377,9 @@ pub fn run(app: &mut EditorApp, action: Action) {
         Action::ToggleGrid => app.settings.show_grid = !app.settings.show_grid,
         Action::Fit => app.view.fitted = false,
         Action::Help => app.ui.show_help = !app.ui.show_help,
+        Action::Nudge(dx, dy) => {
+            edit_tool::nudge_selected(app, egui::Vec2::new(f32::from(dx), f32::from(dy)));
+        }
     }
 }
 
@@ -428,6 +455,10 @@ mod tests {
                 "Move all the selected points together",
             ),
             ("Shift (rotating)", "Snap the normal to 15° steps"),
+            (
+                "Arrows, Shift+Arrows",
+                "Nudge the selected points by 1 px (Shift: 10 px); each nudge is one undo step",
+            ),
             ("Delete, Backspace", "Delete the selected points"),
             ("C", "Close or open the active polygon"),
             ("Ctrl+D", "Duplicate the active polygon"),

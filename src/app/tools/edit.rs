@@ -208,6 +208,38 @@ pub fn rotated_normal(p_canvas: DVec2, pointer_canvas: DVec2, snap: bool) -> Opt
     Some(DVec2::from_angle(angle))
 }
 
+/// The pairs of the active polygon with the selected ones changed by `f`,
+/// or `None` without an active polygon, a selection, or while a drag is in
+/// progress (the drag owns the gesture).
+fn selected_changed(app: &EditorApp, f: impl Fn(Pnp) -> Pnp) -> Option<(usize, Vec<Pnp>)> {
+    if app.history.in_gesture() || app.view.selected.is_empty() {
+        return None;
+    }
+    let curve = app.view.active?;
+    let mut pnps = app.doc.drawing().curves.get(curve)?.pnps.clone();
+    for &i in &app.view.selected {
+        if let Some(q) = pnps.get_mut(i) {
+            *q = f(*q);
+        }
+    }
+    Some((curve, pnps))
+}
+
+/// The arrow keys: moves the selected points of the active polygon by
+/// `delta_screen` screen points (x right, y down), converted to canvas units
+/// through the camera. Each nudge is its own undo step: a run of nudges is
+/// undone one key press at a time, as it was made (Ctrl+Z after five presses
+/// of → steps back 1 px at a time).
+pub fn nudge_selected(app: &mut EditorApp, delta_screen: egui::Vec2) {
+    let delta_canvas = app.view.camera.canvas_delta_from_screen(delta_screen);
+    if let Some((curve, pnps)) = selected_changed(app, |q| Pnp {
+        p: q.p + delta_canvas,
+        n: q.n,
+    }) {
+        app.try_apply(Edit::SetPnps { curve, pnps });
+    }
+}
+
 /// Adds the active polygon's points inside `rect_screen` (in the viewport
 /// where the selection was drawn) to the selection.
 pub fn select_in(app: &mut EditorApp, rect_screen: Rect) {

@@ -1,0 +1,140 @@
+//! The editing comforts of the editor, driven like a user through
+//! egui_kittest (no GPU): nudging with the arrow keys.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use egui::{Key, Modifiers, Pos2};
+use egui_kittest::Harness;
+use pnp_sketch::app::{AppOptions, EditorApp};
+use pnp_sketch::doc::{Curve, Drawing};
+use pnp_sketch::geom::{DVec2, Pnp};
+
+fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
+    h.run();
+    h
+}
+
+fn pnp(x: f64, y: f64, nx: f64, ny: f64) -> Pnp {
+    Pnp::new(DVec2::new(x, y), DVec2::new(nx, ny)).unwrap()
+}
+
+/// One open polygon, normals up.
+fn drawing() -> Drawing {
+    Drawing {
+        curves: vec![Curve::new(
+            false,
+            vec![
+                pnp(0.0, 0.0, 0.0, 1.0),
+                pnp(1.0, 0.3, 0.0, 1.0),
+                pnp(2.0, 0.0, 0.0, 1.0),
+                pnp(3.0, 0.3, 0.0, 1.0),
+            ],
+        )],
+        ..Drawing::default()
+    }
+}
+
+fn editor() -> Harness<'static, EditorApp> {
+    harness(EditorApp::new(drawing(), None, AppOptions::default()))
+}
+
+fn point(h: &Harness<'_, EditorApp>, index: usize) -> Pnp {
+    h.state().document().curves[0].pnps[index]
+}
+
+fn at(h: &Harness<'_, EditorApp>, index: usize) -> Pos2 {
+    h.state().screen_from_canvas(point(h, index).p)
+}
+
+fn click(h: &mut Harness<'_, EditorApp>, at: Pos2) {
+    h.hover_at(at);
+    h.drag_at(at);
+    h.drop_at(at);
+    h.run();
+}
+
+/// Selects points 1 and 2 (click, Shift+click).
+fn select_1_and_2(h: &mut Harness<'_, EditorApp>) {
+    let (p1, p2) = (at(h, 1), at(h, 2));
+    click(h, p1);
+    h.event(egui::Event::ModifiersChanged(Modifiers::SHIFT));
+    click(h, p2);
+    h.event(egui::Event::ModifiersChanged(Modifiers::NONE));
+    h.run();
+    let selected: Vec<usize> = h.state().view().selected.iter().copied().collect();
+    assert_eq!(selected, vec![1, 2]);
+}
+
+fn press(h: &mut Harness<'_, EditorApp>, modifiers: Modifiers, key: Key) {
+    h.key_press_modifiers(modifiers, key);
+    h.run();
+}
+
+/// Each arrow moves the selected points by `step` screen points; only they
+/// move, their normals stay, and undo takes back one press at a time, exactly.
+fn nudges_by(modifiers: Modifiers, step: f64) {
+    let mut h = editor();
+    select_1_and_2(&mut h);
+    let before = h.state().document().clone();
+    let ppu = h.state().camera().points_per_unit;
+    // Screen x right, y down; canvas y up.
+    let presses = [
+        (Key::ArrowRight, DVec2::new(step, 0.0)),
+        (Key::ArrowUp, DVec2::new(0.0, step)),
+        (Key::ArrowLeft, DVec2::new(-step, 0.0)),
+        (Key::ArrowDown, DVec2::new(0.0, -step)),
+        (Key::ArrowRight, DVec2::new(step, 0.0)),
+    ];
+    let mut states = vec![before.clone()];
+    for (key, want_screen) in presses {
+        let last = h.state().document().clone();
+        press(&mut h, modifiers, key);
+        let now = h.state().document().clone();
+        for (i, (a, b)) in last.curves[0]
+            .pnps
+            .iter()
+            .zip(&now.curves[0].pnps)
+            .enumerate()
+        {
+            if i == 1 || i == 2 {
+                let moved_screen = (b.p - a.p) * ppu;
+                assert!(
+                    (moved_screen - want_screen).length() < 1e-9,
+                    "{key:?}: point {i} moved {moved_screen:?} screen points, want {want_screen:?}"
+                );
+                assert_eq!(a.n, b.n);
+            } else {
+                assert_eq!(a, b, "{key:?}: point {i} moved");
+            }
+        }
+        states.push(now);
+    }
+    // One undo step per press, each restoring the state before it exactly.
+    states.pop();
+    while let Some(want) = states.pop() {
+        press(&mut h, Modifiers::COMMAND, Key::Z);
+        assert_eq!(h.state().document(), &want);
+    }
+    assert_eq!(h.state().document(), &before);
+}
+
+#[test]
+fn arrows_nudge_the_selected_points_by_one_screen_point() {
+    nudges_by(Modifiers::NONE, 1.0);
+}
+
+#[test]
+fn shift_arrows_nudge_the_selected_points_by_ten_screen_points() {
+    nudges_by(Modifiers::SHIFT, 10.0);
+}
+
+#[test]
+fn arrows_without_a_selection_change_nothing() {
+    let mut h = editor();
+    let before = h.state().document().clone();
+    press(&mut h, Modifiers::NONE, Key::ArrowRight);
+    assert_eq!(h.state().document(), &before);
+    assert!(!h.state().can_undo());
+}
