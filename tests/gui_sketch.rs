@@ -138,3 +138,52 @@ fn arrows_without_a_selection_change_nothing() {
     assert_eq!(h.state().document(), &before);
     assert!(!h.state().can_undo());
 }
+
+/// Each press turns the selected normals by `step` degrees (`,`
+/// anticlockwise, `.` clockwise); undo takes back one press at a time.
+fn rotates_by(modifiers: Modifiers, step: f64) {
+    let mut h = editor();
+    select_1_and_2(&mut h);
+    let before = h.state().document().clone();
+    let presses = [(Key::Comma, step), (Key::Comma, step), (Key::Period, -step)];
+    let mut states = vec![before.clone()];
+    for (key, degrees) in presses {
+        let last = h.state().document().clone();
+        press(&mut h, modifiers, key);
+        let now = h.state().document().clone();
+        for (i, (a, b)) in last.curves[0]
+            .pnps
+            .iter()
+            .zip(&now.curves[0].pnps)
+            .enumerate()
+        {
+            if i == 1 || i == 2 {
+                let turned = a.n.angle_to(b.n).to_degrees();
+                assert!(
+                    (turned - degrees).abs() < 1e-12,
+                    "{key:?}: normal {i} turned {turned}°, want {degrees}°"
+                );
+                assert!((b.n.length() - 1.0).abs() < 1e-15);
+                assert_eq!(a.p, b.p);
+            } else {
+                assert_eq!(a, b, "{key:?}: point {i} changed");
+            }
+        }
+        states.push(now);
+    }
+    states.pop();
+    while let Some(want) = states.pop() {
+        press(&mut h, Modifiers::COMMAND, Key::Z);
+        assert_eq!(h.state().document(), &want);
+    }
+}
+
+#[test]
+fn comma_and_period_rotate_the_selected_normals_by_one_degree() {
+    rotates_by(Modifiers::NONE, 1.0);
+}
+
+#[test]
+fn shift_comma_and_period_rotate_the_selected_normals_by_fifteen_degrees() {
+    rotates_by(Modifiers::SHIFT, 15.0);
+}

@@ -65,6 +65,9 @@ pub enum Action {
     Nudge(i8, i8),
 }
 
+    /// Rotate the selected normals by this many degrees (anticlockwise on
+    /// screen), one undo step per press.
+    Rotate(i8),
 /// One row of the keymap: keys that run an action, or a pointer gesture that
 /// the help lists.
 #[derive(Debug, Clone, Copy)]
@@ -165,6 +168,14 @@ pub const ENTRIES: &[Entry] = &[
     ),
     keys(
         Action::DeleteSelected,
+    keys(Action::Rotate(1), &[plain(Key::Comma)], ""),
+    keys(Action::Rotate(-1), &[plain(Key::Period)], ""),
+    keys(Action::Rotate(15), &[shift(Key::Comma)], ""),
+    keys(Action::Rotate(-15), &[shift(Key::Period)], ""),
+    Entry::Gesture(
+        ", and . (Shift: 15°)",
+        "Rotate the selected normals by 1° anticlockwise (,) or clockwise (.)",
+    ),
         &[plain(Key::Delete), plain(Key::Backspace)],
         "Delete the selected points",
     ),
@@ -388,6 +399,7 @@ mod tests {
     use super::*;
 
     #[test]
+        Action::Rotate(degrees) => edit_tool::rotate_selected(app, f64::from(degrees)),
     fn every_key_is_bound_once() {
         let all = bindings();
         for (i, (a, _)) in all.iter().enumerate() {
@@ -466,6 +478,10 @@ mod tests {
             (
                 "H",
                 "Reflect the active polygon top-bottom (horizontal line)",
+            ),
+            (
+                ", and . (Shift: 15°)",
+                "Rotate the selected normals by 1° anticlockwise (,) or clockwise (.)",
             ),
             ("J", "Reflect the active polygon left-right (vertical line)"),
             ("N", "Naive normals (selected points, or the whole polygon)"),

@@ -240,6 +240,20 @@ pub fn nudge_selected(app: &mut EditorApp, delta_screen: egui::Vec2) {
     }
 }
 
+/// The `,` and `.` keys: rotates the normals of the selected points of the
+/// active polygon by `degrees` (anticlockwise on screen and in canvas space,
+/// whose y is up as the screen's is not, so a positive angle turns the same
+/// way in both). Each press is its own undo step, as a nudge is.
+pub fn rotate_selected(app: &mut EditorApp, degrees: f64) {
+    let turn = DVec2::from_angle(degrees.to_radians());
+    if let Some((curve, pnps)) = selected_changed(app, |q| Pnp {
+        p: q.p,
+        n: turn.rotate(q.n),
+    }) {
+        app.try_apply(Edit::SetPnps { curve, pnps });
+    }
+}
+
 /// Adds the active polygon's points inside `rect_screen` (in the viewport
 /// where the selection was drawn) to the selection.
 pub fn select_in(app: &mut EditorApp, rect_screen: Rect) {
