@@ -187,3 +187,41 @@ fn comma_and_period_rotate_the_selected_normals_by_one_degree() {
 fn shift_comma_and_period_rotate_the_selected_normals_by_fifteen_degrees() {
     rotates_by(Modifiers::SHIFT, 15.0);
 }
+
+/// A press at `from`, a move in steps, a release at `to`.
+fn drag(h: &mut Harness<'_, EditorApp>, from: Pos2, to: Pos2) {
+    h.hover_at(from);
+    h.drag_at(from);
+    for k in 1..=8 {
+        h.hover_at(from + (to - from) * (k as f32 / 8.0));
+    }
+    h.drop_at(to);
+    h.run();
+}
+
+#[test]
+fn with_snap_on_a_dragged_point_lands_on_a_grid_node() {
+    let mut h = editor();
+    press(&mut h, Modifiers::NONE, Key::S);
+    assert!(h.state().settings().snap_to_grid);
+    let step = h.state().camera().grid_step_canvas().unwrap();
+    let q = point(&h, 1);
+    // 0.3 is off the grid, and so is the pointer's end.
+    assert!(((q.p.y / step).round() - q.p.y / step).abs() > 0.1);
+    let from = at(&h, 1);
+    drag(&mut h, from, from + egui::Vec2::new(37.0, -23.0));
+    let p = point(&h, 1).p;
+    let nodes = (p / step).round() * step;
+    assert!(
+        (p - nodes).length() < 1e-12 * step.max(1.0),
+        "{p:?} is not on the grid of step {step}"
+    );
+    assert!(p != q.p, "the point moved");
+    assert_eq!(point(&h, 1).n, q.n);
+    // Off again: the same drag lands off the grid.
+    press(&mut h, Modifiers::NONE, Key::S);
+    let from = at(&h, 1);
+    drag(&mut h, from, from + egui::Vec2::new(37.0, -23.0));
+    let p = point(&h, 1).p;
+    assert!(((p / step).round() * step - p).length() > 1e-3 * step);
+}

@@ -110,6 +110,21 @@ pub struct Refined {
     pub closed: bool,
     /// The culling boxes of the polyline's chunks of [`CHUNK`] segments.
     pub chunks: Vec<ChunkBox>,
+    /// Which version of the pairs this is: unique among all refined curves
+    /// of the run (0 only for an empty default), new at every change, so
+    /// that what is derived from the pairs (the curvature comb) knows when
+    /// to follow.
+    pub revision: u64,
+    /// The revision before the last change and the pairs that change
+    /// rewrote, when it was an incremental update (`None` after a full
+    /// recompute).
+    pub last_change: Option<(u64, RefinedSpan)>,
+}
+
+/// A revision number not given out before (see [`Refined::revision`]).
+fn next_revision() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 impl Refined {
@@ -128,6 +143,7 @@ impl Refined {
             }
         };
         out.closed = drawn_closed(curve);
+        out.revision = next_revision();
         out.chunks = (0..segment_count(out.pnps.len(), out.closed).div_ceil(CHUNK))
             .map(|k| out.chunk_box(k))
             .collect();
@@ -213,7 +229,14 @@ impl Refined {
             changed,
             &mut self.pnps,
         ) {
-            Ok(span) => self.after_update(span),
+            Ok(span) => {
+                let done = self.after_update(span);
+                if done {
+                    self.last_change = Some((self.revision, span));
+                    self.revision = next_revision();
+                }
+                done
+            }
             Err(_) => false,
         }
     }

@@ -86,6 +86,21 @@ impl Camera {
         }
     }
 
+    /// The spacing of the grid, in canvas units: the smallest 1-2-5 step
+    /// (1, 2, 5, 10, 20, …, times a power of ten) that is at least 24 points
+    /// on screen. `None` when the zoom makes it non-finite.
+    #[must_use]
+    pub fn grid_step_canvas(&self) -> Option<f64> {
+        let min_step = 24.0 / self.points_per_unit;
+        let base = 10f64.powf(min_step.log10().floor());
+        let step = [1.0, 2.0, 5.0, 10.0]
+            .iter()
+            .map(|k| k * base)
+            .find(|&s| s >= min_step)
+            .unwrap_or(10.0 * base);
+        (step.is_finite() && step > 0.0).then_some(step)
+    }
+
     /// Frames the canvas box `(min, max)` in the viewport with a margin.
     pub fn fit(&mut self, viewport_screen: Rect, bounds_canvas: (DVec2, DVec2)) {
         let (lo, hi) = bounds_canvas;

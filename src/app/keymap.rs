@@ -63,11 +63,13 @@ pub enum Action {
     /// Nudge the selected points by this many screen points (x right, y
     /// down), one undo step per nudge.
     Nudge(i8, i8),
-}
-
     /// Rotate the selected normals by this many degrees (anticlockwise on
     /// screen), one undo step per press.
     Rotate(i8),
+    /// Toggle snapping dragged points to the grid.
+    ToggleSnap,
+}
+
 /// One row of the keymap: keys that run an action, or a pointer gesture that
 /// the help lists.
 #[derive(Debug, Clone, Copy)]
@@ -166,8 +168,6 @@ pub const ENTRIES: &[Entry] = &[
         "Arrows, Shift+Arrows",
         "Nudge the selected points by 1 px (Shift: 10 px); each nudge is one undo step",
     ),
-    keys(
-        Action::DeleteSelected,
     keys(Action::Rotate(1), &[plain(Key::Comma)], ""),
     keys(Action::Rotate(-1), &[plain(Key::Period)], ""),
     keys(Action::Rotate(15), &[shift(Key::Comma)], ""),
@@ -176,6 +176,8 @@ pub const ENTRIES: &[Entry] = &[
         ", and . (Shift: 15°)",
         "Rotate the selected normals by 1° anticlockwise (,) or clockwise (.)",
     ),
+    keys(
+        Action::DeleteSelected,
         &[plain(Key::Delete), plain(Key::Backspace)],
         "Delete the selected points",
     ),
@@ -225,6 +227,11 @@ pub const ENTRIES: &[Entry] = &[
         "Toggle side-by-side: modified left, linear right",
     ),
     keys(Action::ToggleGrid, &[plain(Key::G)], "Toggle the grid"),
+    keys(
+        Action::ToggleSnap,
+        &[plain(Key::S)],
+        "Snap dragged points to the grid (toggle)",
+    ),
     keys(Action::Fit, &[plain(Key::F)], "Fit the drawing to the view"),
     Entry::Gesture("Wheel", "Zoom at the cursor"),
     Entry::Gesture("Middle-drag, Space+drag", "Pan"),
@@ -391,6 +398,8 @@ pub fn run(app: &mut EditorApp, action: Action) {
         Action::Nudge(dx, dy) => {
             edit_tool::nudge_selected(app, egui::Vec2::new(f32::from(dx), f32::from(dy)));
         }
+        Action::ToggleSnap => app.settings.snap_to_grid = !app.settings.snap_to_grid,
+        Action::Rotate(degrees) => edit_tool::rotate_selected(app, f64::from(degrees)),
     }
 }
 
@@ -399,7 +408,6 @@ mod tests {
     use super::*;
 
     #[test]
-        Action::Rotate(degrees) => edit_tool::rotate_selected(app, f64::from(degrees)),
     fn every_key_is_bound_once() {
         let all = bindings();
         for (i, (a, _)) in all.iter().enumerate() {
@@ -471,6 +479,10 @@ mod tests {
                 "Arrows, Shift+Arrows",
                 "Nudge the selected points by 1 px (Shift: 10 px); each nudge is one undo step",
             ),
+            (
+                ", and . (Shift: 15°)",
+                "Rotate the selected normals by 1° anticlockwise (,) or clockwise (.)",
+            ),
             ("Delete, Backspace", "Delete the selected points"),
             ("C", "Close or open the active polygon"),
             ("Ctrl+D", "Duplicate the active polygon"),
@@ -479,16 +491,13 @@ mod tests {
                 "H",
                 "Reflect the active polygon top-bottom (horizontal line)",
             ),
-            (
-                ", and . (Shift: 15°)",
-                "Rotate the selected normals by 1° anticlockwise (,) or clockwise (.)",
-            ),
             ("J", "Reflect the active polygon left-right (vertical line)"),
             ("N", "Naive normals (selected points, or the whole polygon)"),
             ("Tab", "Make the next polygon active"),
             ("L", "Toggle the linear overlay (dashed)"),
             ("B", "Toggle side-by-side: modified left, linear right"),
             ("G", "Toggle the grid"),
+            ("S", "Snap dragged points to the grid (toggle)"),
             ("F", "Fit the drawing to the view"),
             ("Wheel", "Zoom at the cursor"),
             ("Middle-drag, Space+drag", "Pan"),

@@ -87,6 +87,7 @@ pub struct EditorApp {
     view: View,
     settings: Settings,
     caches: Vec<CurveCache>,
+    combs: canvas::comb::Combs,
     stats: FrameStats,
     ui: panels::UiState,
     files: files::FileState,
@@ -104,6 +105,7 @@ impl EditorApp {
             view: View::default(),
             settings: Settings::default(),
             caches: Vec::new(),
+            combs: canvas::comb::Combs::default(),
             stats: FrameStats::default(),
             ui: panels::UiState::default(),
             files: files::FileState::default(),
@@ -227,6 +229,12 @@ impl EditorApp {
     #[must_use]
     pub fn cache(&self, curve: usize) -> Option<&CurveCache> {
         self.caches.get(curve)
+    }
+
+    /// The curvature combs, as last brought up to date.
+    #[must_use]
+    pub fn combs(&self) -> &canvas::comb::Combs {
+        &self.combs
     }
 
     /// The camera.

@@ -26,6 +26,8 @@ pub struct Settings {
     pub show_refined_normals: bool,
     /// Draw a grid.
     pub show_grid: bool,
+    /// Snap dragged points to the grid's nodes.
+    pub snap_to_grid: bool,
     /// Show the side panel (polygons, settings, inspector).
     pub show_side_panel: bool,
     /// Length of the control normals on screen, in points.
@@ -45,6 +47,7 @@ impl Default for Settings {
             show_control_normals: true,
             show_refined_normals: false,
             show_grid: true,
+            snap_to_grid: false,
             show_side_panel: true,
             normal_length: 34.0,
             pick_radius: 10.0,

@@ -43,6 +43,31 @@ struct CurveComb {
 /// id and the colour.
 type Drawn<'a> = (Option<&'a [Pnp]>, String, [u8; 3]);
 
+/// The automatic comb scale, shared by the exports and the editor: canvas
+/// units of tooth per unit of curvature, so that the largest tooth (of
+/// curvature `max_abs_curvature`) is [`style::COMB_SHARE`] of `size_canvas`,
+/// the drawing's larger side in canvas units:
+///
+/// ```text
+/// scale = COMB_SHARE · size / max|κ|
+/// ```
+///
+/// `None` when that is not a finite positive number (no curvature anywhere,
+/// a drawing of no size, or non-finite input): then there is no comb to
+/// scale.
+///
+/// ```
+/// use pnp_sketch::render::comb_auto_scale;
+/// let s = comb_auto_scale(0.5, 10.0).unwrap();
+/// assert!((s * 0.5 - 0.12 * 10.0).abs() < 1e-12);
+/// assert_eq!(comb_auto_scale(0.0, 10.0), None);
+/// ```
+#[must_use]
+pub fn auto_scale(max_abs_curvature: f64, size_canvas: f64) -> Option<f64> {
+    let scale = style::COMB_SHARE * size_canvas / max_abs_curvature;
+    (scale.is_finite() && scale > 0.0).then_some(scale)
+}
+
 impl Scene {
     fn curve_combs(&self) -> Vec<CurveComb> {
         let mut out = Vec::new();
@@ -91,11 +116,9 @@ impl Scene {
             .fold(0.0_f64, f64::max);
         let size_px = f64::from(self.frame.width.max(self.frame.height));
         let ppu = self.frame.pixels_per_unit;
-        // Canvas units of tooth per unit of curvature.
-        let scale = style::COMB_SHARE * size_px / (ppu * max_k);
-        if !(scale.is_finite() && scale > 0.0) {
+        let Some(scale) = auto_scale(max_k, size_px / ppu) else {
             return Vec::new();
-        }
+        };
         let spacing = style::COMB_SPACING * self.scale();
         combs
             .into_iter()

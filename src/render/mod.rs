@@ -29,6 +29,8 @@ mod comb;
 mod raster;
 mod svg;
 
+pub use comb::auto_scale as comb_auto_scale;
+
 use std::fmt;
 use std::path::Path;
 use std::sync::Arc;

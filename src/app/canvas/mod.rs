@@ -2,6 +2,7 @@
 //! by side), handles the input ([`input`]: the current tool turns it into
 //! edits), brings the refine caches up to date and paints ([`paint`]).
 //!
+//! * [`comb`]: the curvature combs;
 //! * [`hit`]: what is under the pointer;
 //! * [`input`]: zoom, pan, and the press/drag/click state machine;
 //! * [`paint`]: curves, controls, grid, background;
@@ -9,6 +10,7 @@
 //! * [`polyline`]: pure screen-space helpers (culling runs, decimation,
 //!   dashes, finite screen points).
 
+pub mod comb;
 pub mod hit;
 pub mod input;
 pub mod paint;
@@ -45,6 +47,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     app.sync_background(&ctx);
     input::interact(app, ui, &response);
     app.update_caches(ctx.pixels_per_point());
+    comb::update(app);
 
     let palette = Palette::new(ui.visuals().dark_mode);
     let mut stats = FrameStats::default();

@@ -35,17 +35,9 @@ pub const DENSE_POLYGON_POINTS: f32 = 3.0;
 pub const MARKER_SPACING_POINTS: f32 = 4.0;
 
 fn paint_grid(painter: &egui::Painter, cam: &Camera, vp: Rect, palette: Palette) {
-    // The smallest 1-2-5 step that is at least 24 points on screen.
-    let min_step = 24.0 / cam.points_per_unit;
-    let base = 10f64.powf(min_step.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|k| k * base)
-        .find(|&s| s >= min_step)
-        .unwrap_or(10.0 * base);
-    if !step.is_finite() || step <= 0.0 {
+    let Some(step) = cam.grid_step_canvas() else {
         return;
-    }
+    };
     let lo = cam.canvas_from_screen(vp, vp.left_bottom());
     let hi = cam.canvas_from_screen(vp, vp.right_top());
     let major = step * 5.0;

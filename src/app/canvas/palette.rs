@@ -31,6 +31,8 @@ pub struct Palette {
     pub text: Color32,
     /// Curve colours, cycled by curve index.
     pub curves: [Color32; 6],
+    /// The linear twin's curvature comb.
+    pub comb_comparison: Color32,
 }
 
 /// An `[r, g, b]` colour of the render style, for egui.
@@ -65,6 +67,7 @@ impl Palette {
             Color32::from_rgb(0x4f, 0xd6, 0xe3),
             Color32::from_rgb(0xf0, 0xc6, 0x4a),
         ],
+        comb_comparison: Color32::from_rgb(0xff, 0x6b, 0x81),
     };
 
     /// The light theme's palette: the render style's colours.
@@ -87,6 +90,7 @@ impl Palette {
             rgb(style::CURVES[4]),
             rgb(style::CURVES[5]),
         ],
+        comb_comparison: rgb(style::COMB_COMPARISON),
     };
 
     /// The colour of curve `i`.

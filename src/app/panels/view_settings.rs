@@ -20,6 +20,10 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.checkbox(&mut s.show_control_normals, "Control normals");
     ui.checkbox(&mut s.show_refined_normals, "Refined normals");
     ui.checkbox(&mut s.show_grid, keyed("Grid", Action::ToggleGrid));
+    ui.checkbox(
+        &mut s.snap_to_grid,
+        keyed("Snap points to the grid", Action::ToggleSnap),
+    );
     ui.add(egui::Slider::new(&mut s.normal_length, 8.0..=120.0).text("normal length"));
     if ui.button(keyed("Fit to view", Action::Fit)).clicked() {
         app.view.fitted = false;

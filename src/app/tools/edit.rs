@@ -132,7 +132,18 @@ pub fn grab(app: &mut EditorApp, at: Pointer) -> Option<Drag> {
 /// The edit a point, points or normal drag makes with the pointer at
 /// `pos_canvas` (`None` for other drags, a point that is gone, or a normal
 /// dragged onto its own point).
+///
+/// With [`Settings::snap_to_grid`](crate::app::Settings) a dragged point
+/// lands on the nearest node of the grid shown
+/// ([`Camera::grid_step_canvas`](crate::app::camera::Camera::grid_step_canvas));
+/// several selected points move together by whole grid steps, so their shape
+/// is kept (each lands on a node only if it started on one).
 pub fn drag_edit(app: &EditorApp, pos_canvas: DVec2, shift: bool) -> Option<Edit> {
+    let grid = app
+        .settings
+        .snap_to_grid
+        .then(|| app.view.camera.grid_step_canvas())
+        .flatten();
     let pnp_at = |curve: usize, index: usize| {
         app.doc
             .drawing()
@@ -148,11 +159,12 @@ pub fn drag_edit(app: &EditorApp, pos_canvas: DVec2, shift: bool) -> Option<Edit
             grab_canvas,
         } => {
             let old = pnp_at(*curve, *index)?;
+            let p = pos_canvas + *grab_canvas;
             Some(Edit::SetPnp {
                 curve: *curve,
                 index: *index,
                 pnp: Pnp {
-                    p: pos_canvas + *grab_canvas,
+                    p: grid.map_or(p, |step| (p / step).round() * step),
                     n: old.n,
                 },
             })
@@ -175,6 +187,7 @@ pub fn drag_edit(app: &EditorApp, pos_canvas: DVec2, shift: bool) -> Option<Edit
             press_canvas,
         } => {
             let delta = pos_canvas - *press_canvas;
+            let delta = grid.map_or(delta, |step| (delta / step).round() * step);
             let mut pnps = start.clone();
             for &i in indices {
                 if let Some(q) = pnps.get_mut(i) {

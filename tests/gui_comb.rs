@@ -1,0 +1,234 @@
+//! The editor's curvature comb, driven like a user (egui_kittest, no GPU):
+//! the K key and the view settings' checkbox toggle it, a circle's comb has
+//! teeth of one length (MLR reproduces circles: constant curvature), and a
+//! drag changes the comb with the curve.
+#![cfg(feature = "gui")]
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use egui::{Key, Pos2, Shape, Stroke, Vec2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use pnp_sketch::app::canvas::comb::{outline_stroke, tooth_stroke};
+use pnp_sketch::app::canvas::palette::Palette;
+use pnp_sketch::app::{AppOptions, EditorApp};
+use pnp_sketch::doc::{Curve, Drawing, Levels};
+use pnp_sketch::geom::analysis::Samples;
+use pnp_sketch::geom::{DVec2, Pnp};
+
+fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .with_step_dt(1.0 / 60.0)
+        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
+    h.run();
+    h
+}
+
+fn press(h: &mut Harness<'_, EditorApp>, key: Key) {
+    h.key_press(key);
+    h.run();
+}
+
+/// A closed polygon of 8 unevenly spaced points on the circle of radius 2
+/// about (1, −1), with radial normals: MLR m = 3 refines it on that circle.
+fn circle_drawing() -> Drawing {
+    let angles = [0.0, 0.7, 1.3, 2.2, 3.0, 3.9, 4.6, 5.5_f64];
+    let centre = DVec2::new(1.0, -1.0);
+    let pnps = angles
+        .iter()
+        .map(|&a| {
+            let d = DVec2::from_angle(a);
+            Pnp::new(centre + 2.0 * d, d).unwrap()
+        })
+        .collect();
+    let mut curve = Curve::new(true, pnps);
+    curve.levels = Levels::Fixed(6);
+    Drawing {
+        curves: vec![curve],
+        ..Drawing::default()
+    }
+}
+
+fn circle() -> Harness<'static, EditorApp> {
+    harness(EditorApp::new(
+        circle_drawing(),
+        None,
+        AppOptions::default(),
+    ))
+}
+
+fn palette(h: &Harness<'_, EditorApp>) -> Palette {
+    Palette::new(h.ctx.global_style().visuals.dark_mode)
+}
+
+/// Every line segment of the last frame painted with `stroke`.
+fn segments_with(h: &Harness<'_, EditorApp>, stroke: Stroke) -> Vec<[Pos2; 2]> {
+    fn walk(shape: &Shape, stroke: Stroke, out: &mut Vec<[Pos2; 2]>) {
+        match shape {
+            Shape::Vec(v) => v.iter().for_each(|s| walk(s, stroke, out)),
+            Shape::LineSegment { points, stroke: s } if *s == stroke => out.push(*points),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for clipped in &h.output().shapes {
+        walk(&clipped.shape, stroke, &mut out);
+    }
+    out
+}
+
+/// How many polylines of the last frame are painted with `stroke`.
+fn paths_with(h: &Harness<'_, EditorApp>, stroke: Stroke) -> usize {
+    fn walk(shape: &Shape, stroke: Stroke) -> usize {
+        match shape {
+            Shape::Vec(v) => v.iter().map(|s| walk(s, stroke)).sum(),
+            Shape::Path(p)
+                if p.stroke.width == stroke.width
+                    && p.stroke.color == egui::epaint::ColorMode::Solid(stroke.color) =>
+            {
+                1
+            }
+            _ => 0,
+        }
+    }
+    h.output()
+        .shapes
+        .iter()
+        .map(|c| walk(&c.shape, stroke))
+        .sum()
+}
+
+/// The modified curve's teeth of polygon 0.
+fn teeth(h: &Harness<'_, EditorApp>) -> Vec<[Pos2; 2]> {
+    segments_with(h, tooth_stroke(palette(h), 0, false))
+}
+
+#[test]
+fn the_k_key_and_the_checkbox_toggle_the_comb() {
+    let mut h = circle();
+    assert!(!h.state().settings().show_comb);
+    assert!(teeth(&h).is_empty());
+    press(&mut h, Key::K);
+    assert!(h.state().settings().show_comb);
+    assert!(teeth(&h).len() > 20, "{}", teeth(&h).len());
+    assert_eq!(paths_with(&h, outline_stroke(palette(&h), 0, false)), 1);
+    // The linear overlay is on: its comb is there too, in its own colour.
+    assert!(!segments_with(&h, tooth_stroke(palette(&h), 0, true)).is_empty());
+    press(&mut h, Key::K);
+    assert!(teeth(&h).is_empty());
+    assert_eq!(paths_with(&h, outline_stroke(palette(&h), 0, false)), 0);
+    // The checkbox does the same.
+    h.get_by_label("Curvature comb (K)").click();
+    h.run();
+    assert!(h.state().settings().show_comb);
+    assert!(!teeth(&h).is_empty());
+    h.get_by_label("Curvature comb (K)").click();
+    h.run();
+    assert!(teeth(&h).is_empty());
+    // The help lists the key.
+    let rows = pnp_sketch::app::keymap::help_rows();
+    assert!(
+        rows.iter()
+            .any(|(k, help)| k == "K" && help.contains("comb"))
+    );
+}
+
+#[test]
+fn a_circle_refined_by_mlr_has_teeth_of_one_length_standing_outside() {
+    let mut h = circle();
+    press(&mut h, Key::K);
+    let teeth = teeth(&h);
+    assert!(teeth.len() > 20);
+    let lengths: Vec<f32> = teeth.iter().map(|[b, t]| b.distance(*t)).collect();
+    let lo = lengths.iter().copied().fold(f32::INFINITY, f32::min);
+    let hi = lengths.iter().copied().fold(0.0, f32::max);
+    assert!(lo > 10.0, "{lo}");
+    assert!(hi - lo < 0.01, "tooth lengths {lo} … {hi}");
+    // Outside the circle: each tip is farther from the centre than its base.
+    let centre = h.state().screen_from_canvas(DVec2::new(1.0, -1.0));
+    for [b, t] in &teeth {
+        assert!(t.distance(centre) > b.distance(centre) + 10.0);
+    }
+    // The comparison curve (LLR) is no circle: its teeth differ in length.
+    let linear = segments_with(&h, tooth_stroke(palette(&h), 0, true));
+    let l: Vec<f32> = linear.iter().map(|[b, t]| b.distance(*t)).collect();
+    let spread =
+        l.iter().copied().fold(0.0, f32::max) - l.iter().copied().fold(f32::INFINITY, f32::min);
+    assert!(spread > 1.0, "{spread}");
+}
+
+#[test]
+fn the_comb_works_side_by_side() {
+    let mut h = circle();
+    press(&mut h, Key::K);
+    press(&mut h, Key::L);
+    assert!(segments_with(&h, tooth_stroke(palette(&h), 0, true)).is_empty());
+    press(&mut h, Key::B);
+    press(&mut h, Key::F);
+    let vps = h.state().view().viewports_screen.clone();
+    assert_eq!(vps.len(), 2);
+    let modified = teeth(&h);
+    let linear = segments_with(&h, tooth_stroke(palette(&h), 0, true));
+    assert!(!modified.is_empty() && !linear.is_empty());
+    assert!(
+        modified
+            .iter()
+            .all(|[b, _]| vps[0].expand(8.0).contains(*b))
+    );
+    assert!(linear.iter().all(|[b, _]| vps[1].expand(8.0).contains(*b)));
+}
+
+#[test]
+fn dragging_a_point_changes_the_comb_with_the_curve() {
+    let mut h = circle();
+    press(&mut h, Key::K);
+    let before = teeth(&h);
+    let full_before = h.state().combs().get(0, false).unwrap().counts().full;
+    let q = h.state().document().curves[0].pnps[2];
+    let from = h.state().screen_from_canvas(q.p);
+    let to = from + Vec2::new(60.0, 40.0);
+    h.hover_at(from);
+    h.drag_at(from);
+    for k in 1..=8 {
+        h.hover_at(from + (to - from) * (k as f32 / 8.0));
+    }
+    h.drop_at(to);
+    h.run();
+    assert_ne!(h.state().document().curves[0].pnps[2].p, q.p);
+    let after = teeth(&h);
+    assert_ne!(after, before);
+    // No longer a circle: the teeth differ in length.
+    let lengths: Vec<f32> = after.iter().map(|[b, t]| b.distance(*t)).collect();
+    let spread = lengths.iter().copied().fold(0.0, f32::max)
+        - lengths.iter().copied().fold(f32::INFINITY, f32::min);
+    assert!(spread > 1.0, "{spread}");
+    // The teeth stand on the refined curve as it is now.
+    let refined: Vec<Pos2> = h
+        .state()
+        .refined(0)
+        .unwrap()
+        .iter()
+        .map(|q| h.state().screen_from_canvas(q.p))
+        .collect();
+    // … and their lengths follow its curvature as a full computation gives
+    // it (one scale for all: length / |κ| is the same for every tooth).
+    let pairs = h.state().refined(0).unwrap();
+    let samples = Samples::compute(pairs, true);
+    let ratios: Vec<f64> = after
+        .iter()
+        .map(|[b, t]| {
+            let i = refined
+                .iter()
+                .position(|p| p.distance(*b) < 1e-3)
+                .unwrap_or_else(|| panic!("no refined pair under the tooth at {b:?}"));
+            f64::from(b.distance(*t)) / samples.curvature[i].unwrap().abs()
+        })
+        .collect();
+    let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = ratios.iter().copied().fold(0.0, f64::max);
+    assert!(hi / lo < 1.0 + 1e-3, "length / |κ| from {lo} to {hi}");
+    // The drag was followed in part, not by full recomputes.
+    let counts = h.state().combs().get(0, false).unwrap().counts();
+    assert_eq!(counts.full, full_before);
+    assert!(counts.partial > 0);
+}
