@@ -56,6 +56,8 @@ pub enum Action {
     ToggleSideBySide,
     /// Toggle the grid.
     ToggleGrid,
+    /// Toggle the curvature combs.
+    ToggleComb,
     /// Fit the drawing to the view.
     Fit,
     /// Toggle the help overlay.
@@ -232,6 +234,11 @@ pub const ENTRIES: &[Entry] = &[
         &[plain(Key::S)],
         "Snap dragged points to the grid (toggle)",
     ),
+    keys(
+        Action::ToggleComb,
+        &[plain(Key::K)],
+        "Toggle the curvature combs",
+    ),
     keys(Action::Fit, &[plain(Key::F)], "Fit the drawing to the view"),
     Entry::Gesture("Wheel", "Zoom at the cursor"),
     Entry::Gesture("Middle-drag, Space+drag", "Pan"),
@@ -393,6 +400,7 @@ pub fn run(app: &mut EditorApp, action: Action) {
         Action::ToggleLinear => app.settings.show_linear = !app.settings.show_linear,
         Action::ToggleSideBySide => app.settings.side_by_side = !app.settings.side_by_side,
         Action::ToggleGrid => app.settings.show_grid = !app.settings.show_grid,
+        Action::ToggleComb => app.settings.show_comb = !app.settings.show_comb,
         Action::Fit => app.view.fitted = false,
         Action::Help => app.ui.show_help = !app.ui.show_help,
         Action::Nudge(dx, dy) => {
@@ -498,6 +506,7 @@ mod tests {
             ("B", "Toggle side-by-side: modified left, linear right"),
             ("G", "Toggle the grid"),
             ("S", "Snap dragged points to the grid (toggle)"),
+            ("K", "Toggle the curvature combs"),
             ("F", "Fit the drawing to the view"),
             ("Wheel", "Zoom at the cursor"),
             ("Middle-drag, Space+drag", "Pan"),

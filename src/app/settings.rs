@@ -10,6 +10,12 @@ pub const STORAGE_KEY: &str = "pnp-sketch/settings";
 /// How many recent files are kept.
 pub const MAX_RECENT: usize = 10;
 
+/// The range of [`Settings::comb_scale`].
+pub const COMB_SCALE: (f32, f32) = (0.1, 10.0);
+
+/// The range of [`Settings::comb_density`], teeth per 100 screen points.
+pub const COMB_DENSITY: (f32, f32) = (1.0, 100.0);
+
 /// Persisted view settings and panel state.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
@@ -28,6 +34,12 @@ pub struct Settings {
     pub show_grid: bool,
     /// Snap dragged points to the grid's nodes.
     pub snap_to_grid: bool,
+    /// Draw the curvature combs.
+    pub show_comb: bool,
+    /// The user's factor on the comb's automatic scale.
+    pub comb_scale: f32,
+    /// Comb teeth per 100 screen points of curve.
+    pub comb_density: f32,
     /// Show the side panel (polygons, settings, inspector).
     pub show_side_panel: bool,
     /// Length of the control normals on screen, in points.
@@ -48,6 +60,9 @@ impl Default for Settings {
             show_refined_normals: false,
             show_grid: true,
             snap_to_grid: false,
+            show_comb: false,
+            comb_scale: 1.0,
+            comb_density: 25.0,
             show_side_panel: true,
             normal_length: 34.0,
             pick_radius: 10.0,
@@ -76,6 +91,14 @@ impl Settings {
             self.pick_radius = 10.0;
         }
         self.normal_length = self.normal_length.clamp(8.0, 200.0);
+        if !self.comb_scale.is_finite() {
+            self.comb_scale = 1.0;
+        }
+        if !self.comb_density.is_finite() {
+            self.comb_density = 25.0;
+        }
+        self.comb_scale = self.comb_scale.clamp(COMB_SCALE.0, COMB_SCALE.1);
+        self.comb_density = self.comb_density.clamp(COMB_DENSITY.0, COMB_DENSITY.1);
         self.pick_radius = self.pick_radius.clamp(3.0, 40.0);
         self.recent_files.truncate(MAX_RECENT);
         self

@@ -6,6 +6,7 @@
 
 use egui::{Color32, Pos2, Rect, Shape, Stroke, Vec2};
 
+use super::comb;
 use super::palette::Palette;
 use super::polyline::{
     CULL_MARGIN_POINTS, CURVE_DECIMATE_POINTS, DASH_DECIMATE_POINTS, DASH_PERIOD, dashes, decimate,
@@ -115,6 +116,7 @@ pub fn paint_view(
         if app.settings.show_refined_normals {
             view.paint_refined_normals(cache, linear_view);
         }
+        comb::paint(app, painter, vp, c, linear_view, palette);
         paint_controls(app, painter, vp, c, palette, stats);
     }
 

@@ -3,6 +3,7 @@
 use super::menu_bar::keyed;
 use crate::app::EditorApp;
 use crate::app::keymap::Action;
+use crate::app::settings::{COMB_DENSITY, COMB_SCALE};
 
 /// The view settings.
 pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
@@ -23,6 +24,22 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.checkbox(
         &mut s.snap_to_grid,
         keyed("Snap points to the grid", Action::ToggleSnap),
+    );
+    ui.checkbox(
+        &mut s.show_comb,
+        keyed("Curvature comb", Action::ToggleComb),
+    );
+    ui.add_enabled(
+        s.show_comb,
+        egui::Slider::new(&mut s.comb_scale, COMB_SCALE.0..=COMB_SCALE.1)
+            .logarithmic(true)
+            .text("comb scale"),
+    );
+    ui.add_enabled(
+        s.show_comb,
+        egui::Slider::new(&mut s.comb_density, COMB_DENSITY.0..=COMB_DENSITY.1)
+            .logarithmic(true)
+            .text("comb teeth / 100 pt"),
     );
     ui.add(egui::Slider::new(&mut s.normal_length, 8.0..=120.0).text("normal length"));
     if ui.button(keyed("Fit to view", Action::Fit)).clicked() {
