@@ -11,6 +11,7 @@ use pnp_sketch::geom::{DVec2, Pnp};
 fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])
+        .with_step_dt(1.0 / 60.0)
         .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
     h.run();
     h
@@ -224,4 +225,39 @@ fn with_snap_on_a_dragged_point_lands_on_a_grid_node() {
     drag(&mut h, from, from + egui::Vec2::new(37.0, -23.0));
     let p = point(&h, 1).p;
     assert!(((p / step).round() * step - p).length() > 1e-3 * step);
+}
+
+#[test]
+fn double_clicking_a_normal_handle_resets_it_to_the_naive_normal() {
+    let mut h = editor();
+    let before = h.state().document().clone();
+    let tip = h.state().normal_tip_screen(0, 1).unwrap();
+    h.hover_at(tip);
+    for _ in 0..2 {
+        h.drag_at(tip);
+        h.event(egui::Event::PointerButton {
+            pos: tip,
+            button: egui::PointerButton::Primary,
+            pressed: false,
+            modifiers: Modifiers::NONE,
+        });
+    }
+    h.run();
+    let c = &before.curves[0];
+    let points: Vec<DVec2> = c.pnps.iter().map(|q| q.p).collect();
+    let naive = pnp_sketch::geom::naive_normals(&points, c.closed).unwrap();
+    let after = &h.state().document().curves[0].pnps;
+    assert!(
+        (after[1].n - naive[1]).length() < 1e-12,
+        "{:?}, want {:?}",
+        after[1].n,
+        naive[1]
+    );
+    assert!((before.curves[0].pnps[1].n - naive[1]).length() > 0.1);
+    for i in [0, 2, 3] {
+        assert_eq!(after[i], before.curves[0].pnps[i], "point {i} changed");
+    }
+    assert_eq!(after[1].p, before.curves[0].pnps[1].p);
+    press(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().document(), &before);
 }

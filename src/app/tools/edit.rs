@@ -43,9 +43,21 @@ impl ToolBehaviour for EditTool {
         select_click(app, at);
     }
 
+    /// A double-click on an edge or the curve inserts a point; on a normal's
+    /// handle it resets that normal to the naive one (as N does for the
+    /// selection), one undo step.
     fn double_click(&self, app: &mut EditorApp, at: Pointer) {
-        if let Some(hit @ (Hit::Edge { .. } | Hit::Curve { .. })) = at.hit {
-            insert::insert_at(app, hit);
+        match at.hit {
+            Some(hit @ (Hit::Edge { .. } | Hit::Curve { .. })) => {
+                insert::insert_at(app, hit);
+            }
+            Some(Hit::Handle { curve, index }) => {
+                app.try_apply(Edit::NaiveNormals {
+                    curve,
+                    indices: Some(vec![index]),
+                });
+            }
+            Some(Hit::Point { .. }) | None => {}
         }
     }
 
