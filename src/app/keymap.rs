@@ -143,6 +143,10 @@ pub const ENTRIES: &[Entry] = &[
         "Double-click",
         "Insert a point on an edge or the curve (Edit tool)",
     ),
+    Entry::Gesture(
+        "Double-click a normal's tip",
+        "Reset that normal to the naive one (Edit tool)",
+    ),
     Entry::Gesture("Shift+click", "Add a point to the selection"),
     Entry::Gesture(
         "Shift+drag",
@@ -471,6 +475,10 @@ mod tests {
             (
                 "Double-click",
                 "Insert a point on an edge or the curve (Edit tool)",
+            ),
+            (
+                "Double-click a normal's tip",
+                "Reset that normal to the naive one (Edit tool)",
             ),
             ("Shift+click", "Add a point to the selection"),
             (
