@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The real-window test: the release editor in a real X window (Xvfb), driven
-# by xdotool like a user.
+# The real-window test: the editor in a real X window (Xvfb), driven by
+# xdotool like a user. It runs the release binary, or with
+# PNP_SKETCH_PROFILE=debug the debug one that `cargo test` has just built
+# (what scripts/test.sh does, so that CI builds no release profile).
 #
 # 1. open a copy of an example drawing;
 # 2. drag its first control point by (DX, DY) screen pixels;
@@ -17,7 +19,12 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 
 bash scripts/install-xvfb-deps.sh
-cargo build --release --bin pnp-sketch
+profile="${PNP_SKETCH_PROFILE:-release}"
+case "$profile" in
+  release) cargo build --release --bin pnp-sketch ;;
+  debug) cargo build --bin pnp-sketch ;;
+  *) echo "real-window-test: PNP_SKETCH_PROFILE must be release or debug, not $profile" >&2; exit 2 ;;
+esac
 
 artifacts="$root/ci-artifacts"
 mkdir -p "$artifacts"
@@ -47,7 +54,7 @@ for _ in $(seq 50); do xdotool getdisplaygeometry >/dev/null 2>&1 && break; slee
 # changes what the window shows.
 export HOME="$work/home"
 mkdir -p "$HOME"
-PNP_SKETCH_TRACE=1 "$root/target/release/pnp-sketch" "$work/drawing.json" >"$work/app.log" 2>&1 &
+PNP_SKETCH_TRACE=1 "$root/target/$profile/pnp-sketch" "$work/drawing.json" >"$work/app.log" 2>&1 &
 app_pid=$!
 
 wid=""

@@ -6,7 +6,9 @@
 #   2. every unit, integration and doc test, in debug (dependencies at opt-level 2);
 #   3. the library's and the CLI's tests without the GUI feature (the build
 #      that ships as the headless library is tested, not only checked);
-#   4. the real-window test (release build, Xvfb, xdotool).
+#   4. the real-window test (Xvfb, xdotool) on the debug binary that step 2
+#      built, so that no release profile is built here (`cargo run --release`
+#      is the user's command; PNP_SKETCH_PROFILE=release runs the test on it).
 # Killed-process tests (atomic saves, crash recovery of an editor killed with
 # SIGKILL) run in step 2, headless, with child processes.
 set -euo pipefail
@@ -15,4 +17,4 @@ cargo clippy --all-targets -- -D warnings
 cargo clippy --no-default-features --all-targets -- -D warnings
 cargo test
 cargo test --no-default-features --lib --tests
-bash scripts/real-window-test.sh
+PNP_SKETCH_PROFILE=debug bash scripts/real-window-test.sh
