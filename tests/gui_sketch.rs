@@ -261,3 +261,23 @@ fn double_clicking_a_normal_handle_resets_it_to_the_naive_normal() {
     press(&mut h, Modifiers::COMMAND, Key::Z);
     assert_eq!(h.state().document(), &before);
 }
+
+#[test]
+fn shift_f_zooms_to_the_selection() {
+    let mut h = editor();
+    select_1_and_2(&mut h);
+    // The whole drawing is framed: the selection spans a third of it.
+    let before = h.state().camera().points_per_unit;
+    press(&mut h, Modifiers::SHIFT, Key::F);
+    let vp = h.state().viewport();
+    let (p1, p2) = (at(&h, 1), at(&h, 2));
+    assert!(
+        vp.contains(p1) && vp.contains(p2),
+        "{p1:?} {p2:?} outside {vp:?}"
+    );
+    // Framed: the selection spans most of the view's width.
+    assert!(f64::from((p2.x - p1.x).abs()) > 0.5 * f64::from(vp.width()));
+    assert!(h.state().camera().points_per_unit > 2.0 * before);
+    // The other points are not framed with it.
+    assert!(!vp.contains(at(&h, 3)) || !vp.contains(at(&h, 0)));
+}

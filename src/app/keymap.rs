@@ -70,6 +70,8 @@ pub enum Action {
     Rotate(i8),
     /// Toggle snapping dragged points to the grid.
     ToggleSnap,
+    /// Frame the selected points.
+    ZoomToSelection,
 }
 
 /// One row of the keymap: keys that run an action, or a pointer gesture that
@@ -244,6 +246,11 @@ pub const ENTRIES: &[Entry] = &[
         "Toggle the curvature combs",
     ),
     keys(Action::Fit, &[plain(Key::F)], "Fit the drawing to the view"),
+    keys(
+        Action::ZoomToSelection,
+        &[shift(Key::F)],
+        "Zoom to the selected points",
+    ),
     Entry::Gesture("Wheel", "Zoom at the cursor"),
     Entry::Gesture("Middle-drag, Space+drag", "Pan"),
     keys(
@@ -406,6 +413,7 @@ pub fn run(app: &mut EditorApp, action: Action) {
         Action::ToggleGrid => app.settings.show_grid = !app.settings.show_grid,
         Action::ToggleComb => app.settings.show_comb = !app.settings.show_comb,
         Action::Fit => app.view.fitted = false,
+        Action::ZoomToSelection => app.zoom_to_selection(),
         Action::Help => app.ui.show_help = !app.ui.show_help,
         Action::Nudge(dx, dy) => {
             edit_tool::nudge_selected(app, egui::Vec2::new(f32::from(dx), f32::from(dy)));
@@ -516,6 +524,7 @@ mod tests {
             ("S", "Snap dragged points to the grid (toggle)"),
             ("K", "Toggle the curvature combs"),
             ("F", "Fit the drawing to the view"),
+            ("Shift+F", "Zoom to the selected points"),
             ("Wheel", "Zoom at the cursor"),
             ("Middle-drag, Space+drag", "Pan"),
             ("F1, ?", "This help"),

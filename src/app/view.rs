@@ -65,6 +65,36 @@ impl std::fmt::Debug for BackgroundTexture {
 }
 
 impl EditorApp {
+    /// Shift+F: frames the selected points of the active polygon in the main
+    /// viewport, as F frames the drawing. A selection narrower than one
+    /// screen point (one point, or points on top of each other) is centred
+    /// at the current zoom rather than zoomed into without end. Without a
+    /// selection nothing changes.
+    pub fn zoom_to_selection(&mut self) {
+        let Some(curve) = self
+            .view
+            .active
+            .and_then(|a| self.doc.drawing().curves.get(a))
+        else {
+            return;
+        };
+        let mut points = self
+            .view
+            .selected
+            .iter()
+            .filter_map(|&i| curve.pnps.get(i).map(|q| q.p));
+        let Some(first) = points.next() else {
+            return;
+        };
+        let (lo, hi) = points.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
+        let vp = self.viewport();
+        if (hi - lo).max_element() * self.view.camera.points_per_unit < 1.0 {
+            self.view.camera.center_canvas = (lo + hi) * 0.5;
+        } else {
+            self.view.camera.fit(vp, (lo, hi));
+        }
+    }
+
     /// Loads the background texture when the document names a new image.
     pub(crate) fn sync_background(&mut self, ctx: &egui::Context) {
         let Some(bg) = Background::of(self.doc.drawing()) else {

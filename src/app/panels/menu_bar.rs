@@ -63,6 +63,15 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
                 {
                     app.view.fitted = false;
                 }
+                if ui
+                    .add(
+                        egui::Button::new("Zoom to selection")
+                            .shortcut_text(Action::ZoomToSelection.keys_text()),
+                    )
+                    .clicked()
+                {
+                    app.zoom_to_selection();
+                }
             });
             ui.menu_button("Help", |ui| {
                 if ui
