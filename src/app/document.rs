@@ -300,28 +300,10 @@ mod tests {
     use super::*;
     use crate::app::cache::Change;
     use crate::app::edit::Line;
+    use crate::app::edit::tests::{pnp, square};
     use crate::doc::{Curve, Levels};
-    use crate::geom::{DVec2, Pnp, Scheme};
+    use crate::geom::{DVec2, Scheme};
     use serde_json::Value;
-
-    fn pnp(x: f64, y: f64, nx: f64, ny: f64) -> Pnp {
-        Pnp::new(DVec2::new(x, y), DVec2::new(nx, ny)).unwrap()
-    }
-
-    fn square() -> Drawing {
-        Drawing {
-            curves: vec![Curve::new(
-                true,
-                vec![
-                    pnp(0.0, 0.0, -1.0, -1.0),
-                    pnp(1.0, 0.0, 1.0, -1.0),
-                    pnp(1.0, 1.0, 1.0, 1.0),
-                    pnp(0.0, 1.0, -1.0, 1.0),
-                ],
-            )],
-            ..Drawing::default()
-        }
-    }
 
     #[test]
     fn undo_redo_and_gestures_are_exact() {

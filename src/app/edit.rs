@@ -373,14 +373,16 @@ impl Edit {
 
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn pnp(x: f64, y: f64, nx: f64, ny: f64) -> Pnp {
+    /// A pair from four numbers (test data; the normal is normalised).
+    pub(crate) fn pnp(x: f64, y: f64, nx: f64, ny: f64) -> Pnp {
         Pnp::new(DVec2::new(x, y), DVec2::new(nx, ny)).unwrap()
     }
 
-    fn square() -> Drawing {
+    /// A closed unit square with diagonal normals, shared with the document's tests.
+    pub(crate) fn square() -> Drawing {
         Drawing {
             curves: vec![Curve::new(
                 true,
