@@ -102,7 +102,21 @@ proptest! {
                 } else {
                     0.0
                 };
-                prop_assert!((d.abs() - want).abs() < 1e-9, "{scheme} {i}: δ = {d}, want ±{want}");
+                // δ has the same conditioning: moving a point by the
+                // rounding of its coordinates turns the tangent by up to
+                // about that rounding over the shorter adjacent edge, which
+                // near open MLR ends is ~1e-4·r. (This once demanded 1e-9
+                // flat and failed there by 2e-9 for r = 0.01 at |centre| 32.)
+                let n = a.refined.len();
+                let edge_at = |j: usize, k: usize| (a.refined[k % n].p - a.refined[j % n].p).length();
+                let shorter = match (closed || i > 0, closed || i + 1 < n) {
+                    (true, true) => edge_at(i + n - 1, i).min(edge_at(i, i + 1)),
+                    (true, false) => edge_at(i + n - 1, i),
+                    (false, _) => edge_at(i, i + 1),
+                };
+                let rounding = f64::EPSILON * (DVec2::new(cx, cy).length() + radius);
+                let tol = 1e-9f64.max(16.0 * rounding / shorter);
+                prop_assert!((d.abs() - want).abs() < tol, "{scheme} {i}: δ = {d}, want ±{want}, tol {tol}");
             }
         }
     }
