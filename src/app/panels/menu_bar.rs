@@ -43,18 +43,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
             });
             ui.menu_button("View", |ui| {
                 let s = &mut app.settings;
-                ui.checkbox(
-                    &mut s.show_linear,
-                    keyed("Linear overlay", Action::ToggleLinear),
-                );
-                ui.checkbox(
-                    &mut s.side_by_side,
-                    keyed("Side by side", Action::ToggleSideBySide),
-                );
-                ui.checkbox(&mut s.show_control_polygon, "Control polygon");
-                ui.checkbox(&mut s.show_control_normals, "Control normals");
-                ui.checkbox(&mut s.show_refined_normals, "Refined normals");
-                ui.checkbox(&mut s.show_grid, keyed("Grid", Action::ToggleGrid));
+                super::view_settings::toggles(s, ui);
                 ui.checkbox(&mut s.show_side_panel, "Side panel");
                 ui.separator();
                 if ui

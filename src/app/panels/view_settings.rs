@@ -3,12 +3,34 @@
 use super::menu_bar::keyed;
 use crate::app::EditorApp;
 use crate::app::keymap::Action;
-use crate::app::settings::{COMB_DENSITY, COMB_SCALE};
+use crate::app::settings::{COMB_DENSITY, COMB_SCALE, Settings};
 
 /// The view settings.
 pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("View");
     let s = &mut app.settings;
+    toggles(s, ui);
+    ui.add_enabled(
+        s.show_comb,
+        egui::Slider::new(&mut s.comb_scale, COMB_SCALE.0..=COMB_SCALE.1)
+            .logarithmic(true)
+            .text("comb scale"),
+    );
+    ui.add_enabled(
+        s.show_comb,
+        egui::Slider::new(&mut s.comb_density, COMB_DENSITY.0..=COMB_DENSITY.1)
+            .logarithmic(true)
+            .text("comb teeth / 100 pt"),
+    );
+    ui.add(egui::Slider::new(&mut s.normal_length, 8.0..=120.0).text("normal length"));
+    if ui.button(keyed("Fit to view", Action::Fit)).clicked() {
+        app.view.fitted = false;
+    }
+}
+
+/// The switches of what is shown, with their keys: the side panel and the
+/// View menu both list them from here.
+pub fn toggles(s: &mut Settings, ui: &mut egui::Ui) {
     ui.checkbox(
         &mut s.show_linear,
         keyed("Linear overlay, dashed", Action::ToggleLinear),
@@ -29,20 +51,4 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
         &mut s.show_comb,
         keyed("Curvature comb", Action::ToggleComb),
     );
-    ui.add_enabled(
-        s.show_comb,
-        egui::Slider::new(&mut s.comb_scale, COMB_SCALE.0..=COMB_SCALE.1)
-            .logarithmic(true)
-            .text("comb scale"),
-    );
-    ui.add_enabled(
-        s.show_comb,
-        egui::Slider::new(&mut s.comb_density, COMB_DENSITY.0..=COMB_DENSITY.1)
-            .logarithmic(true)
-            .text("comb teeth / 100 pt"),
-    );
-    ui.add(egui::Slider::new(&mut s.normal_length, 8.0..=120.0).text("normal length"));
-    if ui.button(keyed("Fit to view", Action::Fit)).clicked() {
-        app.view.fitted = false;
-    }
 }
