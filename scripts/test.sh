@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: what the README's test command runs and CI calls.
+#   0. the headless build's dependencies get the default build's features, so
+#      steps 1 and 3 reuse what the default build compiled (check-feature-unify);
 #   1. clippy on every target (lib, bins, tests, benches, examples) with
 #      warnings denied, with and without the default `gui` feature: this also
 #      compiles the benchmarks, which no other step builds;
@@ -13,6 +15,7 @@
 # SIGKILL) run in step 2, headless, with child processes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash scripts/check-feature-unify.sh
 cargo clippy --all-targets -- -D warnings
 cargo clippy --no-default-features --all-targets -- -D warnings
 cargo test
