@@ -41,4 +41,4 @@ pub use glam::DVec2;
 pub use incremental::{RefinedSpan, refine_update};
 pub use naive::{NormalsMethod, initial_normals, naive_normals};
 pub use pnp::Pnp;
-pub use scheme::{MAX_REFINED_PAIRS, Scheme, refine, refined_len};
+pub use scheme::{MAX_REFINED_PAIRS, Scheme, refine, refine_visiting, refined_len};

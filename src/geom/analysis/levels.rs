@@ -84,7 +84,7 @@ pub fn normal_angle(a: DVec2, b: DVec2) -> f64 {
 
 /// The edges of a polygon: `(i, i + 1)`, and `(n − 1, 0)` when closed with
 /// `n ≥ 2`.
-fn edges(len: usize, closed: bool) -> impl Iterator<Item = (usize, usize)> {
+fn edges(len: usize, closed: bool) -> impl ExactSizeIterator<Item = (usize, usize)> {
     let count = match (closed, len) {
         (_, 0 | 1) => 0,
         (true, _) => len,
@@ -100,15 +100,41 @@ fn edges(len: usize, closed: bool) -> impl Iterator<Item = (usize, usize)> {
 /// scan needs no trigonometry per edge.
 #[must_use]
 pub fn level_extent(pnps: &[Pnp], closed: bool) -> (f64, f64) {
-    let (edge2, chord2) = edges(pnps.len(), closed).fold((0.0_f64, 0.0_f64), |(e, c), (i, k)| {
-        (
-            e.max((pnps[k].p - pnps[i].p).length_squared()),
-            c.max((pnps[k].n - pnps[i].n).length_squared()),
-        )
-    });
+    let n = pnps.len();
+    let extent = |range: std::ops::Range<usize>| {
+        let mut worst = (0.0_f64, 0.0_f64);
+        for i in range {
+            let k = if i + 1 == n { 0 } else { i + 1 };
+            worst.0 = worst.0.max((pnps[k].p - pnps[i].p).length_squared());
+            worst.1 = worst.1.max((pnps[k].n - pnps[i].n).length_squared());
+        }
+        worst
+    };
+    let count = edges(n, closed).len();
+    let (edge2, chord2) = if count >= PARALLEL_MIN_EDGES && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        (0..count)
+            .into_par_iter()
+            .with_min_len(1 << 14)
+            .fold(
+                || (0.0_f64, 0.0_f64),
+                |(e, c), i| {
+                    let (de, dc) = extent(i..i + 1);
+                    (e.max(de), c.max(dc))
+                },
+            )
+            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)))
+    } else {
+        extent(0..count)
+    };
     let theta = 2.0 * (0.5 * chord2.sqrt()).min(1.0).asin();
     (edge2.sqrt(), theta)
 }
+
+/// Levels with at least this many edges are measured by several threads
+/// when rayon has more than one (the maxima and the bracket of eq. 23 do
+/// not depend on the order).
+const PARALLEL_MIN_EDGES: usize = 1 << 16;
 
 /// `f(α) = sin(α/16)/sin(α/2)` of eq. 21, with its limit `1/8` at `α → 0`.
 fn eighth_chord(alpha: f64) -> f64 {
@@ -124,10 +150,18 @@ fn eighth_chord(alpha: f64) -> f64 {
 /// The bracket of eq. 23 maximised over the edges of level `j − 1`.
 fn eq23(prev: &[Pnp], closed: bool, theta: f64) -> f64 {
     let n = prev.len();
-    let alpha: Vec<f64> = edges(n, closed)
-        .map(|(i, k)| normal_angle(prev[i].n, prev[k].n))
-        .collect();
-    let f: Vec<f64> = alpha.iter().map(|&a| eighth_chord(a)).collect();
+    let f_of = |(i, k): (usize, usize)| eighth_chord(normal_angle(prev[i].n, prev[k].n));
+    let f: Vec<f64> = if n >= PARALLEL_MIN_EDGES && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        let count = edges(n, closed).len();
+        (0..count)
+            .into_par_iter()
+            .with_min_len(1 << 14)
+            .map(|i| f_of((i, if i + 1 == n { 0 } else { i + 1 })))
+            .collect()
+    } else {
+        edges(n, closed).map(f_of).collect()
+    };
     let a_max = f.iter().copied().fold(0.0_f64, f64::max);
     let count = f.len();
     let side = |i: isize| -> f64 {

@@ -112,6 +112,33 @@ fn unit(v: DVec2) -> Option<DVec2> {
     (len > 0.0 && len.is_finite()).then(|| v / len)
 }
 
+/// Samples at least this many are computed by several threads.
+const PARALLEL_MIN_SAMPLES: usize = 1 << 16;
+
+/// Curvature, tangent and normal deviation of sample `i` of `q`.
+fn sample_at(q: &[Pnp], closed: bool, i: usize) -> (Option<f64>, Option<DVec2>, Option<f64>) {
+    let n = q.len();
+    let (prev, next) = if closed {
+        ((i + n - 1) % n, (i + 1) % n)
+    } else {
+        (i.saturating_sub(1), (i + 1).min(n - 1))
+    };
+    let a = q[prev].p;
+    let b = q[i].p;
+    let c = q[next].p;
+    let interior = closed || (i > 0 && i + 1 < n);
+    let curvature = if interior && n >= 3 {
+        menger_curvature(a, b, c)
+    } else {
+        None
+    };
+    // At an open end one of `u`, `v` is zero, and `circle_tangent` falls
+    // back to the one edge's direction.
+    let tangent = circle_tangent(a, b, c);
+    let deviation = tangent.map(|t| q[i].n.dot(t).clamp(-1.0, 1.0).asin());
+    (curvature, tangent, deviation)
+}
+
 impl Samples {
     /// Computes every sample of the refined polygon `q`.
     #[must_use]
@@ -156,35 +183,34 @@ impl Samples {
         self.fill_arc_length(q, start.saturating_sub(1));
     }
 
-    /// Fills curvature, tangent and deviation for the indices of `range`.
+    /// Fills curvature, tangent and deviation for the indices of `range`;
+    /// long ranges on several threads when rayon has more than one (each
+    /// sample depends on its pairs only, so the result is the same).
     fn fill(&mut self, q: &[Pnp], range: Range<usize>) {
-        for i in range {
-            self.fill_one(q, i);
+        let closed = self.closed;
+        if range.len() >= PARALLEL_MIN_SAMPLES && rayon::current_num_threads() > 1 {
+            use rayon::prelude::*;
+            let start = range.start;
+            self.curvature[range.clone()]
+                .par_iter_mut()
+                .zip(self.tangent[range.clone()].par_iter_mut())
+                .zip(self.normal_deviation[range].par_iter_mut())
+                .enumerate()
+                .with_min_len(1 << 12)
+                .for_each(|(k, ((curvature, tangent), deviation))| {
+                    (*curvature, *tangent, *deviation) = sample_at(q, closed, start + k);
+                });
+        } else {
+            for i in range {
+                self.fill_one(q, i);
+            }
         }
     }
 
     /// Fills curvature, tangent and deviation of sample `i`.
     fn fill_one(&mut self, q: &[Pnp], i: usize) {
-        let n = q.len();
-        let (prev, next) = if self.closed {
-            ((i + n - 1) % n, (i + 1) % n)
-        } else {
-            (i.saturating_sub(1), (i + 1).min(n - 1))
-        };
-        let a = q[prev].p;
-        let b = q[i].p;
-        let c = q[next].p;
-        let interior = self.closed || (i > 0 && i + 1 < n);
-        self.curvature[i] = if interior && n >= 3 {
-            menger_curvature(a, b, c)
-        } else {
-            None
-        };
-        // At an open end one of `u`, `v` is zero, and `circle_tangent`
-        // falls back to the one edge's direction.
-        let t = circle_tangent(a, b, c);
-        self.tangent[i] = t;
-        self.normal_deviation[i] = t.map(|t| q[i].n.dot(t).clamp(-1.0, 1.0).asin());
+        (self.curvature[i], self.tangent[i], self.normal_deviation[i]) =
+            sample_at(q, self.closed, i);
     }
 
     /// Cumulative arc lengths from index `from` on, and the total length.

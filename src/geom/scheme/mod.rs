@@ -249,6 +249,58 @@ pub fn refine(
     scheme: Scheme,
     levels: u32,
 ) -> Result<Vec<Pnp>, GeomError> {
+    refine_visiting(pnps, closed, scheme, levels, |_, _, _| {})
+}
+
+/// [`refine`], handing each level to `visit(j, level j − 1, level j)` as it
+/// is made, for `j = 1..=levels`, in order; returns what [`refine`] returns
+/// (the same pairs, bit for bit) and fails as it does.
+///
+/// The levels are those of one-level refinements, so that analysing every
+/// level costs no second refinement: MLR/LLR with `m ≥ 2`, M4Pt and L4Pt
+/// build their result level by level and hand over exactly those levels. MLR/LLR with `m = 1`
+/// and Dodgson–Sabin compute the result otherwise; for them the levels
+/// handed over are one-level refinements of the level before, and the last
+/// is the result itself.
+///
+/// # Errors
+/// As [`refine`].
+pub fn refine_visiting(
+    pnps: &[Pnp],
+    closed: bool,
+    scheme: Scheme,
+    levels: u32,
+    mut visit: impl FnMut(u32, &[Pnp], &[Pnp]),
+) -> Result<Vec<Pnp>, GeomError> {
+    let by_levels_scheme = match scheme {
+        Scheme::Mlr { m } | Scheme::Llr { m } => m >= 2,
+        Scheme::M4pt | Scheme::L4pt => true,
+        Scheme::Ds4pt => false,
+    };
+    if by_levels_scheme {
+        return refine_core(pnps, closed, scheme, levels, &mut visit);
+    }
+    let result = refine_core(pnps, closed, scheme, levels, &mut |_, _, _| {})?;
+    if levels > 0 && result.len() >= 2 {
+        let mut cur = validated(pnps)?;
+        for level in 1..levels {
+            let next = refine_core(&cur, closed, scheme, 1, &mut |_, _, _| {})?;
+            visit(level, &cur, &next);
+            cur = next;
+        }
+        visit(levels, &cur, &result);
+    }
+    Ok(result)
+}
+
+/// [`refine`] whose by-level schemes hand each level to `visit`.
+fn refine_core(
+    pnps: &[Pnp],
+    closed: bool,
+    scheme: Scheme,
+    levels: u32,
+    visit: Visit<'_>,
+) -> Result<Vec<Pnp>, GeomError> {
     if scheme.degree() == Some(0) {
         return Err(GeomError::InvalidDegree);
     }
@@ -279,14 +331,28 @@ pub fn refine(
         return Ok(out);
     }
     match scheme {
-        Scheme::Mlr { m } => by_levels(cur, closed, levels, total, |src, closed, out| {
+        Scheme::Mlr { m } => by_levels(cur, closed, levels, total, visit, |src, closed, out| {
             lane_riesenfeld_fused::<Circle>(src, closed, m, out)
         }),
-        Scheme::Llr { m } => by_levels(cur, closed, levels, total, |src, closed, out| {
+        Scheme::Llr { m } => by_levels(cur, closed, levels, total, visit, |src, closed, out| {
             lane_riesenfeld_fused::<Linear>(src, closed, m, out)
         }),
-        Scheme::M4pt => by_levels(cur, closed, levels, total, four_point_level::<Circle>),
-        Scheme::L4pt => by_levels(cur, closed, levels, total, four_point_level::<Linear>),
+        Scheme::M4pt => by_levels(
+            cur,
+            closed,
+            levels,
+            total,
+            visit,
+            four_point_level::<Circle>,
+        ),
+        Scheme::L4pt => by_levels(
+            cur,
+            closed,
+            levels,
+            total,
+            visit,
+            four_point_level::<Linear>,
+        ),
         Scheme::Ds4pt => {
             dodgson_sabin(&cur, closed, levels, total).map_err(|(level, (index, other))| {
                 GeomError::CoincidentPoints {
@@ -300,12 +366,13 @@ pub fn refine(
 }
 
 /// `levels` levels of `level` from the validated pairs `cur` (at least 2),
-/// with room for `total` pairs.
+/// with room for `total` pairs; each level goes to `visit` as it is made.
 fn by_levels(
     mut cur: Vec<Pnp>,
     closed: bool,
     levels: u32,
     total: usize,
+    visit: Visit<'_>,
     level: impl Fn(&[Pnp], bool, &mut Vec<Pnp>) -> Result<(), StepError>,
 ) -> Result<Vec<Pnp>, GeomError> {
     cur.reserve(total - cur.len());
@@ -318,6 +385,7 @@ fn by_levels(
                 index,
             }
         })?;
+        visit(level_index, &cur, &next);
         std::mem::swap(&mut cur, &mut next);
     }
     Ok(cur)
@@ -329,6 +397,9 @@ fn by_levels(
 /// on one thread: it needs its output filled up front to split it, which
 /// costs more than the threads save.
 const PARALLEL_MIN_PAIRS: usize = 1 << 16;
+
+/// Where a level goes as it is made: `(level, level before, level)`.
+type Visit<'a> = &'a mut dyn FnMut(u32, &[Pnp], &[Pnp]);
 
 /// A failed average: (step, index in that step's input).
 type StepError = (u32, usize);

@@ -1,0 +1,537 @@
+//! A bounding-box tree over a polyline's segments, kept in their order along
+//! the polyline: crossings of the polyline with itself, and the distance from
+//! a point to it.
+//!
+//! # The tree
+//!
+//! The segments are cut, in order, into blocks of [`LEAF`]; the blocks are the
+//! leaves of a complete binary tree whose every node holds the bounding box
+//! of its contiguous run of segments. Building it is `O(N)`.
+//!
+//! # Crossings, and why most of the tree is never visited
+//!
+//! Let the *turning* of a run of segments be `Σ |φ_v|` over its inner
+//! vertices, `φ_v` the angle between the two edges at `v`. **A run whose
+//! turning is less than `π` has no crossing pair of non-adjacent segments.**
+//! Suppose segments `i < j` of the run met at a point `X`. The path from `X`
+//! along segment `i`, through the vertices `i+1 … j`, back along segment `j`
+//! to `X` is a closed polygon, and a closed polygon turns by at least `2π` in
+//! all (Fenchel's theorem, which holds for polygons). At `X` it turns by at
+//! most `π`, so the vertices `i+1 … j` turn by at least `π`.
+//!
+//! So the count visits a node, or a pair of nodes, only when its boxes meet
+//! and it is not a run (one node, or two neighbouring nodes) that turns by
+//! less than [`TURN_LIMIT`] `= π/2`; the margin absorbs rounding. The turning
+//! of a vertex is over-estimated, cheaply and safely, by `(π/2)·|û − v̂|` for
+//! the unit edges `û, v̂` (as `|û − v̂| = 2 sin(φ/2) ≥ 2φ/π`), and taken as `π`
+//! where an edge has no direction (zero length). A refined curve turns slowly
+//! along most of its length, so the count costs about `O(N)` rather than the
+//! `O(N²)` of all pairs; leaves whose boxes meet are compared pair by pair.
+//!
+//! # Distances
+//!
+//! [`ChainTree::distance`] descends the tree nearer child first and skips
+//! every node whose box is farther than the best segment found: the result is
+//! the exact minimum over all segments.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use glam::DVec2;
+
+/// Segments per leaf of the tree.
+pub const LEAF: usize = 8;
+
+/// Runs that turn by less than this are known not to cross themselves (the
+/// module documentation proves it for `π`; half of that is the margin).
+pub const TURN_LIMIT: f64 = FRAC_PI_2;
+
+/// The segments of a polyline in a bounding-box tree, in polyline order.
+#[derive(Debug, Clone)]
+pub struct ChainTree {
+    /// The vertices; segment `k` runs from vertex `k` to vertex `k + 1`
+    /// (mod the vertex count, when closed).
+    points: Vec<DVec2>,
+    closed: bool,
+    /// The number of segments.
+    count: usize,
+    /// Leaf slots: a power of two, at least one.
+    size: usize,
+    /// The bounding box of each node; node 1 is the root, node `i` has
+    /// children `2i` and `2i + 1`, leaf `b` is node `size + b`. An empty
+    /// node has `lo = +∞`, `hi = −∞`.
+    lo: Vec<DVec2>,
+    hi: Vec<DVec2>,
+    /// `turn_prefix[k]`: the turning of vertices `1..=k` (each between
+    /// segments `v − 1` and `v`); `turn_prefix[0] = 0`.
+    turn_prefix: Vec<f64>,
+    /// The turning at vertex 0, between the last and the first segment
+    /// (closed only; 0 when open).
+    turn_at_start: f64,
+}
+
+impl ChainTree {
+    /// The tree of the polyline through `points` (closed: with the segment
+    /// from the last point back to the first). One point makes one segment
+    /// of length zero, so that distances to it are defined.
+    #[must_use]
+    pub fn new(points: &[DVec2], closed: bool) -> Self {
+        let points: Vec<DVec2> = match points {
+            [p] => vec![*p, *p],
+            _ => points.to_vec(),
+        };
+        let closed = closed && points.len() > 2;
+        let n = points.len();
+        let count = match n {
+            0 | 1 => 0,
+            _ if closed => n,
+            _ => n - 1,
+        };
+        let leaves = count.div_ceil(LEAF).max(1);
+        let size = leaves.next_power_of_two();
+        let mut lo = vec![DVec2::splat(f64::INFINITY); 2 * size];
+        let mut hi = vec![DVec2::splat(f64::NEG_INFINITY); 2 * size];
+        let next = |k: usize| if k + 1 == n { 0 } else { k + 1 };
+        for k in 0..count {
+            let leaf = size + k / LEAF;
+            let (a, b) = (points[k], points[next(k)]);
+            lo[leaf] = lo[leaf].min(a.min(b));
+            hi[leaf] = hi[leaf].max(a.max(b));
+        }
+        for i in (1..size).rev() {
+            lo[i] = lo[2 * i].min(lo[2 * i + 1]);
+            hi[i] = hi[2 * i].max(hi[2 * i + 1]);
+        }
+        // Unit edge directions once (`None` for a zero edge), then the
+        // turning bound per inner vertex.
+        let dirs: Vec<Option<DVec2>> = (0..count)
+            .map(|k| (points[next(k)] - points[k]).try_normalize())
+            .collect();
+        let turn = |u: Option<DVec2>, v: Option<DVec2>| match (u, v) {
+            (Some(a), Some(b)) => (FRAC_PI_2 * (a - b).length()).min(PI),
+            _ => PI,
+        };
+        let mut turn_prefix = Vec::with_capacity(count.max(1));
+        turn_prefix.push(0.0);
+        let mut sum = 0.0;
+        for pair in dirs.windows(2) {
+            sum += turn(pair[0], pair[1]);
+            turn_prefix.push(sum);
+        }
+        let turn_at_start = match (closed, dirs.first(), dirs.last()) {
+            (true, Some(&first), Some(&last)) => turn(last, first),
+            _ => 0.0,
+        };
+        Self {
+            points,
+            closed,
+            count,
+            size,
+            lo,
+            hi,
+            turn_prefix,
+            turn_at_start,
+        }
+    }
+
+    /// The number of segments.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Whether the polyline is closed (its last segment returns to the
+    /// first point).
+    #[must_use]
+    pub fn is_closed(&self) -> bool {
+        self.closed
+    }
+
+    /// Whether the tree holds no segment.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    fn segment(&self, k: usize) -> (DVec2, DVec2) {
+        let next = if k + 1 == self.points.len() { 0 } else { k + 1 };
+        (self.points[k], self.points[next])
+    }
+
+    /// The segments `start..end` of node `i`.
+    fn range(&self, i: usize) -> (usize, usize) {
+        let depth = i.ilog2();
+        let span = self.size >> depth;
+        let first = (i - (1 << depth)) * span;
+        let start = (first * LEAF).min(self.count);
+        let end = ((first + span) * LEAF).min(self.count);
+        (start, end)
+    }
+
+    fn is_leaf(&self, i: usize) -> bool {
+        i >= self.size
+    }
+
+    /// The turning of the run of segments `start..end` (inner vertices only).
+    fn turning(&self, start: usize, end: usize) -> f64 {
+        if end <= start + 1 {
+            0.0
+        } else {
+            self.turn_prefix[end - 1] - self.turn_prefix[start]
+        }
+    }
+
+    fn boxes_meet(&self, a: usize, b: usize) -> bool {
+        self.lo[a].cmple(self.hi[b]).all() && self.lo[b].cmple(self.hi[a]).all()
+    }
+
+    /// Whether segments `i` and `j` share a vertex by index (or are one).
+    fn adjacent(&self, i: usize, j: usize) -> bool {
+        let (i, j) = (i.min(j), i.max(j));
+        i == j || j == i + 1 || (self.closed && i == 0 && j + 1 == self.count)
+    }
+
+    /// The number of crossing pairs of non-adjacent segments.
+    ///
+    /// Two segments `ab` and `cd` cross when `c, d` lie on different sides of
+    /// the line `ab` and `a, b` on different sides of the line `cd` (see
+    /// [`segments_cross`]). Adjacent segments (sharing a vertex by index, the
+    /// first and last of a closed polyline included) are never compared.
+    #[must_use]
+    pub fn self_intersections(&self) -> usize {
+        if self.count < 3 {
+            return 0;
+        }
+        self.within(1)
+    }
+
+    /// Crossings among the segments of node `i`.
+    fn within(&self, i: usize) -> usize {
+        let (start, end) = self.range(i);
+        if end <= start + 2 || self.turning(start, end) < TURN_LIMIT {
+            return 0;
+        }
+        if self.is_leaf(i) {
+            return self.brute(start, end, start, end);
+        }
+        self.within(2 * i) + self.within(2 * i + 1) + self.between(2 * i, 2 * i + 1)
+    }
+
+    /// Crossings between a segment of node `a` and one of node `b`, where
+    /// `a`'s run comes before `b`'s.
+    fn between(&self, a: usize, b: usize) -> usize {
+        let ((a0, a1), (b0, b1)) = (self.range(a), self.range(b));
+        if a0 == a1 || b0 == b1 || !self.boxes_meet(a, b) {
+            return 0;
+        }
+        // Neighbouring runs that turn little together cannot cross.
+        if a1 == b0 && self.turning(a0, b1) < TURN_LIMIT {
+            return 0;
+        }
+        if self.closed
+            && a0 == 0
+            && b1 == self.count
+            && self.turning(b0, b1) + self.turn_at_start + self.turning(a0, a1) < TURN_LIMIT
+        {
+            return 0;
+        }
+        match (self.is_leaf(a), self.is_leaf(b)) {
+            (true, true) => self.brute(a0, a1, b0, b1),
+            (false, true) => self.between(2 * a, b) + self.between(2 * a + 1, b),
+            (true, false) => self.between(a, 2 * b) + self.between(a, 2 * b + 1),
+            (false, false) => {
+                if a1 - a0 >= b1 - b0 {
+                    self.between(2 * a, b) + self.between(2 * a + 1, b)
+                } else {
+                    self.between(a, 2 * b) + self.between(a, 2 * b + 1)
+                }
+            }
+        }
+    }
+
+    /// Crossing pairs `(i, j)`, `i` in `a0..a1`, `j` in `b0..b1`, `i < j`,
+    /// not adjacent.
+    fn brute(&self, a0: usize, a1: usize, b0: usize, b1: usize) -> usize {
+        let mut crossings = 0;
+        for i in a0..a1 {
+            let (p, q) = self.segment(i);
+            for j in b0.max(i + 1)..b1 {
+                if self.adjacent(i, j) {
+                    continue;
+                }
+                let (r, s) = self.segment(j);
+                crossings += usize::from(segments_cross(p, q, r, s));
+            }
+        }
+        crossings
+    }
+
+    /// The distance from `p` to the nearest segment (`+∞` when there is
+    /// none). Exact: the minimum of [`point_segment_distance`] over all
+    /// segments.
+    #[must_use]
+    pub fn distance(&self, p: DVec2) -> f64 {
+        self.nearest(p, None).0
+    }
+
+    /// The distance from `p` to segment `k` (`+∞` when there is none).
+    #[must_use]
+    pub fn segment_distance(&self, p: DVec2, k: usize) -> f64 {
+        if k < self.count {
+            let (a, b) = self.segment(k);
+            point_segment_distance(p, a, b)
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// The nearest segment to `p` and its distance, exact, as
+    /// [`ChainTree::distance`]; `hint` is a segment that may be near, whose
+    /// distance bounds the search from the start. `(+∞, 0)` when there is
+    /// no segment.
+    #[must_use]
+    pub fn nearest(&self, p: DVec2, hint: Option<usize>) -> (f64, usize) {
+        let mut best = (f64::INFINITY, 0);
+        if self.count == 0 {
+            return best;
+        }
+        if let Some(k) = hint.filter(|&k| k < self.count) {
+            best = (self.segment_distance(p, k), k);
+        }
+        self.descend(1, p, &mut best);
+        best
+    }
+
+    /// A segment near `p`, found by walking along the polyline from segment
+    /// `from` while the distance falls (at most `steps` segments), with its
+    /// distance: an upper bound of [`ChainTree::distance`], found in `O(1)`
+    /// when `from` was near a point close to `p`.
+    #[must_use]
+    pub fn walk(&self, p: DVec2, from: usize, steps: usize) -> (f64, usize) {
+        if self.count == 0 {
+            return (f64::INFINITY, 0);
+        }
+        let mut here = from.min(self.count - 1);
+        let mut best = self.segment_distance(p, here);
+        let last = self.count - 1;
+        let step = |k: usize, forward: bool| -> Option<usize> {
+            match (forward, self.closed) {
+                (true, true) => Some(if k == last { 0 } else { k + 1 }),
+                (false, true) => Some(if k == 0 { last } else { k - 1 }),
+                (true, false) => (k < last).then_some(k + 1),
+                (false, false) => k.checked_sub(1),
+            }
+        };
+        for _ in 0..steps {
+            let mut moved = false;
+            for forward in [true, false] {
+                if let Some(k) = step(here, forward) {
+                    let d = self.segment_distance(p, k);
+                    if d < best {
+                        (best, here, moved) = (d, k, true);
+                    }
+                }
+            }
+            if !moved {
+                break;
+            }
+        }
+        (best, here)
+    }
+
+    /// The squared distance from `p` to node `i`'s box.
+    fn box_distance2(&self, i: usize, p: DVec2) -> f64 {
+        let d = (self.lo[i] - p).max(p - self.hi[i]).max(DVec2::ZERO);
+        d.length_squared()
+    }
+
+    fn descend(&self, i: usize, p: DVec2, best: &mut (f64, usize)) {
+        if self.is_leaf(i) {
+            let (start, end) = self.range(i);
+            for k in start..end {
+                let d = self.segment_distance(p, k);
+                if d < best.0 {
+                    *best = (d, k);
+                }
+            }
+            return;
+        }
+        let (l, r) = (2 * i, 2 * i + 1);
+        let (dl, dr) = (self.box_distance2(l, p), self.box_distance2(r, p));
+        let order = if dl <= dr {
+            [(l, dl), (r, dr)]
+        } else {
+            [(r, dr), (l, dl)]
+        };
+        for (child, d2) in order {
+            // A hair of slack: a box never prunes a segment whose rounded
+            // distance could tie the best.
+            if d2.is_finite() && d2 <= best.0 * best.0 * (1.0 + 1e-9) {
+                self.descend(child, p, best);
+            }
+        }
+    }
+}
+
+/// The sign of the turn `a → b → c`, with 0 counted as positive.
+fn left_of(a: DVec2, b: DVec2, c: DVec2) -> bool {
+    (b - a).perp_dot(c - a) >= 0.0
+}
+
+/// Whether the segments `ab` and `cd` cross: `c, d` lie on different sides
+/// of the line `ab` and `a, b` on different sides of the line `cd`, where a
+/// point exactly on a line counts as on its left (as a tiny perturbation
+/// would put it). So a crossing through a shared vertex of two polyline
+/// branches counts once, not twice; collinear overlaps and zero-length
+/// segments count none.
+#[must_use]
+pub fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+    if a == b || c == d {
+        return false;
+    }
+    left_of(a, b, c) != left_of(a, b, d) && left_of(c, d, a) != left_of(c, d, b)
+}
+
+/// The distance from `p` to the segment `ab`.
+#[must_use]
+pub fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + t * ab - p).length()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(x: f64, y: f64) -> DVec2 {
+        DVec2::new(x, y)
+    }
+
+    /// All non-adjacent pairs, the definition the tree must agree with.
+    fn brute_force(pts: &[DVec2], closed: bool) -> usize {
+        let n = pts.len();
+        let count = if closed { n } else { n - 1 };
+        let seg = |k: usize| (pts[k], pts[(k + 1) % n]);
+        let mut crossings = 0;
+        for i in 0..count {
+            for j in i + 2..count {
+                if closed && i == 0 && j == count - 1 {
+                    continue;
+                }
+                let ((a, b), (c, d)) = (seg(i), seg(j));
+                crossings += usize::from(segments_cross(a, b, c, d));
+            }
+        }
+        crossings
+    }
+
+    #[test]
+    fn a_crossing_through_a_vertex_counts_once() {
+        // A bow tie whose crossing is a vertex of both branches.
+        let pts = [
+            v(-1.0, -1.0),
+            v(0.0, 0.0),
+            v(1.0, 1.0),
+            v(1.0, -1.0),
+            v(0.0, 0.0),
+            v(-1.0, 1.0),
+        ];
+        assert_eq!(ChainTree::new(&pts, true).self_intersections(), 1);
+        let square = [v(0.0, 0.0), v(1.0, 0.0), v(1.0, 1.0), v(0.0, 1.0)];
+        assert_eq!(ChainTree::new(&square, true).self_intersections(), 0);
+        // Segments 0 ((0,0)–(1,1)) and 2 ((1,0)–(0,1)) cross at (½,½), open
+        // or closed: opening the bow removes only the closing edge
+        // (0,1)–(0,0), which crosses nothing.
+        let bow = [v(0.0, 0.0), v(1.0, 1.0), v(1.0, 0.0), v(0.0, 1.0)];
+        assert_eq!(ChainTree::new(&bow, true).self_intersections(), 1);
+        assert_eq!(ChainTree::new(&bow, false).self_intersections(), 1);
+        // Here the one crossing is made by the closing edge (1,1)–(0,0)
+        // with segment 1 ((0,1)–(1,0)): 1 closed, 0 open.
+        let z = [v(0.0, 0.0), v(0.0, 1.0), v(1.0, 0.0), v(1.0, 1.0)];
+        assert_eq!(ChainTree::new(&z, true).self_intersections(), 1);
+        assert_eq!(ChainTree::new(&z, false).self_intersections(), 0);
+    }
+
+    #[test]
+    fn tree_matches_all_pairs_on_a_scribble() {
+        // A deterministic scribble with many crossings, at several sizes so
+        // that leaves, partial leaves and deep trees all occur.
+        for len in [5, 9, 17, 300, 1000] {
+            let pts: Vec<DVec2> = (0..len)
+                .map(|i| {
+                    let t = i as f64 * 0.37;
+                    v(
+                        (t * 1.3).sin() * (1.0 + 0.3 * t.cos()),
+                        (t * 0.7).cos() * 2.0,
+                    )
+                })
+                .collect();
+            for closed in [false, true] {
+                let brute = brute_force(&pts, closed);
+                if len >= 300 {
+                    assert!(brute > 50);
+                }
+                let tree = ChainTree::new(&pts, closed);
+                assert_eq!(tree.self_intersections(), brute, "{len} {closed}");
+                let n = pts.len();
+                let count = if closed { n } else { n - 1 };
+                for k in 0..50 {
+                    let p = v(k as f64 * 0.1 - 2.5, (k as f64).sin() * 3.0);
+                    let want = (0..count)
+                        .map(|i| point_segment_distance(p, pts[i], pts[(i + 1) % n]))
+                        .fold(f64::INFINITY, f64::min);
+                    assert_eq!(tree.distance(p), want);
+                }
+            }
+        }
+    }
+
+    /// A finely sampled figure eight with small wiggles: the turning prune
+    /// must not skip its one crossing, nor the crossings of its wiggles.
+    #[test]
+    fn slowly_turning_curves_keep_their_crossings() {
+        let n = 20_000;
+        let eight: Vec<DVec2> = (0..n)
+            .map(|i| {
+                let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                v(t.sin(), (2.0 * t).sin() / 2.0)
+            })
+            .collect();
+        assert_eq!(ChainTree::new(&eight, true).self_intersections(), 1);
+        // A circle, and a circle wound twice (every point of it crosses
+        // the other winding once per pass: 2 crossings per turn pair).
+        let circle: Vec<DVec2> = (0..n)
+            .map(|i| DVec2::from_angle(i as f64 / n as f64 * std::f64::consts::TAU))
+            .collect();
+        assert_eq!(ChainTree::new(&circle, true).self_intersections(), 0);
+        let small = 2_000;
+        let limacon: Vec<DVec2> = (0..small)
+            .map(|i| {
+                let t = i as f64 / small as f64 * std::f64::consts::TAU;
+                (0.5 + t.cos()) * DVec2::from_angle(t)
+            })
+            .collect();
+        let tree = ChainTree::new(&limacon, true);
+        assert_eq!(tree.self_intersections(), brute_force(&limacon, true));
+        assert_eq!(tree.self_intersections(), 1);
+    }
+
+    #[test]
+    fn degenerate_polylines() {
+        assert_eq!(
+            ChainTree::new(&[], true).distance(DVec2::ZERO),
+            f64::INFINITY
+        );
+        let lone = ChainTree::new(&[v(3.0, 4.0)], true);
+        assert_eq!(lone.distance(DVec2::ZERO), 5.0);
+        assert_eq!(lone.self_intersections(), 0);
+        let same = [v(1.0, 1.0); 5];
+        assert_eq!(ChainTree::new(&same, true).self_intersections(), 0);
+        assert_eq!(ChainTree::new(&same, false).distance(v(1.0, 2.0)), 1.0);
+    }
+}
