@@ -22,7 +22,10 @@ bash scripts/install-xvfb-deps.sh
 profile="${PNP_SKETCH_PROFILE:-release}"
 case "$profile" in
   release) cargo build --release --bin pnp-sketch ;;
-  debug) cargo build --bin pnp-sketch ;;
+  # The binary as the integration tests build it: `cargo build` alone would
+  # resolve features without the dev-dependencies and rebuild the egui
+  # stack (2.4 min of CI) for a binary that `cargo test` has just made.
+  debug) cargo test --no-run --test cli_refine ;;
   *) echo "real-window-test: PNP_SKETCH_PROFILE must be release or debug, not $profile" >&2; exit 2 ;;
 esac
 
