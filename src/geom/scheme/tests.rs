@@ -440,3 +440,39 @@ fn l4pt_weights() {
     // Edge 1 → 2: −1/16·0 + 9/16·1 + 9/16·5 − 1/16·2.
     assert_eq!(out[3].p.y, (9.0 + 45.0 - 2.0) / 16.0);
 }
+
+/// `refine_visiting` returns `refine`'s pairs bit for bit, hands over every
+/// level once, in order, each level following from the one before by one
+/// level of the scheme (bit for bit where the scheme refines level by
+/// level), and ends on the result.
+#[test]
+fn refine_visiting_hands_over_the_levels_of_refine() {
+    let wobbly: Vec<Pnp> = (0..9)
+        .map(|i| {
+            let t = i as f64 / 9.0 * TAU;
+            Pnp {
+                p: (1.0 + 0.2 * (3.0 * t).sin()) * DVec2::from_angle(t),
+                n: DVec2::from_angle(t + 0.3 * (2.0 * t).cos()),
+            }
+        })
+        .collect();
+    for scheme in Scheme::every(3) {
+        for closed in [true, false] {
+            let want = refine(&wobbly, closed, scheme, 4).unwrap();
+            let mut seen = Vec::new();
+            let got = refine_visiting(&wobbly, closed, scheme, 4, |level, before, after| {
+                let one = refine(before, closed, scheme, 1).unwrap();
+                assert_eq!(one.len(), after.len(), "{scheme:?} level {level}");
+                for (a, b) in one.iter().zip(after) {
+                    assert!((a.p - b.p).length() < 1e-12, "{scheme:?} level {level}");
+                }
+                seen.push((level, after.to_vec()));
+            })
+            .unwrap();
+            assert_eq!(got, want, "{scheme:?} {closed}");
+            let levels: Vec<u32> = seen.iter().map(|(l, _)| *l).collect();
+            assert_eq!(levels, [1, 2, 3, 4], "{scheme:?}");
+            assert_eq!(seen[3].1, want, "{scheme:?}");
+        }
+    }
+}
