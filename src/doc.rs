@@ -128,9 +128,17 @@ pub struct Curve {
     pub closed: bool,
     /// The control pairs, in canvas coordinates, with unit normals.
     pub pnps: Vec<Pnp>,
-    /// The modified scheme the curve is drawn with (MLR or M4Pt); its linear
-    /// twin ([`Scheme::twin`]) is the comparison curve.
+    /// The curve's own scheme, one of [`SchemeKind::own`](geom::SchemeKind::own)
+    /// (MLR, M4Pt or Ds4pt).
     pub scheme: Scheme,
+    /// The scheme the curve is compared with (the dashed overlay, the right
+    /// half of the side-by-side view, `render --linear`'s partner): any
+    /// scheme of [`SchemeKind::ALL`](geom::SchemeKind::ALL), with any `m` in
+    /// its range. `None` is the default, the twin of [`Curve::scheme`]
+    /// ([`Scheme::twin`]), which follows the own scheme when that changes;
+    /// `Some` is kept as given, even when it names the twin (a file that
+    /// names it explicitly keeps it). See [`Curve::comparison_scheme`].
+    pub comparison: Option<Scheme>,
     /// The refinement depth.
     pub levels: Levels,
     /// Keys of this curve's file object that this crate does not interpret.
@@ -146,19 +154,36 @@ impl Curve {
             closed,
             pnps,
             scheme: Scheme::Mlr { m: 3 },
+            comparison: None,
             levels: Levels::Auto,
             extra: Map::new(),
         }
     }
 
-    /// The curve refined by its own scheme (or by its linear twin when
-    /// `linear`) for `levels` levels.
+    /// The scheme the curve is compared with: [`Curve::comparison`] when
+    /// set, else the twin of its own scheme.
+    ///
+    /// ```
+    /// use pnp_sketch::doc::Curve;
+    /// use pnp_sketch::geom::Scheme;
+    /// let mut c = Curve::new(false, Vec::new());
+    /// assert_eq!(c.comparison_scheme(), Scheme::Llr { m: 3 });
+    /// c.comparison = Some(Scheme::Mlr { m: 5 });
+    /// assert_eq!(c.comparison_scheme(), Scheme::Mlr { m: 5 });
+    /// ```
+    #[must_use]
+    pub fn comparison_scheme(&self) -> Scheme {
+        self.comparison.unwrap_or_else(|| self.scheme.twin())
+    }
+
+    /// The curve refined by its own scheme (or, when `comparison`, by its
+    /// comparison scheme, [`Curve::comparison_scheme`]) for `levels` levels.
     ///
     /// # Errors
     /// Whatever [`geom::refine`] returns.
-    pub fn refine(&self, linear: bool, levels: u32) -> Result<Vec<Pnp>, GeomError> {
-        let scheme = if linear {
-            self.scheme.twin()
+    pub fn refine(&self, comparison: bool, levels: u32) -> Result<Vec<Pnp>, GeomError> {
+        let scheme = if comparison {
+            self.comparison_scheme()
         } else {
             self.scheme
         };

@@ -25,6 +25,7 @@ fn same_bits(a: &Drawing, b: &Drawing) -> bool {
             c.name == d.name
                 && c.closed == d.closed
                 && c.scheme == d.scheme
+                && c.comparison == d.comparison
                 && c.levels == d.levels
                 && c.extra == d.extra
                 && c.pnps.len() == d.pnps.len()
@@ -83,32 +84,47 @@ fn extra(reserved: &'static [&'static str]) -> impl Strategy<Value = Map<String,
     })
 }
 
+/// Any scheme a curve may have as its own, every `m`.
+fn own_scheme() -> impl Strategy<Value = Scheme> {
+    prop::sample::select(
+        Scheme::every(8)
+            .into_iter()
+            .filter(|s| s.info().own)
+            .collect::<Vec<_>>(),
+    )
+}
+
+/// No comparison scheme (the twin), or any scheme, every `m`.
+fn comparison() -> impl Strategy<Value = Option<Scheme>> {
+    prop::option::of(prop::sample::select(Scheme::every(8)))
+}
+
 fn curve(range: impl Strategy<Value = f64> + Clone + 'static) -> impl Strategy<Value = Curve> {
     (
         "[a-zA-Z0-9 _<>&\"'\\\\é-]{0,10}",
         any::<bool>(),
         prop::collection::vec(((range.clone(), range), normal()), 0..12),
-        prop_oneof![
-            (1u32..=8).prop_map(|m| Scheme::Mlr { m }),
-            Just(Scheme::M4pt)
-        ],
+        (own_scheme(), comparison()),
         prop_oneof![Just(Levels::Auto), (0u32..30).prop_map(Levels::Fixed)],
         extra(&[]),
     )
-        .prop_map(|(name, closed, pairs, scheme, levels, extra)| Curve {
-            name,
-            closed,
-            pnps: pairs
-                .into_iter()
-                .map(|((x, y), n)| Pnp {
-                    p: DVec2::new(x, y),
-                    n,
-                })
-                .collect(),
-            scheme,
-            levels,
-            extra,
-        })
+        .prop_map(
+            |(name, closed, pairs, (scheme, comparison), levels, extra)| Curve {
+                name,
+                closed,
+                pnps: pairs
+                    .into_iter()
+                    .map(|((x, y), n)| Pnp {
+                        p: DVec2::new(x, y),
+                        n,
+                    })
+                    .collect(),
+                scheme,
+                comparison,
+                levels,
+                extra,
+            },
+        )
 }
 
 fn drawing() -> impl Strategy<Value = Drawing> {
@@ -156,6 +172,7 @@ proptest! {
                 any::<bool>(),
                 prop::collection::vec(((coord(), coord()), normal()), 1..12),
                 (0u32..=8, prop::option::of(0u32..12), any::<bool>()),
+                comparison(),
             ),
             0..4,
         )
@@ -163,7 +180,7 @@ proptest! {
         let d = Drawing {
             curves: curves
                 .into_iter()
-                .map(|(name, closed, pairs, (m, levels, repeat_first))| {
+                .map(|(name, closed, pairs, (m, levels, repeat_first), comparison)| {
                     let mut pnps: Vec<Pnp> = pairs
                         .into_iter()
                         .map(|((x, y), n)| Pnp { p: DVec2::new(x, y), n })
@@ -178,6 +195,7 @@ proptest! {
                     c.name = name;
                     c.scheme = if m == 0 { Scheme::M4pt } else { Scheme::Mlr { m } };
                     c.levels = levels.map_or(Levels::Auto, Levels::Fixed);
+                    c.comparison = comparison;
                     c
                 })
                 .collect(),

@@ -4,7 +4,7 @@ use serde_json::{Number, Value};
 
 use super::error::{LoadError, LoadProblem, Location};
 use crate::doc::{Curve, Drawing, Levels};
-use crate::geom::{DVec2, GeomError, Pnp, SchemeKind, SchemeParamError, naive_normals};
+use crate::geom::{DVec2, GeomError, Pnp, Scheme, SchemeKind, SchemeParamError, naive_normals};
 
 /// The format version this module reads and writes.
 pub const VERSION: u64 = 1;
@@ -12,9 +12,20 @@ pub const VERSION: u64 = 1;
 pub use crate::geom::MAX_M;
 
 /// Curve keys this module interprets; all others go to [`Curve::extra`].
-pub(crate) const CURVE_KEYS: [&str; 7] = [
-    "name", "closed", "scheme", "m", "levels", "points", "normals",
+pub(crate) const CURVE_KEYS: [&str; 8] = [
+    "name",
+    "closed",
+    "scheme",
+    "m",
+    "comparison",
+    "levels",
+    "points",
+    "normals",
 ];
+
+/// The curve key of the comparison scheme ([`Curve::comparison`]):
+/// `"comparison": {"scheme": "llr", "m": 2}`.
+pub const COMPARISON_KEY: &str = "comparison";
 
 /// Top-level keys this module interprets; all others go to [`Drawing::extra`].
 pub(crate) const TOP_KEYS: [&str; 2] = ["version", "curves"];
@@ -180,6 +191,13 @@ fn curve_from_value(value: Value, ci: usize) -> Result<Curve, Failure> {
             format!("\"m\" must be an integer from {low} to {high}"),
         ),
     })?;
+    let comparison = match obj.shift_remove(COMPARISON_KEY) {
+        None | Some(Value::Null) => None,
+        Some(v) => Some(
+            comparison_from_value(&v)
+                .map_err(|what| invalid(here, format!("\"{COMPARISON_KEY}\": {what}")))?,
+        ),
+    };
     let levels = match obj.shift_remove("levels") {
         None | Some(Value::Null) => Levels::Auto,
         Some(Value::String(s)) if s == "auto" => Levels::Auto,
@@ -219,9 +237,69 @@ fn curve_from_value(value: Value, ci: usize) -> Result<Curve, Failure> {
         closed,
         pnps,
         scheme,
+        comparison,
         levels,
         extra: obj,
     })
+}
+
+/// The comparison scheme of a curve object: `{"scheme": NAME, "m": M}`,
+/// any scheme of [`SchemeKind::ALL`], `m` only for those with a degree
+/// (absent: [`DEFAULT_M`](crate::geom::DEFAULT_M)). Anything else is an
+/// error saying what was expected.
+fn comparison_from_value(value: &Value) -> Result<Scheme, String> {
+    let all = || SchemeKind::list(SchemeKind::ALL, true);
+    let shape = || {
+        format!(
+            "must be an object {{\"scheme\": NAME, \"m\": M}} with NAME {}",
+            all()
+        )
+    };
+    let Value::Object(obj) = value else {
+        return Err(shape());
+    };
+    if let Some(key) = obj.keys().find(|k| !matches!(k.as_str(), "scheme" | "m")) {
+        return Err(format!(
+            "unknown key \"{key}\" (it takes \"scheme\" and \"m\")"
+        ));
+    }
+    let kind = match obj.get("scheme") {
+        Some(Value::String(s)) => SchemeKind::from_name(s)
+            .ok_or_else(|| format!("\"scheme\" must be {}, not \"{s}\"", all()))?,
+        None => return Err(format!("missing \"scheme\" ({})", all())),
+        Some(_) => return Err(format!("\"scheme\" must be {}", all())),
+    };
+    let m = match obj.get("m") {
+        None | Some(Value::Null) => None,
+        Some(v) => Some(
+            v.as_u64()
+                .and_then(|m| u32::try_from(m).ok())
+                .ok_or_else(|| format!("\"m\" must be an integer from 1 to {MAX_M}"))?,
+        ),
+    };
+    kind.with_m(m).map_err(|e| match e {
+        SchemeParamError::TakesNoM { scheme } => format!(
+            "\"m\" applies only to {}, not \"{scheme}\"",
+            SchemeKind::list(
+                SchemeKind::ALL
+                    .into_iter()
+                    .filter(|k| k.info().m_range.is_some()),
+                true
+            )
+        ),
+        SchemeParamError::MOutOfRange { low, high, .. } => {
+            format!("\"m\" must be an integer from {low} to {high}")
+        }
+    })
+}
+
+/// The comparison scheme as the file writes it, on one line:
+/// `{"scheme": "llr", "m": 2}` or `{"scheme": "l4pt"}`.
+fn comparison_text(scheme: Scheme) -> String {
+    match scheme.degree() {
+        Some(m) => format!("{{\"scheme\": \"{}\", \"m\": {m}}}", scheme.name()),
+        None => format!("{{\"scheme\": \"{}\"}}", scheme.name()),
+    }
 }
 
 fn vec2(value: &Value, at: Location, key: &str) -> Result<DVec2, Failure> {
@@ -362,20 +440,28 @@ pub fn to_json_string(drawing: &Drawing) -> String {
 fn write_curve(out: &mut String, curve: &Curve) {
     out.push_str("    {\n");
     let mut fields: Vec<(String, String)> = Vec::new();
-    let mut scalar = |key: &str, value: Value| {
+    let scalar = |fields: &mut Vec<(String, String)>, key: &str, value: Value| {
         let mut s = String::new();
         write_value(&mut s, &value, 3);
         fields.push((key.to_owned(), s));
     };
     if !curve.name.is_empty() {
-        scalar("name", Value::String(curve.name.clone()));
+        scalar(&mut fields, "name", Value::String(curve.name.clone()));
     }
-    scalar("closed", Value::Bool(curve.closed));
-    scalar("scheme", Value::String(curve.scheme.name().to_owned()));
+    scalar(&mut fields, "closed", Value::Bool(curve.closed));
+    scalar(
+        &mut fields,
+        "scheme",
+        Value::String(curve.scheme.name().to_owned()),
+    );
     if let Some(m) = curve.scheme.degree() {
-        scalar("m", Value::from(m));
+        scalar(&mut fields, "m", Value::from(m));
+    }
+    if let Some(comparison) = curve.comparison {
+        fields.push((COMPARISON_KEY.into(), comparison_text(comparison)));
     }
     scalar(
+        &mut fields,
         "levels",
         match curve.levels {
             Levels::Auto => Value::String("auto".into()),

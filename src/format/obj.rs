@@ -24,7 +24,9 @@
 //!   is dropped, and so is the repeated normal).
 //! * A comment `# pnp-sketch: scheme=mlr m=3 levels=auto closed=false`
 //!   gives the curve's settings (any of the keys, in any order; the writer
-//!   puts one after each `o` line). Other tools skip it as a comment. Without
+//!   puts one after each `o` line). `comparison=llr comparison_m=2` gives
+//!   its comparison scheme ([`Curve::comparison`]; any scheme, absent: the
+//!   twin). Other tools skip it as a comment. Without
 //!   it, a curve gets the defaults of [`Curve::new`] and is closed when its
 //!   last point repeats its first; with `closed=false` a repeated point stays.
 //! * Blank lines, other `#` comments, `%` comments (which Conis uses) and
@@ -62,6 +64,7 @@ struct Group {
 #[derive(Default, Clone, Copy)]
 struct Settings {
     scheme: Option<Scheme>,
+    comparison: Option<Scheme>,
     levels: Option<Levels>,
     closed: Option<bool>,
 }
@@ -81,21 +84,24 @@ fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
     let mut out = Settings::default();
     let mut scheme: Option<&str> = None;
     let mut m: Option<u32> = None;
+    let mut comparison: Option<&str> = None;
+    let mut comparison_m: Option<u32> = None;
+    let degree = |key: &str, value: &str| {
+        value
+            .parse()
+            .ok()
+            .filter(|m| (1..=MAX_M).contains(m))
+            .ok_or_else(|| bad(&format!("{key} must be an integer from 1 to {MAX_M}")))
+    };
     for word in words.split_whitespace() {
         let (key, value) = word
             .split_once('=')
             .ok_or_else(|| bad(&format!("expected key=value, found {word:?}")))?;
         match key {
             "scheme" => scheme = Some(value),
-            "m" => {
-                m = Some(
-                    value
-                        .parse()
-                        .ok()
-                        .filter(|m| (1..=MAX_M).contains(m))
-                        .ok_or_else(|| bad(&format!("m must be an integer from 1 to {MAX_M}")))?,
-                );
-            }
+            "m" => m = Some(degree(key, value)?),
+            "comparison" => comparison = Some(value),
+            "comparison_m" => comparison_m = Some(degree(key, value)?),
             "levels" => {
                 out.levels = Some(if value == "auto" {
                     Levels::Auto
@@ -139,6 +145,24 @@ fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
                 SchemeParamError::MOutOfRange { low, high, .. } => {
                     bad(&format!("m must be an integer from {low} to {high}"))
                 }
+            })?)
+        }
+    };
+    out.comparison = match (comparison, comparison_m) {
+        (None, None) => None,
+        (None, Some(_)) => return Err(bad("comparison_m needs comparison=NAME")),
+        (Some(name), m) => {
+            let all = || SchemeKind::list(SchemeKind::ALL, false);
+            let kind = SchemeKind::from_name(name)
+                .ok_or_else(|| bad(&format!("comparison must be {}, not {name:?}", all())))?;
+            Some(kind.with_m(m).map_err(|e| match e {
+                SchemeParamError::TakesNoM { scheme } => bad(&format!(
+                    "comparison_m applies only to {}, not {scheme}",
+                    SchemeKind::with_degree_list()
+                )),
+                SchemeParamError::MOutOfRange { low, high, .. } => bad(&format!(
+                    "comparison_m must be an integer from {low} to {high}"
+                )),
             })?)
         }
     };
@@ -270,6 +294,7 @@ pub fn from_obj_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
         if let Some(scheme) = group.settings.scheme {
             curve.scheme = scheme;
         }
+        curve.comparison = group.settings.comparison;
         if let Some(levels) = group.settings.levels {
             curve.levels = levels;
         }
@@ -342,6 +367,13 @@ pub fn to_obj_string(drawing: &Drawing) -> String {
         out.push_str(curve.scheme.name());
         if let Some(m) = curve.scheme.degree() {
             out.push_str(&format!(" m={m}"));
+        }
+        if let Some(comparison) = curve.comparison {
+            out.push_str(" comparison=");
+            out.push_str(comparison.name());
+            if let Some(m) = comparison.degree() {
+                out.push_str(&format!(" comparison_m={m}"));
+            }
         }
         match curve.levels {
             Levels::Auto => out.push_str(" levels=auto"),
