@@ -14,8 +14,13 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use pnp_sketch::doc::{Drawing, Levels};
 use pnp_sketch::format;
-use pnp_sketch::geom::{MAX_M, SchemeKind};
-use pnp_sketch::render::{self, Layers, RenderOptions, Size};
+use pnp_sketch::geom::{self, MAX_M, NormalsMethod, Scheme, SchemeKind, SchemeParamError};
+use pnp_sketch::render::{self, Comparison, Layers, RenderOptions, Size};
+
+/// The depth `refine` uses for a curve whose file says `"levels": "auto"`
+/// when no `--levels` is given (the editor's Auto follows the zoom, which a
+/// headless command has not got).
+pub const AUTO_LEVELS: u32 = 6;
 
 /// Sketch 2D curves from point-normal pairs (Lipovetsky & Dyn's circle-average
 /// subdivision schemes).
@@ -74,6 +79,74 @@ impl ValueEnum for SchemeArg {
     }
 }
 
+/// A method of initial normals named on the command line (`--normals`):
+/// every [`NormalsMethod`], each listed in `--help` with its summary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NormalsArg(pub NormalsMethod);
+
+impl ValueEnum for NormalsArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        static ALL: std::sync::LazyLock<Vec<NormalsArg>> =
+            std::sync::LazyLock::new(|| NormalsMethod::ALL.into_iter().map(NormalsArg).collect());
+        &ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.0.name()).help(self.0.summary()))
+    }
+}
+
+/// The scheme a scheme flag and its degree flag ask for (`flag` and
+/// `m_flag` name them in messages: `--scheme` and `--m`, or `--compare` and
+/// `--compare-m`), `None` when neither is given.
+fn forced_scheme(
+    kind: Option<SchemeArg>,
+    m: Option<u32>,
+    flag: &str,
+    m_flag: &str,
+) -> Result<Option<Scheme>, String> {
+    match (kind, m) {
+        (None, None) => Ok(None),
+        (None, Some(_)) => Err(format!(
+            "{m_flag} needs {flag} ({})",
+            SchemeKind::with_degree_list()
+        )),
+        (Some(kind), m) => kind.0.with_m(m).map(Some).map_err(|e| match e {
+            SchemeParamError::TakesNoM { scheme } => format!(
+                "{m_flag} applies only to {}, not {scheme}",
+                SchemeKind::with_degree_list()
+            ),
+            SchemeParamError::MOutOfRange { low, high, .. } => {
+                format!("{m_flag} must be an integer from {low} to {high}")
+            }
+        }),
+    }
+}
+
+/// Replaces every curve's normals by `method`'s initial normals of its
+/// points (`--normals`). Errors name the file, the curve and the point.
+fn recompute_normals(
+    drawing: &mut Drawing,
+    method: NormalsMethod,
+    source: &str,
+) -> Result<(), String> {
+    for (ci, curve) in drawing.curves.iter_mut().enumerate() {
+        let points: Vec<geom::DVec2> = curve.pnps.iter().map(|q| q.p).collect();
+        let normals = geom::initial_normals(&points, curve.closed, method)
+            .map_err(|e| format!("{source}: curve {ci}: {} normals: {e}", method.name()))?;
+        for (i, (q, n)) in curve.pnps.iter_mut().zip(normals).enumerate() {
+            if !(n.is_finite() && (n.length_squared() - 1.0).abs() <= 1e-6) {
+                return Err(format!(
+                    "{source}: curve {ci}, point {i}: the {} normal overflows (the coordinates are too large)",
+                    method.name()
+                ));
+            }
+            q.n = n;
+        }
+    }
+    Ok(())
+}
+
 /// The output formats of `refine`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum OutputFormat {
@@ -88,15 +161,21 @@ pub enum OutputFormat {
 pub struct RefineArgs {
     /// The drawing to refine (v1 JSON, `.obj`/`.txt`, or `.svg` from pnp-sketch).
     pub file: PathBuf,
-    /// The scheme, applied to every curve.
+    /// The scheme, applied to every curve (default: each curve's own scheme
+    /// and m from the file).
     #[arg(long, value_enum)]
-    pub scheme: SchemeArg,
-    /// The degree of MLR/LLR (1 to 8).
+    pub scheme: Option<SchemeArg>,
+    /// The degree of MLR/LLR (1 to 8), with --scheme mlr or llr.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_M)))]
     pub m: Option<u32>,
-    /// How many levels to refine by.
+    /// How many levels to refine by (default: each curve's levels from the
+    /// file; "auto" there means 6).
     #[arg(long)]
-    pub levels: u32,
+    pub levels: Option<u32>,
+    /// Recompute every curve's input normals by this method before refining
+    /// (a file without normals gets the naive ones anyway).
+    #[arg(long, value_enum, alias = "initial-normals")]
+    pub normals: Option<NormalsArg>,
     /// The output format (default: json if OUT ends in .json, csv otherwise).
     #[arg(long, value_enum)]
     pub format: Option<OutputFormat>,
@@ -124,8 +203,19 @@ pub struct RenderArgs {
     #[arg(long, conflicts_with_all = ["width", "height"])]
     pub scale: Option<f64>,
     /// Also draw the linear twin of each curve (dashed).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "compare")]
     pub linear: bool,
+    /// Also draw each curve refined by this scheme (dashed), at the curve's
+    /// levels.
+    #[arg(long, value_enum)]
+    pub compare: Option<SchemeArg>,
+    /// The degree of --compare mlr or llr (1 to 8).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_M)))]
+    pub compare_m: Option<u32>,
+    /// Recompute every curve's input normals by this method before drawing
+    /// (a file without normals gets the naive ones anyway).
+    #[arg(long, value_enum, value_name = "METHOD")]
+    pub initial_normals: Option<NormalsArg>,
     /// Also draw the control normals.
     #[arg(long)]
     pub normals: bool,
@@ -147,25 +237,30 @@ pub struct RenderArgs {
     /// Leave out the drawing's background image.
     #[arg(long)]
     pub no_background: bool,
-    /// Also draw curvature combs (of the linear twin too, with --linear).
+    /// Also draw curvature combs (of the dashed curve too, with --linear or
+    /// --compare).
     #[arg(long)]
     pub comb: bool,
 }
 
 impl RenderArgs {
     /// The render options these arguments ask for.
-    #[must_use]
-    pub fn options(&self) -> RenderOptions {
-        RenderOptions {
+    ///
+    /// # Errors
+    /// A `--compare-m` that does not fit `--compare`, or is given without it.
+    pub fn options(&self) -> Result<RenderOptions, String> {
+        let compare = forced_scheme(self.compare, self.compare_m, "--compare", "--compare-m")?;
+        Ok(RenderOptions {
             size: match self.scale {
                 Some(s) => Size::Scale(s),
                 None => Size::from_dimensions(self.width, self.height),
             },
             transparent: self.transparent,
             antialias: !self.no_antialias,
+            comparison: compare.map_or(Comparison::Twin, Comparison::Scheme),
             layers: Layers {
                 modified: !self.no_curve,
-                linear: self.linear,
+                linear: self.linear || compare.is_some(),
                 control_polygon: !self.no_polygon,
                 control_normals: self.normals,
                 refined_normals: self.refined_normals,
@@ -173,7 +268,7 @@ impl RenderArgs {
                 comb: self.comb,
             },
             ..RenderOptions::default()
-        }
+        })
     }
 }
 
@@ -206,12 +301,26 @@ fn load(path: &Path) -> Result<Drawing, String> {
     format::load_path_with_points(path).map_err(|e| e.to_string())
 }
 
+/// The levels `refine` uses for a curve whose file says `levels`: `--levels`
+/// when given, else the file's fixed number, else [`AUTO_LEVELS`].
+fn cli_levels(given: Option<u32>, file: Levels) -> u32 {
+    match (given, file) {
+        (Some(levels), _) | (None, Levels::Fixed(levels)) => levels,
+        (None, Levels::Auto) => AUTO_LEVELS,
+    }
+}
+
 fn refine(args: &RefineArgs) -> Result<(), String> {
-    let scheme = args.scheme.0.with_m(args.m).map_err(|e| format!("--{e}"))?;
+    let forced = forced_scheme(args.scheme, args.m, "--scheme", "--m")?;
     let source = args.file.display().to_string();
     let mut drawing = load(&args.file)?;
+    if let Some(method) = args.normals {
+        recompute_normals(&mut drawing, method.0, &source)?;
+    }
     for (ci, curve) in drawing.curves.iter_mut().enumerate() {
-        let refined = pnp_sketch::geom::refine(&curve.pnps, curve.closed, scheme, args.levels)
+        let scheme = forced.unwrap_or(curve.scheme);
+        let levels = cli_levels(args.levels, curve.levels);
+        let refined = geom::refine(&curve.pnps, curve.closed, scheme, levels)
             .map_err(|e| format!("{source}: curve {ci}: {e}"))?;
         if let Some(i) = refined.iter().position(|q| !q.is_finite()) {
             return Err(format!(
@@ -227,7 +336,7 @@ fn refine(args: &RefineArgs) -> Result<(), String> {
         if let Some(m) = scheme.degree() {
             how.insert("m".into(), m.into());
         }
-        how.insert("levels".into(), args.levels.into());
+        how.insert("levels".into(), levels.into());
         curve.extra.insert("refined_by".into(), how.into());
     }
     let kind = args
@@ -267,14 +376,17 @@ fn write_output(path: Option<&Path>, bytes: &[u8]) -> Result<(), String> {
 }
 
 fn render_cmd(args: &RenderArgs) -> Result<(), String> {
-    let drawing = load(&args.file)?;
+    let mut options = args.options()?;
+    let mut drawing = load(&args.file)?;
+    if let Some(method) = args.initial_normals {
+        recompute_normals(&mut drawing, method.0, &args.file.display().to_string())?;
+    }
     let out = args.output.display().to_string();
     let ext = args
         .output
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let mut options = args.options();
     if options.layers.background {
         // Relative image paths are taken from the drawing's folder; an image
         // that cannot be read is left out with a warning.

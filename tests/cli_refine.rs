@@ -462,7 +462,6 @@ fn bad_arguments_are_usage_errors() {
     // Usage errors: exit 2 from clap.
     for args in [
         vec!["refine", f, "--scheme", "spline", "--levels", "1"],
-        vec!["refine", f, "--scheme", "mlr"],
         vec!["refine", f, "--scheme", "mlr", "--m", "0", "--levels", "1"],
         vec!["refine", f, "--scheme", "mlr", "--levels", "-1"],
     ] {

@@ -2,8 +2,9 @@
 //!
 //! Both go through one [`Scene`]: [`prepare`] fits a camera to the drawing,
 //! resolves each curve's levels for the output's pixels per canvas unit
-//! ([`Levels::resolve`](crate::doc::Levels::resolve)), refines the modified
-//! curve and its linear twin, and sets aside whatever cannot be drawn (a
+//! ([`Levels::resolve`](crate::doc::Levels::resolve)), refines the curve by
+//! its own scheme and by the comparison scheme ([`Comparison`]: the curve's
+//! own choice, its linear twin, or one scheme for all), and sets aside whatever cannot be drawn (a
 //! refinement error, a non-finite number) as a [`Skipped`] entry, so that no
 //! NaN ever reaches the painter and the rest of the drawing still shows.
 //! [`Scene::to_pixmap`], [`Scene::to_png`] and [`Scene::to_svg`] then paint
@@ -46,7 +47,9 @@ use crate::geom::{DVec2, GeomError, Pnp, Scheme};
 pub struct Layers {
     /// The limit curve of each curve's own (modified) scheme, solid.
     pub modified: bool,
-    /// The linear twin's curve (LLR or L4Pt), dashed.
+    /// The comparison curve, dashed: by the scheme [`RenderOptions::comparison`]
+    /// picks (the linear twin, LLR or L4Pt, unless a curve or the options
+    /// choose another).
     pub linear: bool,
     /// The control polygons with their points.
     pub control_polygon: bool,
@@ -110,6 +113,33 @@ impl Size {
     }
 }
 
+/// Which scheme the dashed comparison curve ([`Layers::linear`]) is refined
+/// by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Comparison {
+    /// Each curve's own comparison scheme ([`Curve::comparison_scheme`](crate::doc::Curve::comparison_scheme)):
+    /// what the editor shows and exports.
+    #[default]
+    Curve,
+    /// Each curve's linear twin ([`Scheme::twin`]), whatever the file
+    /// chooses: `render --linear`.
+    Twin,
+    /// This scheme for every curve: `render --compare SCHEME`.
+    Scheme(Scheme),
+}
+
+impl Comparison {
+    /// The scheme `curve` is compared with.
+    #[must_use]
+    pub fn scheme_for(self, curve: &crate::doc::Curve) -> Scheme {
+        match self {
+            Self::Curve => curve.comparison_scheme(),
+            Self::Twin => curve.scheme.twin(),
+            Self::Scheme(scheme) => scheme,
+        }
+    }
+}
+
 /// Everything that shapes the output.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderOptions {
@@ -122,6 +152,8 @@ pub struct RenderOptions {
     pub antialias: bool,
     /// What to paint.
     pub layers: Layers,
+    /// The scheme of the dashed comparison curve.
+    pub comparison: Comparison,
     /// The empty border on each side, as a fraction of the output's width and
     /// height (0 to 0.45).
     pub margin: f64,
@@ -200,6 +232,7 @@ impl Default for RenderOptions {
             transparent: false,
             antialias: true,
             layers: Layers::default(),
+            comparison: Comparison::default(),
             margin: 0.06,
             stroke_scale: 1.0,
             auto_budget: 1 << 17,
@@ -241,7 +274,7 @@ pub struct Skipped {
     /// 0-based index of the curve.
     pub curve: usize,
     /// The layer left out: `None` for the whole curve (bad control data),
-    /// `Some(false)` for the modified curve, `Some(true)` for the linear twin.
+    /// `Some(false)` for the modified curve, `Some(true)` for the comparison curve.
     pub linear: Option<bool>,
     /// Why.
     pub reason: SkipReason,
@@ -262,7 +295,7 @@ impl fmt::Display for Skipped {
         match self.linear {
             None => {}
             Some(false) => f.write_str(" (modified curve)")?,
-            Some(true) => f.write_str(" (linear twin)")?,
+            Some(true) => f.write_str(" (comparison curve)")?,
         }
         match &self.reason {
             SkipReason::Refine(e) => write!(f, ": not drawn: {e}"),
@@ -406,11 +439,13 @@ pub struct SceneCurve {
     pub closed: bool,
     /// The scheme of the modified curve.
     pub scheme: Scheme,
+    /// The scheme of the comparison curve ([`RenderOptions::comparison`]).
+    pub comparison: Scheme,
     /// The control pairs (finite).
     pub control: Vec<Pnp>,
     /// The refined modified curve, if that layer is on and it could be made.
     pub modified: Option<Vec<Pnp>>,
-    /// The refined linear twin, if that layer is on and it could be made.
+    /// The refined comparison curve, if that layer is on and it could be made.
     pub linear: Option<Vec<Pnp>>,
     /// The levels used.
     pub levels: u32,
@@ -480,12 +515,9 @@ pub fn prepare(drawing: &Drawing, options: &RenderOptions) -> Result<Scene, Rend
                 options.auto_budget,
             );
             let mut skipped = Vec::new();
+            let comparison = options.comparison.scheme_for(curve);
             let mut make = |linear: bool| {
-                let scheme = if linear {
-                    curve.scheme.twin()
-                } else {
-                    curve.scheme
-                };
+                let scheme = if linear { comparison } else { curve.scheme };
                 let requested =
                     crate::geom::refined_len(curve.pnps.len(), curve.closed, scheme, levels);
                 let refined = if requested > options.max_pairs {
@@ -494,7 +526,7 @@ pub fn prepare(drawing: &Drawing, options: &RenderOptions) -> Result<Scene, Rend
                         limit: options.max_pairs,
                     })
                 } else {
-                    curve.refine(linear, levels)
+                    crate::geom::refine(&curve.pnps, curve.closed, scheme, levels)
                 };
                 match refined {
                     Ok(pnps) => match first_non_finite(&pnps) {
@@ -525,6 +557,7 @@ pub fn prepare(drawing: &Drawing, options: &RenderOptions) -> Result<Scene, Rend
                     index,
                     closed: curve.closed,
                     scheme: curve.scheme,
+                    comparison,
                     control: curve.pnps.clone(),
                     modified,
                     linear,
