@@ -252,6 +252,9 @@ struct Key {
     pnps: Vec<Pnp>,
     closed: bool,
     scheme: Scheme,
+    /// The comparison scheme ([`Curve::comparison_scheme`]) `linear` was
+    /// refined by.
+    comparison: Scheme,
     levels: u32,
 }
 
@@ -313,7 +316,8 @@ pub struct CurveCache {
     key: Option<Key>,
     /// The curve by its own (modified) scheme.
     pub modified: Refined,
-    /// The curve by the linear twin of its scheme.
+    /// The curve by its comparison scheme ([`Curve::comparison_scheme`]: the
+    /// linear twin of its scheme unless the curve chooses another).
     pub linear: Refined,
     /// Degenerate control edges.
     pub issues: Vec<EdgeIssue>,
@@ -492,6 +496,7 @@ impl CurveCache {
         if k.levels != levels
             || k.closed != curve.closed
             || k.scheme != curve.scheme
+            || k.comparison != curve.comparison_scheme()
             || k.pnps.len() != curve.pnps.len()
         {
             return Update::Full;
@@ -546,7 +551,7 @@ impl CurveCache {
                     .update_one(curve, curve.scheme, levels, changed)
                     && self
                         .linear
-                        .update_one(curve, curve.scheme.twin(), levels, changed);
+                        .update_one(curve, curve.comparison_scheme(), levels, changed);
                 if done && let Some(k) = &mut self.key {
                     let old = std::mem::replace(&mut k.pnps[changed], curve.pnps[changed]);
                     update_edge_issues(
@@ -564,7 +569,8 @@ impl CurveCache {
             Update::Full => {}
         }
         self.modified = Refined::compute(curve, curve.scheme, levels);
-        self.linear = Refined::compute(curve, curve.scheme.twin(), levels);
+        let comparison = curve.comparison_scheme();
+        self.linear = Refined::compute(curve, comparison, levels);
         self.issues = edge_issues(&curve.pnps, curve.closed);
         self.scale = coord_scale(&curve.pnps);
         self.counts.full += 1;
@@ -574,6 +580,7 @@ impl CurveCache {
                 k.pnps.clone_from(&curve.pnps);
                 k.closed = curve.closed;
                 k.scheme = curve.scheme;
+                k.comparison = comparison;
                 k.levels = levels;
             }
             None => {
@@ -581,6 +588,7 @@ impl CurveCache {
                     pnps: curve.pnps.clone(),
                     closed: curve.closed,
                     scheme: curve.scheme,
+                    comparison,
                     levels,
                 });
             }
@@ -1077,6 +1085,33 @@ mod tests {
         assert_eq!(cache.update(&curve, 5), Update::Full);
         assert!(cache.modified.error.is_none());
         assert_same(&cache, &curve, 5, "repaired");
+    }
+
+    #[test]
+    fn the_comparison_curve_follows_the_comparison_scheme() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut curve = wobbly(30, false, &mut rng);
+        let mut cache = CurveCache::default();
+        assert_eq!(cache.update(&curve, 3), Update::Full);
+        let twin = geom::refine(&curve.pnps, false, Scheme::Llr { m: 3 }, 3).unwrap();
+        assert_eq!(cache.linear.pnps, twin);
+        for comparison in [Scheme::Mlr { m: 5 }, Scheme::Ds4pt, Scheme::Llr { m: 1 }] {
+            // A new comparison scheme is a full recompute of both curves …
+            curve.comparison = Some(comparison);
+            assert_eq!(cache.update(&curve, 3), Update::Full);
+            let want = geom::refine(&curve.pnps, false, comparison, 3).unwrap();
+            assert_eq!(cache.linear.pnps, want, "{comparison}");
+            // … and a moved pair an incremental one, equal to a fresh one.
+            curve.pnps[12].p.y += 0.3;
+            assert_eq!(cache.update(&curve, 3), Update::Incremental { changed: 12 });
+            assert_same(&cache, &curve, 3, &comparison.to_string());
+        }
+        // Back to the twin, which follows the own scheme.
+        curve.comparison = None;
+        curve.scheme = Scheme::M4pt;
+        assert_eq!(cache.update(&curve, 3), Update::Full);
+        let want = geom::refine(&curve.pnps, false, Scheme::L4pt, 3).unwrap();
+        assert_eq!(cache.linear.pnps, want);
     }
 
     #[test]

@@ -120,10 +120,12 @@ impl Touched {
             | Edit::Rename { curve, .. }
             | Edit::SetClosed { curve, .. }
             | Edit::SetScheme { curve, .. }
+            | Edit::SetComparison { curve, .. }
             | Edit::SetLevels { curve, .. }
             | Edit::Reflect { curve, .. }
             | Edit::Translate { curve, .. }
-            | Edit::NaiveNormals { curve, .. } => Touched::Curve(*curve),
+            | Edit::NaiveNormals { curve, .. }
+            | Edit::InitialNormals { curve, .. } => Touched::Curve(*curve),
             Edit::AddCurve { .. } | Edit::DeleteCurve { .. } => Touched::Anything,
             Edit::SetExtra { .. } => Touched::Nothing,
         }

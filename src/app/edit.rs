@@ -11,7 +11,7 @@ use serde_json::Value;
 use thiserror::Error;
 
 use crate::doc::{Curve, Drawing, Levels};
-use crate::geom::{self, DVec2, GeomError, MAX_M, Pnp, Scheme};
+use crate::geom::{self, DVec2, GeomError, MAX_M, NormalsMethod, Pnp, Scheme};
 
 /// A line in canvas space, for reflections.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -100,6 +100,18 @@ pub enum EditError {
     /// or a degree `m` outside its range.
     #[error("not a curve's scheme, or its degree m is not between 1 and {MAX_M}")]
     BadScheme,
+    /// A comparison scheme whose degree `m` does not fit it (outside its
+    /// range, or given to a scheme without one).
+    #[error("the comparison scheme's degree m does not fit it (1 to {MAX_M}, MLR and LLR only)")]
+    BadComparison,
+    /// The initial normals of this method could not be computed.
+    #[error("{} normals: {error}", method.name())]
+    InitialNormals {
+        /// The method.
+        method: NormalsMethod,
+        /// Why.
+        error: GeomError,
+    },
 }
 
 /// One change of the document.
@@ -170,6 +182,14 @@ pub enum Edit {
         /// The modified scheme.
         scheme: Scheme,
     },
+    /// Set the comparison scheme of a curve ([`Curve::comparison`]): any
+    /// scheme with `m` in its range, or `None` for its own scheme's twin.
+    SetComparison {
+        /// The curve.
+        curve: usize,
+        /// The comparison scheme, `None` for the twin.
+        comparison: Option<Scheme>,
+    },
     /// Set the refinement levels of a curve.
     SetLevels {
         /// The curve.
@@ -198,6 +218,16 @@ pub enum Edit {
         curve: usize,
         /// The points whose normals change, or all.
         indices: Option<Vec<usize>>,
+    },
+    /// Set the initial normals of a whole polygon (`indices: None`) or of
+    /// some of its points, by `method` ([`geom::initial_normals`]).
+    InitialNormals {
+        /// The curve.
+        curve: usize,
+        /// The points whose normals change, or all.
+        indices: Option<Vec<usize>>,
+        /// How the normals are estimated.
+        method: NormalsMethod,
     },
     /// Set or clear a top-level key of [`Drawing::extra`] (the background
     /// image lives under [`crate::doc::BACKGROUND_KEY`]).
@@ -228,17 +258,26 @@ fn check_indices(curve: usize, c: &Curve, indices: &[usize]) -> Result<(), EditE
     }
 }
 
-/// Sets the naive normals of the points `indices` of `c` (curve `curve`),
-/// or of all its points when `indices` is `None`.
-fn set_naive_normals(
+/// Sets the initial normals by `method` of the points `indices` of `c`
+/// (curve `curve`), or of all its points when `indices` is `None`. A failure
+/// of the naive normals is [`EditError::Naive`], of the others
+/// [`EditError::InitialNormals`].
+fn set_initial_normals(
     curve: usize,
     c: &mut Curve,
     indices: Option<&[usize]>,
+    method: NormalsMethod,
 ) -> Result<(), EditError> {
+    let fail = |e| match method {
+        NormalsMethod::Naive => EditError::Naive(e),
+        NormalsMethod::Average | NormalsMethod::Circle => {
+            EditError::InitialNormals { method, error: e }
+        }
+    };
     let points: Vec<DVec2> = c.pnps.iter().map(|q| q.p).collect();
-    let normals = geom::naive_normals(&points, c.closed).map_err(EditError::Naive)?;
+    let normals = geom::initial_normals(&points, c.closed, method).map_err(fail)?;
     if normals.len() != c.pnps.len() {
-        return Err(EditError::Naive(GeomError::ZeroLengthEdge { index: 0 }));
+        return Err(fail(GeomError::ZeroLengthEdge { index: 0 }));
     }
     match indices {
         None => {
@@ -331,6 +370,17 @@ impl Edit {
                 }
                 curve_mut(drawing, *curve)?.scheme = *scheme;
             }
+            Self::SetComparison { curve, comparison } => {
+                let fits = comparison.is_none_or(|s| match (s.degree(), s.info().m_range) {
+                    (Some(m), Some(range)) => range.contains(&m),
+                    (None, None) => true,
+                    (Some(_), None) | (None, Some(_)) => false,
+                });
+                if !fits {
+                    return Err(EditError::BadComparison);
+                }
+                curve_mut(drawing, *curve)?.comparison = *comparison;
+            }
             Self::SetLevels { curve, levels } => curve_mut(drawing, *curve)?.levels = *levels,
             Self::Reflect { curve, line } => {
                 if !line.point_canvas.is_finite()
@@ -356,7 +406,24 @@ impl Edit {
                 })?;
             }
             Self::NaiveNormals { curve, indices } => {
-                set_naive_normals(*curve, curve_mut(drawing, *curve)?, indices.as_deref())?;
+                set_initial_normals(
+                    *curve,
+                    curve_mut(drawing, *curve)?,
+                    indices.as_deref(),
+                    NormalsMethod::Naive,
+                )?;
+            }
+            Self::InitialNormals {
+                curve,
+                indices,
+                method,
+            } => {
+                set_initial_normals(
+                    *curve,
+                    curve_mut(drawing, *curve)?,
+                    indices.as_deref(),
+                    *method,
+                )?;
             }
             Self::SetExtra { key, value } => match value {
                 Some(v) => {
@@ -439,6 +506,95 @@ pub(crate) mod tests {
         );
         assert!(Edit::DeleteCurve { curve: 3 }.apply(&mut d).is_err());
         assert_eq!(d, before);
+    }
+
+    #[test]
+    fn the_comparison_takes_any_scheme_with_a_fitting_degree() {
+        let mut d = square();
+        for scheme in Scheme::every(MAX_M) {
+            Edit::SetComparison {
+                curve: 0,
+                comparison: Some(scheme),
+            }
+            .apply(&mut d)
+            .unwrap();
+            assert_eq!(d.curves[0].comparison_scheme(), scheme);
+        }
+        let before = d.clone();
+        for bad in [
+            Scheme::Llr { m: 0 },
+            Scheme::Mlr { m: MAX_M + 1 },
+            Scheme::Llr { m: MAX_M + 1 },
+        ] {
+            let edit = Edit::SetComparison {
+                curve: 0,
+                comparison: Some(bad),
+            };
+            assert_eq!(edit.apply(&mut d), Err(EditError::BadComparison));
+        }
+        assert_eq!(
+            Edit::SetComparison {
+                curve: 1,
+                comparison: None
+            }
+            .apply(&mut d),
+            Err(EditError::NoSuchCurve(1))
+        );
+        assert_eq!(d, before);
+        Edit::SetComparison {
+            curve: 0,
+            comparison: None,
+        }
+        .apply(&mut d)
+        .unwrap();
+        assert_eq!(d.curves[0].comparison_scheme(), Scheme::Llr { m: 3 });
+    }
+
+    #[test]
+    fn initial_normals_follow_the_method() {
+        // Three points of the unit circle, unevenly spaced, with +x normals.
+        let pts = [0.0f64, 0.5, 2.0].map(DVec2::from_angle);
+        let mut d = Drawing {
+            curves: vec![Curve::new(
+                false,
+                pts.iter().map(|&p| Pnp { p, n: DVec2::X }).collect(),
+            )],
+            ..Drawing::default()
+        };
+        for method in NormalsMethod::ALL {
+            Edit::InitialNormals {
+                curve: 0,
+                indices: Some(vec![1]),
+                method,
+            }
+            .apply(&mut d)
+            .unwrap();
+            let want = geom::initial_normals(&pts, false, method).unwrap();
+            assert_eq!(d.curves[0].pnps[1].n, want[1], "{method:?}");
+            // The others are left alone.
+            assert_eq!(d.curves[0].pnps[0].n, DVec2::X);
+        }
+        // Circle: radial at the middle point.
+        assert!((d.curves[0].pnps[1].n - pts[1]).length() < 1e-15);
+        let dup = Edit::AddCurve {
+            index: 1,
+            curve: Curve::new(
+                false,
+                vec![pnp(0.0, 0.0, 0.0, 1.0), pnp(0.0, 0.0, 0.0, 1.0)],
+            ),
+        };
+        dup.apply(&mut d).unwrap();
+        let err = Edit::InitialNormals {
+            curve: 1,
+            indices: None,
+            method: NormalsMethod::Circle,
+        }
+        .apply(&mut d)
+        .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "circle normals: zero-length edge between points 0 and 1"
+        );
     }
 
     #[test]

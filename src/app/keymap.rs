@@ -46,7 +46,8 @@ pub enum Action {
     ReflectTopBottom,
     /// Reflect the active polygon left-right.
     ReflectLeftRight,
-    /// Naive normals.
+    /// Initial normals by the method picked in the active polygon's section
+    /// (naive by default).
     NaiveNormals,
     /// Make the next polygon active.
     NextPolygon,
@@ -217,7 +218,7 @@ pub const ENTRIES: &[Entry] = &[
     keys(
         Action::NaiveNormals,
         &[plain(Key::N)],
-        "Naive normals (selected points, or the whole polygon)",
+        "Initial normals by the method picked under Normals: naive, average or circle (selected points, or the whole polygon)",
     ),
     keys(
         Action::NextPolygon,
@@ -406,7 +407,7 @@ pub fn run(app: &mut EditorApp, action: Action) {
         Action::DeleteActive => app.delete_active(),
         Action::ReflectTopBottom => app.reflect_active(true),
         Action::ReflectLeftRight => app.reflect_active(false),
-        Action::NaiveNormals => app.naive_normals(!app.view.selected.is_empty()),
+        Action::NaiveNormals => app.initial_normals(!app.view.selected.is_empty()),
         Action::NextPolygon => app.next_polygon(),
         Action::ToggleLinear => app.settings.show_linear = !app.settings.show_linear,
         Action::ToggleSideBySide => app.settings.side_by_side = !app.settings.side_by_side,
@@ -516,7 +517,10 @@ mod tests {
                 "Reflect the active polygon top-bottom (horizontal line)",
             ),
             ("J", "Reflect the active polygon left-right (vertical line)"),
-            ("N", "Naive normals (selected points, or the whole polygon)"),
+            (
+                "N",
+                "Initial normals by the method picked under Normals: naive, average or circle (selected points, or the whole polygon)",
+            ),
             ("Tab", "Make the next polygon active"),
             ("L", "Toggle the linear overlay (dashed)"),
             ("B", "Toggle side-by-side: modified left, linear right"),

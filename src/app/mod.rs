@@ -571,6 +571,21 @@ impl EditorApp {
         }
     }
 
+    /// Sets the initial normals, by the method picked in the active
+    /// polygon's section (naive by default), of the selected points
+    /// (`selected_only`) or of the whole active polygon: what N does.
+    pub fn initial_normals(&mut self, selected_only: bool) {
+        if let Some(curve) = self.active_curve() {
+            let indices = selected_only.then(|| self.view.selected.iter().copied().collect());
+            let method = self.ui.normals_method;
+            self.try_apply(Edit::InitialNormals {
+                curve,
+                indices,
+                method,
+            });
+        }
+    }
+
     /// Duplicates the active polygon, a little offset, and makes the copy
     /// active.
     pub fn duplicate_active(&mut self) {

@@ -17,13 +17,14 @@ pub mod paint;
 pub mod palette;
 pub mod polyline;
 
-use egui::{Pos2, Rect, Sense, Stroke};
+use egui::{Pos2, Rect, Sense, Stroke, Vec2};
 
 use super::cache::Problem;
 use super::camera::Camera;
 use super::tools::{self, Drag};
 use super::{EditorApp, FrameStats};
-use crate::doc::{Background, background_rect_canvas};
+use crate::doc::{Background, Curve, Drawing, background_rect_canvas};
+use crate::geom::Scheme;
 use palette::Palette;
 
 /// The canvas: fills `ui`'s remaining space.
@@ -39,9 +40,12 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     } else {
         vec![rect]
     };
+    let entering_side_by_side = viewports.len() == 2 && app.view.viewports_screen.len() == 1;
     app.view.viewports_screen.clone_from(&viewports);
     if !app.view.fitted && rect.width() > 1.0 {
         fit(app);
+    } else if entering_side_by_side && rect.width() > 1.0 {
+        fit_panes(app);
     }
     let ctx = ui.ctx().clone();
     app.sync_background(&ctx);
@@ -69,6 +73,19 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
             rect.y_range(),
             Stroke::new(2.0, palette.grid_major),
         );
+        let labels = pane_labels(app.doc.drawing());
+        for (vp, text) in viewports.iter().zip(labels) {
+            let at = Rect::from_min_size(
+                vp.left_top() + Vec2::new(10.0, 8.0),
+                Vec2::new((vp.width() - 20.0).max(1.0), 20.0),
+            );
+            ui.put(
+                at,
+                egui::Label::new(egui::RichText::new(text).size(14.0).color(palette.text))
+                    .selectable(false)
+                    .halign(egui::Align::Min),
+            );
+        }
     }
     app.stats = stats;
     app.ui.issue = issue_message(app);
@@ -92,6 +109,58 @@ pub fn fit(app: &mut EditorApp) {
         None => app.view.camera = Camera::default(),
     }
     app.view.fitted = true;
+}
+
+/// The labels of the side-by-side panes: the schemes actually drawn in each,
+/// the curves' own schemes on the left and their comparison schemes on the
+/// right, each distinct one once, in curve order (`"MLR m=3"` and
+/// `"LLR m=3"`; `"MLR m=2 / M4Pt"` for two curves of different schemes).
+#[must_use]
+pub fn pane_labels(drawing: &Drawing) -> [String; 2] {
+    let list = |schemes: &mut dyn Iterator<Item = Scheme>| {
+        let mut seen: Vec<Scheme> = Vec::new();
+        for s in schemes {
+            if !seen.contains(&s) {
+                seen.push(s);
+            }
+        }
+        if seen.is_empty() {
+            return String::new();
+        }
+        seen.iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
+    let own = list(&mut drawing.curves.iter().map(|c| c.scheme));
+    let compared = list(&mut drawing.curves.iter().map(Curve::comparison_scheme));
+    if own.is_empty() {
+        ["Own scheme".into(), "Comparison".into()]
+    } else {
+        [own, compared]
+    }
+}
+
+/// Frames, in each side-by-side pane, everything that pane shows: the
+/// control points and both refined curves (one camera serves both panes,
+/// so the box of all of them fits the left pane's size). Called when the
+/// side-by-side view is entered.
+pub fn fit_panes(app: &mut EditorApp) {
+    let vp = app.viewport();
+    let mut bounds = app.doc.drawing().bounds();
+    for cache in &app.caches {
+        for chunk in cache.modified.chunks.iter().chain(&cache.linear.chunks) {
+            if chunk.min_canvas.is_finite() && chunk.max_canvas.is_finite() {
+                bounds = Some(match bounds {
+                    Some((a, b)) => (a.min(chunk.min_canvas), b.max(chunk.max_canvas)),
+                    None => (chunk.min_canvas, chunk.max_canvas),
+                });
+            }
+        }
+    }
+    if let Some(b) = bounds {
+        app.view.camera.fit(vp, b);
+    }
 }
 
 /// The status-bar message about degenerate data, if any.

@@ -1,10 +1,10 @@
 //! Painting the canvas: grid, background image, the refined curves (modified
-//! bold, linear twin dashed), the refined normals, the control polygons with
+//! bold, the comparison curve dashed), the refined normals, the control polygons with
 //! their points and normals, the degenerate edges, and the current tool's
 //! overlay. Reads the document, the view and the refine caches; changes
 //! nothing but the frame's [`FrameStats`].
 
-use egui::{Color32, Pos2, Rect, Shape, Stroke, Vec2};
+use egui::{Color32, Pos2, Rect, Shape, Stroke};
 
 use super::comb;
 use super::palette::Palette;
@@ -75,8 +75,9 @@ fn paint_grid(painter: &egui::Painter, cam: &Camera, vp: Rect, palette: Palette)
     }
 }
 
-/// Paints viewport `vp`: the modified view, or the linear one
-/// (`linear_view`, the right half of side-by-side).
+/// Paints viewport `vp`: the modified view, or the comparison one
+/// (`linear_view`, the right half of side-by-side; the panes' labels are
+/// widgets of [`super::show`]).
 pub fn paint_view(
     app: &EditorApp,
     painter: &egui::Painter,
@@ -121,24 +122,8 @@ pub fn paint_view(
     }
 
     app.view.tool.behaviour().overlay(app, painter, vp, palette);
-
-    if app.view.viewports_screen.len() == 2 {
-        let label = if linear_view {
-            "Linear (LLR / L4Pt)"
-        } else {
-            "Modified (MLR / M4Pt)"
-        };
-        painter.text(
-            vp.left_top() + Vec2::new(10.0, 8.0),
-            egui::Align2::LEFT_TOP,
-            label,
-            egui::FontId::proportional(14.0),
-            palette.text,
-        );
-    }
 }
 
-/// The background image, placed and faded as the document says.
 fn paint_background(app: &EditorApp, painter: &egui::Painter, vp: Rect) {
     let cam = &app.view.camera;
     if let (Some(bg), Some(tex)) = (Background::of(app.doc.drawing()), &app.view.background)
@@ -175,7 +160,7 @@ impl CurveView<'_> {
         visible_canvas(&self.app.view.camera, self.vp, CULL_MARGIN_POINTS)
     }
 
-    /// The linear twin: dashed and lighter (bolder in the linear view).
+    /// The comparison curve: dashed and lighter (bolder in the right pane).
     fn paint_linear(&self, cache: &CurveCache, linear_view: bool, stats: &mut FrameStats) {
         let cam = &self.app.view.camera;
         let (lo_canvas, hi_canvas) = self.visible();

@@ -1,5 +1,7 @@
-//! The side panel's active polygon section: name, closed, scheme (MLR with
-//! its degree m, or M4Pt), levels, reflections and naive normals.
+//! The side panel's active polygon section: name, closed, scheme (with its
+//! degree m where it has one), the comparison scheme (any scheme, or the
+//! twin), levels, reflections and initial normals (naive, average or
+//! circle).
 
 use egui::RichText;
 
@@ -10,13 +12,14 @@ use crate::app::keymap::Action;
 use crate::app::tools::Tool;
 use crate::app::{Edit, EditorApp};
 use crate::doc::Levels;
-use crate::geom::{DEFAULT_M, Scheme, SchemeKind};
+use crate::geom::{DEFAULT_M, NormalsMethod, Scheme, SchemeKind};
 
 /// A curve's settings, as the section shows them.
 #[derive(Debug, Clone, Copy)]
 struct CurveSettings {
     closed: bool,
     scheme: Scheme,
+    comparison: Option<Scheme>,
     levels: Levels,
 }
 
@@ -37,6 +40,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
         CurveSettings {
             closed: c.closed,
             scheme: c.scheme,
+            comparison: c.comparison,
             levels: c.levels,
         }
     };
@@ -50,18 +54,75 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
         app.try_apply(Edit::SetClosed { curve, closed });
     }
     scheme_row(app, ui, curve, c.scheme);
+    comparison_row(app, ui, curve, c.scheme, c.comparison);
     let shown = app.caches.get(curve).map_or(0, |k| k.modified.levels);
     levels_row(app, ui, curve, c.levels, shown);
+    let compared = c.comparison.unwrap_or_else(|| c.scheme.twin());
     ui.label(
         RichText::new(format!(
-            "shown at {shown} levels, linear twin {}",
-            c.scheme.twin()
+            "shown at {shown} levels, compared with {compared}{}",
+            if c.comparison.is_none() {
+                " (the twin)"
+            } else {
+                ""
+            }
         ))
         .small()
         .weak(),
     );
     reflect_row(app, ui);
-    naive_normals_row(app, ui);
+    normals_row(app, ui);
+}
+
+/// The label of the comparison picker's entry that follows the twin.
+pub const TWIN_LABEL: &str = "Twin";
+
+/// The comparison scheme: the twin of the curve's scheme (the default, which
+/// follows the scheme), or any scheme of [`SchemeKind::ALL`] with its degree
+/// m where it has one. A change is one edit.
+fn comparison_row(
+    app: &mut EditorApp,
+    ui: &mut egui::Ui,
+    curve: usize,
+    scheme: Scheme,
+    now: Option<Scheme>,
+) {
+    let mut comparison = now;
+    let shown = now.unwrap_or_else(|| scheme.twin());
+    ui.horizontal(|ui| {
+        let label = ui.label("Compare with");
+        let selected = match now {
+            None => format!("{} ({})", shown.info().label, TWIN_LABEL.to_lowercase()),
+            Some(s) => s.info().label.to_owned(),
+        };
+        egui::ComboBox::from_id_salt("comparison")
+            .selected_text(selected)
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut comparison, None, TWIN_LABEL)
+                    .on_hover_text(format!(
+                        "The twin of the curve's scheme, now {}; it follows the scheme",
+                        scheme.twin()
+                    ));
+                let m = shown.degree().unwrap_or(DEFAULT_M);
+                for kind in SchemeKind::ALL {
+                    let info = kind.info();
+                    ui.selectable_value(&mut comparison, Some(kind.scheme(m)), info.label)
+                        .on_hover_text(info.summary);
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        if let (Some(mut m), Some(range)) = (shown.degree(), shown.info().m_range)
+            && ui
+                .add(egui::Slider::new(&mut m, range).text("comparison m"))
+                .changed()
+        {
+            comparison = Some(shown.kind().scheme(m));
+        }
+    });
+    if comparison != now {
+        app.try_apply(Edit::SetComparison { curve, comparison });
+    }
 }
 
 /// The name: typed into a buffer, written as one edit when the field loses
@@ -181,12 +242,31 @@ fn reflect_row(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
 }
 
-/// Naive normals for the whole polygon or the selected points.
-fn naive_normals_row(app: &mut EditorApp, ui: &mut egui::Ui) {
+/// Initial normals for the whole polygon or the selected points, by the
+/// method picked here (N applies it too).
+fn normals_row(app: &mut EditorApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        let label = ui.label("Normals");
+        let mut method = app.ui.normals_method;
+        egui::ComboBox::from_id_salt("normals_method")
+            .selected_text(method.name())
+            .show_ui(ui, |ui| {
+                for m in NormalsMethod::ALL {
+                    ui.selectable_value(&mut method, m, m.name())
+                        .on_hover_text(m.summary());
+                }
+            })
+            .response
+            .labelled_by(label.id)
+            .on_hover_text(keyed(
+                "How N and the buttons below estimate normals",
+                Action::NaiveNormals,
+            ));
+        app.ui.normals_method = method;
+    });
     ui.horizontal_wrapped(|ui| {
-        ui.label("Naive normals");
         if ui.button("whole polygon").clicked() {
-            app.naive_normals(false);
+            app.initial_normals(false);
         }
         if ui
             .add_enabled(
@@ -195,7 +275,7 @@ fn naive_normals_row(app: &mut EditorApp, ui: &mut egui::Ui) {
             )
             .clicked()
         {
-            app.naive_normals(true);
+            app.initial_normals(true);
         }
     });
 }

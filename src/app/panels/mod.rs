@@ -33,6 +33,9 @@ pub struct UiState {
     /// The name being typed for a polygon: written as one edit when the
     /// field loses focus (or on Enter).
     pub(crate) name_edit: Option<(usize, String)>,
+    /// How N and the active polygon's normals buttons estimate normals
+    /// (picked in the active polygon's section; naive by default).
+    pub(crate) normals_method: crate::geom::NormalsMethod,
 }
 
 /// A label and a widget tied to it, so that screen readers (and tests) find
