@@ -202,7 +202,8 @@ pub struct RenderArgs {
     /// Pixels per canvas unit (instead of --width/--height).
     #[arg(long, conflicts_with_all = ["width", "height"])]
     pub scale: Option<f64>,
-    /// Also draw the linear twin of each curve (dashed).
+    /// Also draw the linear twin of each curve (dashed), whatever comparison
+    /// scheme the file gives the curve.
     #[arg(long, conflicts_with = "compare")]
     pub linear: bool,
     /// Also draw each curve refined by this scheme (dashed), at the curve's

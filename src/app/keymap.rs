@@ -228,12 +228,12 @@ pub const ENTRIES: &[Entry] = &[
     keys(
         Action::ToggleLinear,
         &[plain(Key::L)],
-        "Toggle the linear overlay (dashed)",
+        "Toggle the dashed comparison curve (the linear twin unless the polygon picks another)",
     ),
     keys(
         Action::ToggleSideBySide,
         &[plain(Key::B)],
-        "Toggle side-by-side: modified left, linear right",
+        "Toggle side-by-side: own scheme left, comparison right",
     ),
     keys(Action::ToggleGrid, &[plain(Key::G)], "Toggle the grid"),
     keys(
@@ -522,8 +522,14 @@ mod tests {
                 "Initial normals by the method picked under Normals: naive, average or circle (selected points, or the whole polygon)",
             ),
             ("Tab", "Make the next polygon active"),
-            ("L", "Toggle the linear overlay (dashed)"),
-            ("B", "Toggle side-by-side: modified left, linear right"),
+            (
+                "L",
+                "Toggle the dashed comparison curve (the linear twin unless the polygon picks another)",
+            ),
+            (
+                "B",
+                "Toggle side-by-side: own scheme left, comparison right",
+            ),
             ("G", "Toggle the grid"),
             ("S", "Snap dragged points to the grid (toggle)"),
             ("K", "Toggle the curvature combs"),
