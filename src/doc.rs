@@ -176,6 +176,22 @@ impl Curve {
         self.comparison.unwrap_or_else(|| self.scheme.twin())
     }
 
+    /// The one of the curve's two schemes, its own and its comparison scheme,
+    /// whose levels make more pairs: what [`Levels::Auto`] budgets for, so
+    /// that neither refined curve exceeds the budget. A closed polygon makes
+    /// `2n` pairs a level with every scheme, an open one
+    /// `2n − 1 + open_extra` ([`LevelSupport::open_extra`](geom::LevelSupport::open_extra)):
+    /// the larger `open_extra` wins, the own scheme on a tie.
+    #[must_use]
+    pub fn budget_scheme(&self) -> Scheme {
+        let comparison = self.comparison_scheme();
+        if comparison.support().open_extra > self.scheme.support().open_extra {
+            comparison
+        } else {
+            self.scheme
+        }
+    }
+
     /// The curve refined by its own scheme (or, when `comparison`, by its
     /// comparison scheme, [`Curve::comparison_scheme`]) for `levels` levels.
     ///
@@ -302,6 +318,41 @@ mod tests {
         assert!(capped >= 1);
         assert_eq!(Levels::Fixed(2).resolve(&pnps, false, scheme, 4.0, 10), 2);
         assert_eq!(Levels::Auto.resolve(&pnps, false, scheme, f64::NAN, 10), 0);
+    }
+
+    #[test]
+    fn auto_levels_budget_for_the_larger_of_the_two_schemes() {
+        let pnps: Vec<Pnp> = (0..4)
+            .map(|i| Pnp {
+                p: DVec2::new(i as f64 * 10.0, 0.0),
+                n: DVec2::Y,
+            })
+            .collect();
+        let mut c = Curve::new(false, pnps);
+        c.scheme = Scheme::Mlr { m: 1 };
+        assert_eq!(c.budget_scheme(), Scheme::Mlr { m: 1 });
+        c.comparison = Some(Scheme::Mlr { m: 8 });
+        assert_eq!(c.budget_scheme(), Scheme::Mlr { m: 8 });
+        let budget = 300;
+        let resolve = |scheme| Levels::Auto.resolve(&c.pnps, false, scheme, 4.0, budget);
+        // Budgeting for the own scheme alone lets the comparison overflow …
+        let own = resolve(c.scheme);
+        assert!(geom::refined_len(4, false, Scheme::Mlr { m: 8 }, own) > budget);
+        // … budgeting for the larger keeps both within it.
+        let both = resolve(c.budget_scheme());
+        assert_eq!(both, 4);
+        assert!(geom::refined_len(4, false, Scheme::Mlr { m: 8 }, both) <= budget);
+        // A 4-point comparison makes fewer pairs: the own scheme counts.
+        c.scheme = Scheme::Mlr { m: 3 };
+        c.comparison = Some(Scheme::L4pt);
+        assert_eq!(c.budget_scheme(), Scheme::Mlr { m: 3 });
+        // Closed: all the same (2n a level); the own scheme.
+        c.closed = true;
+        c.comparison = Some(Scheme::Llr { m: 8 });
+        assert_eq!(
+            geom::refined_len(4, true, c.budget_scheme(), 5),
+            geom::refined_len(4, true, Scheme::Llr { m: 8 }, 5)
+        );
     }
 
     #[test]

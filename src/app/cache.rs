@@ -459,7 +459,7 @@ impl CurveCache {
             longest.len,
             curve.pnps.len(),
             curve.closed,
-            curve.scheme,
+            curve.budget_scheme(),
             pixels_per_unit,
             AUTO_BUDGET,
         );
@@ -623,7 +623,7 @@ pub fn resolve_levels(curve: &Curve, pixels_per_unit: f64) -> u32 {
         Levels::Auto => curve.levels.resolve(
             &curve.pnps,
             curve.closed,
-            curve.scheme,
+            curve.budget_scheme(),
             pixels_per_unit,
             AUTO_BUDGET,
         ),

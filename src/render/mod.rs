@@ -507,15 +507,24 @@ pub fn prepare(drawing: &Drawing, options: &RenderOptions) -> Result<Scene, Rend
     let results: Vec<(SceneCurve, Vec<Skipped>)> = finite
         .par_iter()
         .map(|&(index, curve)| {
+            let comparison = options.comparison.scheme_for(curve);
+            // Auto levels budget for the curve that makes more pairs of
+            // those drawn (see `Curve::budget_scheme`).
+            let budget_scheme = if layers.linear
+                && comparison.support().open_extra > curve.scheme.support().open_extra
+            {
+                comparison
+            } else {
+                curve.scheme
+            };
             let levels = curve.levels.resolve(
                 &curve.pnps,
                 curve.closed,
-                curve.scheme,
+                budget_scheme,
                 first.pixels_per_unit,
                 options.auto_budget,
             );
             let mut skipped = Vec::new();
-            let comparison = options.comparison.scheme_for(curve);
             let mut make = |linear: bool| {
                 let scheme = if linear { comparison } else { curve.scheme };
                 let requested =
