@@ -57,7 +57,7 @@ fn undo(h: &mut Harness<'_, EditorApp>) {
 /// Opens the combo box labelled `combo` and clicks its entry `entry`.
 /// Panics (failing the test) when the entry is not there.
 fn pick(h: &mut Harness<'_, EditorApp>, combo: &str, entry: &str) {
-    h.get_by_label(combo).click();
+    h.get_by_role_and_label(Role::ComboBox, combo).click();
     h.run();
     let node = h
         .query_all_by_label(entry)
@@ -70,7 +70,7 @@ fn pick(h: &mut Harness<'_, EditorApp>, combo: &str, entry: &str) {
 /// Whether the combo box labelled `combo` offers `entry` (it is closed
 /// again after looking).
 fn offers(h: &mut Harness<'_, EditorApp>, combo: &str, entry: &str) -> bool {
-    h.get_by_label(combo).click();
+    h.get_by_role_and_label(Role::ComboBox, combo).click();
     h.run();
     let found = h
         .query_all_by_label(entry)
@@ -164,21 +164,18 @@ fn every_scheme_is_a_comparison_with_its_m_range_and_undo() {
     for kind in SchemeKind::ALL {
         let info = kind.info();
         let before = h.state().refined_linear(0).unwrap().to_vec();
-        pick(&mut h, "Compare with", info.label);
+        pick(&mut h, "Compare", info.label);
         let c = curve(&h);
         assert_eq!(c.comparison.map(Scheme::kind), Some(kind), "{}", info.label);
         assert_comparison_is(&h, c.comparison_scheme());
         if let Some(range) = info.m_range.clone() {
             let (lo, hi) = (*range.start(), *range.end());
             for m in [hi, lo, 5] {
-                slide(&mut h, "comparison m", m, (lo, hi));
+                slide(&mut h, "Compare", m, (lo, hi));
                 assert_comparison_is(&h, kind.scheme(m));
             }
         } else {
-            assert!(
-                h.query_by_role_and_label(Role::Slider, "comparison m")
-                    .is_none()
-            );
+            assert!(h.query_by_role_and_label(Role::Slider, "Compare").is_none());
         }
         // The dashed curve changed with the choice.
         assert_ne!(h.state().refined_linear(0).unwrap(), before.as_slice());
@@ -199,7 +196,7 @@ fn every_scheme_is_a_comparison_with_its_m_range_and_undo() {
         previous = now;
     }
     // Back to the twin, which then follows the own scheme.
-    pick(&mut h, "Compare with", "Twin");
+    pick(&mut h, "Compare", "Twin");
     assert_eq!(curve(&h).comparison, None);
     pick(&mut h, "Scheme", "M4Pt");
     assert_comparison_is(&h, Scheme::L4pt);
@@ -215,8 +212,8 @@ fn the_comparison_survives_save_and_load() {
             Some(file.clone()),
             AppOptions::default(),
         ));
-        pick(&mut h, "Compare with", "MLR");
-        slide(&mut h, "comparison m", 6, (1, 8));
+        pick(&mut h, "Compare", "MLR");
+        slide(&mut h, "Compare", 6, (1, 8));
         h.key_press_modifiers(Modifiers::COMMAND, Key::S);
         h.run();
         assert!(!h.state().is_dirty());
@@ -254,8 +251,8 @@ fn side_by_side_panes_name_their_schemes_and_fit_their_content() {
     assert!(inside(&h, vps[0], &curve(&h).pnps));
     // MLR m=2 against MLR m=4.
     slide(&mut h, "m", 2, (1, 8));
-    pick(&mut h, "Compare with", "MLR");
-    slide(&mut h, "comparison m", 4, (1, 8));
+    pick(&mut h, "Compare", "MLR");
+    slide(&mut h, "Compare", 4, (1, 8));
     h.get_by_label("MLR m=2");
     h.get_by_label("MLR m=4");
     assert!(h.query_by_label("LLR m=3").is_none());

@@ -79,11 +79,16 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
                 vp.left_top() + Vec2::new(10.0, 8.0),
                 Vec2::new((vp.width() - 20.0).max(1.0), 20.0),
             );
-            ui.put(
-                at,
-                egui::Label::new(egui::RichText::new(text).size(14.0).color(palette.text))
-                    .selectable(false)
-                    .halign(egui::Align::Min),
+            ui.scope_builder(
+                egui::UiBuilder::new()
+                    .max_rect(at)
+                    .layout(egui::Layout::left_to_right(egui::Align::Min)),
+                |ui| {
+                    ui.add(
+                        egui::Label::new(egui::RichText::new(text).size(14.0).color(palette.text))
+                            .selectable(false),
+                    );
+                },
             );
         }
     }

@@ -77,6 +77,9 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
 /// The label of the comparison picker's entry that follows the twin.
 pub const TWIN_LABEL: &str = "Twin";
 
+/// The label of the comparison row: its picker and its m slider.
+pub const COMPARE_LABEL: &str = "Compare";
+
 /// The comparison scheme: the twin of the curve's scheme (the default, which
 /// follows the scheme), or any scheme of [`SchemeKind::ALL`] with its degree
 /// m where it has one. A change is one edit.
@@ -90,7 +93,7 @@ fn comparison_row(
     let mut comparison = now;
     let shown = now.unwrap_or_else(|| scheme.twin());
     ui.horizontal(|ui| {
-        let label = ui.label("Compare with");
+        let label = ui.label(COMPARE_LABEL);
         let selected = match now {
             None => format!("{} ({})", shown.info().label, TWIN_LABEL.to_lowercase()),
             Some(s) => s.info().label.to_owned(),
@@ -112,12 +115,16 @@ fn comparison_row(
             })
             .response
             .labelled_by(label.id);
-        if let (Some(mut m), Some(range)) = (shown.degree(), shown.info().m_range)
-            && ui
-                .add(egui::Slider::new(&mut m, range).text("comparison m"))
-                .changed()
-        {
-            comparison = Some(shown.kind().scheme(m));
+        if let (Some(mut m), Some(range)) = (shown.degree(), shown.info().m_range) {
+            // The slider is told apart from the scheme's m slider by its
+            // row's label (the row stays as narrow as the scheme's).
+            let slider = ui
+                .add(egui::Slider::new(&mut m, range))
+                .labelled_by(label.id);
+            ui.label("m");
+            if slider.changed() {
+                comparison = Some(shown.kind().scheme(m));
+            }
         }
     });
     if comparison != now {
