@@ -128,9 +128,17 @@ pub struct Curve {
     pub closed: bool,
     /// The control pairs, in canvas coordinates, with unit normals.
     pub pnps: Vec<Pnp>,
-    /// The modified scheme the curve is drawn with (MLR or M4Pt); its linear
-    /// twin ([`Scheme::twin`]) is the comparison curve.
+    /// The curve's own scheme, one of [`SchemeKind::own`](geom::SchemeKind::own)
+    /// (MLR, M4Pt or Ds4pt).
     pub scheme: Scheme,
+    /// The scheme the curve is compared with (the dashed overlay, the right
+    /// half of the side-by-side view, `render --linear`'s partner): any
+    /// scheme of [`SchemeKind::ALL`](geom::SchemeKind::ALL), with any `m` in
+    /// its range. `None` is the default, the twin of [`Curve::scheme`]
+    /// ([`Scheme::twin`]), which follows the own scheme when that changes;
+    /// `Some` is kept as given, even when it names the twin (a file that
+    /// names it explicitly keeps it). See [`Curve::comparison_scheme`].
+    pub comparison: Option<Scheme>,
     /// The refinement depth.
     pub levels: Levels,
     /// Keys of this curve's file object that this crate does not interpret.
@@ -146,19 +154,52 @@ impl Curve {
             closed,
             pnps,
             scheme: Scheme::Mlr { m: 3 },
+            comparison: None,
             levels: Levels::Auto,
             extra: Map::new(),
         }
     }
 
-    /// The curve refined by its own scheme (or by its linear twin when
-    /// `linear`) for `levels` levels.
+    /// The scheme the curve is compared with: [`Curve::comparison`] when
+    /// set, else the twin of its own scheme.
+    ///
+    /// ```
+    /// use pnp_sketch::doc::Curve;
+    /// use pnp_sketch::geom::Scheme;
+    /// let mut c = Curve::new(false, Vec::new());
+    /// assert_eq!(c.comparison_scheme(), Scheme::Llr { m: 3 });
+    /// c.comparison = Some(Scheme::Mlr { m: 5 });
+    /// assert_eq!(c.comparison_scheme(), Scheme::Mlr { m: 5 });
+    /// ```
+    #[must_use]
+    pub fn comparison_scheme(&self) -> Scheme {
+        self.comparison.unwrap_or_else(|| self.scheme.twin())
+    }
+
+    /// The one of the curve's two schemes, its own and its comparison scheme,
+    /// whose levels make more pairs: what [`Levels::Auto`] budgets for, so
+    /// that neither refined curve exceeds the budget. A closed polygon makes
+    /// `2n` pairs a level with every scheme, an open one
+    /// `2n − 1 + open_extra` ([`LevelSupport::open_extra`](geom::LevelSupport::open_extra)):
+    /// the larger `open_extra` wins, the own scheme on a tie.
+    #[must_use]
+    pub fn budget_scheme(&self) -> Scheme {
+        let comparison = self.comparison_scheme();
+        if comparison.support().open_extra > self.scheme.support().open_extra {
+            comparison
+        } else {
+            self.scheme
+        }
+    }
+
+    /// The curve refined by its own scheme (or, when `comparison`, by its
+    /// comparison scheme, [`Curve::comparison_scheme`]) for `levels` levels.
     ///
     /// # Errors
     /// Whatever [`geom::refine`] returns.
-    pub fn refine(&self, linear: bool, levels: u32) -> Result<Vec<Pnp>, GeomError> {
-        let scheme = if linear {
-            self.scheme.twin()
+    pub fn refine(&self, comparison: bool, levels: u32) -> Result<Vec<Pnp>, GeomError> {
+        let scheme = if comparison {
+            self.comparison_scheme()
         } else {
             self.scheme
         };
@@ -277,6 +318,41 @@ mod tests {
         assert!(capped >= 1);
         assert_eq!(Levels::Fixed(2).resolve(&pnps, false, scheme, 4.0, 10), 2);
         assert_eq!(Levels::Auto.resolve(&pnps, false, scheme, f64::NAN, 10), 0);
+    }
+
+    #[test]
+    fn auto_levels_budget_for_the_larger_of_the_two_schemes() {
+        let pnps: Vec<Pnp> = (0..4)
+            .map(|i| Pnp {
+                p: DVec2::new(i as f64 * 10.0, 0.0),
+                n: DVec2::Y,
+            })
+            .collect();
+        let mut c = Curve::new(false, pnps);
+        c.scheme = Scheme::Mlr { m: 1 };
+        assert_eq!(c.budget_scheme(), Scheme::Mlr { m: 1 });
+        c.comparison = Some(Scheme::Mlr { m: 8 });
+        assert_eq!(c.budget_scheme(), Scheme::Mlr { m: 8 });
+        let budget = 300;
+        let resolve = |scheme| Levels::Auto.resolve(&c.pnps, false, scheme, 4.0, budget);
+        // Budgeting for the own scheme alone lets the comparison overflow …
+        let own = resolve(c.scheme);
+        assert!(geom::refined_len(4, false, Scheme::Mlr { m: 8 }, own) > budget);
+        // … budgeting for the larger keeps both within it.
+        let both = resolve(c.budget_scheme());
+        assert_eq!(both, 4);
+        assert!(geom::refined_len(4, false, Scheme::Mlr { m: 8 }, both) <= budget);
+        // A 4-point comparison makes fewer pairs: the own scheme counts.
+        c.scheme = Scheme::Mlr { m: 3 };
+        c.comparison = Some(Scheme::L4pt);
+        assert_eq!(c.budget_scheme(), Scheme::Mlr { m: 3 });
+        // Closed: all the same (2n a level); the own scheme.
+        c.closed = true;
+        c.comparison = Some(Scheme::Llr { m: 8 });
+        assert_eq!(
+            geom::refined_len(4, true, c.budget_scheme(), 5),
+            geom::refined_len(4, true, Scheme::Llr { m: 8 }, 5)
+        );
     }
 
     #[test]
