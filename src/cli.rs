@@ -123,30 +123,6 @@ fn forced_scheme(
     }
 }
 
-/// Replaces every curve's normals by `method`'s initial normals of its
-/// points (`--normals`). Errors name the file, the curve and the point.
-fn recompute_normals(
-    drawing: &mut Drawing,
-    method: NormalsMethod,
-    source: &str,
-) -> Result<(), String> {
-    for (ci, curve) in drawing.curves.iter_mut().enumerate() {
-        let points: Vec<geom::DVec2> = curve.pnps.iter().map(|q| q.p).collect();
-        let normals = geom::initial_normals(&points, curve.closed, method)
-            .map_err(|e| format!("{source}: curve {ci}: {} normals: {e}", method.name()))?;
-        for (i, (q, n)) in curve.pnps.iter_mut().zip(normals).enumerate() {
-            if !(n.is_finite() && (n.length_squared() - 1.0).abs() <= 1e-6) {
-                return Err(format!(
-                    "{source}: curve {ci}, point {i}: the {} normal overflows (the coordinates are too large)",
-                    method.name()
-                ));
-            }
-            q.n = n;
-        }
-    }
-    Ok(())
-}
-
 /// The output formats of `refine`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum OutputFormat {
@@ -172,8 +148,8 @@ pub struct RefineArgs {
     /// file; "auto" there means 6).
     #[arg(long)]
     pub levels: Option<u32>,
-    /// Recompute every curve's input normals by this method before refining
-    /// (a file without normals gets the naive ones anyway).
+    /// The initial normals of the curves whose file gives none (default:
+    /// naive); normals the file gives are kept.
     #[arg(long, value_enum, alias = "initial-normals")]
     pub normals: Option<NormalsArg>,
     /// The output format (default: json if OUT ends in .json, csv otherwise).
@@ -213,8 +189,9 @@ pub struct RenderArgs {
     /// The degree of --compare mlr or llr (1 to 8).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_M)))]
     pub compare_m: Option<u32>,
-    /// Recompute every curve's input normals by this method before drawing
-    /// (a file without normals gets the naive ones anyway).
+    /// The initial normals of the curves whose file gives none (default:
+    /// naive); normals the file gives are kept. (`--normals` here draws the
+    /// control normals.)
     #[arg(long, value_enum, value_name = "METHOD")]
     pub initial_normals: Option<NormalsArg>,
     /// Also draw the control normals.
@@ -298,8 +275,9 @@ pub fn run(cli: Cli) -> ExitCode {
 
 /// The drawing at `path`; one without any point is an error, so that
 /// `refine` and `render` never succeed with an empty result.
-fn load(path: &Path) -> Result<Drawing, String> {
-    format::load_path_with_points(path).map_err(|e| e.to_string())
+fn load(path: &Path, normals: Option<NormalsArg>) -> Result<Drawing, String> {
+    let missing = normals.map_or(NormalsMethod::Naive, |m| m.0);
+    format::load_path_with_points_using(path, missing).map_err(|e| e.to_string())
 }
 
 /// The levels `refine` uses for a curve whose file says `levels`: `--levels`
@@ -314,10 +292,7 @@ fn cli_levels(given: Option<u32>, file: Levels) -> u32 {
 fn refine(args: &RefineArgs) -> Result<(), String> {
     let forced = forced_scheme(args.scheme, args.m, "--scheme", "--m")?;
     let source = args.file.display().to_string();
-    let mut drawing = load(&args.file)?;
-    if let Some(method) = args.normals {
-        recompute_normals(&mut drawing, method.0, &source)?;
-    }
+    let mut drawing = load(&args.file, args.normals)?;
     for (ci, curve) in drawing.curves.iter_mut().enumerate() {
         let scheme = forced.unwrap_or(curve.scheme);
         let levels = cli_levels(args.levels, curve.levels);
@@ -378,10 +353,7 @@ fn write_output(path: Option<&Path>, bytes: &[u8]) -> Result<(), String> {
 
 fn render_cmd(args: &RenderArgs) -> Result<(), String> {
     let mut options = args.options()?;
-    let mut drawing = load(&args.file)?;
-    if let Some(method) = args.initial_normals {
-        recompute_normals(&mut drawing, method.0, &args.file.display().to_string())?;
-    }
+    let drawing = load(&args.file, args.initial_normals)?;
     let out = args.output.display().to_string();
     let ext = args
         .output
@@ -423,7 +395,7 @@ fn render_cmd(args: &RenderArgs) -> Result<(), String> {
 fn save_loop(file: &Path, sources: &[PathBuf], count: Option<u64>) -> Result<(), String> {
     let drawings = sources
         .iter()
-        .map(|p| load(p))
+        .map(|p| load(p, None))
         .collect::<Result<Vec<_>, _>>()?;
     let mut i: u64 = 0;
     while count.is_none_or(|c| i < c) {

@@ -1,7 +1,7 @@
 //! The command line's per-curve defaults and its choices, run as the real
 //! binary: `refine` without `--scheme`/`--levels` takes each curve's own
-//! scheme, m and levels from the file; `--normals` recomputes the input
-//! normals; `render --compare SCHEME` draws that scheme's curve dashed, and
+//! scheme, m and levels from the file; `--normals` picks the initial
+//! normals of curves whose file gives none; `render --compare SCHEME` draws that scheme's curve dashed, and
 //! `--linear` the twin whatever the file's comparison.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -222,10 +222,13 @@ fn normals_circle_gives_radial_normals_on_uneven_circle_samples() {
     }
 }
 
+/// `--normals` is for the curves whose file gives no normals (issue 11):
+/// normals the file gives are kept, and a method that cannot make normals
+/// for a curve is an error naming the file, the curve and the point.
 #[test]
-fn normals_replace_the_files_normals_and_errors_name_curve_and_point() {
+fn normals_fill_in_only_missing_normals_and_errors_name_curve_and_point() {
     let dir = tempfile::tempdir().unwrap();
-    // Given normals, all +y: --normals circle replaces them.
+    // Curve 0 gives its normals, all +y; curve 1 gives none.
     let center = DVec2::ZERO;
     let pts: Vec<DVec2> = [0.2, 0.9, 2.0]
         .iter()
@@ -236,13 +239,12 @@ fn normals_replace_the_files_normals_and_errors_name_curve_and_point() {
         .map(|p| format!("[{:?}, {:?}]", p.x, p.y))
         .collect();
     let text = format!(
-        r#"{{"version": 1, "curves": [{{"points": [{}], "normals": [[0, 1], [0, 1], [0, 1]]}}]}}"#,
+        r#"{{"version": 1, "curves": [{{"points": [{0}], "normals": [[0, 1], [0, 1], [0, 1]]}},
+           {{"points": [{0}]}}]}}"#,
         list.join(", ")
     );
     let file = write(dir.path(), "given.json", &text);
     let f = file.to_str().unwrap();
-    let out = ok(&["refine", f, "--levels", "0", "--format", "json"]);
-    assert!(radial_error(&String::from_utf8(out.stdout).unwrap(), center) > 0.1);
     let out = ok(&[
         "refine",
         f,
@@ -253,23 +255,27 @@ fn normals_replace_the_files_normals_and_errors_name_curve_and_point() {
         "--normals",
         "circle",
     ]);
-    assert!(radial_error(&String::from_utf8(out.stdout).unwrap(), center) < 1e-12);
-    // Coincident points with given normals load, but have no initial normals.
+    let d = from_json_str(&String::from_utf8(out.stdout).unwrap(), "out.json").unwrap();
+    assert!(d.curves[0].pnps.iter().all(|q| q.n == DVec2::Y), "kept");
+    for q in &d.curves[1].pnps {
+        let radial = (q.p - center).normalize();
+        assert!((q.n - radial).length() < 1e-12, "filled in: {:?}", q.n);
+    }
+    // Coincident points without normals: no initial normals, by any method.
     let file = write(
         dir.path(),
         "dup.json",
         r#"{"version": 1, "curves": [{"points": [[0, 0], [1, 0]]},
-           {"points": [[0, 0], [1, 0], [1, 0]], "normals": [[0, 1], [0, 1], [0, 1]]}]}"#,
+           {"points": [[0, 0], [1, 0], [1, 0]]}]}"#,
     );
     let f = file.to_str().unwrap();
     for method in ["naive", "average", "circle"] {
         let out = run(&["refine", f, "--levels", "1", "--normals", method]);
         assert_eq!(out.status.code(), Some(1));
-        assert_eq!(
-            String::from_utf8_lossy(&out.stderr),
-            format!(
-                "pnp-sketch: {f}: curve 1: {method} normals: zero-length edge between points 1 and 2\n"
-            )
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.starts_with(&format!("pnp-sketch: {f}: curve 1, point 1")) && err.contains("2"),
+            "{method}: {err}"
         );
     }
     // Render takes the method as --initial-normals (its --normals draws them).
@@ -284,7 +290,7 @@ fn normals_replace_the_files_normals_and_errors_name_curve_and_point() {
     ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(
-        String::from_utf8_lossy(&out.stderr).contains("curve 1: average normals: zero-length edge"),
+        String::from_utf8_lossy(&out.stderr).contains(&format!("{f}: curve 1, point 1")),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );

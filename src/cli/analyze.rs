@@ -10,7 +10,7 @@ use serde_json::{Map, Number, Value, json};
 use pnp_sketch::geom::Scheme;
 use pnp_sketch::geom::analysis::{self, Analysis};
 
-use super::{OutputFormat, SchemeArg, format_of, load, write_output};
+use super::{NormalsArg, OutputFormat, SchemeArg, format_of, load, write_output};
 
 /// The CSV header of `analyze`.
 pub const ANALYZE_CSV_HEADER: &str = "curve,index,s,x,y,curvature,normal_deviation";
@@ -29,6 +29,10 @@ pub struct AnalyzeArgs {
     /// How many levels to refine by.
     #[arg(long)]
     pub levels: u32,
+    /// The initial normals of the curves whose file gives none (default:
+    /// naive); normals the file gives are kept.
+    #[arg(long, value_enum)]
+    pub normals: Option<NormalsArg>,
     /// The output format (default: json if OUT ends in .json, csv otherwise).
     #[arg(long, value_enum)]
     pub format: Option<OutputFormat>,
@@ -50,7 +54,7 @@ fn scheme_of(args: &AnalyzeArgs) -> Result<Option<Scheme>, String> {
 pub fn analyze(args: &AnalyzeArgs) -> Result<(), String> {
     let forced = scheme_of(args)?;
     let source = args.file.display().to_string();
-    let drawing = load(&args.file)?;
+    let drawing = load(&args.file, args.normals)?;
     let mut curves = Vec::with_capacity(drawing.curves.len());
     for (ci, curve) in drawing.curves.iter().enumerate() {
         let scheme = forced.unwrap_or(curve.scheme);

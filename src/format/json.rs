@@ -4,7 +4,9 @@ use serde_json::{Number, Value};
 
 use super::error::{LoadError, LoadProblem, Location};
 use crate::doc::{Curve, Drawing, Levels};
-use crate::geom::{DVec2, GeomError, Pnp, Scheme, SchemeKind, SchemeParamError, naive_normals};
+use crate::geom::{
+    DVec2, GeomError, NormalsMethod, Pnp, Scheme, SchemeKind, SchemeParamError, initial_normals,
+};
 
 /// The format version this module reads and writes.
 pub const VERSION: u64 = 1;
@@ -54,8 +56,21 @@ const UNIT_TOLERANCE: f64 = 1e-12;
 /// A [`LoadError`] naming `source` and, where they apply, the line and column
 /// (malformed JSON, numbers out of range) or the curve and point.
 pub fn from_json_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
+    from_json_str_using(text, source, NormalsMethod::Naive)
+}
+
+/// [`from_json_str`], giving the curves whose file has no normals the
+/// initial normals of `missing` instead of the naive ones.
+///
+/// # Errors
+/// As [`from_json_str`].
+pub fn from_json_str_using(
+    text: &str,
+    source: &str,
+    missing: NormalsMethod,
+) -> Result<Drawing, LoadError> {
     let value: Value = serde_json::from_str(text).map_err(|e| syntax_error(&e, source))?;
-    from_json_value(value, source)
+    from_json_value_using(value, source, missing)
 }
 
 /// Converts a serde_json error to a [`LoadError`] with its line and column.
@@ -82,6 +97,19 @@ fn syntax_error(e: &serde_json::Error, source: &str) -> LoadError {
 /// # Errors
 /// As [`from_json_str`], except that there is no line and column.
 pub fn from_json_value(value: Value, source: &str) -> Result<Drawing, LoadError> {
+    from_json_value_using(value, source, NormalsMethod::Naive)
+}
+
+/// [`from_json_value`] with `missing` for the curves without normals (see
+/// [`from_json_str_using`]).
+///
+/// # Errors
+/// As [`from_json_str`].
+pub fn from_json_value_using(
+    value: Value,
+    source: &str,
+    missing: NormalsMethod,
+) -> Result<Drawing, LoadError> {
     let err = |location, problem| LoadError::new(source, location, problem);
     let Value::Object(mut top) = value else {
         return Err(err(
@@ -119,7 +147,7 @@ pub fn from_json_value(value: Value, source: &str) -> Result<Drawing, LoadError>
     let curves = curves
         .into_iter()
         .enumerate()
-        .map(|(i, c)| curve_from_value(c, i).map_err(|(loc, problem)| err(loc, problem)))
+        .map(|(i, c)| curve_from_value(c, i, missing).map_err(|(loc, problem)| err(loc, problem)))
         .collect::<Result<_, _>>()?;
     Ok(Drawing { curves, extra: top })
 }
@@ -130,7 +158,7 @@ fn invalid(location: Location, message: impl Into<String>) -> Failure {
     (location, LoadProblem::Invalid(message.into()))
 }
 
-fn curve_from_value(value: Value, ci: usize) -> Result<Curve, Failure> {
+fn curve_from_value(value: Value, ci: usize, missing: NormalsMethod) -> Result<Curve, Failure> {
     let here = Location::curve(ci);
     let Value::Object(mut obj) = value else {
         return Err(invalid(here, "a curve must be a JSON object"));
@@ -231,7 +259,7 @@ fn curve_from_value(value: Value, ci: usize) -> Result<Curve, Failure> {
         ),
         Some(_) => return Err(invalid(here, "\"normals\" must be an array of [nx, ny]")),
     };
-    let pnps = pairs(&points, normals.as_deref(), closed, ci)?;
+    let pnps = pairs(&points, normals.as_deref(), closed, ci, missing)?;
     Ok(Curve {
         name,
         closed,
@@ -339,14 +367,16 @@ pub(crate) fn unit_normal(n: DVec2) -> Result<DVec2, LoadProblem> {
     }
 }
 
-/// Builds the pairs of curve `ci` from its points and (optional) normals:
-/// the shared second half of the JSON and OBJ loaders. Errors carry the curve
-/// and point only; the caller may add a line.
+/// Builds the pairs of curve `ci` from its points and (optional) normals,
+/// missing normals being `missing`'s initial normals: the shared second half
+/// of the JSON and OBJ loaders. Errors carry the curve and point only; the
+/// caller may add a line.
 pub(crate) fn pairs(
     points: &[DVec2],
     normals: Option<&[DVec2]>,
     closed: bool,
     ci: usize,
+    missing: NormalsMethod,
 ) -> Result<Vec<Pnp>, Failure> {
     if let Some(i) = points.iter().position(|p| !p.is_finite()) {
         return Err((Location::point(ci, i), LoadProblem::NonFinite));
@@ -367,8 +397,8 @@ pub(crate) fn pairs(
             normals
         }
         None => {
-            naive =
-                naive_normals(points, closed).map_err(|e| naive_failure(e, ci, points.len()))?;
+            naive = initial_normals(points, closed, missing)
+                .map_err(|e| naive_failure(e, ci, points.len()))?;
             naive.as_slice()
         }
     };

@@ -33,10 +33,15 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 pub use csv::{CSV_HEADER, to_csv_string};
 pub use error::{LoadError, LoadProblem, Location, SaveError, SaveProblem};
-pub use json::{MAX_M, VERSION, from_json_str, from_json_value, to_json_string};
-pub use obj::{OBJ_HEADER, from_obj_str, to_obj_string};
+pub use json::{
+    MAX_M, VERSION, from_json_str, from_json_str_using, from_json_value, from_json_value_using,
+    to_json_string,
+};
+pub use obj::{OBJ_HEADER, from_obj_str, from_obj_str_using, to_obj_string};
 pub use recovery::{MAX_SLOTS, RecoverySlot};
-pub use svg::{SVG_METADATA_ID, from_svg_str, xml_escape, xml_escape_text};
+pub use svg::{SVG_METADATA_ID, from_svg_str, from_svg_str_using, xml_escape, xml_escape_text};
+
+use crate::geom::NormalsMethod;
 
 use crate::doc::Drawing;
 
@@ -118,10 +123,24 @@ const BOM: char = '\u{feff}';
 /// # Errors
 /// Whatever the reader of that kind returns.
 pub fn from_str_kind(text: &str, kind: FileKind, source: &str) -> Result<Drawing, LoadError> {
+    from_str_kind_using(text, kind, source, NormalsMethod::Naive)
+}
+
+/// [`from_str_kind`], giving the curves whose text has no normals the
+/// initial normals of `missing` instead of the naive ones.
+///
+/// # Errors
+/// As [`from_str_kind`].
+pub fn from_str_kind_using(
+    text: &str,
+    kind: FileKind,
+    source: &str,
+    missing: NormalsMethod,
+) -> Result<Drawing, LoadError> {
     match kind {
-        FileKind::Json => from_json_str(text, source),
-        FileKind::Obj => from_obj_str(text, source),
-        FileKind::Svg => from_svg_str(text, source),
+        FileKind::Json => from_json_str_using(text, source, missing),
+        FileKind::Obj => from_obj_str_using(text, source, missing),
+        FileKind::Svg => from_svg_str_using(text, source, missing),
     }
 }
 
@@ -142,7 +161,7 @@ pub fn from_str_kind(text: &str, kind: FileKind, source: &str) -> Result<Drawing
 /// for a missing or unreadable file (or one that is not UTF-8), and the
 /// reader's errors otherwise.
 pub fn load_path(path: &Path) -> Result<Drawing, LoadError> {
-    load_kind(path).map(|(drawing, _)| drawing)
+    load_kind(path, NormalsMethod::Naive).map(|(drawing, _)| drawing)
 }
 
 /// [`load_path`], refusing a drawing that holds no points at all: the
@@ -153,7 +172,20 @@ pub fn load_path(path: &Path) -> Result<Drawing, LoadError> {
 /// Those of [`load_path`], and [`LoadProblem::NoPoints`] naming the file when
 /// no curve has a point.
 pub fn load_path_with_points(path: &Path) -> Result<Drawing, LoadError> {
-    let (drawing, kind) = load_kind(path)?;
+    load_path_with_points_using(path, NormalsMethod::Naive)
+}
+
+/// [`load_path_with_points`], giving the curves whose file has no normals
+/// the initial normals of `missing` instead of the naive ones (the command
+/// line's `--normals`); normals the file gives are kept.
+///
+/// # Errors
+/// As [`load_path_with_points`].
+pub fn load_path_with_points_using(
+    path: &Path,
+    missing: NormalsMethod,
+) -> Result<Drawing, LoadError> {
+    let (drawing, kind) = load_kind(path, missing)?;
     if drawing.curves.iter().all(|c| c.pnps.is_empty()) {
         return Err(LoadError::new(
             &path.display().to_string(),
@@ -165,7 +197,7 @@ pub fn load_path_with_points(path: &Path) -> Result<Drawing, LoadError> {
 }
 
 /// The drawing at `path` and the kind of reader that read it.
-fn load_kind(path: &Path) -> Result<(Drawing, FileKind), LoadError> {
+fn load_kind(path: &Path, missing: NormalsMethod) -> Result<(Drawing, FileKind), LoadError> {
     let source = path.display().to_string();
     let bytes = fs::read(path)
         .map_err(|e| LoadError::new(&source, Location::FILE, LoadProblem::Io(io_message(&e))))?;
@@ -181,7 +213,7 @@ fn load_kind(path: &Path) -> Result<(Drawing, FileKind), LoadError> {
     })?;
     let text = text.strip_prefix(BOM).unwrap_or(&text);
     let kind = FileKind::from_extension(path).unwrap_or_else(|| FileKind::from_content(text));
-    from_str_kind(text, kind, &source).map(|drawing| (drawing, kind))
+    from_str_kind_using(text, kind, &source, missing).map(|drawing| (drawing, kind))
 }
 
 /// The operating system's message without Rust's `(os error N)` suffix.

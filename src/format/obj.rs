@@ -46,7 +46,7 @@ use super::error::{LoadError, LoadProblem, Location};
 use super::json::MAX_M;
 use super::json::{pairs, write_f64};
 use crate::doc::{Curve, Drawing, Levels};
-use crate::geom::{DVec2, Scheme, SchemeKind, SchemeParamError};
+use crate::geom::{DVec2, NormalsMethod, Scheme, SchemeKind, SchemeParamError};
 
 #[derive(Default)]
 struct Group {
@@ -186,6 +186,19 @@ fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
 /// and [`LoadProblem::NoPoints`] for text without a point (other than
 /// pnp-sketch's own empty text).
 pub fn from_obj_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
+    from_obj_str_using(text, source, NormalsMethod::Naive)
+}
+
+/// [`from_obj_str`], giving the curves without `vn` lines the initial
+/// normals of `missing` instead of the naive ones.
+///
+/// # Errors
+/// As [`from_obj_str`].
+pub fn from_obj_str_using(
+    text: &str,
+    source: &str,
+    missing: NormalsMethod,
+) -> Result<Drawing, LoadError> {
     let err = |location, problem| LoadError::new(source, location, problem);
     let mut groups: Vec<Group> = vec![Group {
         line: 1,
@@ -276,7 +289,7 @@ pub fn from_obj_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
             normals.pop();
         }
         let given = (!normals.is_empty()).then_some(normals.as_slice());
-        let pnps = pairs(&points, given, closed, ci).map_err(|(loc, problem)| {
+        let pnps = pairs(&points, given, closed, ci, missing).map_err(|(loc, problem)| {
             // Point the reader at the line: the `vn` of a bad normal, the `v`
             // of anything else.
             let line = loc.index.and_then(|i| {

@@ -8,8 +8,9 @@
 //! the JSON.
 
 use super::error::{LoadError, LoadProblem, Location};
-use super::json::from_json_str;
+use super::json::from_json_str_using;
 use crate::doc::Drawing;
+use crate::geom::NormalsMethod;
 
 /// The `id` of the `<metadata>` element that holds the document.
 pub const SVG_METADATA_ID: &str = "pnp-sketch-document";
@@ -48,14 +49,27 @@ fn escape(text: &str, quotes: bool) -> String {
 /// # Errors
 /// [`LoadProblem::NoEmbeddedDocument`] if there is no such element (or it is
 /// not closed), [`LoadProblem::Syntax`] for a bad character reference, and the
-/// errors of [`from_json_str`] for the document itself (their line and column
+/// errors of [`from_json_str`](super::from_json_str) for the document itself (their line and column
 /// count within the embedded document).
 pub fn from_svg_str(text: &str, source: &str) -> Result<Drawing, LoadError> {
-    let missing = || LoadError::new(source, Location::FILE, LoadProblem::NoEmbeddedDocument);
-    let content = find_metadata(text).ok_or_else(missing)?;
+    from_svg_str_using(text, source, NormalsMethod::Naive)
+}
+
+/// [`from_svg_str`] with `missing` for the curves without normals (see
+/// [`from_json_str_using`]).
+///
+/// # Errors
+/// As [`from_svg_str`].
+pub fn from_svg_str_using(
+    text: &str,
+    source: &str,
+    missing: NormalsMethod,
+) -> Result<Drawing, LoadError> {
+    let absent = || LoadError::new(source, Location::FILE, LoadProblem::NoEmbeddedDocument);
+    let content = find_metadata(text).ok_or_else(absent)?;
     let json = xml_unescape(content)
         .map_err(|m| LoadError::new(source, Location::FILE, LoadProblem::Syntax(m)))?;
-    from_json_str(&json, &format!("{source} (embedded document)"))
+    from_json_str_using(&json, &format!("{source} (embedded document)"), missing)
 }
 
 /// The raw content of the `<metadata>` element whose `id` is [`SVG_METADATA_ID`].
