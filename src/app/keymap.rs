@@ -481,6 +481,10 @@ mod tests {
             ("R", "Reflect tool: click two points of the mirror line"),
             ("P", "New polygon: click to place its first point"),
             (
+                "D",
+                "Stroke tool: press, draw and release to make a polygon (end at the start: closed)",
+            ),
+            (
                 "Double-click",
                 "Insert a point on an edge or the curve (Edit tool)",
             ),

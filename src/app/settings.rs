@@ -16,6 +16,9 @@ pub const COMB_SCALE: (f32, f32) = (0.1, 10.0);
 /// The range of [`Settings::comb_density`], teeth per 100 screen points.
 pub const COMB_DENSITY: (f32, f32) = (1.0, 100.0);
 
+/// The range of [`Settings::stroke_tolerance_px`], screen points.
+pub const STROKE_TOLERANCE_PX: (f32, f32) = (0.1, 20.0);
+
 /// Persisted view settings and panel state.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
@@ -48,6 +51,9 @@ pub struct Settings {
     pub pick_radius: f32,
     /// Recently opened or saved files, newest first.
     pub recent_files: Vec<PathBuf>,
+    /// The Stroke tool's simplification tolerance (Ramer–Douglas–Peucker),
+    /// in screen points.
+    pub stroke_tolerance_px: f32,
 }
 
 impl Default for Settings {
@@ -67,6 +73,7 @@ impl Default for Settings {
             normal_length: 34.0,
             pick_radius: 10.0,
             recent_files: Vec::new(),
+            stroke_tolerance_px: 2.0,
         }
     }
 }
@@ -100,6 +107,12 @@ impl Settings {
         self.comb_scale = self.comb_scale.clamp(COMB_SCALE.0, COMB_SCALE.1);
         self.comb_density = self.comb_density.clamp(COMB_DENSITY.0, COMB_DENSITY.1);
         self.pick_radius = self.pick_radius.clamp(3.0, 40.0);
+        if !self.stroke_tolerance_px.is_finite() {
+            self.stroke_tolerance_px = 2.0;
+        }
+        self.stroke_tolerance_px = self
+            .stroke_tolerance_px
+            .clamp(STROKE_TOLERANCE_PX.0, STROKE_TOLERANCE_PX.1);
         self.recent_files.truncate(MAX_RECENT);
         self
     }

@@ -21,6 +21,8 @@
 //! * [`scheme`]: the subdivision schemes MLR, M4Pt, LLR, L4Pt and Ds4pt, and [`refine`];
 //! * [`incremental`]: [`refine_update`], which recomputes only the part of a
 //!   refined polygon that one changed control pair affects;
+//! * [`stroke`]: freehand strokes to control polygons (resampling,
+//!   smoothing, Ramer–Douglas–Peucker, normals from the stroke's tangent);
 //! * [`analysis`]: curvature, normal deviation, the per-level table with
 //!   the paper's bounds and a summary of a refined curve;
 //! * [`error`]: the typed error [`GeomError`].
@@ -33,6 +35,7 @@ pub mod incremental;
 pub mod naive;
 pub mod pnp;
 pub mod scheme;
+pub mod stroke;
 
 pub use average::{circle_average, geodesic_average, linear_average};
 pub use describe::{DEFAULT_M, LevelSupport, MAX_M, SchemeInfo, SchemeKind, SchemeParamError};

@@ -89,6 +89,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
                     app.view.tool = tool;
                 }
             }
+            app.view.tool.behaviour().options(app, ui);
         });
     });
 }

@@ -2,14 +2,14 @@
 //! help line, its cursor, what its clicks and drags do and what it paints
 //! over the canvas, behind the one trait [`ToolBehaviour`].
 //!
-//! Adding a tool (the coming stroke tool, say) is one new file here that
+//! Adding a tool is one new file here that
 //! implements [`ToolBehaviour`], plus its variant in [`Tool`] and its line in
 //! [`Tool::behaviour`] and [`Tool::ALL`]; the keymap, the help overlay, the
 //! toolbar and the cursor follow from it.
 //!
 //! The drags a tool starts are a [`Drag`]; each drag's continuation lives
 //! with the tool that owns it (a point or a normal: [`edit`]; a polygon:
-//! [`move_tool`]).
+//! [`move_tool`]; a freehand stroke: [`stroke`]).
 
 pub mod edit;
 pub mod extend;
@@ -17,6 +17,7 @@ pub mod insert;
 pub mod move_tool;
 pub mod new_polygon;
 pub mod reflect;
+pub mod stroke;
 
 use egui::{CursorIcon, Pos2, Rect};
 
@@ -44,17 +45,20 @@ pub enum Tool {
     },
     /// The next click starts a new polygon there.
     NewPolygon,
+    /// Press, draw and release: the stroke becomes a new polygon.
+    Stroke,
 }
 
 impl Tool {
     /// Every tool, in toolbar order, each in its starting state.
-    pub const ALL: [Self; 6] = [
+    pub const ALL: [Self; 7] = [
         Self::Edit,
         Self::Extend,
         Self::Insert,
         Self::Move,
         Self::Reflect { first_canvas: None },
         Self::NewPolygon,
+        Self::Stroke,
     ];
 
     /// What the tool is and does.
@@ -67,6 +71,7 @@ impl Tool {
             Self::Move => &move_tool::MoveTool,
             Self::Reflect { .. } => &reflect::ReflectTool,
             Self::NewPolygon => &new_polygon::NewPolygonTool,
+            Self::Stroke => &stroke::StrokeTool,
         }
     }
 
@@ -119,6 +124,9 @@ pub trait ToolBehaviour: Sync {
     }
     /// What the tool paints over viewport `vp` (after the drawing).
     fn overlay(&self, _app: &EditorApp, _painter: &egui::Painter, _vp: Rect, _palette: Palette) {}
+    /// The tool's options, shown on the toolbar while it is the current
+    /// tool (the Stroke tool's tolerance slider).
+    fn options(&self, _app: &mut EditorApp, _ui: &mut egui::Ui) {}
 }
 
 /// What a drag in progress is doing.
@@ -174,6 +182,12 @@ pub enum Drag {
     },
     /// Panning the view.
     Pan,
+    /// Drawing a freehand stroke (the Stroke tool): the pointer's path so
+    /// far.
+    Stroke {
+        /// The pointer's positions, in canvas units, in drawing order.
+        points_canvas: Vec<DVec2>,
+    },
 }
 
 impl Drag {
@@ -184,15 +198,21 @@ impl Drag {
             Self::Pan | Self::Point { .. } | Self::Points { .. } | Self::Curve { .. } => {
                 Some(CursorIcon::Grabbing)
             }
-            Self::Select { .. } | Self::Normal { .. } => Some(CursorIcon::Crosshair),
+            Self::Select { .. } | Self::Normal { .. } | Self::Stroke { .. } => {
+                Some(CursorIcon::Crosshair)
+            }
             Self::None => None,
         }
     }
 
-    /// Whether the drag changes the drawing (so Auto levels hold still).
+    /// Whether the drag changes the drawing (so Auto levels hold still). A
+    /// stroke changes it only when it ends.
     #[must_use]
     pub fn edits(&self) -> bool {
-        !matches!(self, Self::None | Self::Pan | Self::Select { .. })
+        !matches!(
+            self,
+            Self::None | Self::Pan | Self::Select { .. } | Self::Stroke { .. }
+        )
     }
 }
 
@@ -205,12 +225,16 @@ pub fn continue_drag(app: &mut EditorApp, pos_screen: Pos2, shift: bool) {
         *to_screen = pos_screen;
         return;
     }
+    if let Drag::Stroke { .. } = app.view.drag {
+        stroke::extend(&mut app.view.drag, pos_canvas);
+        return;
+    }
     let edit = match &app.view.drag {
         Drag::Point { .. } | Drag::Normal { .. } | Drag::Points { .. } => {
             edit::drag_edit(app, pos_canvas, shift)
         }
         Drag::Curve { .. } => move_tool::drag_edit(&app.view.drag, pos_canvas),
-        Drag::Select { .. } | Drag::Pan | Drag::None => None,
+        Drag::Select { .. } | Drag::Pan | Drag::None | Drag::Stroke { .. } => None,
     };
     if let Some(edit) = edit {
         // A refused edit is shown in the status bar; the drag goes on.
@@ -221,12 +245,13 @@ pub fn continue_drag(app: &mut EditorApp, pos_screen: Pos2, shift: bool) {
 /// Ends the drag in progress (the pointer was released).
 pub fn end_drag(app: &mut EditorApp) {
     app.history.end_gesture(app.doc.drawing());
-    if let Drag::Select {
-        from_screen,
-        to_screen,
-    } = app.view.drag
-    {
-        edit::select_in(app, Rect::from_two_pos(from_screen, to_screen));
+    match std::mem::take(&mut app.view.drag) {
+        Drag::Select {
+            from_screen,
+            to_screen,
+        } => edit::select_in(app, Rect::from_two_pos(from_screen, to_screen)),
+        Drag::Stroke { points_canvas } => stroke::finish(app, &points_canvas),
+        _ => {}
     }
     app.view.drag = Drag::None;
 }

@@ -1,0 +1,160 @@
+//! The Stroke tool (D): press, draw and release; the stroke becomes a new
+//! polygon of point-normal pairs whose limit curve follows it.
+//!
+//! While the button is down the pointer's path is collected in canvas units
+//! ([`Drag::Stroke`]) and painted over the canvas. On release
+//! [`geom::stroke::polygon_from_stroke`](crate::geom::stroke::polygon_from_stroke)
+//! resamples it every [`STEP_PX`] screen points, smooths the jitter
+//! ([`PASSES`] passes of the binomial filter), simplifies it with
+//! Ramer–Douglas–Peucker at the tolerance of the tool's slider
+//! ([`Settings::stroke_tolerance_px`](crate::app::Settings::stroke_tolerance_px),
+//! screen points) and takes each normal from the stroke's own tangent, on
+//! the left of the drawing direction. A stroke that ends within
+//! [`CLOSE_PX`] screen points of its start (and is at least four times that
+//! long) is closed. The polygon is added in one edit (one undo step), with
+//! the default settings of a new polygon ([`Curve::new`]: MLR, m = 3, Auto
+//! levels), and becomes the active polygon.
+
+use egui::{CursorIcon, Rect, Shape, Stroke};
+
+use super::{Drag, Pointer, ToolBehaviour};
+use crate::app::canvas::hit::Hit;
+use crate::app::canvas::palette::Palette;
+use crate::app::canvas::polyline::finite_screen;
+use crate::app::settings::STROKE_TOLERANCE_PX;
+use crate::app::{Edit, EditorApp};
+use crate::doc::Curve;
+use crate::geom::DVec2;
+use crate::geom::stroke::{StrokeOptions, polygon_from_stroke};
+
+/// The resampling step of a stroke, in screen points.
+pub const STEP_PX: f64 = 2.0;
+
+/// The passes of the smoothing filter (about a Gaussian of σ = 2.8 screen
+/// points at [`STEP_PX`]).
+pub const PASSES: usize = 4;
+
+/// How near its start a stroke must end to make a closed polygon, in screen
+/// points.
+pub const CLOSE_PX: f64 = 12.0;
+
+/// A stroke shorter than this, in screen points, is a dab (a slip of the
+/// hand while clicking): it makes no polygon.
+pub const MIN_LENGTH_PX: f64 = 12.0;
+
+/// The Stroke tool.
+#[derive(Debug, Clone, Copy)]
+pub struct StrokeTool;
+
+impl ToolBehaviour for StrokeTool {
+    fn key(&self) -> egui::Key {
+        egui::Key::D
+    }
+
+    fn label(&self) -> &'static str {
+        "Stroke"
+    }
+
+    fn help(&self) -> &'static str {
+        "Stroke tool: press, draw and release to make a polygon (end at the start: closed)"
+    }
+
+    fn cursor(&self, _hit: Option<Hit>) -> CursorIcon {
+        CursorIcon::Crosshair
+    }
+
+    fn click(&self, app: &mut EditorApp, _at: Pointer) {
+        app.ui.status = Some("Stroke tool: hold the button down and draw".into());
+    }
+
+    /// Every drag draws, over points and handles too.
+    fn start_drag(&self, _app: &mut EditorApp, at: Pointer) -> Drag {
+        Drag::Stroke {
+            points_canvas: vec![at.pos_canvas],
+        }
+    }
+
+    fn overlay(&self, app: &EditorApp, painter: &egui::Painter, vp: Rect, palette: Palette) {
+        let Drag::Stroke { points_canvas } = &app.view.drag else {
+            return;
+        };
+        let cam = &app.view.camera;
+        let line: Vec<egui::Pos2> = points_canvas
+            .iter()
+            .filter_map(|&p| finite_screen(cam, vp, p))
+            .collect();
+        if line.len() >= 2 {
+            painter.add(Shape::line(line, Stroke::new(2.0, palette.selected)));
+        }
+    }
+
+    fn options(&self, app: &mut EditorApp, ui: &mut egui::Ui) {
+        let (lo, hi) = STROKE_TOLERANCE_PX;
+        ui.add(
+            egui::Slider::new(&mut app.settings.stroke_tolerance_px, lo..=hi)
+                .text("Simplify (px)")
+                .logarithmic(true),
+        )
+        .on_hover_text(
+            "Ramer–Douglas–Peucker tolerance of the Stroke tool, in screen points: \
+             larger keeps fewer points",
+        );
+    }
+}
+
+/// Adds `pos_canvas` to the stroke in progress (a repeat of the last point
+/// is skipped).
+pub fn extend(drag: &mut Drag, pos_canvas: DVec2) {
+    if let Drag::Stroke { points_canvas } = drag
+        && points_canvas.last() != Some(&pos_canvas)
+    {
+        points_canvas.push(pos_canvas);
+    }
+}
+
+/// The options of a stroke drawn at `points_per_unit` screen points per
+/// canvas unit, with a tolerance of `tolerance_px` screen points.
+#[must_use]
+pub fn options(points_per_unit: f64, tolerance_px: f64) -> StrokeOptions {
+    StrokeOptions {
+        step: STEP_PX / points_per_unit,
+        passes: PASSES,
+        tolerance: tolerance_px / points_per_unit,
+        close_distance: CLOSE_PX / points_per_unit,
+    }
+}
+
+/// Turns the finished stroke `points_canvas` into a new polygon (one undo
+/// step), makes it active and says in the status bar what it made. A stroke
+/// shorter than [`MIN_LENGTH_PX`] (a dab), or one the geometry refuses, only
+/// says so.
+pub fn finish(app: &mut EditorApp, points_canvas: &[DVec2]) {
+    let length_canvas: f64 = points_canvas.windows(2).map(|w| w[0].distance(w[1])).sum();
+    if length_canvas * app.view.camera.points_per_unit < MIN_LENGTH_PX {
+        app.ui.status = Some("Stroke: too short for a polygon (draw a longer stroke)".into());
+        return;
+    }
+    let opts = options(
+        app.view.camera.points_per_unit,
+        f64::from(app.settings.stroke_tolerance_px),
+    );
+    let poly = match polygon_from_stroke(points_canvas, opts) {
+        Ok(poly) => poly,
+        Err(e) => {
+            app.ui.status = Some(format!("Stroke: {e}"));
+            return;
+        }
+    };
+    let count = poly.pnps.len();
+    let mut curve = Curve::new(poly.closed, poly.pnps);
+    let index = app.doc.drawing().curves.len();
+    curve.name = format!("Stroke {}", index + 1);
+    if app.apply(Edit::AddCurve { index, curve }).is_ok() {
+        app.view.active = Some(index);
+        app.view.selected.clear();
+        app.ui.status = Some(format!(
+            "Stroke: a {} polygon of {count} points",
+            if poly.closed { "closed" } else { "open" }
+        ));
+    }
+}

@@ -1,0 +1,310 @@
+//! The Stroke tool driven like a user through egui_kittest (no GPU): pointer
+//! events along a circle and a sine wave, rounded to whole screen points as
+//! a mouse reports them, become polygons whose MLR m=3 limit curve follows
+//! the stroked path.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use egui::{Key, Modifiers, Pos2, Rect};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use pnp_sketch::app::{AppOptions, Camera, EditorApp, Tool};
+use pnp_sketch::doc::Drawing;
+use pnp_sketch::geom::analysis::SegmentGrid;
+use pnp_sketch::geom::{DVec2, Scheme, refine};
+
+/// How far, in screen points, the limit curve may be from the stroked path
+/// (either way).
+const FOLLOW_PX: f64 = 2.0;
+
+/// The most control points a stroke may keep per full turn of its tangent,
+/// at the default tolerance of 2 screen points. (On a circle of radius 150
+/// Ramer–Douglas–Peucker halves arcs until their sagitta is under the
+/// tolerance: 22.5° arcs bulge 2.9 points, 11.25° ones 0.7, so at most 32
+/// arcs per turn.)
+const MAX_POINTS_PER_TURN: f64 = 32.0;
+
+/// How far, in degrees, a control normal may be from the stroked curve's
+/// own normal at its point. The whole-point input leaves about 2° (measured
+/// 2.1); normals from the simplified polygon's chords are off by 4.9°.
+const NORMAL_DEGREES: f64 = 3.0;
+
+fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .with_step_dt(1.0 / 60.0)
+        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
+    h.run();
+    h
+}
+
+/// An empty editor with the Stroke tool picked by its key.
+fn editor() -> Harness<'static, EditorApp> {
+    let mut h = harness(EditorApp::new(
+        Drawing::default(),
+        None,
+        AppOptions::default(),
+    ));
+    h.key_press(Key::D);
+    h.run();
+    assert_eq!(h.state().view().tool, Tool::Stroke);
+    h
+}
+
+/// The map from canvas units to the screen while a stroke was drawn (the
+/// side panel may widen afterwards, to list the new polygon, and move the
+/// viewport).
+#[derive(Clone, Copy)]
+struct Screen {
+    camera: Camera,
+    viewport: Rect,
+}
+
+impl Screen {
+    fn of(h: &Harness<'_, EditorApp>) -> Self {
+        Self {
+            camera: *h.state().camera(),
+            viewport: h.state().viewport(),
+        }
+    }
+
+    fn screen_of(self, p: DVec2) -> DVec2 {
+        let s = self.camera.screen_from_canvas(self.viewport, p);
+        DVec2::new(f64::from(s.x), f64::from(s.y))
+    }
+}
+
+/// Presses at the first point of `path`, moves through the others and
+/// releases at the last, one frame per event; the positions are rounded to
+/// whole points. Returns the path as fed, and the screen it was drawn on.
+fn stroke(h: &mut Harness<'_, EditorApp>, path: &[Pos2]) -> (Vec<Pos2>, Screen) {
+    let screen = Screen::of(h);
+    let fed: Vec<Pos2> = path.iter().map(|p| p.round()).collect();
+    h.hover_at(fed[0]);
+    h.drag_at(fed[0]);
+    for &p in &fed[1..] {
+        h.hover_at(p);
+    }
+    h.drop_at(fed[fed.len() - 1]);
+    h.run();
+    (fed, screen)
+}
+
+/// A circle of radius 150 points round the viewport's centre, drawn
+/// anticlockwise on the screen from its rightmost point, one event per 2°,
+/// ending where it began.
+fn circle_path(h: &Harness<'_, EditorApp>) -> Vec<Pos2> {
+    let c = h.state().viewport().center();
+    (0..=180)
+        .map(|k| {
+            let a = (k as f32 * 2.0).to_radians();
+            Pos2::new(c.x + 150.0 * a.cos(), c.y - 150.0 * a.sin())
+        })
+        .collect()
+}
+
+/// Two periods of a sine wave of amplitude 80 and wavelength 300 points,
+/// left to right through the viewport's centre, one event per 3 points.
+fn sine_path(h: &Harness<'_, EditorApp>) -> Vec<Pos2> {
+    let c = h.state().viewport().center();
+    (0..=200)
+        .map(|k| {
+            let x = -300.0 + 3.0 * k as f32;
+            Pos2::new(
+                c.x + x,
+                c.y - 80.0 * (std::f32::consts::TAU * x / 300.0).sin(),
+            )
+        })
+        .collect()
+}
+
+/// How many full turns the tangent of the polyline `path` makes, summed
+/// without sign (a sine wave's left and right bends both count).
+fn turns(path: &[DVec2]) -> f64 {
+    let turning: f64 = path
+        .windows(3)
+        .map(|w| (w[1] - w[0]).angle_to(w[2] - w[1]).abs())
+        .sum();
+    turning / std::f64::consts::TAU
+}
+
+/// The stroked path `fed` and the new polygon's limit curve (MLR m=3 at 7
+/// levels, well under a point per segment), on the screen: the farthest the
+/// curve gets from the path, and the path from the curve.
+fn distances(h: &Harness<'_, EditorApp>, (fed, screen): &(Vec<Pos2>, Screen)) -> (f64, f64) {
+    let curve = h.state().document().curves.last().unwrap();
+    let limit = refine(&curve.pnps, curve.closed, Scheme::Mlr { m: 3 }, 7).unwrap();
+    let curve_screen: Vec<DVec2> = limit.iter().map(|q| screen.screen_of(q.p)).collect();
+    let path: Vec<DVec2> = fed
+        .iter()
+        .map(|p| DVec2::new(f64::from(p.x), f64::from(p.y)))
+        .collect();
+    let path_grid = SegmentGrid::new(&path, false);
+    let curve_grid = SegmentGrid::new(&curve_screen, curve.closed);
+    let curve_to_path = curve_screen
+        .iter()
+        .map(|&p| path_grid.distance(p))
+        .fold(0.0, f64::max);
+    let path_to_curve = path
+        .iter()
+        .map(|&p| curve_grid.distance(p))
+        .fold(0.0, f64::max);
+    (curve_to_path, path_to_curve)
+}
+
+fn dvec(path: &[Pos2]) -> Vec<DVec2> {
+    path.iter()
+        .map(|p| DVec2::new(f64::from(p.x), f64::from(p.y)))
+        .collect()
+}
+
+#[test]
+fn a_circle_stroke_makes_a_closed_polygon_whose_curve_follows_it() {
+    let mut h = editor();
+    let path = circle_path(&h);
+    let drawn = stroke(&mut h, &path);
+    let d = h.state().document();
+    assert_eq!(d.curves.len(), 1);
+    let c = &d.curves[0];
+    assert!(c.closed, "a stroke ending at its start is closed");
+    assert_eq!(c.scheme, Scheme::Mlr { m: 3 }, "the default scheme");
+    let (curve_to_path, path_to_curve) = distances(&h, &drawn);
+    let per_turn = c.pnps.len() as f64 / turns(&dvec(&path));
+    println!(
+        "circle: {} points ({per_turn:.1} per turn), curve→path {curve_to_path:.3} px, \
+         path→curve {path_to_curve:.3} px",
+        c.pnps.len()
+    );
+    assert!(curve_to_path <= FOLLOW_PX, "curve→path {curve_to_path}");
+    assert!(path_to_curve <= FOLLOW_PX, "path→curve {path_to_curve}");
+    assert!(
+        per_turn <= MAX_POINTS_PER_TURN,
+        "{per_turn} points per turn"
+    );
+    // Drawn anticlockwise on the screen: the normals are on its left, inside
+    // (canvas y is up, so the screen's y flips).
+    let centre = drawn.1.viewport.center();
+    for q in &c.pnps {
+        let s = drawn.1.screen_of(q.p);
+        let inward = DVec2::new(f64::from(centre.x) - s.x, s.y - f64::from(centre.y));
+        assert!(q.n.dot(inward.normalize()) > 0.99, "{q:?}");
+    }
+    // One undo removes the stroke; the drawing is as before.
+    assert!(h.state().can_undo());
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert!(h.state().document().curves.is_empty());
+    assert!(!h.state().can_undo());
+}
+
+#[test]
+fn a_sine_stroke_makes_an_open_polygon_whose_curve_follows_it() {
+    let mut h = editor();
+    let path = sine_path(&h);
+    let drawn = stroke(&mut h, &path);
+    let d = h.state().document();
+    assert_eq!(d.curves.len(), 1);
+    let c = &d.curves[0];
+    assert!(!c.closed);
+    assert_eq!(c.scheme, Scheme::Mlr { m: 3 });
+    let (curve_to_path, path_to_curve) = distances(&h, &drawn);
+    let per_turn = c.pnps.len() as f64 / turns(&dvec(&path));
+    println!(
+        "sine: {} points ({per_turn:.1} per turn), curve→path {curve_to_path:.3} px, \
+         path→curve {path_to_curve:.3} px",
+        c.pnps.len()
+    );
+    assert!(curve_to_path <= FOLLOW_PX, "curve→path {curve_to_path}");
+    assert!(path_to_curve <= FOLLOW_PX, "path→curve {path_to_curve}");
+    assert!(
+        per_turn <= MAX_POINTS_PER_TURN,
+        "{per_turn} points per turn"
+    );
+    // The normals are the wave's own, on its left (drawn left to right: up,
+    // canvas y being up): at screen x the wave's screen slope is
+    // y' = −80·k·cos(k·x), k = 2π/300, so its canvas tangent is (1, −y') and
+    // its left normal (y', 1). Normals taken from the simplified polygon
+    // instead are off by several degrees where its points are uneven.
+    let centre = drawn.1.viewport.center();
+    let k = std::f64::consts::TAU / 300.0;
+    let worst = c
+        .pnps
+        .iter()
+        .map(|q| {
+            let x = drawn.1.screen_of(q.p).x - f64::from(centre.x);
+            let slope = -80.0 * k * (k * x).cos();
+            q.n.angle_to(DVec2::new(slope, 1.0)).abs().to_degrees()
+        })
+        .fold(0.0, f64::max);
+    println!("sine: normals within {worst:.2}° of the wave's");
+    assert!(
+        worst < NORMAL_DEGREES,
+        "a normal is {worst}° off the wave's"
+    );
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert!(h.state().document().curves.is_empty());
+}
+
+#[test]
+fn the_tolerance_slider_sets_how_many_points_a_stroke_keeps() {
+    let mut h = editor();
+    // The slider is on the toolbar while the Stroke tool is on.
+    assert!(
+        h.query_all_by_label_contains("Simplify (px)")
+            .next()
+            .is_some()
+    );
+    let path = sine_path(&h);
+    stroke(&mut h, &path);
+    let fine = h.state().document().curves[0].pnps.len();
+    h.state_mut().settings_mut().stroke_tolerance_px = 8.0;
+    stroke(&mut h, &path);
+    let coarse = h.state().document().curves[1].pnps.len();
+    assert!(coarse < fine, "{coarse} points at 8 px, {fine} at 2 px");
+    // Each stroke was one undo step.
+    for left in [1, 0] {
+        h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+        h.run();
+        assert_eq!(h.state().document().curves.len(), left);
+    }
+}
+
+#[test]
+fn a_stroke_over_a_point_draws_and_moves_nothing() {
+    let mut h = harness(EditorApp::with_example());
+    let before = h.state().document().clone();
+    h.key_press(Key::D);
+    h.run();
+    let q = before.curves[0].pnps[0].p;
+    let from = h.state().screen_from_canvas(q);
+    let path: Vec<Pos2> = (0..=40)
+        .map(|k| from + egui::Vec2::new(4.0 * k as f32, 0.0))
+        .collect();
+    stroke(&mut h, &path);
+    let after = h.state().document();
+    assert_eq!(after.curves.len(), before.curves.len() + 1);
+    assert_eq!(&after.curves[..before.curves.len()], &before.curves[..]);
+    assert_eq!(h.state().view().active, Some(before.curves.len()));
+}
+
+#[test]
+fn a_dab_makes_no_polygon() {
+    let mut h = editor();
+    let c = h.state().viewport().center();
+    // 8 points: a drag (past egui's click distance), shorter than 12.
+    let dab = [
+        c,
+        c + egui::Vec2::new(4.0, 0.0),
+        c + egui::Vec2::new(8.0, 0.0),
+    ];
+    stroke(&mut h, &dab);
+    assert!(h.state().document().curves.is_empty());
+    assert!(
+        h.state()
+            .status_message()
+            .is_some_and(|m| m.contains("too short")),
+        "{:?}",
+        h.state().status_message()
+    );
+    assert!(!h.state().can_undo());
+}
