@@ -1,11 +1,15 @@
 //! The editing comforts of the editor, driven like a user through
-//! egui_kittest (no GPU): nudging with the arrow keys.
+//! egui_kittest (no GPU): nudging with the arrow keys, rotating normals,
+//! snapping, the clipboard (as egui delivers it: copy, cut and paste
+//! events), and reordering the polygons.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use egui::{Key, Modifiers, Pos2};
+use egui::{Event, Key, Modifiers, OutputCommand, Pos2};
 use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
 use pnp_sketch::app::{AppOptions, EditorApp};
 use pnp_sketch::doc::{Curve, Drawing};
+use pnp_sketch::format::from_json_str;
 use pnp_sketch::geom::{DVec2, Pnp};
 
 fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
@@ -280,4 +284,196 @@ fn shift_f_zooms_to_the_selection() {
     assert!(h.state().camera().points_per_unit > 2.0 * before);
     // The other points are not framed with it.
     assert!(!vp.contains(at(&h, 3)) || !vp.contains(at(&h, 0)));
+}
+
+/// Sends `event` and runs the one frame that handles it; the text that
+/// frame put on the clipboard, if any.
+fn clipboard_event(h: &mut Harness<'_, EditorApp>, event: Event) -> Option<String> {
+    h.event(event);
+    h.step();
+    let copied = h
+        .output()
+        .platform_output
+        .commands
+        .iter()
+        .find_map(|c| match c {
+            OutputCommand::CopyText(t) => Some(t.clone()),
+            _ => None,
+        });
+    h.run();
+    copied
+}
+
+fn example() -> Harness<'static, EditorApp> {
+    harness(EditorApp::with_example())
+}
+
+#[test]
+fn ctrl_c_copies_the_active_polygon_as_v1_json() {
+    let mut h = example();
+    assert_eq!(h.state().view().active, Some(0));
+    let before = h.state().document().clone();
+    let text = clipboard_event(&mut h, Event::Copy).expect("text on the clipboard");
+    let copied = from_json_str(&text, "clipboard").unwrap();
+    assert_eq!(copied.curves, vec![before.curves[0].clone()]);
+    assert!(text.contains("\"version\": 1"));
+    assert_eq!(h.state().document(), &before);
+    assert!(!h.state().can_undo());
+}
+
+#[test]
+fn a_pasted_copy_lands_offset_selected_and_is_one_undo_step() {
+    let mut h = example();
+    let before = h.state().document().clone();
+    let text = clipboard_event(&mut h, Event::Copy).unwrap();
+    // No cursor over the canvas: 24 points right of and below the original.
+    assert!(clipboard_event(&mut h, Event::Paste(text)).is_none());
+    let d = h.state().document();
+    let n = before.curves.len();
+    assert_eq!(d.curves.len(), n + 1);
+    assert_eq!(&d.curves[..n], &before.curves[..]);
+    let (orig, copy) = (&before.curves[0], &d.curves[n]);
+    let ppu = h.state().camera().points_per_unit;
+    for (a, b) in orig.pnps.iter().zip(&copy.pnps) {
+        let moved_screen = (b.p - a.p) * ppu;
+        assert!((moved_screen - DVec2::new(24.0, -24.0)).length() < 1e-9);
+        assert_eq!(a.n, b.n);
+    }
+    assert_eq!(
+        (copy.closed, copy.scheme, copy.levels),
+        (orig.closed, orig.scheme, orig.levels)
+    );
+    assert_eq!(h.state().view().active, Some(n));
+    assert_eq!(h.state().view().selected.len(), copy.pnps.len());
+    press(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().document(), &before);
+}
+
+#[test]
+fn a_paste_lands_at_the_cursor_on_the_canvas() {
+    let mut h = example();
+    let text = clipboard_event(&mut h, Event::Copy).unwrap();
+    let at = h.state().viewport().center() + egui::Vec2::new(150.0, 90.0);
+    h.hover_at(at);
+    h.run();
+    clipboard_event(&mut h, Event::Paste(text));
+    let c = h.state().document().curves.last().unwrap();
+    let (lo, hi) = c
+        .pnps
+        .iter()
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), q| {
+            (lo.min(q.p), hi.max(q.p))
+        });
+    let centre = h.state().screen_from_canvas((lo + hi) * 0.5);
+    assert!(centre.distance(at) < 1e-3, "{centre:?}, cursor at {at:?}");
+}
+
+#[test]
+fn a_file_pasted_from_a_text_editor_adds_all_its_polygons() {
+    let mut h = editor();
+    // As an editor copies it: a byte-order mark, Windows line ends turned
+    // into \n by the platform, white space around.
+    let file = std::fs::read_to_string("assets/example.json").unwrap();
+    let text = format!("\u{feff}\n  {}\n", file.replace("\r\n", "\n"));
+    clipboard_event(&mut h, Event::Paste(text));
+    let want = from_json_str(&file, "example").unwrap();
+    let d = h.state().document();
+    assert_eq!(d.curves.len(), 1 + want.curves.len());
+    for (got, want) in d.curves[1..].iter().zip(&want.curves) {
+        assert_eq!(got.name, want.name);
+        assert_eq!(got.pnps.len(), want.pnps.len());
+        let delta = got.pnps[0].p - want.pnps[0].p;
+        for (a, b) in got.pnps.iter().zip(&want.pnps) {
+            assert!((a.p - b.p - delta).length() < 1e-9, "moved as one");
+        }
+    }
+    press(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().document().curves.len(), 1);
+}
+
+#[test]
+fn pasting_text_that_is_no_drawing_changes_nothing_and_says_so() {
+    let mut h = example();
+    let before = h.state().document().clone();
+    for (text, says) in [
+        ("hello, world", "not a pnp-sketch drawing"),
+        ("{\"version\": 1, \"curves\": [", "not a pnp-sketch drawing"),
+        ("{\"version\": 1, \"curves\": []}", "holds no points"),
+    ] {
+        clipboard_event(&mut h, Event::Paste(text.into()));
+        assert_eq!(h.state().document(), &before, "{text}");
+        let status = h.state().status_message().unwrap_or_default();
+        assert!(status.contains(says), "{text}: {status}");
+    }
+    assert!(!h.state().can_undo());
+}
+
+#[test]
+fn ctrl_x_cuts_the_active_polygon_in_one_undo_step() {
+    let mut h = example();
+    let before = h.state().document().clone();
+    let text = clipboard_event(&mut h, Event::Cut).expect("text on the clipboard");
+    assert_eq!(
+        from_json_str(&text, "clipboard").unwrap().curves,
+        vec![before.curves[0].clone()]
+    );
+    assert_eq!(h.state().document().curves, before.curves[1..].to_vec());
+    press(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().document(), &before);
+    // And back where it was with Ctrl+V, as one more step.
+    clipboard_event(&mut h, Event::Paste(text));
+    assert_eq!(h.state().document().curves.len(), before.curves.len() + 1);
+}
+
+#[test]
+fn a_paste_into_a_text_field_is_the_field_s() {
+    let mut h = example();
+    let before = h.state().document().clone();
+    h.get_by_label("Name").click();
+    h.run();
+    clipboard_event(
+        &mut h,
+        Event::Paste(std::fs::read_to_string("assets/example.json").unwrap()),
+    );
+    assert_eq!(h.state().document().curves.len(), before.curves.len());
+}
+
+#[test]
+fn polygons_move_up_and_down_the_list_as_one_undo_step_each() {
+    let mut h = example();
+    let before = h.state().document().clone();
+    let names = |h: &Harness<'_, EditorApp>| -> Vec<String> {
+        h.state()
+            .document()
+            .curves
+            .iter()
+            .map(|c| c.name.clone())
+            .collect()
+    };
+    let start = names(&h);
+    assert!(start.len() >= 2);
+    assert_eq!(h.state().view().active, Some(0));
+    h.get_by_label("Move down").click();
+    h.run();
+    let mut want = start.clone();
+    want.swap(0, 1);
+    assert_eq!(names(&h), want);
+    assert_eq!(
+        h.state().view().active,
+        Some(1),
+        "the active polygon follows"
+    );
+    // Alt+Up takes it back up, one more step.
+    press(&mut h, Modifiers::ALT, Key::ArrowUp);
+    assert_eq!(names(&h), start);
+    assert_eq!(h.state().view().active, Some(0));
+    // At the top it stays.
+    press(&mut h, Modifiers::ALT, Key::ArrowUp);
+    assert_eq!(names(&h), start);
+    // Two steps to undo, one per move.
+    press(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(names(&h), want);
+    press(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().document(), &before);
+    assert!(!h.state().can_undo());
 }

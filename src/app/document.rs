@@ -124,7 +124,10 @@ impl Touched {
             | Edit::Reflect { curve, .. }
             | Edit::Translate { curve, .. }
             | Edit::NaiveNormals { curve, .. } => Touched::Curve(*curve),
-            Edit::AddCurve { .. } | Edit::DeleteCurve { .. } => Touched::Anything,
+            Edit::AddCurve { .. }
+            | Edit::AddCurves { .. }
+            | Edit::MoveCurve { .. }
+            | Edit::DeleteCurve { .. } => Touched::Anything,
             Edit::SetExtra { .. } => Touched::Nothing,
         }
     }

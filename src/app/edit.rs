@@ -144,6 +144,23 @@ pub enum Edit {
         /// The curve (its normals are normalised).
         curve: Curve,
     },
+    /// Insert several whole curves before `index`, in their order (a
+    /// paste: one undo step for them all).
+    AddCurves {
+        /// Where the first curve goes (`len` appends).
+        index: usize,
+        /// The curves (their normals are normalised).
+        curves: Vec<Curve>,
+    },
+    /// Move a curve to another place in the drawing order (the side panel's
+    /// list): it is taken out at `from` and put back at `to`, so that it then
+    /// has index `to`.
+    MoveCurve {
+        /// Its index now.
+        from: usize,
+        /// Its index afterwards.
+        to: usize,
+    },
     /// Delete a whole curve.
     DeleteCurve {
         /// The curve.
@@ -311,6 +328,28 @@ impl Edit {
                 curve.pnps = mapped(&curve.pnps, |q| q)?;
                 drawing.curves.insert(*index, curve);
             }
+            Self::AddCurves { index, curves } => {
+                if *index > drawing.curves.len() {
+                    return Err(EditError::NoSuchCurve(*index));
+                }
+                let checked: Vec<Curve> = curves
+                    .iter()
+                    .map(|c| {
+                        let mut c = c.clone();
+                        c.pnps = mapped(&c.pnps, |q| q)?;
+                        Ok(c)
+                    })
+                    .collect::<Result<_, EditError>>()?;
+                drawing.curves.splice(*index..*index, checked);
+            }
+            Self::MoveCurve { from, to } => {
+                let n = drawing.curves.len();
+                if let Some(&bad) = [*from, *to].iter().find(|&&i| i >= n) {
+                    return Err(EditError::NoSuchCurve(bad));
+                }
+                let curve = drawing.curves.remove(*from);
+                drawing.curves.insert(*to, curve);
+            }
             Self::DeleteCurve { curve } => {
                 if *curve >= drawing.curves.len() {
                     return Err(EditError::NoSuchCurve(*curve));
@@ -438,6 +477,51 @@ pub(crate) mod tests {
             .is_err()
         );
         assert!(Edit::DeleteCurve { curve: 3 }.apply(&mut d).is_err());
+        assert_eq!(d, before);
+    }
+
+    #[test]
+    fn curves_are_added_together_and_moved_in_the_drawing_order() {
+        let mut d = square();
+        let base = d.curves[0].clone();
+        let named = |name: &str| Curve {
+            name: name.into(),
+            ..base.clone()
+        };
+        let (a, b) = (named("a"), named("b"));
+        Edit::AddCurves {
+            index: 0,
+            curves: vec![a, b],
+        }
+        .apply(&mut d)
+        .unwrap();
+        let names = |d: &Drawing| d.curves.iter().map(|c| c.name.clone()).collect::<Vec<_>>();
+        assert_eq!(names(&d), ["a", "b", ""]);
+        Edit::MoveCurve { from: 0, to: 2 }.apply(&mut d).unwrap();
+        assert_eq!(names(&d), ["b", "", "a"]);
+        Edit::MoveCurve { from: 2, to: 1 }.apply(&mut d).unwrap();
+        assert_eq!(names(&d), ["b", "a", ""]);
+        // Refused whole: an index past the end, a bad pair in any curve.
+        let before = d.clone();
+        assert_eq!(
+            Edit::MoveCurve { from: 1, to: 3 }.apply(&mut d),
+            Err(EditError::NoSuchCurve(3))
+        );
+        let mut bad = named("bad");
+        bad.pnps[2].p.x = f64::INFINITY;
+        let edit = Edit::AddCurves {
+            index: 3,
+            curves: vec![named("ok"), bad],
+        };
+        assert!(matches!(edit.apply(&mut d), Err(EditError::Invalid(_))));
+        assert!(
+            Edit::AddCurves {
+                index: 4,
+                curves: vec![]
+            }
+            .apply(&mut d)
+            .is_err()
+        );
         assert_eq!(d, before);
     }
 

@@ -72,6 +72,8 @@ pub enum Action {
     ToggleSnap,
     /// Frame the selected points.
     ZoomToSelection,
+    /// Move the active polygon up (`true`) or down the side panel's list.
+    MovePolygon(bool),
 }
 
 /// One row of the keymap: keys that run an action, or a pointer gesture that
@@ -118,6 +120,10 @@ const fn shift(key: Key) -> KeyboardShortcut {
     KeyboardShortcut::new(Modifiers::SHIFT, key)
 }
 
+const fn alt(key: Key) -> KeyboardShortcut {
+    KeyboardShortcut::new(Modifiers::ALT, key)
+}
+
 const fn keys(action: Action, keys: &'static [KeyboardShortcut], help: &'static str) -> Entry {
     Entry::Keys { action, keys, help }
 }
@@ -135,6 +141,12 @@ pub const ENTRIES: &[Entry] = &[
     keys(Action::Export, &[cmd(Key::E)], "Export PNG / SVG / CSV"),
     keys(Action::Undo, &[cmd(Key::Z)], "Undo"),
     keys(Action::Redo, &[cmd_shift(Key::Z), cmd(Key::Y)], "Redo"),
+    // egui hands these to the app as clipboard events, not as keys
+    // (`clipboard::handle_events`).
+    Entry::Gesture(
+        "Ctrl+C, Ctrl+X, Ctrl+V",
+        "Copy, cut, paste the active polygon as v1 JSON text (paste: at the cursor)",
+    ),
     keys(
         Action::Escape,
         &[plain(Key::Escape)],
@@ -223,6 +235,12 @@ pub const ENTRIES: &[Entry] = &[
         Action::NextPolygon,
         &[plain(Key::Tab)],
         "Make the next polygon active",
+    ),
+    keys(Action::MovePolygon(true), &[alt(Key::ArrowUp)], ""),
+    keys(Action::MovePolygon(false), &[alt(Key::ArrowDown)], ""),
+    Entry::Gesture(
+        "Alt+Up, Alt+Down",
+        "Move the active polygon up or down the list (the drawing order)",
     ),
     keys(
         Action::ToggleLinear,
@@ -379,6 +397,7 @@ pub fn handle_shortcuts(app: &mut EditorApp, ctx: &egui::Context) {
     for action in actions {
         run(app, action);
     }
+    super::clipboard::handle_events(app, ctx);
 }
 
 /// Runs `action`.
@@ -420,6 +439,7 @@ pub fn run(app: &mut EditorApp, action: Action) {
         }
         Action::ToggleSnap => app.settings.snap_to_grid = !app.settings.snap_to_grid,
         Action::Rotate(degrees) => edit_tool::rotate_selected(app, f64::from(degrees)),
+        Action::MovePolygon(up) => app.move_active(up),
     }
 }
 
@@ -458,7 +478,8 @@ mod tests {
             Some("Reflect tool: click two points of the mirror line")
         );
         // The help lists exactly what it listed when the keys were a
-        // hand-written table.
+        // hand-written table, and the keys added since (D, the clipboard,
+        // Alt+Up/Down).
         let before: &[(&str, &str)] = &[
             ("Ctrl+N", "New drawing"),
             ("Ctrl+O", "Open a file (path entry, recent files, Browse…)"),
@@ -467,6 +488,10 @@ mod tests {
             ("Ctrl+E", "Export PNG / SVG / CSV"),
             ("Ctrl+Z", "Undo"),
             ("Ctrl+Shift+Z, Ctrl+Y", "Redo"),
+            (
+                "Ctrl+C, Ctrl+X, Ctrl+V",
+                "Copy, cut, paste the active polygon as v1 JSON text (paste: at the cursor)",
+            ),
             (
                 "Esc",
                 "Back to the Edit tool, clear the selection, close dialogs",
@@ -522,6 +547,10 @@ mod tests {
             ("J", "Reflect the active polygon left-right (vertical line)"),
             ("N", "Naive normals (selected points, or the whole polygon)"),
             ("Tab", "Make the next polygon active"),
+            (
+                "Alt+Up, Alt+Down",
+                "Move the active polygon up or down the list (the drawing order)",
+            ),
             ("L", "Toggle the linear overlay (dashed)"),
             ("B", "Toggle side-by-side: modified left, linear right"),
             ("G", "Toggle the grid"),

@@ -19,6 +19,7 @@
 pub mod cache;
 pub mod camera;
 pub mod canvas;
+pub mod clipboard;
 pub mod document;
 pub mod edit;
 pub mod example;
@@ -589,6 +590,26 @@ impl EditorApp {
         if self.apply(Edit::AddCurve { index, curve: copy }).is_ok() {
             self.view.active = Some(index);
             self.view.selected.clear();
+        }
+    }
+
+    /// Moves the active polygon one place up the side panel's list
+    /// (`up`, towards index 0, drawn earlier) or down (one undo step); it
+    /// stays the active polygon. At the end of the list nothing changes.
+    pub fn move_active(&mut self, up: bool) {
+        let Some(from) = self.active_curve() else {
+            return;
+        };
+        let n = self.doc.drawing().curves.len();
+        let to = match up {
+            true if from > 0 => from - 1,
+            false if from + 1 < n => from + 1,
+            _ => return,
+        };
+        let selected = self.view.selected.clone();
+        if self.apply(Edit::MoveCurve { from, to }).is_ok() {
+            self.view.active = Some(to);
+            self.view.selected = selected;
         }
     }
 

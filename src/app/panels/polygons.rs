@@ -1,10 +1,11 @@
-//! The side panel's list of polygons.
+//! The side panel's list of polygons: pick the active one, new, duplicate,
+//! delete, and move it up or down the list (the drawing order).
 
 use crate::app::EditorApp;
 use crate::app::keymap::Action;
 use crate::app::tools::Tool;
 
-/// The list of polygons, and new, duplicate, delete.
+/// The list of polygons, and new, duplicate, delete, move up and down.
 pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Polygons");
     let mut activate = None;
@@ -54,6 +55,32 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
             .clicked()
         {
             app.delete_active();
+        }
+    });
+    let active = app.active_curve();
+    let n = app.doc.drawing().curves.len();
+    ui.horizontal(|ui| {
+        let up = active.is_some_and(|a| a > 0);
+        if ui
+            .add_enabled(up, egui::Button::new("Move up"))
+            .on_hover_text(format!(
+                "Up the list, drawn earlier ({})",
+                Action::MovePolygon(true).keys_text()
+            ))
+            .clicked()
+        {
+            app.move_active(true);
+        }
+        let down = active.is_some_and(|a| a + 1 < n);
+        if ui
+            .add_enabled(down, egui::Button::new("Move down"))
+            .on_hover_text(format!(
+                "Down the list, drawn later ({})",
+                Action::MovePolygon(false).keys_text()
+            ))
+            .clicked()
+        {
+            app.move_active(false);
         }
     });
 }
