@@ -9,11 +9,21 @@
 # 3. press Ctrl+S, which saves the open file in format v1;
 # 4. assert that the saved point moved by the dragged amount in canvas units,
 #    and that nothing else moved;
-# 5. take a screenshot and check that it is not blank.
+# 5. take a screenshot and check that it is not blank;
+# 6. open Save As (Ctrl+Shift+S), type a new path into it with `xdotool
+#    type`, confirm with Enter, and assert that the file exists, is format v1
+#    with the dragged point, and loads (`pnp-sketch refine` reads it);
+# 7. click the inspector's x field (the dragged point is still selected),
+#    type a coordinate, press Enter and Ctrl+S, and assert that the file
+#    saved under the new name has the point at exactly that x.
+#
+# Keys and typing reach the window only after `xdotool windowfocus`: with no
+# window manager, a click does not give it the keyboard.
 #
 # The editor prints its screen-from-canvas mapping when PNP_SKETCH_TRACE=1,
 # which is how this script finds the point on screen and converts pixels to
-# canvas units. Artifacts (screenshot, log, saved file) go to ci-artifacts/.
+# canvas units; it also prints where the inspector's x field is (`trace
+# widget inspector-x x0 y0 x1 y1`). Artifacts (screenshot, log, saved file) go to ci-artifacts/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -26,6 +36,8 @@ case "$profile" in
   *) echo "real-window-test: PNP_SKETCH_PROFILE must be release or debug, not $profile" >&2; exit 2 ;;
 esac
 
+# The binary cargo just built (in CARGO_TARGET_DIR when that is set).
+bin="${CARGO_TARGET_DIR:-$root/target}/$profile/pnp-sketch"
 artifacts="$root/ci-artifacts"
 mkdir -p "$artifacts"
 work=$(mktemp -d)
@@ -54,7 +66,7 @@ for _ in $(seq 50); do xdotool getdisplaygeometry >/dev/null 2>&1 && break; slee
 # changes what the window shows.
 export HOME="$work/home"
 mkdir -p "$HOME"
-PNP_SKETCH_TRACE=1 "$root/target/$profile/pnp-sketch" "$work/drawing.json" >"$work/app.log" 2>&1 &
+PNP_SKETCH_TRACE=1 "$bin" "$work/drawing.json" >"$work/app.log" 2>&1 &
 app_pid=$!
 
 wid=""
@@ -134,4 +146,81 @@ if [ "$colours" -lt 16 ]; then
   echo "real-window-test: FAILED: screenshot looks blank ($colours colours)" >&2
   exit 1
 fi
+
+# --- Save As, by a typed path -------------------------------------------------
+typed="$work/typed dir/saved-as.json"
+mkdir -p "$(dirname "$typed")"
+xdotool windowfocus "$wid" 2>/dev/null || true
+xdotool key ctrl+shift+s
+sleep 0.5
+# The path field has the keyboard as the dialog opens, prefilled with the
+# open file's path: select it all and type over it.
+xdotool key Home shift+End
+xdotool type --delay 20 "$typed"
+sleep 0.3
+import -window root "$artifacts/real-window-save-as.png"
+xdotool key Return
+for _ in $(seq 50); do [ -e "$typed" ] && break; sleep 0.1; done
+if [ ! -e "$typed" ]; then
+  echo "real-window-test: FAILED: Save As did not write the typed path $typed" >&2
+  cat "$work/app.log" >&2
+  exit 1
+fi
+"$bin" refine "$typed" --scheme mlr --m 3 --levels 2 --format csv -o "$work/refined.csv"
+python3 - "$work/drawing.json" "$typed" "$work/refined.csv" <<'PY'
+import json, sys
+saved, typed = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert typed.get("version") == 1, "the Save As file is not format v1"
+assert typed["curves"] == saved["curves"], "Save As wrote another drawing than Ctrl+S did"
+rows = open(sys.argv[3]).read().splitlines()
+assert len(rows) > 2, f"refine read no curve from the Save As file: {rows[:3]}"
+print(f"real-window-test: Save As wrote the typed path; refine read {len(rows) - 1} refined pairs from it")
+PY
+title=$(xdotool getwindowname "$wid")
+echo "real-window-test: window title now: $title"
+case "$title" in
+  *saved-as.json*) ;;
+  *) echo "real-window-test: FAILED: the title does not name the new file: $title" >&2; exit 1 ;;
+esac
+
+# --- The inspector's x field, typed into --------------------------------------
+for _ in $(seq 50); do grep -q '^trace widget inspector-x' "$work/app.log" && break; sleep 0.1; done
+read -r field_x field_y < <(python3 - "$work/app.log" "$X" "$Y" <<'PY'
+import sys
+line = [l for l in open(sys.argv[1]) if l.startswith("trace widget inspector-x")][-1]
+x0, y0, x1, y1 = (float(v) for v in line.split()[3:7])
+print(round(int(sys.argv[2]) + (x0 + x1) / 2), round(int(sys.argv[3]) + (y0 + y1) / 2))
+PY
+)
+want_x="1.25"
+echo "real-window-test: typing x = $want_x into the inspector's x field at $field_x,$field_y"
+xdotool mousemove "$field_x" "$field_y"
+sleep 0.2
+xdotool click 1
+sleep 0.3
+xdotool windowfocus "$wid" 2>/dev/null || true
+xdotool key Home shift+End
+xdotool type --delay 20 "$want_x"
+sleep 0.2
+xdotool key Return
+sleep 0.3
+before=$(stat -c %Y.%s "$typed")
+xdotool key ctrl+s
+for _ in $(seq 50); do [ "$(stat -c %Y.%s "$typed")" != "$before" ] && break; sleep 0.1; done
+sleep 0.3
+import -window root "$artifacts/real-window-inspector.png"
+cp "$typed" "$artifacts/real-window-typed.json"
+cp "$work/app.log" "$artifacts/real-window-app.log"
+python3 - "$work/drawing.json" "$typed" "$want_x" <<'PY'
+import json, sys
+old, new = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+want = float(sys.argv[3])
+(x, y), (x0, y0) = new["curves"][0]["points"][0], old["curves"][0]["points"][0]
+print(f"real-window-test: point 0 is now at ({x}, {y}), was ({x0}, {y0})")
+assert x == want, f"point 0 has x = {x}, typed {want}"
+assert y == y0, f"point 0's y changed from {y0} to {y}"
+rest_old = [p for c in old["curves"] for p in c["points"]][1:]
+rest_new = [p for c in new["curves"] for p in c["points"]][1:]
+assert rest_old == rest_new, "other points moved"
+PY
 echo "real-window-test: ok"

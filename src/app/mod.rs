@@ -77,7 +77,9 @@ pub struct AppOptions {
     pub recovery_dir: Option<PathBuf>,
     /// Print `trace screen_from_canvas ax bx ay by` on stdout whenever the
     /// mapping from canvas units to window pixels changes (physical pixels:
-    /// `x_px = ax·x + bx`, `y_px = ay·y + by`). Set by `PNP_SKETCH_TRACE=1`.
+    /// `x_px = ax·x + bx`, `y_px = ay·y + by`), and `trace widget NAME x0 y0
+    /// x1 y1` (window pixels) when a traced widget moves: the inspector's x
+    /// field. Set by `PNP_SKETCH_TRACE=1`.
     pub trace: bool,
 }
 

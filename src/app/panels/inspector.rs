@@ -37,6 +37,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut changed = false;
     let mut dragging = false;
     let mut done = false;
+    let mut x_rect = None;
     egui::Grid::new("inspector").num_columns(2).show(ui, |ui| {
         let rows = [
             (format!("#{index}  x"), &mut x, speed),
@@ -51,12 +52,16 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
                     .speed(row_speed)
                     .custom_formatter(exact),
             );
+            x_rect = x_rect.or(Some(r.rect));
             changed |= r.changed();
             dragging |= r.dragged();
             done |= r.drag_stopped() || r.lost_focus();
             ui.end_row();
         }
     });
+    if let Some(rect) = x_rect {
+        trace_widget(app, ui, "inspector-x", rect);
+    }
     if changed {
         let n = if angle == q.n.y.atan2(q.n.x).to_degrees() {
             q.n
@@ -87,5 +92,27 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
         .clicked()
     {
         app.delete_selected();
+    }
+}
+
+/// With tracing on ([`crate::app::AppOptions::trace`]), prints where the
+/// widget `name` is, `trace widget NAME x0 y0 x1 y1` in window pixels,
+/// whenever that changes: how the real-window test finds the field to click.
+fn trace_widget(app: &EditorApp, ui: &egui::Ui, name: &str, rect: egui::Rect) {
+    if !app.options.trace {
+        return;
+    }
+    let ppp = ui.ctx().pixels_per_point();
+    let line = format!(
+        "trace widget {name} {} {} {} {}",
+        rect.min.x * ppp,
+        rect.min.y * ppp,
+        rect.max.x * ppp,
+        rect.max.y * ppp
+    );
+    let id = egui::Id::unique(("trace widget", name));
+    if ui.data(|d| d.get_temp::<String>(id)).as_deref() != Some(line.as_str()) {
+        println!("{line}");
+        ui.data_mut(|d| d.insert_temp(id, line));
     }
 }

@@ -38,6 +38,11 @@ pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
                     .labelled_by(l.id);
                 if r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
                     accept = true;
+                } else if ui.memory(|m| m.focused().is_none()) {
+                    // The path takes the keyboard when the dialog opens (and
+                    // whenever nothing else has it), so that a path can be
+                    // typed at once.
+                    r.request_focus();
                 }
                 if ui.button("Browse…").clicked()
                     && let Some(p) = native_dialog(dialog.kind, &dialog.text)
