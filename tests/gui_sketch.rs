@@ -477,3 +477,18 @@ fn polygons_move_up_and_down_the_list_as_one_undo_step_each() {
     assert_eq!(h.state().document(), &before);
     assert!(!h.state().can_undo());
 }
+
+#[test]
+fn save_as_takes_a_typed_path_at_once() {
+    let mut h = editor();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("typed.json");
+    press(&mut h, Modifiers::COMMAND | Modifiers::SHIFT, Key::S);
+    // No click on the field: the dialog gives it the keyboard.
+    h.event(Event::Text(path.display().to_string()));
+    h.run();
+    press(&mut h, Modifiers::NONE, Key::Enter);
+    assert_eq!(h.state().path(), Some(path.as_path()));
+    let saved = pnp_sketch::format::load_path(&path).unwrap();
+    assert_eq!(&saved, h.state().document());
+}

@@ -146,6 +146,10 @@ mod tests {
         // Missing keys take their defaults; silly numbers are clamped.
         let old: Settings = serde_json::from_str(r#"{"pick_radius": 1e9}"#).unwrap_or_default();
         assert!(old.show_linear);
+        assert_eq!(old.stroke_tolerance_px, 2.0);
         assert_eq!(old.sanitized().pick_radius, 40.0);
+        let tiny: Settings =
+            serde_json::from_str(r#"{"stroke_tolerance_px": 1e-9}"#).unwrap_or_default();
+        assert_eq!(tiny.sanitized().stroke_tolerance_px, STROKE_TOLERANCE_PX.0);
     }
 }
