@@ -48,6 +48,10 @@
 //! its radial normals, which the circle-average schemes reproduce exactly;
 //! elsewhere the normals are the smoothed curve's own, which is what makes
 //! the limit curve follow the stroke rather than the simplified polygon.
+//!
+//! Ramer–Douglas–Peucker is written here (a few lines, on `DVec2`) rather
+//! than taken from a geometry crate: the well-kept one (`geo`'s `Simplify`)
+//! would bring a large dependency tree and its own point types for it.
 
 use thiserror::Error;
 
