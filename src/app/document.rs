@@ -126,7 +126,10 @@ impl Touched {
             | Edit::Translate { curve, .. }
             | Edit::NaiveNormals { curve, .. }
             | Edit::InitialNormals { curve, .. } => Touched::Curve(*curve),
-            Edit::AddCurve { .. } | Edit::DeleteCurve { .. } => Touched::Anything,
+            Edit::AddCurve { .. }
+            | Edit::AddCurves { .. }
+            | Edit::MoveCurve { .. }
+            | Edit::DeleteCurve { .. } => Touched::Anything,
             Edit::SetExtra { .. } => Touched::Nothing,
         }
     }

@@ -19,6 +19,7 @@
 pub mod cache;
 pub mod camera;
 pub mod canvas;
+pub mod clipboard;
 pub mod document;
 pub mod edit;
 pub mod example;
@@ -76,7 +77,9 @@ pub struct AppOptions {
     pub recovery_dir: Option<PathBuf>,
     /// Print `trace screen_from_canvas ax bx ay by` on stdout whenever the
     /// mapping from canvas units to window pixels changes (physical pixels:
-    /// `x_px = ax·x + bx`, `y_px = ay·y + by`). Set by `PNP_SKETCH_TRACE=1`.
+    /// `x_px = ax·x + bx`, `y_px = ay·y + by`), and `trace widget NAME x0 y0
+    /// x1 y1` (window pixels) when a traced widget moves: the inspector's x
+    /// field. Set by `PNP_SKETCH_TRACE=1`.
     pub trace: bool,
 }
 
@@ -604,6 +607,26 @@ impl EditorApp {
         if self.apply(Edit::AddCurve { index, curve: copy }).is_ok() {
             self.view.active = Some(index);
             self.view.selected.clear();
+        }
+    }
+
+    /// Moves the active polygon one place up the side panel's list
+    /// (`up`, towards index 0, drawn earlier) or down (one undo step); it
+    /// stays the active polygon. At the end of the list nothing changes.
+    pub fn move_active(&mut self, up: bool) {
+        let Some(from) = self.active_curve() else {
+            return;
+        };
+        let n = self.doc.drawing().curves.len();
+        let to = match up {
+            true if from > 0 => from - 1,
+            false if from + 1 < n => from + 1,
+            _ => return,
+        };
+        let selected = self.view.selected.clone();
+        if self.apply(Edit::MoveCurve { from, to }).is_ok() {
+            self.view.active = Some(to);
+            self.view.selected = selected;
         }
     }
 
