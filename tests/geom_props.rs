@@ -91,15 +91,22 @@ proptest! {
 
     /// Eq. (2) beyond [0, 1], while the inner pairs' normals stay less than π
     /// apart: `|s − t|·θ < π`.
+    ///
+    /// `s` is drawn within that reach of `t` rather than filtered: with
+    /// `prop_assume!` about one case in six was rejected, and 5,000 cases
+    /// came close enough to proptest's 1,024 global rejects that the test
+    /// aborted now and then ("Too many global rejects").
     #[test]
     fn consistency_beyond_the_unit_interval(
         (a, b) in pair_within(PI - 1e-2),
         t in -1.0..2.0f64,
-        s in -1.0..2.0f64,
+        gap in -1.0..1.0f64,
         k in -1.0..2.0f64,
     ) {
         let theta = a.n.angle_to(b.n).abs();
-        prop_assume!((s - t).abs() * theta < PI - 0.05);
+        let reach = if theta > 0.0 { ((PI - 0.05) / theta).min(3.0) } else { 3.0 };
+        let s = t + gap * reach;
+        prop_assert!((s - t).abs() * theta < PI - 0.05);
         let left = circle_average(
             circle_average(a, b, t).unwrap(),
             circle_average(a, b, s).unwrap(),
