@@ -194,29 +194,68 @@ fn dodgson_sabin_level(
         let lambda = ((ac - bd) / sum) / (1.0 - 2.0 * h * ac * bd / (sum * sum));
         on_arc(b, c, kappa, lambda, root)
     };
-    if closed {
-        let first = vertex(0)?;
-        let mut this = first;
-        for i in 0..n {
-            let after = if i + 1 == n { first } else { vertex(i + 1)? };
-            out.push(src[i]);
-            out.push(inner(src[i], src[wrap(i + 1)], this, after));
+    // The pairs of edges `range` (each edge i → i + 1 with both ends'
+    // vertices known): `src[i]`, then the inserted point. A failure names the
+    // first vertex (by index) whose circle is undefined.
+    let run = |range: std::ops::Range<usize>,
+               put: &mut dyn FnMut(DVec2)|
+     -> Result<(), (usize, Coincident)> {
+        if range.is_empty() {
+            return Ok(());
+        }
+        let at = |i: usize| vertex(wrap(i)).map_err(|e| (i, e));
+        let mut this = at(range.start)?;
+        for i in range {
+            let after = at(i + 1)?;
+            put(src[i]);
+            put(inner(src[i], src[wrap(i + 1)], this, after));
             this = after;
         }
+        Ok(())
+    };
+    // Closed: edges 0 … n − 1; open: the inner edges 1 … n − 3.
+    let inner_edges = if closed { 0..n } else { 1..n - 2 };
+    let fill = |out: &mut Vec<DVec2>| -> Result<(), Coincident> {
+        let range = inner_edges.clone();
+        if 2 * range.len() >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+            use rayon::prelude::*;
+            // Blocks of edges, each worked out whole by one thread with
+            // exactly the serial arithmetic, so the result does not depend on
+            // the threads; the first failing vertex is the serial one.
+            const BLOCK: usize = 4096;
+            let base = out.len();
+            out.resize(base + 2 * range.len(), src[0]);
+            let first_error = out[base..]
+                .par_chunks_mut(2 * BLOCK)
+                .enumerate()
+                .filter_map(|(b, chunk)| {
+                    let start = range.start + b * BLOCK;
+                    let mut slots = chunk.iter_mut();
+                    let put = &mut |q| {
+                        if let Some(slot) = slots.next() {
+                            *slot = q;
+                        }
+                    };
+                    run(start..(start + BLOCK).min(range.end), put).err()
+                })
+                .min_by_key(|&(vertex, _)| vertex);
+            first_error.map_or(Ok(()), |(_, e)| Err(e))
+        } else {
+            run(range, &mut |q| out.push(q)).map_err(|(_, e)| e)
+        }
+    };
+    if closed {
+        fill(out)?;
     } else {
         // Vertices 1 … n − 2 have both neighbours; the end edges take the
         // circle of the nearest one.
-        let mut this = vertex(1)?;
+        let first = vertex(1)?;
         out.push(src[0]);
-        out.push(end_edge(src[0], src[1], this.0));
-        for i in 1..n - 2 {
-            let after = vertex(i + 1)?;
-            out.push(src[i]);
-            out.push(inner(src[i], src[i + 1], this, after));
-            this = after;
-        }
+        out.push(end_edge(src[0], src[1], first.0));
+        fill(out)?;
+        let last = vertex(n - 2)?;
         out.push(src[n - 2]);
-        out.push(end_edge(src[n - 2], src[n - 1], this.0));
+        out.push(end_edge(src[n - 2], src[n - 1], last.0));
         out.push(src[n - 1]);
     }
     Ok(())
@@ -266,31 +305,43 @@ fn circle_normals(
         return Ok((0..n).map(|j| side(j, rho)).collect());
     }
     let wrap = |k: usize| if k >= n { k - n } else { k };
-    (0..n)
-        .map(|j| {
-            let (iy, iz) = if closed {
-                (if j == 0 { n - 1 } else { j - 1 }, wrap(j + 1))
-            } else if j == 0 {
-                (2, 1)
-            } else if j == n - 1 {
-                (n - 2, n - 3)
+    let normal_at = |j: usize| {
+        let (iy, iz) = if closed {
+            (if j == 0 { n - 1 } else { j - 1 }, wrap(j + 1))
+        } else if j == 0 {
+            (2, 1)
+        } else if j == n - 1 {
+            (n - 2, n - 3)
+        } else {
+            (j - 1, j + 1)
+        };
+        let (y, x, z) = (pts[iy], pts[j], pts[iz]);
+        let (a, b) = (x - y, z - x);
+        let t = a * b.length_squared() + b * a.length_squared();
+        let len = t.length();
+        if len == 0.0 || !len.is_finite() {
+            return Err(if a == DVec2::ZERO {
+                (iy.min(j), iy.max(j))
+            } else if b == DVec2::ZERO {
+                (j.min(iz), j.max(iz))
             } else {
-                (j - 1, j + 1)
-            };
-            let (y, x, z) = (pts[iy], pts[j], pts[iz]);
-            let (a, b) = (x - y, z - x);
-            let t = a * b.length_squared() + b * a.length_squared();
-            let len = t.length();
-            if len == 0.0 || !len.is_finite() {
-                return Err(if a == DVec2::ZERO {
-                    (iy.min(j), iy.max(j))
-                } else if b == DVec2::ZERO {
-                    (j.min(iz), j.max(iz))
-                } else {
-                    (iy.min(iz), iy.max(iz))
-                });
-            }
-            Ok(side(j, DVec2::new(t.y, -t.x) / len))
-        })
-        .collect()
+                (iy.min(iz), iy.max(iz))
+            });
+        }
+        Ok(side(j, DVec2::new(t.y, -t.x) / len))
+    };
+    if n >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        let all: Result<Vec<Pnp>, Coincident> = (0..n)
+            .into_par_iter()
+            .with_min_len(1 << 12)
+            .map(normal_at)
+            .collect();
+        if all.is_ok() {
+            return all;
+        }
+        // Which failure rayon met first depends on the threads: report the
+        // serial one.
+    }
+    (0..n).map(normal_at).collect()
 }
