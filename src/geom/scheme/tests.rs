@@ -476,3 +476,47 @@ fn refine_visiting_hands_over_the_levels_of_refine() {
         }
     }
 }
+
+/// Dodgson–Sabin on two threads (blocks of the level, the output normals)
+/// gives the one-thread pairs bit for bit, and reports the first coincident
+/// points, as the one-thread path does.
+#[test]
+fn ds4pt_threaded_equals_one_thread() {
+    let data = long_polygon();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    for closed in [false, true] {
+        let serial = one
+            .install(|| refine(&data, closed, Scheme::Ds4pt, 1))
+            .unwrap();
+        let threaded = two
+            .install(|| refine(&data, closed, Scheme::Ds4pt, 1))
+            .unwrap();
+        assert_eq!(
+            first_difference(&threaded, &serial),
+            None,
+            "closed={closed}"
+        );
+    }
+    let mut bad = data.clone();
+    for i in [30_000, 10_000] {
+        bad[i + 1].p = bad[i].p;
+    }
+    let serial = one.install(|| refine(&bad, true, Scheme::Ds4pt, 1));
+    let threaded = two.install(|| refine(&bad, true, Scheme::Ds4pt, 1));
+    assert_eq!(threaded, serial);
+    assert!(
+        matches!(
+            serial,
+            Err(GeomError::CoincidentPoints { index: 10_000, .. })
+                | Err(GeomError::CoincidentPoints { other: 10_001, .. })
+        ),
+        "{serial:?}"
+    );
+}
