@@ -58,6 +58,13 @@ pub enum Action {
     ToggleGrid,
     /// Toggle the curvature combs.
     ToggleComb,
+    /// Toggle the bottom panel: plots and the analysis table.
+    TogglePlots,
+    /// Show the next refinement level of the active polygon (level
+    /// stepping; from level 0 when it is off).
+    LevelUp,
+    /// Show the previous refinement level (from the deepest when off).
+    LevelDown,
     /// Fit the drawing to the view.
     Fit,
     /// Toggle the help overlay.
@@ -245,6 +252,21 @@ pub const ENTRIES: &[Entry] = &[
         &[plain(Key::K)],
         "Toggle the curvature combs",
     ),
+    keys(
+        Action::TogglePlots,
+        &[plain(Key::A)],
+        "Toggle the plots and analysis table (bottom panel)",
+    ),
+    keys(
+        Action::LevelDown,
+        &[plain(Key::OpenBracket)],
+        "Show the previous refinement level of the active polygon",
+    ),
+    keys(
+        Action::LevelUp,
+        &[plain(Key::CloseBracket)],
+        "Show the next refinement level of the active polygon",
+    ),
     keys(Action::Fit, &[plain(Key::F)], "Fit the drawing to the view"),
     keys(
         Action::ZoomToSelection,
@@ -276,6 +298,8 @@ pub fn key_text(shortcut: KeyboardShortcut) -> String {
     text.push_str(match shortcut.logical_key {
         Key::Escape => "Esc",
         Key::Questionmark => "?",
+        Key::OpenBracket => "[",
+        Key::CloseBracket => "]",
         k => k.name(),
     });
     text
@@ -412,6 +436,16 @@ pub fn run(app: &mut EditorApp, action: Action) {
         Action::ToggleSideBySide => app.settings.side_by_side = !app.settings.side_by_side,
         Action::ToggleGrid => app.settings.show_grid = !app.settings.show_grid,
         Action::ToggleComb => app.settings.show_comb = !app.settings.show_comb,
+        Action::TogglePlots => app.view.show_plots = !app.view.show_plots,
+        // The analysis clamps the level to the deepest one each frame.
+        Action::LevelUp => app.view.level_step = Some(app.view.level_step.map_or(0, |j| j + 1)),
+        Action::LevelDown => {
+            app.view.level_step = Some(
+                app.view
+                    .level_step
+                    .map_or(u32::MAX, |j| j.saturating_sub(1)),
+            );
+        }
         Action::Fit => app.view.fitted = false,
         Action::ZoomToSelection => app.zoom_to_selection(),
         Action::Help => app.ui.show_help = !app.ui.show_help,
@@ -523,6 +557,12 @@ mod tests {
             ("G", "Toggle the grid"),
             ("S", "Snap dragged points to the grid (toggle)"),
             ("K", "Toggle the curvature combs"),
+            ("A", "Toggle the plots and analysis table (bottom panel)"),
+            (
+                "[",
+                "Show the previous refinement level of the active polygon",
+            ),
+            ("]", "Show the next refinement level of the active polygon"),
             ("F", "Fit the drawing to the view"),
             ("Shift+F", "Zoom to the selected points"),
             ("Wheel", "Zoom at the cursor"),

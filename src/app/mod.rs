@@ -16,6 +16,7 @@
 //! Start it with [`run`]. Tests drive [`EditorApp::show`] through
 //! `egui_kittest` and look at the result through the accessors below.
 
+pub mod analysis;
 pub mod cache;
 pub mod camera;
 pub mod canvas;
@@ -88,6 +89,7 @@ pub struct EditorApp {
     settings: Settings,
     caches: Vec<CurveCache>,
     combs: canvas::comb::Combs,
+    analysis: analysis::ActiveAnalysis,
     stats: FrameStats,
     ui: panels::UiState,
     files: files::FileState,
@@ -106,6 +108,7 @@ impl EditorApp {
             settings: Settings::default(),
             caches: Vec::new(),
             combs: canvas::comb::Combs::default(),
+            analysis: analysis::ActiveAnalysis::default(),
             stats: FrameStats::default(),
             ui: panels::UiState::default(),
             files: files::FileState::default(),
@@ -235,6 +238,13 @@ impl EditorApp {
     #[must_use]
     pub fn combs(&self) -> &canvas::comb::Combs {
         &self.combs
+    }
+
+    /// The active polygon's analysis (plots, table, levels), as last
+    /// brought up to date.
+    #[must_use]
+    pub fn analysis(&self) -> &analysis::ActiveAnalysis {
+        &self.analysis
     }
 
     /// The camera.
@@ -467,6 +477,9 @@ impl EditorApp {
         panels::status_bar::show(self, ui);
         if self.settings.show_side_panel {
             panels::side_panel(self, ui);
+        }
+        if self.view.show_plots {
+            panels::plots::show(self, ui);
         }
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)

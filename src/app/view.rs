@@ -41,6 +41,65 @@ pub struct View {
     pub fitted: bool,
     /// The loaded background image, if the document names one.
     pub background: Option<BackgroundTexture>,
+    /// Show the bottom panel (plots and the analysis table) for the active
+    /// polygon.
+    pub show_plots: bool,
+    /// The bottom panel's tab.
+    pub bottom_tab: BottomTab,
+    /// What the plot shows against arc length.
+    pub plot_quantity: PlotQuantity,
+    /// The place on the active curve under the pointer in the plot, for the
+    /// canvas's marker (set by the plot each frame).
+    pub plot_hover: Option<CurveHover>,
+    /// The place on the active curve under the pointer on the canvas, for the
+    /// plot's marker (set by [`crate::app::analysis::update`] each frame).
+    pub curve_hover: Option<CurveHover>,
+    /// The level `j` whose refined polygon the canvas shows over the limit
+    /// curve (`None`: level stepping is off).
+    pub level_step: Option<u32>,
+    /// Where the plot's data area was last frame, and the ranges it showed.
+    pub plot_frame: Option<PlotFrame>,
+}
+
+/// The bottom panel's tabs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum BottomTab {
+    /// κ or δ against arc length.
+    #[default]
+    Plot,
+    /// The summary and the per-level table.
+    Table,
+}
+
+/// The quantity the plot draws against arc length.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum PlotQuantity {
+    /// The signed curvature `κ`.
+    #[default]
+    Curvature,
+    /// The normal deviation `δ`, radians.
+    NormalDeviation,
+}
+
+/// A place on the active polygon's modified curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurveHover {
+    /// Its arc length from the curve's first refined pair.
+    pub s: f64,
+    /// The point, in canvas units.
+    pub pos_canvas: DVec2,
+}
+
+/// The plot's data area and ranges, as drawn last frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlotFrame {
+    /// The data area, in screen points (arc length runs left to right, the
+    /// quantity bottom to top).
+    pub rect_screen: Rect,
+    /// The arc lengths at its left and right edges.
+    pub s_range: (f64, f64),
+    /// The values at its bottom and top edges.
+    pub value_range: (f64, f64),
 }
 
 /// A loaded background texture.

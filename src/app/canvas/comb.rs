@@ -24,6 +24,7 @@ use egui::{Color32, Pos2, Rect, Shape, Stroke};
 use super::palette::Palette;
 use super::polyline::{CULL_MARGIN_POINTS, finite_screen};
 use crate::app::EditorApp;
+use crate::app::analysis::FollowedSamples;
 use crate::app::cache::Refined;
 use crate::geom::DVec2;
 use crate::geom::analysis::{CombTooth, Samples};
@@ -33,9 +34,8 @@ use crate::render::{comb_auto_scale, style};
 /// one revision of the curve.
 #[derive(Debug, Clone, Default)]
 pub struct CurveComb {
-    /// The [`Refined::revision`] the rest follows (`None`: never computed).
-    revision: Option<u64>,
-    samples: Samples,
+    /// The samples, following the curve's revisions.
+    followed: FollowedSamples,
     /// The teeth of every sample that has a curvature.
     teeth: Vec<CombTooth>,
     /// Where `κ` changes sign: the middle between two teeth's bases, canvas.
@@ -44,48 +44,22 @@ pub struct CurveComb {
     max_abs_curvature: f64,
     /// The curve is closed and every sample has a tooth: the outline closes.
     closed_all: bool,
-    /// How many times the samples were computed in full, and in part.
-    counts: CombCounts,
 }
 
 /// How often a [`CurveComb`] recomputed its samples, by kind.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct CombCounts {
-    /// [`Samples::compute`] of the whole curve.
-    pub full: u64,
-    /// [`Samples::update`] of the pairs an incremental refine rewrote.
-    pub partial: u64,
-}
+pub use crate::app::analysis::SampleCounts as CombCounts;
 
 impl CurveComb {
     /// Brings the comb to `refined`'s revision: nothing when it is there,
     /// [`Samples::update`] over the rewritten pairs when the curve's last
     /// change was an incremental one from the revision the comb had, and
-    /// [`Samples::compute`] otherwise.
+    /// [`Samples::compute`] otherwise ([`FollowedSamples::follow`]).
     fn follow(&mut self, refined: &Refined) {
-        if self.revision == Some(refined.revision) {
+        if !self.followed.follow(refined) {
             return;
         }
         let q = &refined.pnps;
-        match refined.last_change {
-            Some((before, span))
-                if self.revision == Some(before)
-                    && self.samples.len() == q.len()
-                    && self.samples.closed == refined.closed =>
-            {
-                for range in span.ranges() {
-                    if !range.is_empty() {
-                        self.samples.update(q, refined.closed, range);
-                    }
-                }
-                self.counts.partial += 1;
-            }
-            _ => {
-                self.samples = Samples::compute(q, refined.closed);
-                self.counts.full += 1;
-            }
-        }
-        self.teeth = self.samples.comb(q);
+        self.teeth = self.followed.samples().comb(q);
         let n = self.teeth.len();
         self.inflections_canvas = (0..n)
             .filter(|&i| self.teeth[i].inflection)
@@ -97,13 +71,18 @@ impl CurveComb {
             .map(|t| t.curvature.abs())
             .fold(0.0, f64::max);
         self.closed_all = refined.closed && n == q.len();
-        self.revision = Some(refined.revision);
     }
 
     /// How often the samples were recomputed.
     #[must_use]
     pub fn counts(&self) -> CombCounts {
-        self.counts
+        self.followed.counts()
+    }
+
+    /// The samples the comb stands on.
+    #[must_use]
+    pub fn samples(&self) -> &Samples {
+        self.followed.samples()
     }
 }
 
@@ -236,7 +215,7 @@ fn paint_one(
     let outline = outline_stroke(palette, c, linear);
     // About `comb_density` teeth per 100 points of curve on the screen.
     let density = f64::from(app.settings.comb_density);
-    let wanted = (comb.samples.length * cam.points_per_unit * density / 100.0).max(1.0);
+    let wanted = (comb.samples().length * cam.points_per_unit * density / 100.0).max(1.0);
     let stride = (comb.teeth.len() as f64 / wanted).ceil();
     let stride = if stride.is_finite() && stride >= 1.0 {
         stride as usize

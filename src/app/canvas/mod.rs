@@ -5,6 +5,7 @@
 //! * [`comb`]: the curvature combs;
 //! * [`hit`]: what is under the pointer;
 //! * [`input`]: zoom, pan, and the press/drag/click state machine;
+//! * [`overlay`]: the level-stepping polygon and the plot's hover marker;
 //! * [`paint`]: curves, controls, grid, background;
 //! * [`palette`]: the colours;
 //! * [`polyline`]: pure screen-space helpers (culling runs, decimation,
@@ -13,6 +14,7 @@
 pub mod comb;
 pub mod hit;
 pub mod input;
+pub mod overlay;
 pub mod paint;
 pub mod palette;
 pub mod polyline;
@@ -48,6 +50,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     input::interact(app, ui, &response);
     app.update_caches(ctx.pixels_per_point());
     comb::update(app);
+    super::analysis::update(app, &ctx);
 
     let palette = Palette::new(ui.visuals().dark_mode);
     let mut stats = FrameStats::default();

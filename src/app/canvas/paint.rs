@@ -120,6 +120,7 @@ pub fn paint_view(
         paint_controls(app, painter, vp, c, palette, stats);
     }
 
+    super::overlay::paint(app, painter, vp, linear_view, palette);
     app.view.tool.behaviour().overlay(app, painter, vp, palette);
 
     if app.view.viewports_screen.len() == 2 {

@@ -45,6 +45,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
                 let s = &mut app.settings;
                 super::view_settings::toggles(s, ui);
                 ui.checkbox(&mut s.show_side_panel, "Side panel");
+                super::plots::toggle(&mut app.view, ui);
                 ui.separator();
                 if ui
                     .add(egui::Button::new("Fit to view").shortcut_text(Action::Fit.keys_text()))

@@ -3,14 +3,18 @@
 //! (polygons, the active polygon, the point inspector, view settings, the
 //! background image), and the dialogs ([`dialogs`]: help, errors, the
 //! discard prompt, recovery; [`path_dialog`]: open, save as, export,
-//! background).
+//! background), and the bottom panel of the active polygon's analysis
+//! ([`plots`]: the plot and the level stepping; [`analysis_table`]: the
+//! table and its CSV).
 
 pub mod active_polygon;
+pub mod analysis_table;
 pub mod background;
 pub mod dialogs;
 pub mod inspector;
 pub mod menu_bar;
 pub mod path_dialog;
+pub mod plots;
 pub mod polygons;
 pub mod status_bar;
 pub mod view_settings;

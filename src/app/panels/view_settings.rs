@@ -23,6 +23,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
             .text("comb teeth / 100 pt"),
     );
     ui.add(egui::Slider::new(&mut s.normal_length, 8.0..=120.0).text("normal length"));
+    super::plots::toggle(&mut app.view, ui);
     if ui.button(keyed("Fit to view", Action::Fit)).clicked() {
         app.view.fitted = false;
     }

@@ -1,0 +1,228 @@
+//! The analysis table of the active polygon, the bottom panel's second tab:
+//! the summary of the modified and the comparison curve side by side
+//! ([`crate::geom::analysis::Summary`]), and the per-level table with the
+//! paper's bounds (eq. 12 and 13 for MLR, eq. 23 for M4Pt), the stepped
+//! level's row highlighted. "Copy CSV" puts both tables on the clipboard
+//! ([`csv`]).
+//!
+//! The numbers come from [`crate::app::analysis`], which computes them only
+//! while this tab is shown and again only when a curve's revision changes.
+
+use egui::RichText;
+
+use crate::app::EditorApp;
+use crate::app::analysis::{LevelData, SummaryData};
+use crate::geom::Scheme;
+use crate::geom::analysis::{LevelRow, Summary};
+
+/// The summary's quantities: the CSV key (as `pnp-sketch analyze` spells
+/// it), the table's label, and the value of a summary (`None`: not defined,
+/// the area of an open curve).
+type Quantity = (&'static str, &'static str, fn(&Summary) -> Option<f64>);
+
+const QUANTITIES: [Quantity; 7] = [
+    ("length", "length", |s| Some(s.length)),
+    ("area", "area", |s| s.area),
+    ("max_abs_curvature", "max |κ|", |s| {
+        Some(s.max_abs_curvature)
+    }),
+    ("bending_energy", "bending energy Σκ²ds", |s| {
+        Some(s.bending_energy)
+    }),
+    ("max_abs_normal_deviation", "max |δ| (rad)", |s| {
+        Some(s.max_abs_normal_deviation)
+    }),
+    ("self_intersections", "self-intersections", |s| {
+        Some(s.self_intersections as f64)
+    }),
+    ("distance_to_polygon", "distance to polygon", |s| {
+        Some(s.distance_to_polygon)
+    }),
+];
+
+/// The bounds a scheme's level table shows: CSV key, column header, value.
+type BoundColumn = (&'static str, &'static str, fn(&LevelRow) -> Option<f64>);
+
+const BOUNDS: [BoundColumn; 3] = [
+    ("eq12_max_normal_angle", "θ bound (eq. 12)", |r| {
+        r.bounds.eq12_max_normal_angle
+    }),
+    ("eq13_edge_ratio", "e ratio bound (eq. 13)", |r| {
+        r.bounds.eq13_edge_ratio
+    }),
+    ("eq23_edge_ratio", "e ratio bound (eq. 23)", |r| {
+        r.bounds.eq23_edge_ratio
+    }),
+];
+
+/// The bound columns the paper gives for `scheme`.
+fn bounds_of(scheme: Scheme) -> Vec<BoundColumn> {
+    match scheme {
+        Scheme::Mlr { .. } => vec![BOUNDS[0], BOUNDS[1]],
+        Scheme::M4pt => vec![BOUNDS[2]],
+        Scheme::Llr { .. } | Scheme::L4pt | Scheme::Ds4pt => Vec::new(),
+    }
+}
+
+/// A number as the table shows it: six decimals, or six significant digits
+/// in scientific notation when it is very large or small.
+#[must_use]
+pub fn table_number(v: f64) -> String {
+    if v == 0.0 {
+        "0".to_owned()
+    } else if v.abs() >= 1e6 || v.abs() < 1e-4 {
+        format!("{v:.5e}")
+    } else {
+        format!("{v:.6}")
+    }
+}
+
+/// Both tables as CSV: the summary (`quantity,modified,comparison`, one row
+/// per quantity, keys as `pnp-sketch analyze --format json` spells them, the
+/// first row naming the schemes), an empty line, then the level table
+/// (`level,max_edge,edge_ratio,max_normal_angle,angle_ratio` and every bound
+/// the scheme has). Numbers are written exactly (shortest round-trip form);
+/// a value that is not defined is an empty field.
+#[must_use]
+pub fn csv(
+    schemes: (Scheme, Scheme),
+    summary: Option<&SummaryData>,
+    levels: Option<&LevelData>,
+) -> String {
+    let num = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
+    let mut out = String::from("quantity,modified,comparison\n");
+    out.push_str(&format!("scheme,{},{}\n", schemes.0, schemes.1));
+    if let Some(s) = summary {
+        for (key, _, get) in QUANTITIES {
+            out.push_str(&format!(
+                "{key},{},{}\n",
+                num(get(&s.modified)),
+                num(get(&s.comparison))
+            ));
+        }
+    }
+    out.push('\n');
+    let bounds = bounds_of(schemes.0);
+    out.push_str("level,max_edge,edge_ratio,max_normal_angle,angle_ratio");
+    for (key, _, _) in &bounds {
+        out.push(',');
+        out.push_str(key);
+    }
+    out.push('\n');
+    for row in levels.map_or(&[][..], |l| l.rows.as_slice()) {
+        out.push_str(&format!(
+            "{},{},{},{},{}",
+            row.level,
+            row.max_edge,
+            num(row.edge_ratio),
+            row.max_normal_angle,
+            num(row.angle_ratio)
+        ));
+        for (_, _, get) in &bounds {
+            out.push(',');
+            out.push_str(&num(get(row)));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The table tab.
+pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let Some(c) = app.analysis.curve() else {
+        ui.label("No active polygon");
+        return;
+    };
+    let Some(scheme) = app.doc.drawing().curves.get(c).map(|k| k.scheme) else {
+        return;
+    };
+    let schemes = (scheme, scheme.twin());
+    let summary = app.analysis.summary().copied();
+    if summary.is_none() {
+        // Computed after the canvas's cache update, shown next frame.
+        ui.ctx().request_repaint();
+    }
+    if ui.button("Copy CSV").clicked() {
+        let text = csv(schemes, summary.as_ref(), app.analysis.levels());
+        ui.ctx().copy_text(text);
+        app.ui.status = Some("Copied the analysis tables as CSV".to_owned());
+    }
+    let step = app.view.level_step;
+    egui::ScrollArea::both().show(ui, |ui| {
+        ui.horizontal_top(|ui| {
+            summary_grid(ui, schemes, summary.as_ref());
+            ui.separator();
+            levels_grid(ui, scheme, app.analysis.levels(), step);
+        });
+    });
+}
+
+fn summary_grid(ui: &mut egui::Ui, schemes: (Scheme, Scheme), summary: Option<&SummaryData>) {
+    egui::Grid::new("analysis_summary")
+        .striped(true)
+        .num_columns(3)
+        .show(ui, |ui| {
+            ui.strong("summary");
+            ui.strong(format!("{} (modified)", schemes.0));
+            ui.strong(format!("{} (comparison)", schemes.1));
+            ui.end_row();
+            for (_, label, get) in QUANTITIES {
+                ui.label(label);
+                for s in summary.iter().flat_map(|s| [&s.modified, &s.comparison]) {
+                    ui.monospace(get(s).map_or_else(|| "—".to_owned(), table_number));
+                }
+                ui.end_row();
+            }
+        });
+}
+
+fn levels_grid(ui: &mut egui::Ui, scheme: Scheme, levels: Option<&LevelData>, step: Option<u32>) {
+    let bounds = bounds_of(scheme);
+    egui::Grid::new("analysis_levels")
+        .striped(true)
+        .num_columns(5 + bounds.len())
+        .show(ui, |ui| {
+            for head in [
+                "j",
+                "max edge e^j",
+                "ratio",
+                "max normal angle θ^j",
+                "ratio",
+            ] {
+                ui.strong(head);
+            }
+            for (_, head, _) in &bounds {
+                ui.strong(*head);
+            }
+            ui.end_row();
+            let Some(levels) = levels else {
+                return;
+            };
+            let highlight = ui.visuals().selection.bg_fill;
+            for row in &levels.rows {
+                let on = step == Some(row.level);
+                let cell = |text: String| {
+                    let t = RichText::new(text).monospace();
+                    if on {
+                        t.background_color(highlight).strong()
+                    } else {
+                        t
+                    }
+                };
+                let opt = |v: Option<f64>| v.map_or_else(|| "—".to_owned(), table_number);
+                ui.label(cell(row.level.to_string()));
+                ui.label(cell(table_number(row.max_edge)));
+                ui.label(cell(opt(row.edge_ratio)));
+                ui.label(cell(table_number(row.max_normal_angle)));
+                ui.label(cell(opt(row.angle_ratio)));
+                for (_, _, get) in &bounds {
+                    ui.label(cell(opt(get(row))));
+                }
+                ui.end_row();
+            }
+            if let Some(e) = &levels.error {
+                ui.label(e);
+                ui.end_row();
+            }
+        });
+}

@@ -1,0 +1,660 @@
+//! The bottom panel for the active polygon: the plot of curvature `κ` (or
+//! normal deviation `δ`) against arc length `s` for the modified curve and
+//! its comparison curve on the same axes, the analysis table
+//! ([`super::analysis_table`]), and the level stepping.
+//!
+//! The plot is drawn with egui's painter (no plotting crate fits egui 0.37).
+//!
+//! # Axes
+//!
+//! * `s` runs from 0 to the longer curve's length.
+//! * The value axis is robust to the huge `κ` a cusp gives
+//!   ([`robust_range`]): it spans the values within a fence around their
+//!   1 %–99 % quantile range (and 0), so that one spike does not flatten the
+//!   rest to a line. A value beyond it is drawn clamped at the frame's edge,
+//!   and the legend counts them ("k beyond the frame").
+//! * Ticks sit at nice numbers (1, 2 or 5 × 10^k, [`nice_ticks`]) and are
+//!   labelled with as many decimals as the step needs ([`tick_label`]).
+//!
+//! # Hover linking
+//!
+//! The pointer over the plot sets
+//! [`View::plot_hover`](crate::app::View::plot_hover) to the point of the
+//! modified curve at that arc length, which the canvas marks
+//! ([`crate::app::canvas::overlay`]); the pointer near the curve on the
+//! canvas sets [`View::curve_hover`](crate::app::View::curve_hover), which
+//! the plot marks with a vertical line ([`hover_line_stroke`]).
+//!
+//! Every screen position is clamped to the frame before it is converted to
+//! `f32`, and non-finite values are never drawn.
+
+use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, Vec2};
+
+use super::analysis_table;
+use super::menu_bar::keyed;
+use crate::app::EditorApp;
+use crate::app::analysis::point_at_arc_length;
+use crate::app::canvas::palette::Palette;
+use crate::app::keymap::Action;
+use crate::app::view::{BottomTab, CurveHover, PlotFrame, PlotQuantity, View};
+use crate::geom::analysis::Samples;
+
+/// The stroke of the vertical line that marks the hovered arc length.
+#[must_use]
+pub fn hover_line_stroke(text: Color32) -> Stroke {
+    Stroke::new(1.0, text.gamma_multiply(0.8))
+}
+
+/// The stroke of the modified curve's series in the plot.
+#[must_use]
+pub fn modified_stroke(palette: Palette, curve: usize) -> Stroke {
+    Stroke::new(1.8, palette.curve(curve))
+}
+
+/// The stroke of the comparison curve's series in the plot.
+#[must_use]
+pub fn comparison_stroke(palette: Palette) -> Stroke {
+    Stroke::new(1.3, palette.comb_comparison)
+}
+
+/// The View-menu and side-panel switch of the bottom panel.
+pub fn toggle(view: &mut View, ui: &mut egui::Ui) {
+    ui.checkbox(
+        &mut view.show_plots,
+        keyed("Plots and analysis table", Action::TogglePlots),
+    );
+}
+
+/// The bottom panel (shown while [`View::show_plots`]).
+pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
+    app.view.plot_hover = None;
+    app.view.plot_frame = None;
+    egui::Panel::bottom("plots_panel")
+        .resizable(true)
+        .default_size(230.0)
+        .min_size(120.0)
+        .show(ui, |ui| {
+            header(app, ui);
+            ui.separator();
+            match app.view.bottom_tab {
+                BottomTab::Plot => plot(app, ui),
+                BottomTab::Table => analysis_table::show(app, ui),
+            }
+        });
+}
+
+/// The tabs, the plot's quantity and the level stepping.
+fn header(app: &mut EditorApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        let view = &mut app.view;
+        ui.selectable_value(&mut view.bottom_tab, BottomTab::Plot, "Plot");
+        ui.selectable_value(&mut view.bottom_tab, BottomTab::Table, "Table");
+        ui.separator();
+        if view.bottom_tab == BottomTab::Plot {
+            ui.radio_value(
+                &mut view.plot_quantity,
+                PlotQuantity::Curvature,
+                "curvature κ",
+            );
+            ui.radio_value(
+                &mut view.plot_quantity,
+                PlotQuantity::NormalDeviation,
+                "normal deviation δ",
+            );
+            ui.separator();
+        }
+        level_stepping(app, ui);
+    });
+}
+
+/// The level stepping: a switch, a slider over `j = 0 … L`, and the
+/// stepped level's size.
+fn level_stepping(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let deepest = app
+        .analysis
+        .levels()
+        .map(crate::app::analysis::LevelData::deepest)
+        .or_else(|| {
+            app.view
+                .active
+                .and_then(|a| app.caches.get(a))
+                .map(|c| c.modified.levels)
+        })
+        .unwrap_or(0);
+    let mut on = app.view.level_step.is_some();
+    let label = format!(
+        "Show level ({} {})",
+        Action::LevelDown.keys_text(),
+        Action::LevelUp.keys_text()
+    );
+    if ui.checkbox(&mut on, label).changed() {
+        app.view.level_step = on.then_some(0);
+    }
+    if let Some(j) = app.view.level_step.as_mut() {
+        *j = (*j).min(deepest);
+        ui.add(egui::Slider::new(j, 0..=deepest).text("level j"));
+        let j = *j;
+        let count = app.analysis.curve().and_then(|c| {
+            let levels = app.analysis.levels()?;
+            let top = &app.caches.get(c)?.modified.pnps;
+            levels.polygon(j, top).map(<[_]>::len)
+        });
+        if let Some(n) = count {
+            ui.label(format!("level {j}: {n} points"));
+        }
+    }
+}
+
+/// One plotted series: `(s, value)` runs, broken where a sample has no
+/// value.
+struct Series {
+    runs: Vec<Vec<(f64, f64)>>,
+}
+
+impl Series {
+    fn of(samples: &Samples, quantity: PlotQuantity) -> Self {
+        let values = match quantity {
+            PlotQuantity::Curvature => &samples.curvature,
+            PlotQuantity::NormalDeviation => &samples.normal_deviation,
+        };
+        let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+        let mut run: Vec<(f64, f64)> = Vec::new();
+        for (&s, v) in samples.s.iter().zip(values) {
+            match v {
+                Some(v) if v.is_finite() && s.is_finite() => run.push((s, *v)),
+                _ => {
+                    if !run.is_empty() {
+                        runs.push(std::mem::take(&mut run));
+                    }
+                }
+            }
+        }
+        if !run.is_empty() {
+            runs.push(run);
+        }
+        Self { runs }
+    }
+
+    fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.runs.iter().flatten().map(|&(_, v)| v)
+    }
+}
+
+/// The value range of the plot for `values` (finite ones), robust to
+/// spikes.
+///
+/// With `q₁`, `q₉₉` the 1 % and 99 % quantiles and
+/// `w = max(q₉₉ − q₁, ½·max(|q₁|, |q₉₉|))`, the fence is
+/// `[q₁ − w, q₉₉ + w]`; the range spans the values inside the fence and 0,
+/// widened by 5 % on each side. Constant data (a circle's `κ`) keeps every
+/// value inside (the fence is half its size wide); a cusp's spike of `10⁹`
+/// among values of order 1 falls outside. Without values the range is
+/// `[−1, 1]`; a range of zero width is widened to `±1` (or `±|v|/2`).
+#[must_use]
+pub fn robust_range(values: &[f64]) -> (f64, f64) {
+    let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return (-1.0, 1.0);
+    }
+    let n = v.len();
+    let quantile = |v: &mut Vec<f64>, q: f64| -> f64 {
+        let k = ((n - 1) as f64 * q).round() as usize;
+        *v.select_nth_unstable_by(k, f64::total_cmp).1
+    };
+    let q1 = quantile(&mut v, 0.01);
+    let q99 = quantile(&mut v, 0.99);
+    let w = (q99 - q1).max(0.5 * q1.abs().max(q99.abs()));
+    let (fence_lo, fence_hi) = (q1 - w, q99 + w);
+    let (mut lo, mut hi) = v
+        .iter()
+        .filter(|&&x| x >= fence_lo && x <= fence_hi)
+        .fold((0.0_f64, 0.0_f64), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+    if hi - lo <= 0.0 || !(hi - lo).is_finite() {
+        let half = if lo == 0.0 { 1.0 } else { 0.5 * lo.abs() };
+        lo -= half;
+        hi += half;
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+/// Ticks at nice numbers (1, 2 or 5 × 10^k) in `[lo, hi]`, about `target`
+/// of them, with their step; none for an empty or non-finite range.
+#[must_use]
+pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> (f64, Vec<f64>) {
+    let span = hi - lo;
+    if !(lo.is_finite() && hi.is_finite() && span.is_finite() && span > 0.0) {
+        return (0.0, Vec::new());
+    }
+    let raw = span / target.max(1) as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let norm = raw / mag;
+    let nice = if norm < 1.5 {
+        1.0
+    } else if norm < 3.0 {
+        2.0
+    } else if norm < 7.0 {
+        5.0
+    } else {
+        10.0
+    };
+    let step = nice * mag;
+    let first = (lo / step).ceil();
+    let last = (hi / step).floor();
+    if !(step > 0.0 && step.is_finite()) || last - first > 1000.0 || last < first {
+        return (step, Vec::new());
+    }
+    let ticks = (0..=((last - first) as usize))
+        .map(|k| {
+            let v = (first + k as f64) * step;
+            if v.abs() < step * 1e-9 { 0.0 } else { v }
+        })
+        .collect();
+    (step, ticks)
+}
+
+/// The label of tick `v` on an axis of tick spacing `step`: as many
+/// decimals as the step needs, or scientific notation for very large or
+/// small numbers.
+#[must_use]
+pub fn tick_label(v: f64, step: f64) -> String {
+    if v == 0.0 {
+        return "0".to_owned();
+    }
+    let e = step.log10().floor();
+    if v.abs() >= 1e6 || step < 1e-4 {
+        let digits = (v.abs().log10().floor() - e).clamp(0.0, 6.0) as usize;
+        return format!("{v:.digits$e}");
+    }
+    let decimals = (-e).max(0.0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// The mapping from plot data to the screen.
+#[derive(Clone, Copy)]
+struct Mapping {
+    rect: Rect,
+    s: (f64, f64),
+    value: (f64, f64),
+}
+
+impl Mapping {
+    fn x(&self, s: f64) -> f32 {
+        let t = ((s - self.s.0) / (self.s.1 - self.s.0)).clamp(0.0, 1.0);
+        self.rect.left() + (t as f32) * self.rect.width()
+    }
+
+    /// The screen y of `v`, clamped to the frame; and whether it was.
+    fn y(&self, v: f64) -> (f32, bool) {
+        let t = (v - self.value.0) / (self.value.1 - self.value.0);
+        let clamped = !(0.0..=1.0).contains(&t);
+        let t = if t.is_finite() {
+            t.clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        (
+            self.rect.bottom() - (t as f32) * self.rect.height(),
+            clamped,
+        )
+    }
+
+    fn s_at(&self, x: f32) -> f64 {
+        let t = f64::from((x - self.rect.left()) / self.rect.width()).clamp(0.0, 1.0);
+        self.s.0 + t * (self.s.1 - self.s.0)
+    }
+}
+
+/// The points of one run on the screen, decimated to at most four per
+/// screen column (first, lowest, highest, last, in order), so that a curve
+/// of a million samples draws as its envelope; and how many were clamped.
+fn screen_run(run: &[(f64, f64)], map: Mapping) -> (Vec<Pos2>, usize) {
+    let mut out: Vec<Pos2> = Vec::new();
+    let mut clamped = 0;
+    let mut column: Vec<Pos2> = Vec::new();
+    let mut column_x = i64::MIN;
+    let flush = |column: &mut Vec<Pos2>, out: &mut Vec<Pos2>| {
+        if column.len() <= 4 {
+            out.append(column);
+            return;
+        }
+        let (mut lo, mut hi) = (0, 0);
+        for (k, p) in column.iter().enumerate() {
+            if p.y < column[lo].y {
+                lo = k;
+            }
+            if p.y > column[hi].y {
+                hi = k;
+            }
+        }
+        let mut keep = [0, lo.min(hi), lo.max(hi), column.len() - 1];
+        keep.sort_unstable();
+        let mut last = usize::MAX;
+        for k in keep {
+            if k != last {
+                out.push(column[k]);
+                last = k;
+            }
+        }
+        column.clear();
+    };
+    for &(s, v) in run {
+        let x = map.x(s);
+        let (y, c) = map.y(v);
+        clamped += usize::from(c);
+        let col = x.floor() as i64;
+        if col != column_x {
+            flush(&mut column, &mut out);
+            column_x = col;
+        }
+        column.push(Pos2::new(x, y));
+    }
+    flush(&mut column, &mut out);
+    (out, clamped)
+}
+
+/// The plot of the active polygon.
+fn plot(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let Some(c) = app.analysis.curve() else {
+        ui.label("No active polygon");
+        return;
+    };
+    let quantity = app.view.plot_quantity;
+    let modified = app.analysis.samples(false).samples();
+    let comparison = app.analysis.samples(true).samples();
+    let series = [
+        Series::of(modified, quantity),
+        Series::of(comparison, quantity),
+    ];
+    let scheme = app.doc.drawing().curves.get(c).map(|k| k.scheme);
+    let names = scheme.map_or_else(
+        || ["modified".to_owned(), "comparison".to_owned()],
+        |s| {
+            [
+                format!("{s} (modified)"),
+                format!("{} (comparison)", s.twin()),
+            ]
+        },
+    );
+    let palette = Palette::new(ui.visuals().dark_mode);
+    let strokes = [modified_stroke(palette, c), comparison_stroke(palette)];
+    let text = ui.visuals().text_color();
+    let weak = ui.visuals().weak_text_color();
+
+    let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::hover());
+    let outer = response.rect;
+    let rect = Rect::from_min_max(
+        outer.min + Vec2::new(64.0, 8.0),
+        outer.max - Vec2::new(12.0, 22.0),
+    );
+    if rect.width() < 20.0 || rect.height() < 20.0 {
+        return;
+    }
+    let s_max = modified.length.max(comparison.length);
+    let s_range = if s_max > 0.0 && s_max.is_finite() {
+        (0.0, s_max)
+    } else {
+        (0.0, 1.0)
+    };
+    let values: Vec<f64> = series.iter().flat_map(Series::values).collect();
+    let value_range = robust_range(&values);
+    let map = Mapping {
+        rect,
+        s: s_range,
+        value: value_range,
+    };
+    app.view.plot_frame = Some(PlotFrame {
+        rect_screen: rect,
+        s_range,
+        value_range,
+    });
+
+    let font = FontId::proportional(11.0);
+    let grid = Stroke::new(1.0, weak.gamma_multiply(0.35));
+    let mut shapes: Vec<Shape> = Vec::new();
+    let (step, ticks) = nice_ticks(s_range.0, s_range.1, (rect.width() / 90.0) as usize);
+    for t in ticks {
+        let x = map.x(t);
+        shapes.push(Shape::line_segment(
+            [Pos2::new(x, rect.top()), Pos2::new(x, rect.bottom())],
+            grid,
+        ));
+        painter.text(
+            Pos2::new(x, rect.bottom() + 3.0),
+            Align2::CENTER_TOP,
+            tick_label(t, step),
+            font.clone(),
+            weak,
+        );
+    }
+    let (step, ticks) = nice_ticks(
+        value_range.0,
+        value_range.1,
+        (rect.height() / 28.0) as usize,
+    );
+    for t in ticks {
+        let (y, _) = map.y(t);
+        let stroke = if t == 0.0 {
+            Stroke::new(1.0, weak.gamma_multiply(0.8))
+        } else {
+            grid
+        };
+        shapes.push(Shape::line_segment(
+            [Pos2::new(rect.left(), y), Pos2::new(rect.right(), y)],
+            stroke,
+        ));
+        painter.text(
+            Pos2::new(rect.left() - 4.0, y),
+            Align2::RIGHT_CENTER,
+            tick_label(t, step),
+            font.clone(),
+            weak,
+        );
+    }
+    shapes.push(Shape::rect_stroke(
+        rect,
+        0.0,
+        Stroke::new(1.0, weak),
+        egui::StrokeKind::Inside,
+    ));
+    painter.text(
+        Pos2::new(rect.right(), outer.bottom() - 2.0),
+        Align2::RIGHT_BOTTOM,
+        "arc length s",
+        font.clone(),
+        text,
+    );
+    painter.text(
+        Pos2::new(outer.left() + 2.0, outer.top() + 2.0),
+        Align2::LEFT_TOP,
+        match quantity {
+            PlotQuantity::Curvature => "κ",
+            PlotQuantity::NormalDeviation => "δ (rad)",
+        },
+        font.clone(),
+        text,
+    );
+
+    // The comparison first, the modified curve over it.
+    let mut clamped = 0;
+    for k in [1, 0] {
+        for run in &series[k].runs {
+            let (pts, c) = screen_run(run, map);
+            clamped += c;
+            if pts.len() > 1 {
+                shapes.push(Shape::line(pts, strokes[k]));
+            } else if let Some(&p) = pts.first() {
+                shapes.push(Shape::circle_filled(p, 1.5, strokes[k].color));
+            }
+        }
+    }
+    painter.extend(shapes);
+
+    // Hover: from the plot to the canvas, and from the canvas to the plot.
+    let hover_line = hover_line_stroke(text);
+    let refined = app.caches.get(c).map(|k| k.modified.pnps.as_slice());
+    let pointer = response.hover_pos().filter(|p| rect.contains(*p));
+    let marked_s = if let Some(p) = pointer {
+        let s = map.s_at(p.x);
+        if let Some(pos_canvas) = refined.and_then(|q| point_at_arc_length(q, modified, s)) {
+            app.view.plot_hover = Some(CurveHover { s, pos_canvas });
+        }
+        Some(s)
+    } else {
+        app.view.curve_hover.map(|h| h.s)
+    };
+    if let Some(s) = marked_s.filter(|s| s.is_finite()) {
+        let x = map.x(s);
+        painter.line_segment(
+            [Pos2::new(x, rect.top()), Pos2::new(x, rect.bottom())],
+            hover_line,
+        );
+        if let Some(v) = value_at(modified, quantity, s) {
+            let (y, _) = map.y(v);
+            painter.circle_filled(Pos2::new(x, y), 3.5, strokes[0].color);
+            painter.text(
+                Pos2::new(x + 6.0, rect.top() + 2.0),
+                Align2::LEFT_TOP,
+                format!("s = {s:.4}  {} = {v:.5}", quantity_symbol(quantity)),
+                font.clone(),
+                text,
+            );
+        }
+    }
+
+    legend(&painter, rect, &names, strokes, clamped, &font, text);
+}
+
+fn quantity_symbol(quantity: PlotQuantity) -> &'static str {
+    match quantity {
+        PlotQuantity::Curvature => "κ",
+        PlotQuantity::NormalDeviation => "δ",
+    }
+}
+
+/// The value of the sample nearest to arc length `s`.
+fn value_at(samples: &Samples, quantity: PlotQuantity, s: f64) -> Option<f64> {
+    if samples.is_empty() {
+        return None;
+    }
+    let i = samples.s.partition_point(|&si| si < s);
+    let nearest = [i.saturating_sub(1), i.min(samples.len() - 1)]
+        .into_iter()
+        .min_by(|&a, &b| {
+            (samples.s[a] - s)
+                .abs()
+                .total_cmp(&(samples.s[b] - s).abs())
+        })?;
+    let values = match quantity {
+        PlotQuantity::Curvature => &samples.curvature,
+        PlotQuantity::NormalDeviation => &samples.normal_deviation,
+    };
+    values[nearest].filter(|v| v.is_finite())
+}
+
+/// The legend in the plot's top-right corner.
+fn legend(
+    painter: &egui::Painter,
+    rect: Rect,
+    names: &[String; 2],
+    strokes: [Stroke; 2],
+    clamped: usize,
+    font: &FontId,
+    text: Color32,
+) {
+    let mut y = rect.top() + 6.0;
+    let right = rect.right() - 8.0;
+    for (name, stroke) in names.iter().zip(strokes) {
+        let galley = painter.layout_no_wrap(name.clone(), font.clone(), text);
+        let w = galley.size().x;
+        let x_text = right - w;
+        painter.line_segment(
+            [
+                Pos2::new(x_text - 26.0, y + 6.0),
+                Pos2::new(x_text - 6.0, y + 6.0),
+            ],
+            stroke,
+        );
+        painter.galley(Pos2::new(x_text, y), galley, text);
+        y += 15.0;
+    }
+    if clamped > 0 {
+        painter.text(
+            Pos2::new(right, y),
+            Align2::RIGHT_TOP,
+            format!("{clamped} beyond the frame"),
+            font.clone(),
+            text,
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_fall_on_nice_numbers() {
+        let (step, t) = nice_ticks(0.0, 10.0, 5);
+        assert_eq!(step, 2.0);
+        assert_eq!(t, vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
+        let (step, t) = nice_ticks(-0.37, 0.81, 4);
+        assert!((step - 0.2).abs() < 1e-15, "{step}");
+        assert_eq!(t.len(), 6);
+        assert!((t[0] + 0.2).abs() < 1e-12 && t.contains(&0.0));
+        let (step, _) = nice_ticks(0.0, 7.3e6, 6);
+        assert_eq!(step, 1e6);
+        assert!(nice_ticks(1.0, 1.0, 5).1.is_empty());
+        assert!(nice_ticks(0.0, f64::INFINITY, 5).1.is_empty());
+        assert!(nice_ticks(0.0, f64::NAN, 5).1.is_empty());
+    }
+
+    #[test]
+    fn tick_labels_carry_the_step_decimals() {
+        assert_eq!(tick_label(0.4, 0.2), "0.4");
+        assert_eq!(tick_label(-0.05, 0.05), "-0.05");
+        assert_eq!(tick_label(30.0, 10.0), "30");
+        assert_eq!(tick_label(0.0, 0.01), "0");
+        assert_eq!(tick_label(2e6, 1e6), "2e6");
+        assert_eq!(tick_label(2.5e-5, 5e-6), "2.5e-5");
+    }
+
+    #[test]
+    fn the_range_ignores_a_cusp_spike_and_keeps_a_circle() {
+        let mut v: Vec<f64> = (0..1000).map(|i| (i as f64 * 0.01).sin()).collect();
+        v.push(1e9);
+        let (lo, hi) = robust_range(&v);
+        assert!(lo < -0.99 && lo > -1.2, "{lo}");
+        assert!(hi > 0.99 && hi < 1.2, "{hi}");
+        // A circle of radius 2: κ = 0.5 with rounding noise, all inside, and 0.
+        let circle: Vec<f64> = (0..500).map(|i| 0.5 + 1e-12 * f64::from(i % 3)).collect();
+        let (lo, hi) = robust_range(&circle);
+        assert!(lo < 0.0 && hi > 0.5 && hi < 0.6, "{lo} {hi}");
+        assert_eq!(robust_range(&[]), (-1.0, 1.0));
+        assert_eq!(robust_range(&[f64::NAN]), (-1.0, 1.0));
+        let (lo, hi) = robust_range(&[0.0, 0.0]);
+        assert!(lo < -1.0 && hi > 1.0);
+    }
+
+    #[test]
+    fn a_run_is_decimated_to_its_envelope_per_column() {
+        let map = Mapping {
+            rect: Rect::from_min_size(Pos2::ZERO, Vec2::new(10.0, 100.0)),
+            s: (0.0, 10.0),
+            value: (-1.0, 1.0),
+        };
+        // 1000 samples over 10 columns, a spike clamped.
+        let mut run: Vec<(f64, f64)> = (0..1000)
+            .map(|i| (i as f64 * 0.01, (i as f64 * 0.05).sin() * 0.9))
+            .collect();
+        run[500].1 = 1e300;
+        let (pts, clamped) = screen_run(&run, map);
+        assert_eq!(clamped, 1);
+        assert!(pts.len() <= 44, "{}", pts.len());
+        assert!(
+            pts.iter()
+                .all(|p| p.y.is_finite() && (0.0..=100.0).contains(&p.y))
+        );
+        assert!(pts.iter().any(|p| p.y == 0.0), "the spike reaches the top");
+    }
+}
