@@ -630,6 +630,12 @@ mod tests {
         let circle: Vec<f64> = (0..500).map(|i| 0.5 + 1e-12 * f64::from(i % 3)).collect();
         let (lo, hi) = robust_range(&circle);
         assert!(lo < 0.0 && hi > 0.5 && hi < 0.6, "{lo} {hi}");
+        // Nearly constant with a real feature on 1 % of the samples (not a
+        // spike): the feature stays in the frame.
+        let mut bump = vec![1.0; 990];
+        bump.extend([1.3; 10]);
+        let (_, hi) = robust_range(&bump);
+        assert!(hi > 1.3, "{hi}");
         assert_eq!(robust_range(&[]), (-1.0, 1.0));
         assert_eq!(robust_range(&[f64::NAN]), (-1.0, 1.0));
         let (lo, hi) = robust_range(&[0.0, 0.0]);
