@@ -101,6 +101,25 @@ fn uneven_edges_without_antialiasing() {
     );
 }
 
+/// Figure 10's polygon with the curvature combs of M4Pt and of its linear
+/// twin L4Pt (the comb layer of `src/render/comb.rs`): the loops of L4Pt
+/// show as spikes of its comb, M4Pt's comb stays tame.
+#[test]
+fn figure10_with_combs() {
+    let options = RenderOptions {
+        layers: Layers {
+            linear: true,
+            comb: true,
+            ..Layers::default()
+        },
+        ..sized(720, 420)
+    };
+    check(
+        "figure10-combs",
+        &render_png(&asset("figure10-m4pt.json"), &options).unwrap(),
+    );
+}
+
 /// A curve that cannot be refined (opposite normals) is left out, and the
 /// rest still shows.
 #[test]
