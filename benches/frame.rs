@@ -14,6 +14,7 @@ use criterion::{BatchSize, Criterion, criterion_group};
 use egui::{Event, Modifiers, PointerButton, Pos2, RawInput, Rect, Vec2};
 use pnp_sketch::app::cache::{Change, resolve_levels};
 use pnp_sketch::app::example::stress_drawing;
+use pnp_sketch::app::view::BottomTab;
 use pnp_sketch::app::{AppOptions, CurveCache, Edit, EditorApp};
 use pnp_sketch::doc::{Curve, Drawing};
 use pnp_sketch::geom::{DVec2, Pnp, Scheme};
@@ -148,6 +149,57 @@ fn big_polygon(scheme: Scheme) -> Curve {
     let mut c = Curve::new(true, pnps);
     c.scheme = scheme;
     c
+}
+
+/// The analysis overlays on the stress drawing: combs on all 50 polygons and
+/// the bottom panel's plot of the active one, against neither (issue 10's
+/// target: at most 1.3× the idle frame); and what a drag costs with them,
+/// and with the analysis table shown (its summary is recomputed at every
+/// moved frame).
+fn bench_analysis_overlays(c: &mut Criterion) {
+    let mut g = c.benchmark_group("frame_analysis");
+    g.warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4))
+        .sample_size(30);
+    let drawing = stress_drawing(50, 200);
+    type Setup = (&'static str, fn(&mut EditorApp));
+    let setups: [Setup; 5] = [
+        ("plain", |_| {}),
+        ("combs", |app| app.settings_mut().show_comb = true),
+        ("plot", |app| app.open_bottom_panel(BottomTab::Plot)),
+        ("combs_plot", |app| {
+            app.settings_mut().show_comb = true;
+            app.open_bottom_panel(BottomTab::Plot);
+        }),
+        ("combs_table", |app| {
+            app.settings_mut().show_comb = true;
+            app.open_bottom_panel(BottomTab::Table);
+        }),
+    ];
+    for (name, setup) in setups {
+        let mut h = Headless::new(drawing.clone());
+        setup(&mut h.app);
+        for _ in 0..3 {
+            h.frame(Vec::new());
+        }
+        g.bench_function(format!("stress_50x200_{name}_idle"), |b| {
+            b.iter(|| black_box(h.frame(Vec::new())));
+        });
+        let at = h.start_drag(0, 3);
+        let mut k = 0u32;
+        g.bench_function(format!("stress_50x200_{name}_drag"), |b| {
+            b.iter(|| {
+                k += 1;
+                let d = Vec2::new((k as f32 * 0.2).sin() * 6.0, (k as f32 * 0.13).cos() * 4.0);
+                black_box(h.frame(vec![Event::PointerMoved(at + d)]))
+            });
+        });
+        eprintln!(
+            "frame_analysis/{name}: summaries computed {}",
+            h.app.analysis().summary_count()
+        );
+    }
+    g.finish();
 }
 
 fn bench_edit_latency(c: &mut Criterion) {
@@ -338,7 +390,13 @@ fn report_memory() {
     );
 }
 
-criterion_group!(benches, bench_frames, bench_edit_latency, bench_parallel);
+criterion_group!(
+    benches,
+    bench_frames,
+    bench_analysis_overlays,
+    bench_edit_latency,
+    bench_parallel
+);
 
 /// `FRAME_BREAKDOWN=1`: where the stress drawing's idle frame goes, layer
 /// by layer (UI and tessellation apart), instead of the benches.
@@ -371,6 +429,12 @@ fn experiment() {
         );
     };
     run(&mut h, "default");
+    h.app.settings_mut().show_comb = true;
+    run(&mut h, "combs");
+    h.app.settings_mut().show_linear = false;
+    run(&mut h, "combs, no linear");
+    h.app.settings_mut().show_linear = true;
+    h.app.settings_mut().show_comb = false;
     h.app.settings_mut().show_linear = false;
     run(&mut h, "no linear");
     h.app.settings_mut().show_control_normals = false;
@@ -381,7 +445,45 @@ fn experiment() {
     run(&mut h, "and no grid");
 }
 
+/// `FRAME_INTERLEAVED=1`: idle frames of the stress drawing without and with
+/// the combs and the plot, interleaved frame by frame, minimum and median
+/// of each (robust to the load of a shared machine).
+fn interleaved() {
+    let mut plain = Headless::new(stress_drawing(50, 200));
+    let mut with = Headless::new(stress_drawing(50, 200));
+    with.app.settings_mut().show_comb = true;
+    with.app.open_bottom_panel(BottomTab::Plot);
+    for _ in 0..5 {
+        with.frame(Vec::new());
+        plain.frame(Vec::new());
+    }
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    for _ in 0..200 {
+        let t = std::time::Instant::now();
+        black_box(plain.frame(Vec::new()));
+        a.push(t.elapsed());
+        let t = std::time::Instant::now();
+        black_box(with.frame(Vec::new()));
+        b.push(t.elapsed());
+    }
+    a.sort();
+    b.sort();
+    eprintln!(
+        "interleaved stress_50x200 idle: plain min {:?} median {:?}; combs+plot min {:?} median {:?}; ratio min {:.2} median {:.2}",
+        a[0],
+        a[100],
+        b[0],
+        b[100],
+        b[0].as_secs_f64() / a[0].as_secs_f64(),
+        b[100].as_secs_f64() / a[100].as_secs_f64()
+    );
+}
+
 fn main() {
+    if std::env::var("FRAME_INTERLEAVED").is_ok() {
+        interleaved();
+        return;
+    }
     if std::env::var("FRAME_BREAKDOWN").is_ok() {
         experiment();
         return;

@@ -1,7 +1,7 @@
 //! The curvature comb on the canvas: for each polygon, teeth
 //! `q_i − scale·κ_i·N_i` on its refined modified curve, and on its linear
 //! twin (in its own colour) wherever that is shown, with the tips joined by
-//! an outline and the inflections (sign changes of `κ`) marked.
+//! an outline and the inflections (sign changes of `κ`) marked by dots.
 //!
 //! The math is [`Samples`]'s ([`Samples::comb`]). The samples of a curve are
 //! kept in a [`CurveComb`] keyed on the cached refined curve's
@@ -253,10 +253,13 @@ fn paint_one(
     } else {
         flush(&mut run, &mut shapes);
     }
-    let mark = Stroke::new(1.5, comb_colour(palette, c, linear));
+    // Filled dots, not rings: egui draws a small filled circle as one
+    // textured quad, a ring as a stroked path (on the stress drawing's 1,400
+    // inflections that was a third of the combs' tessellation).
+    let mark = comb_colour(palette, c, linear);
     for &m in &comb.inflections_canvas {
         if let Some(p) = finite_screen(cam, vp, m).filter(|p| near.contains(*p)) {
-            shapes.push(Shape::circle_stroke(
+            shapes.push(Shape::circle_filled(
                 p,
                 style::INFLECTION_RADIUS as f32,
                 mark,
