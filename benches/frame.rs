@@ -199,6 +199,35 @@ fn bench_analysis_overlays(c: &mut Criterion) {
             h.app.analysis().summary_count()
         );
     }
+    // What the table costs a drag of one point of a 100,000-vertex polygon
+    // (at the editor's screen depth): its summaries and its levels are
+    // recomputed in full at every moved frame.
+    let big = Drawing {
+        curves: vec![big_polygon(Scheme::Mlr { m: 3 })],
+        ..Drawing::default()
+    };
+    for (name, setup) in [setups[0], setups[2], setups[4]] {
+        let mut h = Headless::new(big.clone());
+        setup(&mut h.app);
+        h.app.settings_mut().show_comb = false;
+        for _ in 0..3 {
+            h.frame(Vec::new());
+        }
+        let at = h.start_drag(0, 3);
+        let mut k = 0u32;
+        g.bench_function(format!("big_100000_{name}_drag"), |b| {
+            b.iter(|| {
+                k += 1;
+                let d = Vec2::new((k as f32 * 0.2).sin() * 6.0, (k as f32 * 0.13).cos() * 4.0);
+                black_box(h.frame(vec![Event::PointerMoved(at + d)]))
+            });
+        });
+        eprintln!(
+            "frame_analysis/big_100000_{name}: {:?}, summaries computed {}",
+            h.app.cache(0).map(|c| c.counts),
+            h.app.analysis().summary_count()
+        );
+    }
     g.finish();
 }
 

@@ -441,3 +441,53 @@ fn level_stepping_shows_level_j() {
     assert_eq!(h.state().view().level_step, None);
     assert_eq!(level_points(&h), 0);
 }
+
+#[test]
+fn a_big_curve_holds_its_table_during_a_drag_and_follows_on_release() {
+    use pnp_sketch::app::analysis::LIVE_MAX_PAIRS;
+    let n = 330;
+    let pnps = (0..n)
+        .map(|i| {
+            let a = f64::from(i) * std::f64::consts::TAU / f64::from(n);
+            let d = DVec2::from_angle(a);
+            Pnp::new((3.0 + 0.2 * (5.0 * a).sin()) * d, d).unwrap()
+        })
+        .collect();
+    let mut curve = Curve::new(true, pnps);
+    curve.levels = Levels::Fixed(6);
+    let drawing = Drawing {
+        curves: vec![curve],
+        ..Drawing::default()
+    };
+    let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+    press(&mut h, Key::A);
+    press(&mut h, Key::F);
+    open_table(&mut h);
+    let pairs = h.state().refined(0).unwrap().len() + h.state().refined_linear(0).unwrap().len();
+    assert!(pairs > LIVE_MAX_PAIRS, "{pairs}");
+    let count = h.state().analysis().summary_count();
+    let before = *h.state().analysis().summary().unwrap();
+    let q = h.state().document().curves[0].pnps[40];
+    let from = h.state().screen_from_canvas(q.p);
+    h.hover_at(from);
+    h.run();
+    h.drag_at(from);
+    h.run();
+    for k in 1..=3 {
+        h.hover_at(from + Vec2::new(10.0 * k as f32, 8.0 * k as f32));
+        h.run();
+        assert!(h.state().analysis().held(), "frame {k} of the drag");
+        assert_eq!(h.state().analysis().summary_count(), count);
+        assert_eq!(*h.state().analysis().summary().unwrap(), before);
+    }
+    assert!(h.query_by_label_contains("Held during the drag").is_some());
+    h.drop_at(from + Vec2::new(30.0, 24.0));
+    h.run();
+    assert_ne!(h.state().document().curves[0].pnps[40].p, q.p);
+    assert!(!h.state().analysis().held());
+    assert_eq!(h.state().analysis().summary_count(), count + 1);
+    let refined = h.state().refined(0).unwrap();
+    let control = &h.state().document().curves[0].pnps;
+    let now = summarize(refined, &Samples::compute(refined, true), control);
+    assert_eq!(h.state().analysis().summary().unwrap().modified, now);
+}

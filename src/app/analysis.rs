@@ -20,6 +20,17 @@
 //!   revisions, so an idle frame costs nothing; during a drag each frame
 //!   that moved the point pays one summary per curve.
 //!
+//! # Big curves during a drag
+//!
+//! The levels and the summaries are recomputed in full, and the summary of
+//! a big curve is slow (self-intersections and the Hausdorff distance: about
+//! a second for 200,000 refined pairs, measured in `benches/frame.rs`). So
+//! while a drag edits the drawing, a curve of more than [`LIVE_MAX_PAIRS`]
+//! refined pairs keeps the levels and summaries it had when the drag
+//! started ([`ActiveAnalysis::held`] says so, and the table says so); they
+//! follow on the first frame after the release. The samples (the plot)
+//! always follow, in part.
+//!
 //! The pointer's place on the active curve ([`CurveHover`]) is found here
 //! too, for the plot's marker.
 
@@ -28,6 +39,11 @@ use super::cache::Refined;
 use super::view::{BottomTab, CurveHover};
 use crate::geom::analysis::{LevelRow, Samples, Summary, level_row, summarize};
 use crate::geom::{DVec2, Pnp, Scheme, refine};
+
+/// Above this many refined pairs (modified and comparison curve together),
+/// the levels and summaries are held during a drag (see the
+/// [module documentation](self)).
+pub const LIVE_MAX_PAIRS: usize = 40_000;
 
 /// [`Samples`] of one refined curve as of one revision of it.
 #[derive(Debug, Clone, Default)]
@@ -217,6 +233,9 @@ pub struct ActiveAnalysis {
     summary: Option<SummaryData>,
     /// How many times the summaries were computed.
     summary_count: u64,
+    /// Whether the levels or summaries shown are held from before the drag
+    /// in progress.
+    held: bool,
 }
 
 impl ActiveAnalysis {
@@ -242,6 +261,13 @@ impl ActiveAnalysis {
     #[must_use]
     pub fn summary(&self) -> Option<&SummaryData> {
         self.summary.as_ref()
+    }
+
+    /// Whether the levels or summaries are held from before the drag in
+    /// progress (a big curve, see [`LIVE_MAX_PAIRS`]).
+    #[must_use]
+    pub fn held(&self) -> bool {
+        self.held
     }
 
     /// How many times the summaries were computed (a frame that changed
@@ -307,12 +333,18 @@ pub fn update(app: &mut EditorApp, ctx: &egui::Context) {
         state.samples[0].follow(&cache.modified);
         state.samples[1].follow(&cache.linear);
     }
+    // A big curve's levels and summaries wait for the end of a drag.
+    let live = !app.view.drag.edits()
+        || cache.modified.pnps.len() + cache.linear.pnps.len() <= LIVE_MAX_PAIRS;
+    state.held = false;
     if want_levels {
-        if state
+        let stale = state
             .levels
             .as_ref()
-            .is_none_or(|l| l.revision != cache.modified.revision)
-        {
+            .is_none_or(|l| l.revision != cache.modified.revision);
+        if stale && !live && state.levels.is_some() {
+            state.held = true;
+        } else if stale {
             state.levels = Some(LevelData::compute(
                 &curve.pnps,
                 curve.closed,
@@ -325,7 +357,10 @@ pub fn update(app: &mut EditorApp, ctx: &egui::Context) {
     }
     if want_table {
         let revisions = (cache.modified.revision, cache.linear.revision);
-        if state.summary.is_none_or(|s| s.revisions != revisions) {
+        let stale = state.summary.is_none_or(|s| s.revisions != revisions);
+        if stale && !live && state.summary.is_some() {
+            state.held = true;
+        } else if stale {
             let [m, l] = &state.samples;
             state.summary = Some(SummaryData {
                 revisions,

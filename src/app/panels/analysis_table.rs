@@ -147,6 +147,12 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.ctx().copy_text(text);
         app.ui.status = Some("Copied the analysis tables as CSV".to_owned());
     }
+    if app.analysis.held() {
+        ui.label(format!(
+            "Held during the drag (more than {} refined pairs): updated on release",
+            crate::app::analysis::LIVE_MAX_PAIRS
+        ));
+    }
     let step = app.view.level_step;
     egui::ScrollArea::both().show(ui, |ui| {
         ui.horizontal_top(|ui| {
