@@ -37,6 +37,8 @@ pub struct UiState {
     /// The name being typed for a polygon: written as one edit when the
     /// field loses focus (or on Enter).
     pub(crate) name_edit: Option<(usize, String)>,
+    /// The plot's series as last drawn.
+    pub(crate) plot_cache: plots::PlotCache,
 }
 
 /// A label and a widget tied to it, so that screen readers (and tests) find

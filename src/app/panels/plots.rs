@@ -145,6 +145,26 @@ fn level_stepping(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
 }
 
+/// What the plot's series look like on the screen, for the revisions of
+/// both curves, the quantity, the frame and the strokes they were drawn for:
+/// an idle frame reuses them (a curve of 200,000 samples takes milliseconds
+/// to decimate).
+#[derive(Debug, Clone, Default)]
+pub struct PlotCache {
+    key: Option<PlotKey>,
+    value_range: (f64, f64),
+    lines: Vec<Shape>,
+    clamped: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PlotKey {
+    revisions: (Option<u64>, Option<u64>),
+    quantity: PlotQuantity,
+    rect: Rect,
+    strokes: [Stroke; 2],
+}
+
 /// One plotted series: `(s, value)` runs, broken where a sample has no
 /// value.
 struct Series {
@@ -362,10 +382,6 @@ fn plot(app: &mut EditorApp, ui: &mut egui::Ui) {
     let quantity = app.view.plot_quantity;
     let modified = app.analysis.samples(false).samples();
     let comparison = app.analysis.samples(true).samples();
-    let series = [
-        Series::of(modified, quantity),
-        Series::of(comparison, quantity),
-    ];
     let scheme = app.doc.drawing().curves.get(c).map(|k| k.scheme);
     let names = scheme.map_or_else(
         || ["modified".to_owned(), "comparison".to_owned()],
@@ -396,8 +412,52 @@ fn plot(app: &mut EditorApp, ui: &mut egui::Ui) {
     } else {
         (0.0, 1.0)
     };
-    let values: Vec<f64> = series.iter().flat_map(Series::values).collect();
-    let value_range = robust_range(&values);
+    let key = PlotKey {
+        revisions: (
+            app.analysis.samples(false).revision(),
+            app.analysis.samples(true).revision(),
+        ),
+        quantity,
+        rect,
+        strokes,
+    };
+    let cache = &mut app.ui.plot_cache;
+    if cache.key != Some(key) {
+        let series = [
+            Series::of(modified, quantity),
+            Series::of(comparison, quantity),
+        ];
+        let values: Vec<f64> = series.iter().flat_map(Series::values).collect();
+        let value_range = robust_range(&values);
+        let map = Mapping {
+            rect,
+            s: s_range,
+            value: value_range,
+        };
+        // The comparison first, the modified curve over it.
+        let mut clamped = 0;
+        let mut lines = Vec::new();
+        for k in [1, 0] {
+            for run in &series[k].runs {
+                let (pts, c) = screen_run(run, map);
+                clamped += c;
+                if pts.len() > 1 {
+                    lines.push(Shape::line(pts, strokes[k]));
+                } else if let Some(&p) = pts.first() {
+                    lines.push(Shape::circle_filled(p, 1.5, strokes[k].color));
+                }
+            }
+        }
+        *cache = PlotCache {
+            key: Some(key),
+            value_range,
+            lines,
+            clamped,
+        };
+    }
+    let value_range = cache.value_range;
+    let clamped = cache.clamped;
+    let lines = cache.lines.clone();
     let map = Mapping {
         rect,
         s: s_range,
@@ -475,19 +535,7 @@ fn plot(app: &mut EditorApp, ui: &mut egui::Ui) {
         text,
     );
 
-    // The comparison first, the modified curve over it.
-    let mut clamped = 0;
-    for k in [1, 0] {
-        for run in &series[k].runs {
-            let (pts, c) = screen_run(run, map);
-            clamped += c;
-            if pts.len() > 1 {
-                shapes.push(Shape::line(pts, strokes[k]));
-            } else if let Some(&p) = pts.first() {
-                shapes.push(Shape::circle_filled(p, 1.5, strokes[k].color));
-            }
-        }
-    }
+    shapes.push(Shape::Vec(lines));
     painter.extend(shapes);
 
     // Hover: from the plot to the canvas, and from the canvas to the plot.
