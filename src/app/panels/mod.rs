@@ -3,14 +3,18 @@
 //! (polygons, the active polygon, the point inspector, view settings, the
 //! background image), and the dialogs ([`dialogs`]: help, errors, the
 //! discard prompt, recovery; [`path_dialog`]: open, save as, export,
-//! background).
+//! background), and the bottom panel of the active polygon's analysis
+//! ([`plots`]: the plot and the level stepping; [`analysis_table`]: the
+//! table and its CSV).
 
 pub mod active_polygon;
+pub mod analysis_table;
 pub mod background;
 pub mod dialogs;
 pub mod inspector;
 pub mod menu_bar;
 pub mod path_dialog;
+pub mod plots;
 pub mod polygons;
 pub mod status_bar;
 pub mod view_settings;
@@ -36,6 +40,8 @@ pub struct UiState {
     /// How N and the active polygon's normals buttons estimate normals
     /// (picked in the active polygon's section; naive by default).
     pub(crate) normals_method: crate::geom::NormalsMethod,
+    /// The plot's series as last drawn.
+    pub(crate) plot_cache: plots::PlotCache,
 }
 
 /// A label and a widget tied to it, so that screen readers (and tests) find
