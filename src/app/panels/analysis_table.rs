@@ -163,7 +163,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.horizontal_top(|ui| {
             summary_grid(ui, schemes, summary.as_ref());
             ui.separator();
-            levels_grid(ui, scheme, app.analysis.levels(), step);
+            levels_grid(ui, schemes.0, app.analysis.levels(), step);
         });
     });
 }
