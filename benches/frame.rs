@@ -182,6 +182,14 @@ fn bench_analysis_overlays(c: &mut Criterion) {
         for _ in 0..3 {
             h.frame(Vec::new());
         }
+        // What the overlays add to the frame's output: their cost grows with
+        // it (a cache of the combs' tessellated meshes, tried, left idle
+        // frames as slow: the time is in the larger output, not in laying
+        // out the teeth).
+        eprintln!(
+            "frame_analysis/{name}: {} vertices a frame",
+            h.frame(Vec::new())
+        );
         g.bench_function(format!("stress_50x200_{name}_idle"), |b| {
             b.iter(|| black_box(h.frame(Vec::new())));
         });
