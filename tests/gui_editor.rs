@@ -440,7 +440,7 @@ fn toggling_the_linear_overlay_and_the_side_by_side_view() {
     assert_eq!(h.state().stats().linear_segments, 0);
     assert_eq!(h.state().stats().modified_segments, drawn.modified_segments);
     // The checkbox does the same.
-    h.get_by_label("Linear overlay, dashed (L)").click();
+    h.get_by_label("Comparison overlay, dashed (L)").click();
     h.run();
     assert!(h.state().settings().show_linear);
     assert_eq!(h.state().stats().linear_segments, drawn.linear_segments);

@@ -478,6 +478,12 @@ pub fn run(app: &mut EditorApp, action: Action) {
     }
 }
 
+/// A label with its action's key, for buttons and menus: `Grid (G)`.
+#[must_use]
+pub fn keyed(label: &str, action: Action) -> String {
+    format!("{label} ({})", action.keys_text())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

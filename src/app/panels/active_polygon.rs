@@ -6,9 +6,9 @@
 use egui::RichText;
 
 use super::labelled;
-use super::menu_bar::keyed;
 use crate::app::cache::MAX_FIXED_LEVELS;
 use crate::app::keymap::Action;
+use crate::app::keymap::keyed;
 use crate::app::tools::Tool;
 use crate::app::{Edit, EditorApp};
 use crate::doc::Levels;

@@ -149,9 +149,3 @@ fn file_menu(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
     }
 }
-
-/// A label with its action's key: `Grid (G)`.
-#[must_use]
-pub fn keyed(label: &str, action: Action) -> String {
-    format!("{label} ({})", action.keys_text())
-}

@@ -1,8 +1,8 @@
 //! The side panel's view settings (the persisted [`crate::app::Settings`]).
 
-use super::menu_bar::keyed;
 use crate::app::EditorApp;
 use crate::app::keymap::Action;
+use crate::app::keymap::keyed;
 use crate::app::settings::{COMB_DENSITY, COMB_SCALE, Settings};
 
 /// The view settings.
@@ -34,7 +34,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
 pub fn toggles(s: &mut Settings, ui: &mut egui::Ui) {
     ui.checkbox(
         &mut s.show_linear,
-        keyed("Linear overlay, dashed", Action::ToggleLinear),
+        keyed("Comparison overlay, dashed", Action::ToggleLinear),
     );
     ui.checkbox(
         &mut s.side_by_side,
