@@ -38,7 +38,7 @@ use super::EditorApp;
 use super::cache::Refined;
 use super::view::{BottomTab, CurveHover};
 use crate::geom::analysis::{LevelRow, Samples, Summary, level_row, summarize};
-use crate::geom::{DVec2, Pnp, Scheme, refine};
+use crate::geom::{DVec2, Pnp, Scheme, refine, refine_visiting};
 
 /// Above this many refined pairs (modified and comparison curve together),
 /// the levels and summaries are held during a drag (see the
@@ -188,20 +188,21 @@ impl LevelData {
                 return out;
             }
         }
-        for level in 1..levels {
-            let prev = &out.below[out.below.len() - 1];
-            match refine(prev, closed, scheme, 1) {
-                Ok(next) => {
-                    out.rows
-                        .push(level_row(level, &next, Some(prev), closed, scheme));
-                    out.below.push(next);
-                }
-                Err(e) => {
-                    out.error = Some(format!("level {level}: {e}"));
-                    return out;
-                }
+        // The levels in between exactly as `analyze` measures them: those
+        // `refine_visiting` hands over.
+        let (mut rows, mut below) = (Vec::new(), Vec::new());
+        let visited = refine_visiting(control, closed, scheme, levels, |level, before, after| {
+            if level < levels {
+                rows.push(level_row(level, after, Some(before), closed, scheme));
+                below.push(after.to_vec());
             }
+        });
+        if let Err(e) = visited {
+            out.error = Some(e.to_string());
+            return out;
         }
+        out.rows.extend(rows);
+        out.below.extend(below);
         let prev = &out.below[out.below.len() - 1];
         out.rows
             .push(level_row(levels, &refined.pnps, Some(prev), closed, scheme));

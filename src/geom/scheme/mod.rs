@@ -256,12 +256,14 @@ pub fn refine(
 /// is made, for `j = 1..=levels`, in order; returns what [`refine`] returns
 /// (the same pairs, bit for bit) and fails as it does.
 ///
-/// The levels are those of one-level refinements, so that analysing every
-/// level costs no second refinement: MLR/LLR with `m ≥ 2`, M4Pt and L4Pt
-/// build their result level by level and hand over exactly those levels. MLR/LLR with `m = 1`
-/// and Dodgson–Sabin compute the result otherwise; for them the levels
-/// handed over are one-level refinements of the level before, and the last
-/// is the result itself.
+/// Analysing every level so costs no second refinement. MLR/LLR with
+/// `m ≥ 2`, M4Pt and L4Pt build their result level by level and hand over
+/// exactly those levels (each is one level of the scheme from the one before;
+/// [`refine`] of the level before agrees with it to rounding, as it
+/// normalises its input's normals again). MLR/LLR with `m = 1` and
+/// Dodgson–Sabin compute the result otherwise; for them the levels handed
+/// over are [`refine`]s by one level of the level before, and the last is
+/// the result itself.
 ///
 /// # Errors
 /// As [`refine`].
