@@ -116,18 +116,29 @@ pub(super) fn dodgson_sabin(
     circle_normals(&cur, closed, src, levels).map_err(|e| (levels, e))
 }
 
-/// The signed curvature `κ(p, q, r)` of the circle through three points and
-/// the chord `|r − p|`, or the first two of them that coincide (as indices
-/// `ip, iq, ir`).
+/// What the rule needs at a vertex `q` between `p` and `r`: the signed
+/// curvature `κ(p, q, r)` of the circle through the three points, the chord
+/// `|r − p|`, and the length `|r − q|` of the edge after it.
+#[derive(Debug, Clone, Copy)]
+struct Vertex {
+    kappa: f64,
+    chord: f64,
+    next_edge: f64,
+}
+
+/// The [`Vertex`] at `q`, given `la = |q − p|` (the edge before, which the
+/// vertex before measured), or the first two points that coincide (as
+/// indices `ip, iq, ir`).
 #[inline(always)]
 fn menger(
     p: DVec2,
     q: DVec2,
     r: DVec2,
+    la: f64,
     [ip, iq, ir]: [usize; 3],
-) -> Result<(f64, f64), Coincident> {
+) -> Result<Vertex, Coincident> {
     let (a, b, c) = (q - p, r - q, r - p);
-    let (la, lb, lc) = (a.length(), b.length(), c.length());
+    let (lb, lc) = (b.length(), c.length());
     if la == 0.0 {
         return Err((ip, iq));
     }
@@ -137,20 +148,23 @@ fn menger(
     if lc == 0.0 {
         return Err((ip, ir));
     }
-    Ok((2.0 * a.perp_dot(b) / (la * lb * lc), lc))
+    Ok(Vertex {
+        kappa: 2.0 * a.perp_dot(b) / (la * lb * lc),
+        chord: lc,
+        next_edge: lb,
+    })
 }
 
 /// The point on the circle of curvature `kappa` through `b` and `c` whose
 /// projection on the chord lies `lambda·|bc|/2` from its midpoint (step 3 of
-/// the rule), with `root = √(1 − κ²|bc|²/4)` already known.
+/// the rule), with `len = |bc|`, `s = κ²|bc|²/4` and
+/// `f_a = 1/(1 + √(1 − s))` already known.
 #[inline(always)]
-fn on_arc(b: DVec2, c: DVec2, kappa: f64, lambda: f64, root: f64) -> DVec2 {
+fn on_arc(b: DVec2, c: DVec2, kappa: f64, lambda: f64, len: f64, s: f64, f_a: f64) -> DVec2 {
     let d = c - b;
-    let delta = d.length_squared();
-    let f_a = 1.0 / (1.0 + root);
     let l2 = lambda * lambda;
-    let f_b = l2 / (1.0 + (1.0 - l2 * kappa * kappa * delta * 0.25).max(0.0).sqrt());
-    (b + c) * 0.5 + (0.5 * lambda) * d - (kappa * delta.sqrt() * 0.25 * (f_a - f_b)) * d.perp()
+    let f_b = l2 / (1.0 + (1.0 - l2 * s).max(0.0).sqrt());
+    (b + c) * 0.5 + (0.5 * lambda) * d - (kappa * len * 0.25 * (f_a - f_b)) * d.perp()
 }
 
 /// One level of the Dodgson–Sabin rule from the points `src` into `out`.
@@ -174,25 +188,31 @@ fn dodgson_sabin_level(
         return Ok(());
     }
     let wrap = |k: usize| if k >= n { k - n } else { k };
-    // κ and |p_{i+1} − p_{i−1}| at vertex i, which has both neighbours.
-    let vertex = |i: usize| -> Result<(f64, f64), Coincident> {
+    // The vertex i, which has both neighbours, given the length of the edge
+    // before it (`None`: measure it).
+    let vertex = |i: usize, before: Option<f64>| -> Result<Vertex, Coincident> {
         let (h, j) = (if i == 0 { n - 1 } else { i - 1 }, wrap(i + 1));
-        menger(src[h], src[i], src[j], [h, i, j])
+        let la = before.unwrap_or_else(|| (src[i] - src[h]).length());
+        menger(src[h], src[i], src[j], la, [h, i, j])
     };
     // An end edge of an open polygon: the arc midpoint of the end circle.
     let end_edge = |b: DVec2, c: DVec2, kappa: f64| {
-        let s = kappa * kappa * (c - b).length_squared() * 0.25;
-        on_arc(b, c, kappa, 0.0, (1.0 - s).max(0.0).sqrt())
+        let len = (c - b).length();
+        let s = kappa * kappa * len * len * 0.25;
+        let f_a = 1.0 / (1.0 + (1.0 - s).max(0.0).sqrt());
+        on_arc(b, c, kappa, 0.0, len, s, f_a)
     };
-    // An inner edge b → c between the vertices with (κ, chord) `kb`, `kc`.
-    let inner = |b: DVec2, c: DVec2, (k_b, ac): (f64, f64), (k_c, bd): (f64, f64)| {
-        let sum = ac + bd;
-        let kappa = (k_b * bd + k_c * ac) / sum;
-        let s = kappa * kappa * (c - b).length_squared() * 0.25;
-        let root = (1.0 - s).max(0.0).sqrt();
-        let h = s / (1.0 + root);
-        let lambda = ((ac - bd) / sum) / (1.0 - 2.0 * h * ac * bd / (sum * sum));
-        on_arc(b, c, kappa, lambda, root)
+    // An inner edge b → c between the vertices `vb` (at b) and `vc` (at c).
+    let inner = |b: DVec2, c: DVec2, vb: Vertex, vc: Vertex| {
+        let (ac, bd, len) = (vb.chord, vc.chord, vb.next_edge);
+        let inv_sum = 1.0 / (ac + bd);
+        let kappa = (vb.kappa * bd + vc.kappa * ac) * inv_sum;
+        let s = kappa * kappa * len * len * 0.25;
+        let f_a = 1.0 / (1.0 + (1.0 - s).max(0.0).sqrt());
+        // h = s / (1 + √(1 − s)) = s·f_a.
+        let h = s * f_a;
+        let lambda = (ac - bd) * inv_sum / (1.0 - 2.0 * h * ac * bd * inv_sum * inv_sum);
+        on_arc(b, c, kappa, lambda, len, s, f_a)
     };
     // The pairs of edges `range` (each edge i → i + 1 with both ends'
     // vertices known): `src[i]`, then the inserted point. A failure names the
@@ -203,10 +223,10 @@ fn dodgson_sabin_level(
         if range.is_empty() {
             return Ok(());
         }
-        let at = |i: usize| vertex(wrap(i)).map_err(|e| (i, e));
-        let mut this = at(range.start)?;
+        let at = |i: usize, before: Option<f64>| vertex(wrap(i), before).map_err(|e| (i, e));
+        let mut this = at(range.start, None)?;
         for i in range {
-            let after = at(i + 1)?;
+            let after = at(i + 1, Some(this.next_edge))?;
             put(src[i]);
             put(inner(src[i], src[wrap(i + 1)], this, after));
             this = after;
@@ -249,13 +269,13 @@ fn dodgson_sabin_level(
     } else {
         // Vertices 1 … n − 2 have both neighbours; the end edges take the
         // circle of the nearest one.
-        let first = vertex(1)?;
+        let first = vertex(1, None)?;
         out.push(src[0]);
-        out.push(end_edge(src[0], src[1], first.0));
+        out.push(end_edge(src[0], src[1], first.kappa));
         fill(out)?;
-        let last = vertex(n - 2)?;
+        let last = vertex(n - 2, None)?;
         out.push(src[n - 2]);
-        out.push(end_edge(src[n - 2], src[n - 1], last.0));
+        out.push(end_edge(src[n - 2], src[n - 1], last.kappa));
         out.push(src[n - 1]);
     }
     Ok(())
