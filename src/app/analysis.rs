@@ -292,11 +292,10 @@ impl EditorApp {
 /// computing only what is shown: the samples while the bottom panel is
 /// open, the levels while the table or the level stepping is, the summaries
 /// while the table is. Also finds the pointer's place on the active curve.
-/// Asks `ctx` for another frame when something the bottom panel shows
-/// changed (the panel is drawn before the canvas, so it shows it then).
-/// Run after [`EditorApp::update_caches`].
-pub fn update(app: &mut EditorApp, ctx: &egui::Context) {
-    let before = (
+/// What the bottom panel shows depends on: the curve hover, the samples'
+/// and levels' revisions and the count of summaries computed.
+fn shown(app: &EditorApp) -> impl PartialEq + use<> {
+    (
         app.view.curve_hover,
         [
             app.analysis.samples[0].revision,
@@ -304,7 +303,14 @@ pub fn update(app: &mut EditorApp, ctx: &egui::Context) {
         ],
         app.analysis.levels.as_ref().map(|l| l.revision),
         app.analysis.summary_count,
-    );
+    )
+}
+
+/// Asks `ctx` for another frame when something the bottom panel shows
+/// changed (the panel is drawn before the canvas, so it shows it then).
+/// Run after [`EditorApp::update_caches`].
+pub fn update(app: &mut EditorApp, ctx: &egui::Context) {
+    let before = shown(app);
     let active = app
         .view
         .active
@@ -392,15 +398,7 @@ pub fn update(app: &mut EditorApp, ctx: &egui::Context) {
         None
     };
     app.view.curve_hover = hover;
-    let after = (
-        app.view.curve_hover,
-        [
-            app.analysis.samples[0].revision,
-            app.analysis.samples[1].revision,
-        ],
-        app.analysis.levels.as_ref().map(|l| l.revision),
-        app.analysis.summary_count,
-    );
+    let after = shown(app);
     if want_samples && after != before {
         ctx.request_repaint();
     }
