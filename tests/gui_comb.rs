@@ -15,19 +15,9 @@ use pnp_sketch::doc::{Curve, Drawing, Levels};
 use pnp_sketch::geom::analysis::Samples;
 use pnp_sketch::geom::{DVec2, Pnp};
 
-fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .with_step_dt(1.0 / 60.0)
-        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
-    h.run();
-    h
-}
-
-fn press(h: &mut Harness<'_, EditorApp>, key: Key) {
-    h.key_press(key);
-    h.run();
-}
+#[path = "common/editor.rs"]
+mod editor;
+use editor::{harness, press};
 
 /// A closed polygon of 8 unevenly spaced points on the circle of radius 2
 /// about (1, −1), with radial normals: MLR m = 3 refines it on that circle.

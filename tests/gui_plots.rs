@@ -21,20 +21,14 @@ use pnp_sketch::doc::{Curve, Drawing, Levels};
 use pnp_sketch::geom::analysis::{Analysis, Samples, analyze, summarize};
 use pnp_sketch::geom::{DVec2, Pnp, Scheme, refine};
 
+#[path = "common/editor.rs"]
+mod editor;
+use editor::{harness_sized, press};
+
 const LEVELS: u32 = 5;
 
 fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 860.0])
-        .with_step_dt(1.0 / 60.0)
-        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
-    h.run();
-    h
-}
-
-fn press(h: &mut Harness<'_, EditorApp>, key: Key) {
-    h.key_press(key);
-    h.run();
+    harness_sized(app, [1280.0, 860.0])
 }
 
 /// A closed wobbly heptagon (no circle: its curvature varies), MLR m = 3 at

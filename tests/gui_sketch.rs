@@ -12,14 +12,9 @@ use pnp_sketch::doc::{Curve, Drawing};
 use pnp_sketch::format::from_json_str;
 use pnp_sketch::geom::{DVec2, Pnp};
 
-fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .with_step_dt(1.0 / 60.0)
-        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
-    h.run();
-    h
-}
+#[path = "common/editor.rs"]
+mod editor;
+use editor::harness;
 
 fn pnp(x: f64, y: f64, nx: f64, ny: f64) -> Pnp {
     Pnp::new(DVec2::new(x, y), DVec2::new(nx, ny)).unwrap()

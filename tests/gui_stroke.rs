@@ -12,6 +12,10 @@ use pnp_sketch::doc::Drawing;
 use pnp_sketch::geom::analysis::ChainTree;
 use pnp_sketch::geom::{DVec2, Scheme, refine};
 
+#[path = "common/editor.rs"]
+mod editor;
+use editor::harness;
+
 /// How far, in screen points, the limit curve may be from the stroked path
 /// (either way).
 const FOLLOW_PX: f64 = 2.0;
@@ -27,15 +31,6 @@ const MAX_POINTS_PER_TURN: f64 = 32.0;
 /// own normal at its point. The whole-point input leaves about 2° (measured
 /// 2.1); normals from the simplified polygon's chords are off by 4.9°.
 const NORMAL_DEGREES: f64 = 3.0;
-
-fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .with_step_dt(1.0 / 60.0)
-        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
-    h.run();
-    h
-}
 
 /// An empty editor with the Stroke tool picked by its key.
 fn editor() -> Harness<'static, EditorApp> {
