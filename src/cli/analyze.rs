@@ -3,10 +3,12 @@
 //!
 //! The measures are those of [`pnp_sketch::geom::analysis`].
 
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use serde_json::{Map, Number, Value, json};
+use serde_json::{Map, Value, json};
 
+use pnp_sketch::format::write_f64;
 use pnp_sketch::geom::Scheme;
 use pnp_sketch::geom::analysis::{self, Analysis};
 
@@ -78,11 +80,11 @@ pub fn analyze(args: &AnalyzeArgs) -> Result<(), String> {
     write_output(args.output.as_deref(), text.as_bytes())
 }
 
-/// The shortest decimal that reads back to `x`, as `refine`'s CSV writes it;
-/// empty for a missing or non-finite value.
+/// The shortest decimal that reads back to `x`, written exactly as
+/// `refine`'s CSV writes it; empty for a missing or non-finite value.
 fn push_number(out: &mut String, x: Option<f64>) {
-    if let Some(n) = x.and_then(Number::from_f64) {
-        out.push_str(&n.to_string());
+    if let Some(x) = x.filter(|x| x.is_finite()) {
+        write_f64(out, x);
     }
 }
 
@@ -92,7 +94,8 @@ fn to_csv(curves: &[(Scheme, bool, Analysis)]) -> String {
     for (c, (_, _, a)) in curves.iter().enumerate() {
         let s = &a.samples;
         for (i, q) in a.refined.iter().enumerate() {
-            out.push_str(&format!("{c},{i},"));
+            // Writing to a `String` cannot fail.
+            let _ = write!(out, "{c},{i},");
             push_number(&mut out, Some(s.s[i]));
             out.push(',');
             push_number(&mut out, Some(q.p.x));

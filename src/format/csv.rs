@@ -1,6 +1,8 @@
 //! The CSV of refined pairs that `pnp-sketch refine` and the editor's CSV
 //! export write.
 
+use std::fmt::Write as _;
+
 use super::json::write_f64;
 use crate::doc::Drawing;
 
@@ -19,7 +21,8 @@ pub fn to_csv_string(drawing: &Drawing) -> String {
     out.push('\n');
     for (c, curve) in drawing.curves.iter().enumerate() {
         for (i, q) in curve.pnps.iter().enumerate() {
-            out.push_str(&format!("{c},{i}"));
+            // Writing to a `String` cannot fail.
+            let _ = write!(out, "{c},{i}");
             for x in [q.p.x, q.p.y, q.n.x, q.n.y] {
                 out.push(',');
                 if x.is_finite() {

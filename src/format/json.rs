@@ -1,5 +1,7 @@
 //! File format v1: JSON. See `docs/file-format.md` for the specification.
 
+use std::fmt::Write as _;
+
 use serde_json::{Number, Value};
 
 use super::error::{LoadError, LoadProblem, Location};
@@ -545,11 +547,14 @@ fn vec_list(vs: impl ExactSizeIterator<Item = DVec2>) -> String {
 /// the sign of a zero means nothing in a drawing, and a `-0.0` in a file
 /// only puzzles its reader (and its diffs). Every writer of this crate (JSON,
 /// OBJ, CSV, and the SVG's embedded document) writes numbers through here.
-pub(crate) fn write_f64(out: &mut String, x: f64) {
+pub fn write_f64(out: &mut String, x: f64) {
     // `-0.0 == 0.0`, so this maps both zeros to `+0.0` and nothing else.
     let x = if x == 0.0 { 0.0 } else { x };
     match Number::from_f64(x) {
-        Some(n) => out.push_str(&n.to_string()),
+        // Writing to a `String` cannot fail.
+        Some(n) => {
+            let _ = write!(out, "{n}");
+        }
         None => out.push_str("null"),
     }
 }

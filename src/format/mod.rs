@@ -35,7 +35,7 @@ pub use csv::{CSV_HEADER, to_csv_string};
 pub use error::{LoadError, LoadProblem, Location, SaveError, SaveProblem};
 pub use json::{
     MAX_M, VERSION, from_json_str, from_json_str_using, from_json_value, from_json_value_using,
-    to_json_string,
+    to_json_string, write_f64,
 };
 pub use obj::{OBJ_HEADER, from_obj_str, from_obj_str_using, to_obj_string};
 pub use recovery::{MAX_SLOTS, RecoverySlot};

@@ -75,10 +75,15 @@ impl ChainTree {
     /// of length zero, so that distances to it are defined.
     #[must_use]
     pub fn new(points: &[DVec2], closed: bool) -> Self {
-        let points: Vec<DVec2> = match points {
-            [p] => vec![*p, *p],
-            _ => points.to_vec(),
-        };
+        Self::from_vec(points.to_vec(), closed)
+    }
+
+    /// [`ChainTree::new`], keeping `points` rather than copying them.
+    #[must_use]
+    pub fn from_vec(mut points: Vec<DVec2>, closed: bool) -> Self {
+        if let [p] = points[..] {
+            points.push(p);
+        }
         let closed = closed && points.len() > 2;
         let n = points.len();
         let count = match n {
@@ -90,36 +95,63 @@ impl ChainTree {
         let size = leaves.next_power_of_two();
         let mut lo = vec![DVec2::splat(f64::INFINITY); 2 * size];
         let mut hi = vec![DVec2::splat(f64::NEG_INFINITY); 2 * size];
+        // `turn_prefix[k]` first holds the turning bound of vertex `k` alone
+        // (between segments `k − 1` and `k`), then is summed.
+        let mut turn_prefix = vec![0.0; count.max(1)];
         let next = |k: usize| if k + 1 == n { 0 } else { k + 1 };
-        for k in 0..count {
-            let leaf = size + k / LEAF;
-            let (a, b) = (points[k], points[next(k)]);
-            lo[leaf] = lo[leaf].min(a.min(b));
-            hi[leaf] = hi[leaf].max(a.max(b));
+        // The unit direction of segment `k`, `None` for a zero one.
+        let dir = |k: usize| (points[next(k)] - points[k]).try_normalize();
+        // Leaf `b`'s box and the turning of its segments' start vertices.
+        let leaf = |block: usize, lo: &mut DVec2, hi: &mut DVec2, turns: &mut [f64]| {
+            let first = block * LEAF;
+            let mut before = if first > 0 { dir(first - 1) } else { None };
+            for (j, turn) in turns.iter_mut().enumerate() {
+                let k = first + j;
+                let (a, b) = (points[k], points[next(k)]);
+                *lo = lo.min(a.min(b));
+                *hi = hi.max(a.max(b));
+                let here = dir(k);
+                if k > 0 {
+                    *turn = turning_bound(before, here);
+                }
+                before = here;
+            }
+        };
+        let leaf_lo = &mut lo[size..size + leaves];
+        let leaf_hi = &mut hi[size..size + leaves];
+        let turns = &mut turn_prefix[..count];
+        if count >= PARALLEL_MIN_SEGMENTS && rayon::current_num_threads() > 1 {
+            use rayon::prelude::*;
+            leaf_lo
+                .par_iter_mut()
+                .zip(leaf_hi.par_iter_mut())
+                .zip(turns.par_chunks_mut(LEAF))
+                .enumerate()
+                .with_min_len(1 << 9)
+                .for_each(|(b, ((lo, hi), turns))| leaf(b, lo, hi, turns));
+        } else {
+            for (b, ((lo, hi), turns)) in leaf_lo
+                .iter_mut()
+                .zip(leaf_hi.iter_mut())
+                .zip(turns.chunks_mut(LEAF))
+                .enumerate()
+            {
+                leaf(b, lo, hi, turns);
+            }
         }
         for i in (1..size).rev() {
             lo[i] = lo[2 * i].min(lo[2 * i + 1]);
             hi[i] = hi[2 * i].max(hi[2 * i + 1]);
         }
-        // Unit edge directions once (`None` for a zero edge), then the
-        // turning bound per inner vertex.
-        let dirs: Vec<Option<DVec2>> = (0..count)
-            .map(|k| (points[next(k)] - points[k]).try_normalize())
-            .collect();
-        let turn = |u: Option<DVec2>, v: Option<DVec2>| match (u, v) {
-            (Some(a), Some(b)) => (FRAC_PI_2 * (a - b).length()).min(PI),
-            _ => PI,
-        };
-        let mut turn_prefix = Vec::with_capacity(count.max(1));
-        turn_prefix.push(0.0);
         let mut sum = 0.0;
-        for pair in dirs.windows(2) {
-            sum += turn(pair[0], pair[1]);
-            turn_prefix.push(sum);
+        for turn in &mut turn_prefix {
+            sum += *turn;
+            *turn = sum;
         }
-        let turn_at_start = match (closed, dirs.first(), dirs.last()) {
-            (true, Some(&first), Some(&last)) => turn(last, first),
-            _ => 0.0,
+        let turn_at_start = if closed && count > 0 {
+            turning_bound(dir(count - 1), dir(0))
+        } else {
+            0.0
         };
         Self {
             points,
@@ -137,6 +169,12 @@ impl ChainTree {
     #[must_use]
     pub fn len(&self) -> usize {
         self.count
+    }
+
+    /// The polyline's vertices (a single point given is held twice).
+    #[must_use]
+    pub fn points(&self) -> &[DVec2] {
+        &self.points
     }
 
     /// Whether the polyline is closed (its last segment returns to the
@@ -284,18 +322,147 @@ impl ChainTree {
         }
     }
 
+    /// Whether every vertex of the polyline strictly between segments
+    /// `from` and `to` (the vertices a walk along the polyline passes from
+    /// one to the other, the shorter way round when closed) lies within
+    /// `limit` of the segment `ab`; `None` when there are more than `cap`
+    /// such vertices (not looked at).
+    ///
+    /// This bounds the distance from the whole of `ab` to the polyline: if
+    /// `d(a, segment from) ≤ limit`, `d(b, segment to) ≤ limit` and this is
+    /// `Some(true)`, then `d(y, polyline) ≤ limit` for every `y` on `ab`.
+    /// Pair `a` with its closest point on segment `from`, `b` with its
+    /// closest point on segment `to`, and each vertex `q_k` between with its
+    /// closest point on `ab`. Walking both paths (the polyline from the
+    /// first closest point to the last; `ab` through the paired points, which
+    /// covers `ab` as it runs from `a` to `b`), the gap between paired points
+    /// is affine on each piece, so its length is convex there and at most
+    /// its value at the piece's ends: at most `limit`.
+    #[must_use]
+    pub fn vertices_within(
+        &self,
+        (a, b): (DVec2, DVec2),
+        (from, to): (usize, usize),
+        limit: f64,
+        cap: usize,
+    ) -> Option<bool> {
+        let count = self.count;
+        if from >= count || to >= count {
+            return None;
+        }
+        // The vertices `first, first + 1, …` (mod the point count), `len` of them.
+        let (first, len) = if self.closed {
+            let forward = (to + count - from) % count;
+            if forward <= count - forward {
+                (from + 1, forward)
+            } else {
+                (to + 1, count - forward)
+            }
+        } else if from <= to {
+            (from + 1, to - from)
+        } else {
+            (to + 1, from - to)
+        };
+        if len > cap {
+            return None;
+        }
+        let ab = b - a;
+        let len2 = ab.length_squared();
+        let limit2 = limit * limit;
+        let n = self.points.len();
+        let within = |q: DVec2| {
+            let t = if len2 > 0.0 {
+                ((q - a).dot(ab) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (a + t * ab - q).length_squared() <= limit2
+        };
+        let end = first + len;
+        Some(if end <= n {
+            self.points[first..end].iter().all(|&q| within(q))
+        } else {
+            self.points[first..].iter().all(|&q| within(q))
+                && self.points[..end - n].iter().all(|&q| within(q))
+        })
+    }
+
+    /// How many segments forward segment `to` lies from segment `from`
+    /// (mod the segment count when closed, 0 when open and behind).
+    #[must_use]
+    pub fn offset(&self, from: usize, to: usize) -> usize {
+        if self.closed && self.count > 0 {
+            (to % self.count + self.count - from % self.count) % self.count
+        } else {
+            to.saturating_sub(from)
+        }
+    }
+
+    /// The segment `by` segments forward from `from` (wrapping when closed,
+    /// stopping at the last when open).
+    #[must_use]
+    pub fn advance(&self, from: usize, by: usize) -> usize {
+        match self.count {
+            0 => 0,
+            count if self.closed => (from % count + by % count) % count,
+            count => from.saturating_add(by).min(count - 1),
+        }
+    }
+
+    /// Whether `p` lies within `sqrt(limit2)` of segment `k` (false when
+    /// there is no such segment); as `segment_distance2(p, k) <= limit2`, up
+    /// to rounding, but without a division.
+    #[must_use]
+    pub fn segment_within2(&self, p: DVec2, k: usize, limit2: f64) -> bool {
+        if k >= self.count {
+            return false;
+        }
+        let (a, b) = self.segment(k);
+        let ab = b - a;
+        let ap = p - a;
+        let dot = ap.dot(ab);
+        let len2 = ab.length_squared();
+        if dot <= 0.0 {
+            ap.length_squared() <= limit2
+        } else if dot >= len2 {
+            (p - b).length_squared() <= limit2
+        } else {
+            // |ap|² − dot²/|ab|² ≤ limit², times |ab|² > 0.
+            (ap.length_squared() - limit2) * len2 <= dot * dot
+        }
+    }
+
+    /// The squared distance from `p` to segment `k` (`+∞` when there is
+    /// none).
+    #[must_use]
+    pub fn segment_distance2(&self, p: DVec2, k: usize) -> f64 {
+        if k < self.count {
+            let (a, b) = self.segment(k);
+            point_segment_distance2(p, a, b)
+        } else {
+            f64::INFINITY
+        }
+    }
+
     /// The nearest segment to `p` and its distance, exact, as
     /// [`ChainTree::distance`]; `hint` is a segment that may be near, whose
     /// distance bounds the search from the start. `(+∞, 0)` when there is
     /// no segment.
     #[must_use]
     pub fn nearest(&self, p: DVec2, hint: Option<usize>) -> (f64, usize) {
+        let (d2, k) = self.nearest2(p, hint);
+        (d2.sqrt(), k)
+    }
+
+    /// [`ChainTree::nearest`] with the squared distance.
+    #[must_use]
+    pub fn nearest2(&self, p: DVec2, hint: Option<usize>) -> (f64, usize) {
         let mut best = (f64::INFINITY, 0);
         if self.count == 0 {
             return best;
         }
         if let Some(k) = hint.filter(|&k| k < self.count) {
-            best = (self.segment_distance(p, k), k);
+            best = (self.segment_distance2(p, k), k);
         }
         self.descend(1, p, &mut best);
         best
@@ -307,11 +474,18 @@ impl ChainTree {
     /// when `from` was near a point close to `p`.
     #[must_use]
     pub fn walk(&self, p: DVec2, from: usize, steps: usize) -> (f64, usize) {
+        let (d2, k) = self.walk2(p, from, steps);
+        (d2.sqrt(), k)
+    }
+
+    /// [`ChainTree::walk`] with the squared distance.
+    #[must_use]
+    pub fn walk2(&self, p: DVec2, from: usize, steps: usize) -> (f64, usize) {
         if self.count == 0 {
             return (f64::INFINITY, 0);
         }
         let mut here = from.min(self.count - 1);
-        let mut best = self.segment_distance(p, here);
+        let mut best = self.segment_distance2(p, here);
         let last = self.count - 1;
         let step = |k: usize, forward: bool| -> Option<usize> {
             match (forward, self.closed) {
@@ -325,7 +499,7 @@ impl ChainTree {
             let mut moved = false;
             for forward in [true, false] {
                 if let Some(k) = step(here, forward) {
-                    let d = self.segment_distance(p, k);
+                    let d = self.segment_distance2(p, k);
                     if d < best {
                         (best, here, moved) = (d, k, true);
                     }
@@ -344,11 +518,12 @@ impl ChainTree {
         d.length_squared()
     }
 
+    /// The nearest segment in node `i`, squared distances.
     fn descend(&self, i: usize, p: DVec2, best: &mut (f64, usize)) {
         if self.is_leaf(i) {
             let (start, end) = self.range(i);
             for k in start..end {
-                let d = self.segment_distance(p, k);
+                let d = self.segment_distance2(p, k);
                 if d < best.0 {
                     *best = (d, k);
                 }
@@ -365,10 +540,24 @@ impl ChainTree {
         for (child, d2) in order {
             // A hair of slack: a box never prunes a segment whose rounded
             // distance could tie the best.
-            if d2.is_finite() && d2 <= best.0 * best.0 * (1.0 + 1e-9) {
+            if d2.is_finite() && d2 <= best.0 * (1.0 + 1e-9) {
                 self.descend(child, p, best);
             }
         }
+    }
+}
+
+/// Polylines with at least this many segments get their tree built on
+/// several threads.
+const PARALLEL_MIN_SEGMENTS: usize = 1 << 16;
+
+/// The turning bound of a vertex between edges of unit directions `u`, `v`:
+/// `(π/2)·|u − v|` (at least the angle between them), `π` where an edge has
+/// no direction.
+fn turning_bound(u: Option<DVec2>, v: Option<DVec2>) -> f64 {
+    match (u, v) {
+        (Some(a), Some(b)) => (FRAC_PI_2 * (a - b).length()).min(PI),
+        _ => PI,
     }
 }
 
@@ -394,6 +583,12 @@ pub fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
 /// The distance from `p` to the segment `ab`.
 #[must_use]
 pub fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    point_segment_distance2(p, a, b).sqrt()
+}
+
+/// The squared distance from `p` to the segment `ab`.
+#[must_use]
+pub fn point_segment_distance2(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     let ab = b - a;
     let len2 = ab.length_squared();
     let t = if len2 > 0.0 {
@@ -401,7 +596,7 @@ pub fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     } else {
         0.0
     };
-    (a + t * ab - p).length()
+    (a + t * ab - p).length_squared()
 }
 
 #[cfg(test)]
@@ -410,6 +605,41 @@ mod tests {
 
     fn v(x: f64, y: f64) -> DVec2 {
         DVec2::new(x, y)
+    }
+
+    /// A straight polyline along `ab` with one vertex lifted off it: every
+    /// vertex between the end segments counts, whichever it is and whichever
+    /// way the walk goes (round the closing point too); a chain longer than
+    /// the cap is not looked at.
+    #[test]
+    fn vertices_within_looks_at_every_vertex_between() {
+        let ab = (v(0.0, 0.0), v(10.0, 0.0));
+        let line: Vec<DVec2> = (0..=10).map(|k| v(f64::from(k), 0.0)).collect();
+        let tree = ChainTree::new(&line, false);
+        assert_eq!(tree.vertices_within(ab, (0, 9), 0.1, 64), Some(true));
+        assert_eq!(tree.vertices_within(ab, (0, 9), 0.1, 8), None);
+        for bump in 1..=9 {
+            let mut pts = line.clone();
+            pts[bump].y = 0.5;
+            let tree = ChainTree::new(&pts, false);
+            for ends in [(0, 9), (9, 0)] {
+                assert_eq!(
+                    tree.vertices_within(ab, ends, 0.1, 64),
+                    Some(false),
+                    "{bump} {ends:?}"
+                );
+            }
+            assert_eq!(tree.vertices_within(ab, (0, 9), 0.6, 64), Some(true));
+            // Closed: from segment 8 round through the closing segment 10
+            // to segment 1 passes vertices 9, 10, 0 and 1.
+            let closed = ChainTree::new(&pts, true);
+            let lifted = matches!(bump, 9 | 1);
+            assert_eq!(
+                closed.vertices_within((v(-1.0, 0.0), v(11.0, 0.0)), (8, 1), 0.1, 64),
+                Some(!lifted),
+                "{bump}"
+            );
+        }
     }
 
     /// All non-adjacent pairs, the definition the tree must agree with.

@@ -147,36 +147,60 @@ fn eighth_chord(alpha: f64) -> f64 {
     }
 }
 
+/// `f(α)` of eq. 21 for the angle `α` between the unit normals `a` and `b`.
+///
+/// From `sin(α/2) = 8·sin(α/16)·cos(α/16)·cos(α/8)·cos(α/4)` (the double
+/// angle three times), `f(α) = 1 / (8·cos(α/4)·cos(α/8)·cos(α/16))`, and the
+/// cosines follow from the chord `c = |b − a| = 2·sin(α/2)` by halving:
+/// `cos(α/2) = √(1 − c²/4)`, `cos(x/2) = √((1 + cos x)/2)`. No trigonometry,
+/// and no cancellation while `α ≤ π/2` (`c² ≤ 2`, so `1 − c²/4 ≥ ½`); wider
+/// angles take [`eighth_chord`] of [`normal_angle`]. `f(0) = 1/8` exactly.
+fn eighth_chord_between(a: DVec2, b: DVec2) -> f64 {
+    let c2 = (b - a).length_squared();
+    if c2 <= 2.0 {
+        let half = (1.0 - 0.25 * c2).sqrt();
+        let quarter = (0.5 * (1.0 + half)).sqrt();
+        let eighth = (0.5 * (1.0 + quarter)).sqrt();
+        let sixteenth = (0.5 * (1.0 + eighth)).sqrt();
+        1.0 / (8.0 * quarter * eighth * sixteenth)
+    } else {
+        eighth_chord(normal_angle(a, b))
+    }
+}
+
 /// The bracket of eq. 23 maximised over the edges of level `j − 1`.
 fn eq23(prev: &[Pnp], closed: bool, theta: f64) -> f64 {
     let n = prev.len();
-    let f_of = |(i, k): (usize, usize)| eighth_chord(normal_angle(prev[i].n, prev[k].n));
-    let f: Vec<f64> = if n >= PARALLEL_MIN_EDGES && rayon::current_num_threads() > 1 {
+    let count = edges(n, closed).len();
+    let f_of =
+        |i: usize| eighth_chord_between(prev[i].n, prev[if i + 1 == n { 0 } else { i + 1 }].n);
+    let f: Vec<f64> = if count >= PARALLEL_MIN_EDGES && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        let count = edges(n, closed).len();
         (0..count)
             .into_par_iter()
             .with_min_len(1 << 14)
-            .map(|i| f_of((i, if i + 1 == n { 0 } else { i + 1 })))
+            .map(f_of)
             .collect()
     } else {
-        edges(n, closed).map(f_of).collect()
+        (0..count).map(f_of).collect()
     };
     let a_max = f.iter().copied().fold(0.0_f64, f64::max);
-    let count = f.len();
-    let side = |i: isize| -> f64 {
-        if count == 0 {
-            0.125
-        } else if closed {
-            f[i.rem_euclid(count as isize) as usize]
-        } else {
-            // The ghost pairs copy the end angles.
-            f[i.clamp(0, count as isize - 1) as usize]
+    // `f(α_{i−1}) + f(α_{i+1})` over the edges `i`; past the ends, a closed
+    // polygon wraps and an open one's ghost pairs copy the end angles.
+    let worst = match count {
+        0 => 0.25,
+        1 => 2.0 * f[0],
+        _ => {
+            let last = count - 1;
+            let (before_first, after_last) = if closed {
+                (f[last], f[0])
+            } else {
+                (f[0], f[last])
+            };
+            let inner = f.windows(3).map(|w| w[0] + w[2]).fold(0.25_f64, f64::max);
+            inner.max(before_first + f[1]).max(f[last - 1] + after_last)
         }
     };
-    let worst = (0..count as isize)
-        .map(|i| side(i - 1) + side(i + 1))
-        .fold(0.25_f64, f64::max);
     0.5 * (1.0 + worst) / (5.0 * theta / 16.0).cos() + a_max
 }
 
@@ -235,6 +259,24 @@ pub fn level_row(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The chord form of `f` agrees with `sin(α/16)/sin(α/2)` over `[0, π]`
+    /// (both branches), and is `1/8` at `α = 0`.
+    #[test]
+    fn eighth_chord_between_matches_the_sines() {
+        for k in 0..=2000 {
+            let alpha = std::f64::consts::PI * f64::from(k) / 2000.0;
+            let (a, b) = (DVec2::from_angle(0.3), DVec2::from_angle(0.3 + alpha));
+            let want = if alpha == 0.0 {
+                0.125
+            } else {
+                (alpha / 16.0).sin() / (alpha / 2.0).sin()
+            };
+            let got = eighth_chord_between(a, b);
+            assert!((got - want).abs() < 4e-16, "α = {alpha}: {got} vs {want}");
+        }
+        assert_eq!(eighth_chord_between(DVec2::Y, DVec2::Y), 0.125);
+    }
 
     #[test]
     fn eighth_chord_is_continuous_at_zero() {

@@ -95,44 +95,54 @@ pub fn polygon_area(q: &[Pnp]) -> f64 {
 /// How far [`ChainTree::walk`] goes from the last nearest segment.
 const WALK_STEPS: usize = 8;
 
+/// The most polyline vertices [`ChainTree::vertices_within`] looks at for
+/// one stretch of an edge.
+const CHAIN_CAP: usize = 1024;
+
 /// `sup d(·, tree)` over the polyline `points` in one ordered pass.
 ///
 /// Every point measured gets an upper bound `u ≥ d` first, cheaply: the
 /// distance to a segment near the last point's nearest one
 /// ([`ChainTree::walk`]). Only where `u` exceeds the largest distance found
 /// so far, `worst`, is the exact distance looked up in the tree (and `worst`
-/// raised). So all vertices are covered; an edge longer than `step` is
-/// bisected while `(u_a + u_b + length)/2 > worst` (the distance is
-/// 1-Lipschitz along it), down to pieces of length `step`. The result is an
-/// attained distance, so never above the continuous supremum, and at most
-/// `step / 2` below it.
+/// raised). So all vertices are covered. An edge longer than `step` is
+/// covered stretch by stretch: a stretch `ab` whose ends have the bounds
+/// `u_a`, `u_b` (at segments `h_a`, `h_b`) is done when `(u_a + u_b +
+/// |ab|)/2 ≤ worst` (the distance is 1-Lipschitz along it), or when the
+/// tree's vertices between `h_a` and `h_b` all lie within `worst` of `ab`
+/// (then every point of `ab` does, [`ChainTree::vertices_within`]);
+/// otherwise it is bisected, down to pieces of length `step`. The result is
+/// an attained distance, so never above the continuous supremum, and at
+/// most `step / 2` below it. Distances are compared squared.
 struct Directed<'a> {
     tree: &'a ChainTree,
     step: f64,
-    worst: f64,
+    /// `worst²`.
+    worst2: f64,
     /// The stretches of an edge still to cover (kept to reuse its memory).
     stack: Vec<(Probe, Probe)>,
 }
 
-/// A point measured, its bound `u ≥ d` and the segment it was found at.
+/// A point measured, its squared bound `u² ≥ d²` and the segment it was
+/// found at (`u` is the distance to that segment).
 type Probe = (DVec2, f64, usize);
 
 impl Directed<'_> {
-    /// An upper bound of `d(p, tree)`, exact where it could raise `worst`,
-    /// searched from segment `hint`; with the segment it was found at.
+    /// A squared upper bound of `d(p, tree)²`, exact where it could raise
+    /// `worst`, searched from segment `hint`; with the segment it was found
+    /// at.
     fn bound(&mut self, p: DVec2, hint: usize) -> (f64, usize) {
         // Most points are no farther from the hinted segment than `worst`:
-        // one distance settles them.
-        let at_hint = self.tree.segment_distance(p, hint);
-        if at_hint <= self.worst {
-            return (at_hint, hint);
+        // one test settles them, and `worst²` is their bound.
+        if self.tree.segment_within2(p, hint, self.worst2) {
+            return (self.worst2, hint);
         }
-        let (u, near) = self.tree.walk(p, hint, WALK_STEPS);
-        if u <= self.worst {
+        let (u, near) = self.tree.walk2(p, hint, WALK_STEPS);
+        if u <= self.worst2 {
             return (u, near);
         }
-        let (d, nearest) = self.tree.nearest(p, Some(near));
-        self.worst = self.worst.max(d);
+        let (d, nearest) = self.tree.nearest2(p, Some(near));
+        self.worst2 = self.worst2.max(d);
         (d, nearest)
     }
 
@@ -148,9 +158,17 @@ impl Directed<'_> {
         }
     }
 
-    /// Covers the edge `a → b` whose ends have the bounds `ua`, `ub`, found
-    /// at segments `ha`, `hb`.
+    /// Covers the edge `a → b` between two measured points.
+    #[inline]
     fn edge(&mut self, a: Probe, b: Probe) {
+        // Short enough (every edge of a refined curve is).
+        if (b.0 - a.0).length_squared() > self.step * self.step {
+            self.long_edge(a, b);
+        }
+    }
+
+    /// [`Directed::edge`] for an edge longer than `step`.
+    fn long_edge(&mut self, a: Probe, b: Probe) {
         let mut stack = std::mem::take(&mut self.stack);
         stack.push((a, b));
         while let Some((a, b)) = stack.pop() {
@@ -160,7 +178,14 @@ impl Directed<'_> {
                 continue;
             }
             let len = len2.sqrt();
-            if 0.5 * (a.1 + b.1 + len) <= self.worst || !len.is_finite() {
+            let worst = self.worst2.sqrt();
+            if 0.5 * (a.1.sqrt() + b.1.sqrt() + len) <= worst || !len.is_finite() {
+                continue;
+            }
+            let chain = self
+                .tree
+                .vertices_within((a.0, b.0), (a.2, b.2), worst, CHAIN_CAP);
+            if chain == Some(true) {
                 continue;
             }
             let m = a.0.lerp(b.0, 0.5);
@@ -175,46 +200,143 @@ impl Directed<'_> {
     }
 }
 
-/// The directed distance `sup_{x ∈ P} d(x, tree)` over the polyline `P`
-/// through `points` (see [`Directed`]).
-fn directed_distance(points: &[DVec2], closed: bool, tree: &ChainTree, step: f64) -> f64 {
+/// `max(floor, sup_{x ∈ P} d(x, tree))` over the polyline `P` through
+/// `points` (see [`Directed`]); `floor` only spares the work of proving
+/// smaller values. Long polylines are cut in two, measured on two threads
+/// where rayon has them.
+pub fn directed_distance(
+    points: &[DVec2],
+    closed: bool,
+    tree: &ChainTree,
+    step: f64,
+    floor: f64,
+) -> f64 {
     let n = points.len();
     if n == 0 || tree.is_empty() {
-        return 0.0;
+        return floor;
     }
-    let (_, hint) = tree.nearest(points[0], None);
+    let closing = (closed && n >= 2).then_some(points[0]);
+    if n >= PARALLEL_MIN_POINTS && rayon::current_num_threads() > 1 {
+        // Both halves hold the vertex `mid`, so the edges into and out of it
+        // are covered.
+        let mid = n / 2;
+        let (first, second) = rayon::join(
+            || directed_run(&points[..=mid], None, tree, step, floor),
+            || directed_run(&points[mid..], closing, tree, step, floor),
+        );
+        first.max(second)
+    } else {
+        directed_run(points, closing, tree, step, floor)
+    }
+}
+
+/// Polylines with at least this many points are measured on two threads.
+const PARALLEL_MIN_POINTS: usize = 1 << 16;
+
+/// [`directed_distance`] over the open run `points`, and the edge from its
+/// last point to `close_to` when given.
+fn directed_run(
+    points: &[DVec2],
+    close_to: Option<DVec2>,
+    tree: &ChainTree,
+    step: f64,
+    floor: f64,
+) -> f64 {
+    let Some(&start) = points.first() else {
+        return floor;
+    };
+    let (_, hint) = tree.nearest2(start, None);
     let mut pass = Directed {
         tree,
         step,
-        worst: 0.0,
+        worst2: floor * floor,
         stack: Vec::new(),
     };
-    let (u, h) = pass.bound(points[0], hint);
-    let first = (points[0], u, h);
-    let mut last = first;
+    let (u, h) = pass.bound(start, hint);
+    let mut last = (start, u, h);
+    // The nearest segment moves along the tree about as far from point to
+    // point as it did last time: the next hint is extrapolated.
+    let mut stride = 0;
+    let measure = |pass: &mut Directed, p: DVec2, last: Probe, stride: usize| {
+        let hint = tree.advance(last.2, stride);
+        let (u, h) = pass.bound(p, hint);
+        (p, u, h)
+    };
     for &p in &points[1..] {
-        let (u, h) = pass.bound(p, last.2);
-        let here = (p, u, h);
+        let here = measure(&mut pass, p, last, stride);
+        stride = tree.offset(last.2, here.2);
         pass.edge(last, here);
         last = here;
     }
-    if closed && n >= 2 {
-        pass.edge(last, first);
+    if let Some(end) = close_to {
+        let here = measure(&mut pass, end, last, stride);
+        pass.edge(last, here);
     }
-    pass.worst
+    floor.max(pass.worst2.sqrt())
 }
 
 /// The Hausdorff distance between the polylines through `a` and `b` (both
 /// `closed` or both open), found to within `step / 2` and never above it
-/// (see [`Directed`]); 0 when either is empty.
+/// (see [`Directed`]); 0 when either is empty. The second direction starts
+/// from the first's value: only a larger one matters.
 #[must_use]
 pub fn hausdorff_distance(a: &[DVec2], b: &[DVec2], closed: bool, step: f64) -> f64 {
     if a.is_empty() || b.is_empty() {
         return 0.0;
     }
-    let to_b = directed_distance(a, closed, &ChainTree::new(b, closed), step);
-    let to_a = directed_distance(b, closed, &ChainTree::new(a, closed), step);
-    to_a.max(to_b)
+    let to_b = directed_distance(a, closed, &ChainTree::new(b, closed), step, 0.0);
+    directed_distance(b, closed, &ChainTree::new(a, closed), step, to_b)
+}
+
+/// Samples per block of [`curvature_sums`].
+const SUM_BLOCK: usize = 1 << 14;
+
+/// `max |κ_i|`, `Σ κ_i² · (s_{i+1} − s_{i−1})/2` and `max |δ_i|` over the
+/// samples; the sum block by block in index order (the same value whatever
+/// the threads), each edge measured once.
+fn curvature_sums(refined: &[Pnp], samples: &Samples) -> (f64, f64, f64) {
+    let n = refined.len().min(samples.len());
+    let closed = samples.closed;
+    let block = |b: usize| {
+        let range = b * SUM_BLOCK..((b + 1) * SUM_BLOCK).min(n);
+        let edge = |i: usize| -> f64 {
+            // The edge from `i` to `i + 1` (wrapping when closed; 0 past an
+            // open end).
+            match (i + 1 < n, closed && n >= 2) {
+                (true, _) => (refined[i + 1].p - refined[i].p).length(),
+                (false, true) => (refined[0].p - refined[i].p).length(),
+                (false, false) => 0.0,
+            }
+        };
+        let mut behind = match range.start {
+            0 if closed && n >= 2 => edge(n - 1),
+            0 => 0.0,
+            i => edge(i - 1),
+        };
+        let (mut max_k, mut energy, mut max_dev) = (0.0_f64, 0.0, 0.0_f64);
+        for i in range {
+            let ahead = edge(i);
+            if let Some(k) = samples.curvature[i] {
+                max_k = max_k.max(k.abs());
+                energy += k * k * (0.5 * (behind + ahead));
+            }
+            if let Some(d) = samples.normal_deviation[i] {
+                max_dev = max_dev.max(d.abs());
+            }
+            behind = ahead;
+        }
+        (max_k, energy, max_dev)
+    };
+    let blocks = n.div_ceil(SUM_BLOCK);
+    let parts: Vec<(f64, f64, f64)> = if blocks > 1 && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        (0..blocks).into_par_iter().map(block).collect()
+    } else {
+        (0..blocks).map(block).collect()
+    };
+    parts.iter().fold((0.0, 0.0, 0.0), |(k, e, d), p| {
+        (k.max(p.0), e + p.1, d.max(p.2))
+    })
 }
 
 /// The summary of the refined polygon `refined` with its `samples`, against
@@ -222,39 +344,32 @@ pub fn hausdorff_distance(a: &[DVec2], b: &[DVec2], closed: bool, step: f64) -> 
 #[must_use]
 pub fn summarize(refined: &[Pnp], samples: &Samples, control: &[Pnp]) -> Summary {
     let closed = samples.closed;
-    let mut max_k = 0.0_f64;
-    let mut energy = 0.0;
-    for (i, k) in samples.curvature.iter().enumerate() {
-        if let Some(k) = *k {
-            max_k = max_k.max(k.abs());
-            energy += k * k * samples.half_span(refined, i);
-        }
-    }
-    let max_dev = samples
-        .normal_deviation
-        .iter()
-        .flatten()
-        .fold(0.0_f64, |m, d| m.max(d.abs()));
-    let points: Vec<DVec2> = refined.iter().map(|q| q.p).collect();
-    let control_points: Vec<DVec2> = control.iter().map(|q| q.p).collect();
     let (step, _) = levels::level_extent(refined, closed);
-    // The crossings and the two directions of the distance are independent:
+    // The curvature sums, the crossings and the distance are independent:
     // on two threads where rayon has them.
-    let (tree, control_tree) = rayon::join(
-        || ChainTree::new(&points, closed),
-        || ChainTree::new(&control_points, closed),
-    );
-    let (self_intersections, distance_to_polygon) = rayon::join(
-        || tree.self_intersections(),
+    let ((max_k, energy, max_dev), (self_intersections, distance_to_polygon)) = rayon::join(
+        || curvature_sums(refined, samples),
         || {
-            if points.is_empty() || control_points.is_empty() {
-                return 0.0;
-            }
-            let (to_control, to_curve) = rayon::join(
-                || directed_distance(&points, closed, &control_tree, step),
-                || directed_distance(&control_points, closed, &tree, step),
+            let points: Vec<DVec2> = refined.iter().map(|q| q.p).collect();
+            let control_points: Vec<DVec2> = control.iter().map(|q| q.p).collect();
+            let (tree, control_tree) = rayon::join(
+                || ChainTree::from_vec(points, closed),
+                || ChainTree::from_vec(control_points, closed),
             );
-            to_control.max(to_curve)
+            rayon::join(
+                || tree.self_intersections(),
+                || {
+                    if tree.points().is_empty() || control_tree.points().is_empty() {
+                        return 0.0;
+                    }
+                    // The curve's vertices first: their sup is usually most
+                    // of the distance, and it spares the control polygon's
+                    // edges most of their bisection.
+                    let to_control =
+                        directed_distance(tree.points(), closed, &control_tree, step, 0.0);
+                    directed_distance(control_tree.points(), closed, &tree, step, to_control)
+                },
+            )
         },
     );
     Summary {

@@ -91,20 +91,14 @@ pub fn menger_curvature(a: DVec2, b: DVec2, c: DVec2) -> Option<f64> {
 /// The unit tangent at `b` of the circle through `a, b, c`,
 /// `∥ u·|v|² + v·|u|²` with `u = b − a`, `v = c − b`; the one non-zero edge's
 /// direction when the other is zero; `None` when both are, or at a cusp.
+///
+/// The length of `u·|v|² + v·|u|²` is `|u|·|v|·|u + v|` (expand its square:
+/// `|v|⁴|u|² + |u|⁴|v|² + 2|u|²|v|² u·v = |u|²|v|²·|u + v|²`), the
+/// denominator of the Menger curvature, so the two share it.
 #[must_use]
 pub fn circle_tangent(a: DVec2, b: DVec2, c: DVec2) -> Option<DVec2> {
-    let u = b - a;
-    let v = c - b;
-    // With one edge zero the formula is zero too (`0·|v|² + v·0`), so the
-    // one-edge fallback must be taken explicitly.
-    if u == DVec2::ZERO {
-        return unit(v);
-    }
-    if v == DVec2::ZERO {
-        return unit(u);
-    }
-    let t = u * v.length_squared() + v * u.length_squared();
-    unit(t)
+    let (u, v) = (b - a, c - b);
+    sample_of(a, b, c, DVec2::ZERO, u.length(), v.length()).1
 }
 
 fn unit(v: DVec2) -> Option<DVec2> {
@@ -115,32 +109,125 @@ fn unit(v: DVec2) -> Option<DVec2> {
 /// Samples at least this many are computed by several threads.
 const PARALLEL_MIN_SAMPLES: usize = 1 << 16;
 
+/// Samples per block of the threaded computation.
+const BLOCK: usize = 1 << 12;
+
+/// What one sample holds: curvature, tangent, deviation.
+type Sample = (Option<f64>, Option<DVec2>, Option<f64>);
+
+/// Sample `b` between `a` and `c` with normal `n`, given `|b − a|` and
+/// `|c − b|` (so that a pass along the polyline measures each edge once):
+/// the curvature (computed only when `interior`, see [`sample_at`]), the
+/// tangent and the deviation.
+fn sample_of(a: DVec2, b: DVec2, c: DVec2, n: DVec2, len_u: f64, len_v: f64) -> Sample {
+    interior_sample(a, b, c, n, len_u, len_v, true)
+}
+
+/// [`sample_of`], with the curvature left out unless `interior`.
+fn interior_sample(
+    a: DVec2,
+    b: DVec2,
+    c: DVec2,
+    n: DVec2,
+    len_u: f64,
+    len_v: f64,
+    interior: bool,
+) -> Sample {
+    let u = b - a;
+    let v = c - b;
+    // With one edge zero the formula is zero too (`0·|v|² + v·0`), so the
+    // one-edge fallback must be taken explicitly.
+    let (curvature, tangent) = if u == DVec2::ZERO {
+        (None, unit(v))
+    } else if v == DVec2::ZERO {
+        (None, unit(u))
+    } else {
+        let den = len_u * len_v * (c - a).length();
+        if den == 0.0 {
+            // `c = a`: a cusp, where `u·|v|² + v·|u|²` is zero too.
+            (None, None)
+        } else {
+            let k = 2.0 * u.perp_dot(v) / den;
+            let t = (u * v.length_squared() + v * u.length_squared()) / den;
+            let curvature = (interior && k.is_finite()).then_some(k);
+            (curvature, (den.is_finite() && t.is_finite()).then_some(t))
+        }
+    };
+    let deviation = tangent.map(|t| n.dot(t).clamp(-1.0, 1.0).asin());
+    (curvature, tangent, deviation)
+}
+
 /// Curvature, tangent and normal deviation of sample `i` of `q`.
-fn sample_at(q: &[Pnp], closed: bool, i: usize) -> (Option<f64>, Option<DVec2>, Option<f64>) {
+fn sample_at(q: &[Pnp], closed: bool, i: usize) -> Sample {
     let n = q.len();
     let (prev, next) = if closed {
         ((i + n - 1) % n, (i + 1) % n)
     } else {
         (i.saturating_sub(1), (i + 1).min(n - 1))
     };
-    let a = q[prev].p;
-    let b = q[i].p;
-    let c = q[next].p;
-    let interior = closed || (i > 0 && i + 1 < n);
-    let curvature = if interior && n >= 3 {
-        menger_curvature(a, b, c)
-    } else {
-        None
+    let (a, b, c) = (q[prev].p, q[i].p, q[next].p);
+    // At an open end one of `u`, `v` is zero, and the tangent falls back to
+    // the one edge's direction.
+    let interior = (closed || (i > 0 && i + 1 < n)) && n >= 3;
+    interior_sample(
+        a,
+        b,
+        c,
+        q[i].n,
+        (b - a).length(),
+        (c - b).length(),
+        interior,
+    )
+}
+
+/// Samples `start..start + s.len()` of `q` into the slices given, with
+/// `s[k]` set to the length of the edge behind sample `start + k` (0 at the
+/// start of an open polygon): each edge measured once.
+fn block(
+    q: &[Pnp],
+    closed: bool,
+    start: usize,
+    s: &mut [f64],
+    curvature: &mut [Option<f64>],
+    tangent: &mut [Option<DVec2>],
+    deviation: &mut [Option<f64>],
+) {
+    let n = q.len();
+    let prev = |i: usize| {
+        if i == 0 {
+            if closed { n - 1 } else { 0 }
+        } else {
+            i - 1
+        }
     };
-    // At an open end one of `u`, `v` is zero, and `circle_tangent` falls
-    // back to the one edge's direction.
-    let tangent = circle_tangent(a, b, c);
-    let deviation = tangent.map(|t| q[i].n.dot(t).clamp(-1.0, 1.0).asin());
-    (curvature, tangent, deviation)
+    let next = |i: usize| {
+        if i + 1 == n {
+            if closed { 0 } else { i }
+        } else {
+            i + 1
+        }
+    };
+    let mut behind = (q[start].p - q[prev(start)].p).length();
+    for k in 0..s.len() {
+        let i = start + k;
+        let (a, b, c) = (q[prev(i)].p, q[i].p, q[next(i)].p);
+        let ahead = (c - b).length();
+        let interior = (closed || (i > 0 && i + 1 < n)) && n >= 3;
+        s[k] = behind;
+        (curvature[k], tangent[k], deviation[k]) =
+            interior_sample(a, b, c, q[i].n, behind, ahead, interior);
+        behind = ahead;
+    }
 }
 
 impl Samples {
     /// Computes every sample of the refined polygon `q`.
+    ///
+    /// One pass along the polyline measures each edge once: for the
+    /// curvature and tangent of both its ends, and for the arc length
+    /// (written to `s` as the edge behind each sample, then summed). Long
+    /// polylines go in blocks on several threads when rayon has more than
+    /// one; the result is the same as sample by sample.
     #[must_use]
     pub fn compute(q: &[Pnp], closed: bool) -> Self {
         let n = q.len();
@@ -152,8 +239,34 @@ impl Samples {
             normal_deviation: vec![None; n],
             length: 0.0,
         };
-        out.fill(q, 0..n);
-        out.fill_arc_length(q, 0);
+        if n == 0 {
+            return out;
+        }
+        let run = |(b, (((s, k), t), d)): (usize, _)| block(q, closed, b * BLOCK, s, k, t, d);
+        if n >= PARALLEL_MIN_SAMPLES && rayon::current_num_threads() > 1 {
+            use rayon::prelude::*;
+            out.s
+                .par_chunks_mut(BLOCK)
+                .zip(out.curvature.par_chunks_mut(BLOCK))
+                .zip(out.tangent.par_chunks_mut(BLOCK))
+                .zip(out.normal_deviation.par_chunks_mut(BLOCK))
+                .enumerate()
+                .for_each(run);
+        } else {
+            out.s
+                .chunks_mut(BLOCK)
+                .zip(out.curvature.chunks_mut(BLOCK))
+                .zip(out.tangent.chunks_mut(BLOCK))
+                .zip(out.normal_deviation.chunks_mut(BLOCK))
+                .enumerate()
+                .for_each(run);
+        }
+        // `s[i]` holds `|q_i − q_{i−1}|` (`s[0]`: the closing edge, or 0).
+        let closing = std::mem::take(&mut out.s[0]);
+        for i in 1..n {
+            out.s[i] += out.s[i - 1];
+        }
+        out.length = out.s[n - 1] + if closed && n >= 2 { closing } else { 0.0 };
         out
     }
 
@@ -337,6 +450,31 @@ mod tests {
         Pnp {
             p: DVec2::new(x, y),
             n: DVec2::Y,
+        }
+    }
+
+    /// The tangent shares the curvature's denominator `|u|·|v|·|c − a|`;
+    /// it is still the unit vector along `u·|v|² + v·|u|²`, for triples
+    /// near and far from straight, evenly spaced or not.
+    #[test]
+    fn tangent_is_the_unit_vector_of_the_definition() {
+        let mut seed = 7_u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..2000 {
+            let a = DVec2::new(next(), next()) * 10.0;
+            let b = a + DVec2::new(next(), next()) * next().abs().powi(3);
+            let c = b + DVec2::new(next(), next());
+            let (u, v) = (b - a, c - b);
+            let want = (u * v.length_squared() + v * u.length_squared()).normalize();
+            let t = circle_tangent(a, b, c).unwrap();
+            assert!((t - want).length() < 1e-14, "{t} vs {want}");
+            let q = [pnp(a.x, a.y), pnp(b.x, b.y), pnp(c.x, c.y)];
+            assert_eq!(Samples::compute(&q, false).tangent[1], Some(t));
         }
     }
 
