@@ -5,10 +5,11 @@
 #![cfg(feature = "gui")]
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use egui::{Key, Pos2, Shape, Stroke, Vec2};
+use egui::{Color32, Key, Mesh, Pos2, Shape, Stroke, TextureId, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use pnp_sketch::app::canvas::comb::{outline_stroke, tooth_stroke};
+use pnp_sketch::app::canvas::line_mesh;
 use pnp_sketch::app::canvas::palette::Palette;
 use pnp_sketch::app::{AppOptions, EditorApp};
 use pnp_sketch::doc::{Curve, Drawing, Levels};
@@ -51,41 +52,55 @@ fn palette(h: &Harness<'_, EditorApp>) -> Palette {
     Palette::new(h.ctx.global_style().visuals.dark_mode)
 }
 
-/// Every line segment of the last frame painted with `stroke`.
-fn segments_with(h: &Harness<'_, EditorApp>, stroke: Stroke) -> Vec<[Pos2; 2]> {
-    fn walk(shape: &Shape, stroke: Stroke, out: &mut Vec<[Pos2; 2]>) {
+/// The meshes of the last frame drawn in the lines' profile texture with
+/// the colour of `stroke` (the comb's teeth and outlines are such meshes).
+fn line_meshes_with(h: &Harness<'_, EditorApp>, stroke: Stroke) -> Vec<Mesh> {
+    fn walk(shape: &Shape, texture: TextureId, colour: Color32, out: &mut Vec<Mesh>) {
         match shape {
-            Shape::Vec(v) => v.iter().for_each(|s| walk(s, stroke, out)),
-            Shape::LineSegment { points, stroke: s } if *s == stroke => out.push(*points),
+            Shape::Vec(v) => v.iter().for_each(|s| walk(s, texture, colour, out)),
+            Shape::Mesh(m)
+                if m.texture_id == texture
+                    && !m.vertices.is_empty()
+                    && m.vertices.iter().all(|v| v.color == colour) =>
+            {
+                out.push((**m).clone());
+            }
             _ => {}
         }
     }
+    let texture = line_mesh::profile_texture(&h.ctx);
+    let colour = line_mesh::line_colour(stroke, h.ctx.pixels_per_point());
     let mut out = Vec::new();
     for clipped in &h.output().shapes {
-        walk(&clipped.shape, stroke, &mut out);
+        walk(&clipped.shape, texture, colour, &mut out);
     }
     out
 }
 
-/// How many polylines of the last frame are painted with `stroke`.
-fn paths_with(h: &Harness<'_, EditorApp>, stroke: Stroke) -> usize {
-    fn walk(shape: &Shape, stroke: Stroke) -> usize {
-        match shape {
-            Shape::Vec(v) => v.iter().map(|s| walk(s, stroke)).sum(),
-            Shape::Path(p)
-                if p.stroke.width == stroke.width
-                    && p.stroke.color == egui::epaint::ColorMode::Solid(stroke.color) =>
-            {
-                1
-            }
-            _ => 0,
+/// Every line segment of the last frame painted with `stroke`: per quad of
+/// a segment mesh, the middles of its two ends, checked to be a quad of the
+/// line's width about them.
+fn segments_with(h: &Harness<'_, EditorApp>, stroke: Stroke) -> Vec<[Pos2; 2]> {
+    let mut out = Vec::new();
+    for mesh in line_meshes_with(h, stroke) {
+        assert_eq!(mesh.vertices.len() % 4, 0);
+        assert_eq!(mesh.indices.len(), mesh.vertices.len() / 4 * 6);
+        for q in mesh.vertices.chunks_exact(4) {
+            let (base, tip) = (q[0].pos.lerp(q[1].pos, 0.5), q[2].pos.lerp(q[3].pos, 0.5));
+            // Across the tooth, 3 times its tent's half-width (1 point at
+            // ppp 1 for the 0.8 point teeth).
+            let across = q[0].pos - q[1].pos;
+            assert!((across.length() - 3.0).abs() < 1e-3, "{across:?}");
+            assert!(across.dot(tip - base).abs() < 1e-2 * across.length() * (tip - base).length());
+            out.push([base, tip]);
         }
     }
-    h.output()
-        .shapes
-        .iter()
-        .map(|c| walk(&c.shape, stroke))
-        .sum()
+    out
+}
+
+/// How many outline meshes of the last frame are painted with `stroke`.
+fn paths_with(h: &Harness<'_, EditorApp>, stroke: Stroke) -> usize {
+    line_meshes_with(h, stroke).len()
 }
 
 /// The modified curve's teeth of polygon 0.

@@ -21,6 +21,7 @@
 
 use egui::{Color32, Pos2, Rect, Shape, Stroke};
 
+use super::line_mesh::{self, LineMesh};
 use super::palette::Palette;
 use super::polyline::{CULL_MARGIN_POINTS, finite_screen};
 use crate::app::EditorApp;
@@ -223,13 +224,19 @@ fn paint_one(
         1
     };
     let near = vp.expand(CULL_MARGIN_POINTS);
-    let mut shapes: Vec<Shape> = Vec::new();
-    let mut run: Vec<Pos2> = Vec::new();
+    // All teeth in one mesh, all outline runs in another (see
+    // `line_mesh`): a feathered shape per tooth cost egui's tessellator
+    // 6 vertices, 12 indices and a shape each, and the frame's output size
+    // is what the combs cost.
+    let texture = line_mesh::profile_texture(painter.ctx());
+    let ppp = painter.pixels_per_point();
+    let mut teeth = LineMesh::new(texture, teeth_stroke, ppp);
+    let mut outlines = LineMesh::new(texture, outline, ppp);
+    teeth.reserve_segments(comb.teeth.len() / stride + 1);
+    let mut run: Vec<Pos2> = Vec::with_capacity(comb.teeth.len() / stride + 1);
     let mut broken = false;
-    let flush = |run: &mut Vec<Pos2>, shapes: &mut Vec<Shape>| {
-        if run.len() > 1 {
-            shapes.push(Shape::line(std::mem::take(run), outline));
-        }
+    let flush = |run: &mut Vec<Pos2>, outlines: &mut LineMesh| {
+        outlines.polyline(run, false);
         run.clear();
     };
     for tooth in comb.teeth.iter().step_by(stride) {
@@ -239,19 +246,25 @@ fn paint_one(
         );
         match ends {
             (Some(base), Some(tip)) if Rect::from_two_pos(base, tip).intersects(near) => {
-                shapes.push(Shape::line_segment([base, tip], teeth_stroke));
+                teeth.segment(base, tip);
                 run.push(tip);
             }
             _ => {
                 broken = true;
-                flush(&mut run, &mut shapes);
+                flush(&mut run, &mut outlines);
             }
         }
     }
     if comb.closed_all && !broken && run.len() > 2 {
-        shapes.push(Shape::closed_line(std::mem::take(&mut run), outline));
+        outlines.polyline(&run, true);
     } else {
-        flush(&mut run, &mut shapes);
+        flush(&mut run, &mut outlines);
+    }
+    let mut shapes: Vec<Shape> = Vec::new();
+    for lines in [teeth, outlines] {
+        if !lines.is_empty() {
+            shapes.push(lines.into_shape());
+        }
     }
     // Filled dots, not rings: egui draws a small filled circle as one
     // textured quad, a ring as a stroked path (on the stress drawing's 1,400

@@ -14,6 +14,7 @@
 pub mod comb;
 pub mod hit;
 pub mod input;
+pub mod line_mesh;
 pub mod overlay;
 pub mod paint;
 pub mod palette;
