@@ -237,3 +237,47 @@ fn dragging_a_point_changes_the_comb_with_the_curve() {
     assert_eq!(counts.full, full_before);
     assert!(counts.partial > 0);
 }
+
+#[test]
+fn the_teeth_are_as_dense_on_screen_as_the_setting_says() {
+    let mut h = circle();
+    press(&mut h, Key::K);
+    // The modified curve's length on the screen, from its refined pairs.
+    let screen: Vec<Pos2> = h
+        .state()
+        .refined(0)
+        .unwrap()
+        .iter()
+        .map(|q| h.state().screen_from_canvas(q.p))
+        .collect();
+    let length: f32 = (0..screen.len())
+        .map(|i| screen[i].distance(screen[(i + 1) % screen.len()]))
+        .sum();
+    for density in [25.0_f32, 10.0] {
+        h.state_mut().settings_mut().comb_density = density;
+        h.run();
+        // A whole stride of the samples: never denser than asked, and at
+        // least half of it.
+        let wanted = length * density / 100.0;
+        let n = teeth(&h).len() as f32;
+        assert!(
+            n <= wanted + 1.0 && n >= wanted / 2.0,
+            "{n} teeth on {length} points at {density} per 100"
+        );
+        // Every tooth ends on the outline: its tip is one of the outline
+        // mesh's pairs' middles.
+        let outline = line_meshes_with(&h, outline_stroke(palette(&h), 0, false));
+        assert_eq!(outline.len(), 1);
+        let middles: Vec<Pos2> = outline[0]
+            .vertices
+            .chunks_exact(2)
+            .map(|p| p[0].pos.lerp(p[1].pos, 0.5))
+            .collect();
+        for [_, tip] in teeth(&h) {
+            assert!(
+                middles.iter().any(|m| m.distance(tip) < 1e-3),
+                "no outline point at the tip {tip:?}"
+            );
+        }
+    }
+}

@@ -296,7 +296,7 @@ mod tests {
         let mut m = LineMesh::new(TEX, stroke(0.8), 2.0);
         m.segment(pos2(0.0, 0.0), pos2(4.0, 0.0));
         let v = &mesh(&m).vertices;
-        assert!((v[0].pos.y - v[1].pos.y).abs() - 2.0 * 1.5 * 0.8 < 1e-6);
+        assert!(((v[0].pos.y - v[1].pos.y).abs() - 2.0 * 1.5 * 0.8).abs() < 1e-6);
         assert_eq!(v[0].color, stroke(0.8).color);
     }
 
