@@ -185,7 +185,9 @@ fn bench_analysis_overlays(c: &mut Criterion) {
         // What the overlays add to the frame's output: their cost grows with
         // it (a cache of the combs' tessellated meshes, tried, left idle
         // frames as slow: the time is in the larger output, not in laying
-        // out the teeth).
+        // out the teeth). The combs are two meshes each (teeth, outline) of
+        // 4 vertices a tooth and 2 a tip: 125k vertices with them, 81k
+        // without (145k with a feathered shape per tooth).
         eprintln!(
             "frame_analysis/{name}: {} vertices a frame",
             h.frame(Vec::new())
@@ -521,6 +523,10 @@ fn main() {
         interleaved();
         return;
     }
+    if std::env::var("FRAME_COUNT").is_ok() {
+        count_kinds();
+        return;
+    }
     if std::env::var("FRAME_BREAKDOWN").is_ok() {
         experiment();
         return;
@@ -528,4 +534,71 @@ fn main() {
     report_memory();
     benches();
     Criterion::default().configure_from_args().final_summary();
+}
+
+/// `FRAME_COUNT=1`: what the stress drawing's idle frame tessellates to, by
+/// shape kind (each shape tessellated alone), without and with the combs.
+fn count_kinds() {
+    use std::collections::BTreeMap;
+    for combs in [false, true] {
+        let mut h = Headless::new(stress_drawing(50, 200));
+        h.app.settings_mut().show_comb = combs;
+        for _ in 0..3 {
+            h.frame(Vec::new());
+        }
+        h.time += 1.0 / 60.0;
+        let input = RawInput {
+            screen_rect: Some(Rect::from_min_size(Pos2::ZERO, SIZE)),
+            time: Some(h.time),
+            ..RawInput::default()
+        };
+        let app = &mut h.app;
+        let out = h.ctx.run_ui(input, |ui| app.show(ui));
+        fn walk(s: egui::Shape, out: &mut Vec<egui::Shape>) {
+            match s {
+                egui::Shape::Vec(v) => v.into_iter().for_each(|s| walk(s, out)),
+                s => out.push(s),
+            }
+        }
+        let mut kinds: BTreeMap<String, (usize, usize, usize)> = BTreeMap::new();
+        for c in out.shapes {
+            let clip = c.clip_rect;
+            let tr = c.transform_after_tessellation;
+            let mut v = Vec::new();
+            walk(c.shape, &mut v);
+            for s in v {
+                let key = match &s {
+                    egui::Shape::LineSegment { stroke, .. } => format!("segment w{}", stroke.width),
+                    egui::Shape::Path(p) => format!("path w{} closed {}", p.stroke.width, p.closed),
+                    egui::Shape::Circle(c) => format!("circle r{}", c.radius),
+                    egui::Shape::Mesh(_) => "mesh".into(),
+                    egui::Shape::Text(_) => "text".into(),
+                    egui::Shape::Rect(_) => "rect".into(),
+                    other => format!("{:?}", std::mem::discriminant(other)),
+                };
+                let prims = h.ctx.tessellate(
+                    vec![egui::epaint::ClippedShape {
+                        clip_rect: clip,
+                        shape: s,
+                        transform_after_tessellation: tr,
+                    }],
+                    out.pixels_per_point,
+                );
+                let nv: usize = prims
+                    .iter()
+                    .map(|p| match &p.primitive {
+                        egui::epaint::Primitive::Mesh(m) => m.vertices.len(),
+                        egui::epaint::Primitive::Callback(_) => 0,
+                    })
+                    .sum();
+                let e = kinds.entry(key).or_default();
+                e.0 += 1;
+                e.2 += nv;
+            }
+        }
+        eprintln!("combs {combs}:");
+        for (k, (n, _, v)) in kinds {
+            eprintln!("  {k}: {n} shapes, {v} vertices");
+        }
+    }
 }

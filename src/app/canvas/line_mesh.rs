@@ -232,7 +232,6 @@ impl LineMesh {
     }
 
     /// The mesh as one shape.
-    #[must_use]
     pub fn into_shape(self) -> Shape {
         Shape::mesh(self.mesh)
     }
