@@ -1,8 +1,15 @@
-//! Criterion bench of `geom::analysis::analyze` against `refine` with the
-//! same arguments (issue 10: at most 1.5×), on 10,000 vertices × 6 levels.
+//! Criterion bench of `analyze` against `refine` with the same arguments
+//! (issue 10: at most 1.5×), on 10,000 vertices × 6 levels, twice:
 //!
-//! Run: `cargo bench --no-default-features --bench analysis`; the ratio is
-//! `analyze/…` over `refine/…` of the same scheme from that one run.
+//! * `commands/…`: the `pnp-sketch analyze` and `pnp-sketch refine`
+//!   commands themselves, run as a user runs them (a process reading the
+//!   file and writing its output, CSV or JSON);
+//! * `analysis/…`: the library functions `geom::analysis::analyze` and
+//!   `geom::refine`, without files.
+//!
+//! Run: `cargo bench --no-default-features --bench analysis`; a ratio is
+//! `analyze…` over `refine…` of the same scheme (and format) from that one
+//! run.
 
 // `criterion_group!` generates an undocumented `pub fn benches`.
 #![allow(missing_docs)]
@@ -11,6 +18,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use pnp_sketch::doc::{Curve, Drawing, Levels};
 use pnp_sketch::geom::analysis::analyze;
 use pnp_sketch::geom::{DVec2, Pnp, Scheme, refine};
 
@@ -50,9 +58,56 @@ fn analyze_vs_refine(c: &mut Criterion) {
     group.finish();
 }
 
+/// The commands on a file of the same polygon: `refine FILE --levels 6 -o
+/// OUT` and `analyze FILE --levels 6 -o OUT`, each curve with its own scheme.
+fn commands(c: &mut Criterion) {
+    let Ok(dir) = tempfile::tempdir() else {
+        eprintln!("commands: no temporary directory; skipped");
+        return;
+    };
+    let mut group = c.benchmark_group("commands");
+    group.sample_size(10);
+    for (name, scheme) in [("mlr3", Scheme::Mlr { m: 3 }), ("m4pt", Scheme::M4pt)] {
+        let mut curve = Curve::new(true, polygon(VERTICES));
+        curve.scheme = scheme;
+        curve.levels = Levels::Fixed(LEVELS);
+        let drawing = Drawing {
+            curves: vec![curve],
+            ..Drawing::default()
+        };
+        let input = dir.path().join(format!("{name}.json"));
+        if let Err(e) = std::fs::write(&input, pnp_sketch::format::to_json_string(&drawing)) {
+            eprintln!("commands: {}: {e}; skipped", input.display());
+            return;
+        }
+        for format in ["csv", "json"] {
+            let output = dir.path().join(format!("out.{format}"));
+            for command in ["refine", "analyze"] {
+                let run = || {
+                    std::process::Command::new(env!("CARGO_BIN_EXE_pnp-sketch"))
+                        .arg(command)
+                        .arg(&input)
+                        .args(["--levels", &LEVELS.to_string(), "-o"])
+                        .arg(&output)
+                        .status()
+                        .map(|s| s.success())
+                };
+                if !matches!(run(), Ok(true)) {
+                    eprintln!("commands: {command} {name} {format} failed; skipped");
+                    continue;
+                }
+                group.bench_function(BenchmarkId::new(format!("{command}_{format}"), name), |b| {
+                    b.iter(run)
+                });
+            }
+        }
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
-    targets = analyze_vs_refine
+    targets = commands, analyze_vs_refine
 }
 criterion_main!(benches);

@@ -37,7 +37,7 @@
 use super::EditorApp;
 use super::cache::Refined;
 use super::view::{BottomTab, CurveHover};
-use crate::geom::analysis::{LevelRow, Samples, Summary, level_row, summarize};
+use crate::geom::analysis::{LevelRow, Samples, Summary, level_row, level_row_after, summarize};
 use crate::geom::{DVec2, Pnp, Scheme, refine, refine_visiting};
 
 /// Above this many refined pairs (modified and comparison curve together),
@@ -191,9 +191,13 @@ impl LevelData {
         // The levels in between exactly as `analyze` measures them: those
         // `refine_visiting` hands over.
         let (mut rows, mut below) = (Vec::new(), Vec::new());
+        let Some(mut last) = out.rows.last().copied() else {
+            return out;
+        };
         let visited = refine_visiting(control, closed, scheme, levels, |level, before, after| {
             if level < levels {
-                rows.push(level_row(level, after, Some(before), closed, scheme));
+                last = level_row_after(&last, level, after, before, closed, scheme);
+                rows.push(last);
                 below.push(after.to_vec());
             }
         });
@@ -204,8 +208,14 @@ impl LevelData {
         out.rows.extend(rows);
         out.below.extend(below);
         let prev = &out.below[out.below.len() - 1];
-        out.rows
-            .push(level_row(levels, &refined.pnps, Some(prev), closed, scheme));
+        out.rows.push(level_row_after(
+            &last,
+            levels,
+            &refined.pnps,
+            prev,
+            closed,
+            scheme,
+        ));
         out
     }
 }

@@ -22,9 +22,10 @@
 //! So the count visits a node, or a pair of nodes, only when its boxes meet
 //! and it is not a run (one node, or two neighbouring nodes) that turns by
 //! less than [`TURN_LIMIT`] `= π/2`; the margin absorbs rounding. The turning
-//! of a vertex is over-estimated, cheaply and safely, by `(π/2)·|û − v̂|` for
-//! the unit edges `û, v̂` (as `|û − v̂| = 2 sin(φ/2) ≥ 2φ/π`), and taken as `π`
-//! where an edge has no direction (zero length). A refined curve turns slowly
+//! of a vertex between the edges `u`, `v` is over-estimated, cheaply and
+//! safely, by `(π/2)·|u × v| / (|u|·|v|) = (π/2)·sin φ` where `u·v > 0` (then
+//! `φ < π/2`, where `sin φ ≥ 2φ/π`), and taken as `π` elsewhere: where
+//! `u·v ≤ 0`, or an edge has no length. A refined curve turns slowly
 //! along most of its length, so the count costs about `O(N)` rather than the
 //! `O(N²)` of all pairs; leaves whose boxes meet are compared pair by pair.
 //!
@@ -99,18 +100,25 @@ impl ChainTree {
         // (between segments `k − 1` and `k`), then is summed.
         let mut turn_prefix = vec![0.0; count.max(1)];
         let next = |k: usize| if k + 1 == n { 0 } else { k + 1 };
-        // The unit direction of segment `k`, `None` for a zero one.
-        let dir = |k: usize| (points[next(k)] - points[k]).try_normalize();
-        // Leaf `b`'s box and the turning of its segments' start vertices.
+        // Segment `k` as a vector, with its length.
+        let edge = |k: usize| {
+            let e = points[next(k)] - points[k];
+            (e, e.length())
+        };
+        // Leaf `block`'s box and the turning of its segments' start vertices.
         let leaf = |block: usize, lo: &mut DVec2, hi: &mut DVec2, turns: &mut [f64]| {
             let first = block * LEAF;
-            let mut before = if first > 0 { dir(first - 1) } else { None };
+            let mut before = if first > 0 {
+                edge(first - 1)
+            } else {
+                (DVec2::ZERO, 0.0)
+            };
             for (j, turn) in turns.iter_mut().enumerate() {
                 let k = first + j;
                 let (a, b) = (points[k], points[next(k)]);
                 *lo = lo.min(a.min(b));
                 *hi = hi.max(a.max(b));
-                let here = dir(k);
+                let here = edge(k);
                 if k > 0 {
                     *turn = turning_bound(before, here);
                 }
@@ -149,7 +157,7 @@ impl ChainTree {
             *turn = sum;
         }
         let turn_at_start = if closed && count > 0 {
-            turning_bound(dir(count - 1), dir(0))
+            turning_bound(edge(count - 1), edge(0))
         } else {
             0.0
         };
@@ -551,13 +559,15 @@ impl ChainTree {
 /// several threads.
 const PARALLEL_MIN_SEGMENTS: usize = 1 << 16;
 
-/// The turning bound of a vertex between edges of unit directions `u`, `v`:
-/// `(π/2)·|u − v|` (at least the angle between them), `π` where an edge has
-/// no direction.
-fn turning_bound(u: Option<DVec2>, v: Option<DVec2>) -> f64 {
-    match (u, v) {
-        (Some(a), Some(b)) => (FRAC_PI_2 * (a - b).length()).min(PI),
-        _ => PI,
+/// The turning bound of a vertex between the edges `u` and `v`, each with
+/// its length: `(π/2)·|u × v|/(|u|·|v|)` where `u·v > 0`, else `π` (see the
+/// [module documentation](self)).
+fn turning_bound((u, len_u): (DVec2, f64), (v, len_v): (DVec2, f64)) -> f64 {
+    let den = len_u * len_v;
+    if u.dot(v) > 0.0 && den > 0.0 {
+        (FRAC_PI_2 * u.perp_dot(v).abs() / den).min(PI)
+    } else {
+        PI
     }
 }
 

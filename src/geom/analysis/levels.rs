@@ -101,32 +101,40 @@ fn edges(len: usize, closed: bool) -> impl ExactSizeIterator<Item = (usize, usiz
 #[must_use]
 pub fn level_extent(pnps: &[Pnp], closed: bool) -> (f64, f64) {
     let n = pnps.len();
-    let extent = |range: std::ops::Range<usize>| {
-        let mut worst = (0.0_f64, 0.0_f64);
-        for i in range {
-            let k = if i + 1 == n { 0 } else { i + 1 };
-            worst.0 = worst.0.max((pnps[k].p - pnps[i].p).length_squared());
-            worst.1 = worst.1.max((pnps[k].n - pnps[i].n).length_squared());
-        }
-        worst
+    // The edges `(i, i + 1)` of `pnps[range]` and its next pair.
+    let extent = |start: usize, end: usize| {
+        let fold = |(e, c): (f64, f64), (a, b): (&Pnp, &Pnp)| {
+            (
+                e.max((b.p - a.p).length_squared()),
+                c.max((b.n - a.n).length_squared()),
+            )
+        };
+        pnps[start..end]
+            .iter()
+            .zip(&pnps[start + 1..=end])
+            .fold((0.0_f64, 0.0_f64), fold)
     };
     let count = edges(n, closed).len();
-    let (edge2, chord2) = if count >= PARALLEL_MIN_EDGES && rayon::current_num_threads() > 1 {
+    if count == 0 {
+        return (0.0, 0.0);
+    }
+    // The open edges `0..n−1`, then the closing one.
+    let open = n - 1;
+    let (mut edge2, mut chord2) = if open >= PARALLEL_MIN_EDGES && rayon::current_num_threads() > 1
+    {
         use rayon::prelude::*;
-        (0..count)
+        let chunk = 1 << 14;
+        (0..open.div_ceil(chunk))
             .into_par_iter()
-            .with_min_len(1 << 14)
-            .fold(
-                || (0.0_f64, 0.0_f64),
-                |(e, c), i| {
-                    let (de, dc) = extent(i..i + 1);
-                    (e.max(de), c.max(dc))
-                },
-            )
+            .map(|b| extent(b * chunk, ((b + 1) * chunk).min(open)))
             .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)))
     } else {
-        extent(0..count)
+        extent(0, open)
     };
+    if count > open {
+        edge2 = edge2.max((pnps[0].p - pnps[n - 1].p).length_squared());
+        chord2 = chord2.max((pnps[0].n - pnps[n - 1].n).length_squared());
+    }
     let theta = 2.0 * (0.5 * chord2.sqrt()).min(1.0).asin();
     (edge2.sqrt(), theta)
 }
@@ -208,6 +216,11 @@ fn eq23(prev: &[Pnp], closed: bool, theta: f64) -> f64 {
 #[must_use]
 pub fn bounds_after(prev: &[Pnp], closed: bool, scheme: Scheme) -> Bounds {
     let (_, theta) = level_extent(prev, closed);
+    bounds_from(prev, closed, scheme, theta)
+}
+
+/// [`bounds_after`], given `θ` of `prev`.
+fn bounds_from(prev: &[Pnp], closed: bool, scheme: Scheme, theta: f64) -> Bounds {
     match scheme {
         Scheme::Mlr { m } => Bounds {
             eq12_max_normal_angle: Some(theta / 2.0),
@@ -231,28 +244,49 @@ pub fn level_row(
     closed: bool,
     scheme: Scheme,
 ) -> LevelRow {
-    let (max_edge, max_normal_angle) = level_extent(cur, closed);
-    let ratio = |now: f64, before: f64| (before > 0.0).then(|| now / before);
     match prev {
-        None => LevelRow {
-            level,
-            max_edge,
-            max_normal_angle,
-            edge_ratio: None,
-            angle_ratio: None,
-            bounds: Bounds::default(),
-        },
-        Some(prev) => {
-            let (e0, t0) = level_extent(prev, closed);
+        None => {
+            let (max_edge, max_normal_angle) = level_extent(cur, closed);
             LevelRow {
                 level,
                 max_edge,
                 max_normal_angle,
-                edge_ratio: ratio(max_edge, e0),
-                angle_ratio: ratio(max_normal_angle, t0),
-                bounds: bounds_after(prev, closed, scheme),
+                edge_ratio: None,
+                angle_ratio: None,
+                bounds: Bounds::default(),
             }
         }
+        Some(prev) => {
+            let before = LevelRow {
+                bounds: Bounds::default(),
+                ..level_row(level.saturating_sub(1), prev, None, closed, scheme)
+            };
+            level_row_after(&before, level, cur, prev, closed, scheme)
+        }
+    }
+}
+
+/// [`level_row`] of level `level` with pairs `cur` after the level `prev`,
+/// whose row `before` is at hand: its `e` and `θ` are taken from there, so
+/// that a table built level by level measures each level once.
+#[must_use]
+pub fn level_row_after(
+    before: &LevelRow,
+    level: u32,
+    cur: &[Pnp],
+    prev: &[Pnp],
+    closed: bool,
+    scheme: Scheme,
+) -> LevelRow {
+    let (max_edge, max_normal_angle) = level_extent(cur, closed);
+    let ratio = |now: f64, before: f64| (before > 0.0).then(|| now / before);
+    LevelRow {
+        level,
+        max_edge,
+        max_normal_angle,
+        edge_ratio: ratio(max_edge, before.max_edge),
+        angle_ratio: ratio(max_normal_angle, before.max_normal_angle),
+        bounds: bounds_from(prev, closed, scheme, before.max_normal_angle),
     }
 }
 

@@ -45,7 +45,7 @@ use glam::DVec2;
 use serde::Serialize;
 
 pub use chain::{ChainTree, point_segment_distance, segments_cross};
-pub use levels::{Bounds, LevelRow, level_row, normal_angle};
+pub use levels::{Bounds, LevelRow, level_row, level_row_after, normal_angle};
 pub use samples::{CombTooth, Samples, circle_tangent, menger_curvature};
 
 use super::pnp::validated;
@@ -401,13 +401,16 @@ pub fn analyze(
 ) -> Result<Analysis, GeomError> {
     let start = validated(control)?;
     let mut rows = Vec::with_capacity(levels as usize + 1);
-    rows.push(level_row(0, &start, None, closed, scheme));
+    let mut last = level_row(0, &start, None, closed, scheme);
+    rows.push(last);
     let refined = refine_visiting(control, closed, scheme, levels, |level, before, after| {
-        rows.push(level_row(level, after, Some(before), closed, scheme));
+        last = level_row_after(&last, level, after, before, closed, scheme);
+        rows.push(last);
     })?;
     // Fewer than two pairs are not refined: their levels are all alike.
     for level in rows.len() as u32..=levels {
-        rows.push(level_row(level, &refined, Some(&refined), closed, scheme));
+        last = level_row_after(&last, level, &refined, &refined, closed, scheme);
+        rows.push(last);
     }
     let samples = Samples::compute(&refined, closed);
     let summary = summarize(&refined, &samples, control);
