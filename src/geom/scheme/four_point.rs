@@ -116,13 +116,13 @@ pub(super) fn dodgson_sabin(
     circle_normals(&cur, closed, src, levels).map_err(|e| (levels, e))
 }
 
-/// What the rule needs at a vertex `q` between `p` and `r`: the signed
-/// curvature `κ(p, q, r)` of the circle through the three points, the chord
-/// `|r − p|`, and the length `|r − q|` of the edge after it.
+/// What the end edges and the error walk need at a vertex `q` between `p`
+/// and `r`: the signed curvature `κ(p, q, r)` of the circle through the
+/// three points and the length `|r − q|` of the edge after it (the inner
+/// edges take these, and the chord `|r − p|`, from an [`InnerBlock`]).
 #[derive(Debug, Clone, Copy)]
 struct Vertex {
     kappa: f64,
-    chord: f64,
     next_edge: f64,
 }
 
@@ -150,7 +150,6 @@ fn menger(
     }
     Ok(Vertex {
         kappa: 2.0 * a.perp_dot(b) / (la * lb * lc),
-        chord: lc,
         next_edge: lb,
     })
 }
@@ -165,6 +164,147 @@ fn on_arc(b: DVec2, c: DVec2, kappa: f64, lambda: f64, len: f64, s: f64, f_a: f6
     let l2 = lambda * lambda;
     let f_b = l2 / (1.0 + (1.0 - l2 * s).max(0.0).sqrt());
     (b + c) * 0.5 + (0.5 * lambda) * d - (kappa * len * 0.25 * (f_a - f_b)) * d.perp()
+}
+
+/// A run of inner edges `i → i + 1`, `i` in a range `r` of `len` edges, as
+/// flat arrays of numbers (so that the compiler works on several edges at
+/// once): `x[t], y[t]` is point `r.start − 1 + t` (wrapped when closed) for
+/// `t = 0 …= len + 2`, `edge[t] = |point t + 1 − point t|`, and `kappa[t]`,
+/// `chord[t]` the [`Vertex`] at point `t` for `t = 1 …= len + 1` (index 0
+/// unused), with exactly [`menger`]'s arithmetic; then the inserted points
+/// `mx[t], my[t]` of edge `r.start + t` (step 2 and 3 of the rule, the
+/// arithmetic of [`on_arc`]).
+#[derive(Default)]
+struct InnerBlock {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    edge: Vec<f64>,
+    kappa: Vec<f64>,
+    chord: Vec<f64>,
+    mx: Vec<f64>,
+    my: Vec<f64>,
+}
+
+impl InnerBlock {
+    /// Measures the run of edges `range` of `src` (each of whose vertices
+    /// has both neighbours).
+    fn measure(&mut self, src: &[DVec2], range: std::ops::Range<usize>) {
+        let n = src.len();
+        let len = range.len();
+        let point = |t: usize| {
+            // Point `range.start − 1 + t`, wrapped; `range.start ≥ 1` when open.
+            let k = range.start + t;
+            src[if k == 0 {
+                n - 1
+            } else if k > n {
+                k - 1 - n
+            } else {
+                k - 1
+            }]
+        };
+        self.x.clear();
+        self.y.clear();
+        self.x.reserve(len + 3);
+        self.y.reserve(len + 3);
+        for t in 0..len + 3 {
+            let q = point(t);
+            self.x.push(q.x);
+            self.y.push(q.y);
+        }
+        pulp::Arch::new().dispatch(MeasureVertices { block: self, len });
+    }
+
+    /// Whether two of the points of a vertex coincide.
+    fn has_coincident(&self) -> bool {
+        (1..self.chord.len())
+            .any(|t| self.edge[t - 1] == 0.0 || self.edge[t] == 0.0 || self.chord[t] == 0.0)
+    }
+}
+
+/// The edge lengths and vertices of an [`InnerBlock`] of `len` edges whose
+/// points are in place, as a [`pulp::WithSimd`] operation (see
+/// [`InsertPoints`]).
+struct MeasureVertices<'a> {
+    block: &'a mut InnerBlock,
+    len: usize,
+}
+
+impl pulp::WithSimd for MeasureVertices<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let (block, len) = (self.block, self.len);
+        let (x, y) = (&block.x[..len + 3], &block.y[..len + 3]);
+        block.edge.resize(len + 2, 0.0);
+        let edge = &mut block.edge[..len + 2];
+        for t in 0..len + 2 {
+            edge[t] = DVec2::new(x[t + 1] - x[t], y[t + 1] - y[t]).length();
+        }
+        block.kappa.resize(len + 2, 0.0);
+        block.chord.resize(len + 2, 0.0);
+        let (kappa, chord) = (&mut block.kappa[1..len + 2], &mut block.chord[1..len + 2]);
+        // Vertex `t + 1`, between points `t`, `t + 1`, `t + 2`.
+        let (xa, xb, xc) = (&x[..len + 1], &x[1..len + 2], &x[2..len + 3]);
+        let (ya, yb, yc) = (&y[..len + 1], &y[1..len + 2], &y[2..len + 3]);
+        let (ea, eb) = (&edge[..len + 1], &edge[1..len + 2]);
+        for t in 0..len + 1 {
+            let a = DVec2::new(xb[t] - xa[t], yb[t] - ya[t]);
+            let b = DVec2::new(xc[t] - xb[t], yc[t] - yb[t]);
+            let lc = DVec2::new(xc[t] - xa[t], yc[t] - ya[t]).length();
+            kappa[t] = 2.0 * a.perp_dot(b) / (ea[t] * eb[t] * lc);
+            chord[t] = lc;
+        }
+    }
+}
+
+/// The inserted points of an [`InnerBlock`]'s edges, then each edge's start
+/// point and inserted point into `out`, as a [`pulp::WithSimd`] operation so
+/// that the loop is compiled for the widest vectors the processor has.
+struct InsertPoints<'a> {
+    block: &'a mut InnerBlock,
+    /// Two points per edge.
+    out: &'a mut [DVec2],
+}
+
+impl pulp::WithSimd for InsertPoints<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let block = self.block;
+        let len = block.chord.len().saturating_sub(2);
+        block.mx.resize(len, 0.0);
+        block.my.resize(len, 0.0);
+        // The edge b → c at points `t + 1`, `t + 2`, slices of `len` each.
+        let (bx, cx) = (&block.x[1..=len], &block.x[2..=len + 1]);
+        let (by, cy) = (&block.y[1..=len], &block.y[2..=len + 1]);
+        let (kb, kc) = (&block.kappa[1..=len], &block.kappa[2..=len + 1]);
+        let (ab, bd) = (&block.chord[1..=len], &block.chord[2..=len + 1]);
+        let edge = &block.edge[1..=len];
+        let (mx, my) = (&mut block.mx[..len], &mut block.my[..len]);
+        for t in 0..len {
+            // `inner`.
+            let (ac, bd, len) = (ab[t], bd[t], edge[t]);
+            let inv_sum = 1.0 / (ac + bd);
+            let kappa = (kb[t] * bd + kc[t] * ac) * inv_sum;
+            let s = kappa * kappa * len * len * 0.25;
+            let f_a = 1.0 / (1.0 + (1.0 - s).max(0.0).sqrt());
+            let h = s * f_a;
+            let lambda = (ac - bd) * inv_sum / (1.0 - 2.0 * h * ac * bd * inv_sum * inv_sum);
+            // `on_arc`.
+            let (dx, dy) = (cx[t] - bx[t], cy[t] - by[t]);
+            let l2 = lambda * lambda;
+            let f_b = l2 / (1.0 + (1.0 - l2 * s).max(0.0).sqrt());
+            let k = kappa * len * 0.25 * (f_a - f_b);
+            mx[t] = ((bx[t] + cx[t]) * 0.5 + (0.5 * lambda) * dx) - k * -dy;
+            my[t] = ((by[t] + cy[t]) * 0.5 + (0.5 * lambda) * dy) - k * dx;
+        }
+        for (t, pair) in self.out.chunks_exact_mut(2).take(len).enumerate() {
+            pair[0] = DVec2::new(block.x[t + 1], block.y[t + 1]);
+            pair[1] = DVec2::new(block.mx[t], block.my[t]);
+        }
+    }
 }
 
 /// One level of the Dodgson–Sabin rule from the points `src` into `out`.
@@ -203,34 +343,26 @@ fn dodgson_sabin_level(
         on_arc(b, c, kappa, 0.0, len, s, f_a)
     };
     // An inner edge b → c between the vertices `vb` (at b) and `vc` (at c).
-    let inner = |b: DVec2, c: DVec2, vb: Vertex, vc: Vertex| {
-        let (ac, bd, len) = (vb.chord, vc.chord, vb.next_edge);
-        let inv_sum = 1.0 / (ac + bd);
-        let kappa = (vb.kappa * bd + vc.kappa * ac) * inv_sum;
-        let s = kappa * kappa * len * len * 0.25;
-        let f_a = 1.0 / (1.0 + (1.0 - s).max(0.0).sqrt());
-        // h = s / (1 + √(1 − s)) = s·f_a.
-        let h = s * f_a;
-        let lambda = (ac - bd) * inv_sum / (1.0 - 2.0 * h * ac * bd * inv_sum * inv_sum);
-        on_arc(b, c, kappa, lambda, len, s, f_a)
-    };
     // The pairs of edges `range` (each edge i → i + 1 with both ends'
     // vertices known): `src[i]`, then the inserted point. A failure names the
     // first vertex (by index) whose circle is undefined.
-    let run = |range: std::ops::Range<usize>,
-               put: &mut dyn FnMut(DVec2)|
+    let run = |block: &mut InnerBlock,
+               range: std::ops::Range<usize>,
+               out: &mut [DVec2]|
      -> Result<(), (usize, Coincident)> {
         if range.is_empty() {
             return Ok(());
         }
-        let at = |i: usize, before: Option<f64>| vertex(wrap(i), before).map_err(|e| (i, e));
-        let mut this = at(range.start, None)?;
-        for i in range {
-            let after = at(i + 1, Some(this.next_edge))?;
-            put(src[i]);
-            put(inner(src[i], src[wrap(i + 1)], this, after));
-            this = after;
+        block.measure(src, range.clone());
+        if block.has_coincident() {
+            // The serial walk, which meets the first and names the pair.
+            let at = |i: usize, before: Option<f64>| vertex(wrap(i), before).map_err(|e| (i, e));
+            let mut this = at(range.start, None)?;
+            for i in range.clone() {
+                this = at(i + 1, Some(this.next_edge))?;
+            }
         }
+        pulp::Arch::new().dispatch(InsertPoints { block, out });
         Ok(())
     };
     // Closed: edges 0 … n − 1; open: the inner edges 1 … n − 3.
@@ -248,20 +380,18 @@ fn dodgson_sabin_level(
             let first_error = out[base..]
                 .par_chunks_mut(2 * BLOCK)
                 .enumerate()
-                .filter_map(|(b, chunk)| {
+                // Each thread keeps its block's arrays from run to run.
+                .map_init(InnerBlock::default, |block, (b, chunk)| {
                     let start = range.start + b * BLOCK;
-                    let mut slots = chunk.iter_mut();
-                    let put = &mut |q| {
-                        if let Some(slot) = slots.next() {
-                            *slot = q;
-                        }
-                    };
-                    run(start..(start + BLOCK).min(range.end), put).err()
+                    run(block, start..(start + BLOCK).min(range.end), chunk).err()
                 })
+                .flatten()
                 .min_by_key(|&(vertex, _)| vertex);
             first_error.map_or(Ok(()), |(_, e)| Err(e))
         } else {
-            run(range, &mut |q| out.push(q)).map_err(|(_, e)| e)
+            let base = out.len();
+            out.resize(base + 2 * range.len(), src[0]);
+            run(&mut InnerBlock::default(), range, &mut out[base..]).map_err(|(_, e)| e)
         }
     };
     if closed {
@@ -279,6 +409,57 @@ fn dodgson_sabin_level(
         out.push(src[n - 1]);
     }
     Ok(())
+}
+
+/// [`circle_normals`] of the pairs `range`, each of which has both
+/// neighbours (`1 ≤ j ≤ n − 2`), with its arithmetic, as a
+/// [`pulp::WithSimd`] operation: the pairs nearest to one control pair are
+/// one loop, so that the compiler works on several at once. Returns whether
+/// a tangent had no length (or overflowed).
+struct InnerNormals<'a> {
+    pts: &'a [DVec2],
+    control: &'a [Pnp],
+    levels: u32,
+    range: std::ops::Range<usize>,
+    out: &'a mut [Pnp],
+}
+
+impl pulp::WithSimd for InnerNormals<'_> {
+    type Output = bool;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let (pts, control, levels) = (self.pts, self.control, self.levels);
+        let nc = control.len();
+        let before = ((1usize << levels) >> 1).saturating_sub(1);
+        let (start, end) = (self.range.start, self.range.end);
+        let mut failed = false;
+        let mut j = start;
+        while j < end {
+            // Pairs `j … run_end` lie nearest to control pair `i`.
+            let raw = (j + before) >> levels;
+            let i = if raw >= nc { raw - nc } else { raw };
+            let run_end = (((raw + 1) << levels) - before).min(end);
+            let side = control[i].n;
+            let (y, x, z) = (
+                &pts[j - 1..run_end - 1],
+                &pts[j..run_end],
+                &pts[j + 1..=run_end],
+            );
+            let out = &mut self.out[j - start..run_end - start];
+            for k in 0..out.len() {
+                let (a, b) = (x[k] - y[k], z[k] - x[k]);
+                let t = a * b.length_squared() + b * a.length_squared();
+                let len = t.length();
+                failed |= !(len != 0.0 && len.is_finite());
+                let rho = DVec2::new(t.y, -t.x) / len;
+                let n = if rho.dot(side) < 0.0 { -rho } else { rho };
+                out[k] = Pnp { p: x[k], n };
+            }
+            j = run_end;
+        }
+        failed
+    }
 }
 
 /// The output pairs of [`dodgson_sabin`]: each refined point `x` with the
@@ -352,16 +533,47 @@ fn circle_normals(
     };
     if n >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        let all: Result<Vec<Pnp>, Coincident> = (0..n)
-            .into_par_iter()
-            .with_min_len(1 << 12)
-            .map(normal_at)
-            .collect();
-        if all.is_ok() {
-            return all;
+        // Blocks written in place (a collect into a `Result` would gather
+        // the blocks in a list and copy them once more), the inner pairs by
+        // [`InnerNormals`]; on a failure the serial pass below names it.
+        const BLOCK: usize = 1 << 12;
+        let mut out = vec![
+            Pnp {
+                p: DVec2::ZERO,
+                n: DVec2::ZERO
+            };
+            n
+        ];
+        let failed = out
+            .par_chunks_mut(BLOCK)
+            .enumerate()
+            .map(|(b, chunk)| {
+                let start = b * BLOCK;
+                let end = start + chunk.len();
+                // The ends (`j = 0`, `n − 1`) wrap or take the end circle.
+                let (lo, hi) = (start.max(1), end.min(n - 1));
+                let mut failed = false;
+                for j in (start..lo).chain(hi.max(lo)..end) {
+                    match normal_at(j) {
+                        Ok(q) => chunk[j - start] = q,
+                        Err(_) => failed = true,
+                    }
+                }
+                if lo < hi {
+                    failed |= pulp::Arch::new().dispatch(InnerNormals {
+                        pts,
+                        control,
+                        levels,
+                        range: lo..hi,
+                        out: &mut chunk[lo - start..hi - start],
+                    });
+                }
+                failed
+            })
+            .reduce(|| false, |a, b| a || b);
+        if !failed {
+            return Ok(out);
         }
-        // Which failure rayon met first depends on the threads: report the
-        // serial one.
     }
     (0..n).map(normal_at).collect()
 }
