@@ -183,6 +183,8 @@ struct InnerBlock {
     chord: Vec<f64>,
     mx: Vec<f64>,
     my: Vec<f64>,
+    /// Whether two of the points of a vertex coincide.
+    coincident: bool,
 }
 
 impl InnerBlock {
@@ -191,33 +193,27 @@ impl InnerBlock {
     fn measure(&mut self, src: &[DVec2], range: std::ops::Range<usize>) {
         let n = src.len();
         let len = range.len();
-        let point = |t: usize| {
-            // Point `range.start − 1 + t`, wrapped; `range.start ≥ 1` when open.
-            let k = range.start + t;
-            src[if k == 0 {
-                n - 1
-            } else if k > n {
-                k - 1 - n
-            } else {
-                k - 1
-            }]
-        };
         self.x.clear();
         self.y.clear();
         self.x.reserve(len + 3);
         self.y.reserve(len + 3);
-        for t in 0..len + 3 {
-            let q = point(t);
-            self.x.push(q.x);
-            self.y.push(q.y);
+        // Points `range.start − 1 …= range.end + 1`, wrapped (`range.start ≥
+        // 1` when open), in at most three contiguous stretches.
+        let mut from = (range.start + n - 1) % n;
+        let mut left = len + 3;
+        while left > 0 {
+            let take = left.min(n - from);
+            self.x.extend(src[from..from + take].iter().map(|q| q.x));
+            self.y.extend(src[from..from + take].iter().map(|q| q.y));
+            left -= take;
+            from = 0;
         }
-        pulp::Arch::new().dispatch(MeasureVertices { block: self, len });
+        self.coincident = pulp::Arch::new().dispatch(MeasureVertices { block: self, len });
     }
 
     /// Whether two of the points of a vertex coincide.
     fn has_coincident(&self) -> bool {
-        (1..self.chord.len())
-            .any(|t| self.edge[t - 1] == 0.0 || self.edge[t] == 0.0 || self.chord[t] == 0.0)
+        self.coincident
     }
 }
 
@@ -230,7 +226,8 @@ struct MeasureVertices<'a> {
 }
 
 impl pulp::WithSimd for MeasureVertices<'_> {
-    type Output = ();
+    /// Whether two of the points of a vertex coincide.
+    type Output = bool;
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
@@ -248,13 +245,16 @@ impl pulp::WithSimd for MeasureVertices<'_> {
         let (xa, xb, xc) = (&x[..len + 1], &x[1..len + 2], &x[2..len + 3]);
         let (ya, yb, yc) = (&y[..len + 1], &y[1..len + 2], &y[2..len + 3]);
         let (ea, eb) = (&edge[..len + 1], &edge[1..len + 2]);
+        let mut coincident = false;
         for t in 0..len + 1 {
             let a = DVec2::new(xb[t] - xa[t], yb[t] - ya[t]);
             let b = DVec2::new(xc[t] - xb[t], yc[t] - yb[t]);
             let lc = DVec2::new(xc[t] - xa[t], yc[t] - ya[t]).length();
             kappa[t] = 2.0 * a.perp_dot(b) / (ea[t] * eb[t] * lc);
             chord[t] = lc;
+            coincident |= (ea[t] == 0.0) | (eb[t] == 0.0) | (lc == 0.0);
         }
+        coincident
     }
 }
 
