@@ -182,12 +182,12 @@ fn bench_analysis_overlays(c: &mut Criterion) {
         for _ in 0..3 {
             h.frame(Vec::new());
         }
-        // What the overlays add to the frame's output: their cost grows with
-        // it (a cache of the combs' tessellated meshes, tried, left idle
-        // frames as slow: the time is in the larger output, not in laying
-        // out the teeth). The combs are two meshes each (teeth, outline) of
-        // 4 vertices a tooth and 2 a tip: 125k vertices with them, 81k
-        // without (145k with a feathered shape per tooth).
+        // What the overlays add to the frame's output. The combs are two
+        // meshes each (teeth, outline) of 4 vertices a tooth and 2 a tip:
+        // 125k vertices with them, 81k without (145k with a feathered shape
+        // per tooth). They are laid out once per change (`comb::update`):
+        // laid out every frame, walking the teeth was a third of the
+        // combs' cost, more than copying their vertices into the output.
         eprintln!(
             "frame_analysis/{name}: {} vertices a frame",
             h.frame(Vec::new())
@@ -204,8 +204,12 @@ fn bench_analysis_overlays(c: &mut Criterion) {
                 black_box(h.frame(vec![Event::PointerMoved(at + d)]))
             });
         });
+        let layouts: u64 = (0..50)
+            .filter_map(|c| h.app.combs().get(c, false))
+            .map(|c| c.layouts())
+            .sum();
         eprintln!(
-            "frame_analysis/{name}: summaries computed {}",
+            "frame_analysis/{name}: summaries computed {}, modified combs laid out {layouts} times",
             h.app.analysis().summary_count()
         );
     }
@@ -485,13 +489,20 @@ fn experiment() {
 }
 
 /// `FRAME_INTERLEAVED=1`: idle frames of the stress drawing without and with
-/// the combs and the plot, interleaved frame by frame, minimum and median
-/// of each (robust to the load of a shared machine).
+/// the combs and the plot (`=combs`, `=plot`: one alone), interleaved frame
+/// by frame, minimum and median of each (robust to the load of a shared
+/// machine), and the vertices a frame of each.
 fn interleaved() {
     let mut plain = Headless::new(stress_drawing(50, 200));
     let mut with = Headless::new(stress_drawing(50, 200));
-    with.app.settings_mut().show_comb = true;
-    with.app.open_bottom_panel(BottomTab::Plot);
+    // `FRAME_INTERLEAVED=combs` or `=plot`: one of them alone.
+    let what = std::env::var("FRAME_INTERLEAVED").unwrap_or_default();
+    if what != "plot" {
+        with.app.settings_mut().show_comb = true;
+    }
+    if what != "combs" {
+        with.app.open_bottom_panel(BottomTab::Plot);
+    }
     for _ in 0..5 {
         with.frame(Vec::new());
         plain.frame(Vec::new());
@@ -508,7 +519,12 @@ fn interleaved() {
     a.sort();
     b.sort();
     eprintln!(
-        "interleaved stress_50x200 idle: plain min {:?} median {:?}; combs+plot min {:?} median {:?}; ratio min {:.2} median {:.2}",
+        "vertices a frame: plain {}, with {}",
+        plain.frame(Vec::new()),
+        with.frame(Vec::new())
+    );
+    eprintln!(
+        "interleaved stress_50x200 idle ({what}): plain min {:?} median {:?}; with min {:?} median {:?}; ratio min {:.2} median {:.2}",
         a[0],
         a[100],
         b[0],

@@ -5,7 +5,7 @@
 #![cfg(feature = "gui")]
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use egui::{Color32, Key, Mesh, Pos2, Shape, Stroke, TextureId, Vec2};
+use egui::{Color32, Event, Key, Mesh, Modifiers, Pos2, Shape, Stroke, TextureId, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use pnp_sketch::app::canvas::comb::{outline_stroke, tooth_stroke};
@@ -15,6 +15,7 @@ use pnp_sketch::app::{AppOptions, EditorApp};
 use pnp_sketch::doc::{Curve, Drawing, Levels};
 use pnp_sketch::geom::analysis::Samples;
 use pnp_sketch::geom::{DVec2, Pnp};
+use pnp_sketch::render::style;
 
 #[path = "common/editor.rs"]
 mod editor;
@@ -280,4 +281,146 @@ fn the_teeth_are_as_dense_on_screen_as_the_setting_says() {
             );
         }
     }
+}
+
+/// The teeth stand on the refined curve as `h` shows it now, within `tol`
+/// points.
+fn assert_teeth_on_curve(h: &Harness<'_, EditorApp>, tol: f32) {
+    let refined: Vec<Pos2> = h
+        .state()
+        .refined(0)
+        .unwrap()
+        .iter()
+        .map(|q| h.state().screen_from_canvas(q.p))
+        .collect();
+    let teeth = teeth(h);
+    assert!(!teeth.is_empty());
+    for [base, _] in teeth {
+        assert!(
+            refined.iter().any(|p| p.distance(base) < tol),
+            "no refined pair under the tooth at {base:?}"
+        );
+    }
+}
+
+#[test]
+fn the_comb_is_laid_out_again_when_the_view_changes_and_only_then() {
+    let mut h = circle();
+    press(&mut h, Key::K);
+    let layouts = |h: &Harness<'_, EditorApp>| h.state().combs().get(0, false).unwrap().layouts();
+    let before = teeth(&h);
+    let laid = layouts(&h);
+    assert!(laid > 0);
+    // Idle frames draw the same teeth without laying them out again.
+    for _ in 0..5 {
+        h.step();
+    }
+    assert_eq!(layouts(&h), laid);
+    assert_eq!(teeth(&h), before);
+    // A zoom at the cursor moves the curve on the screen: the teeth follow.
+    h.hover_at(Pos2::new(500.0, 300.0));
+    h.event(Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Point,
+        delta: Vec2::new(0.0, 120.0),
+        phase: egui::TouchPhase::Move,
+        modifiers: Modifiers::NONE,
+        source: egui::MouseWheelSource::Wheel,
+    });
+    // The zoom eases in over some frames (and the hover shows a tooltip).
+    h.run_steps(30);
+    assert!(layouts(&h) > laid);
+    assert_ne!(teeth(&h), before);
+    assert_teeth_on_curve(&h, 1e-2);
+    // So does a change of colours: after a change of theme the teeth are
+    // drawn in the new theme's colour, none in the old one's.
+    let old = tooth_stroke(palette(&h), 0, false);
+    let laid = layouts(&h);
+    let dark = h.ctx.global_style().visuals.dark_mode;
+    h.ctx.set_visuals(if dark {
+        egui::Visuals::light()
+    } else {
+        egui::Visuals::dark()
+    });
+    // The theme's colours fade in over some frames.
+    h.run_steps(30);
+    assert_ne!(
+        tooth_stroke(palette(&h), 0, false),
+        old,
+        "the theme should change"
+    );
+    assert!(layouts(&h) > laid);
+    assert!(segments_with(&h, old).is_empty());
+    assert_teeth_on_curve(&h, 1e-2);
+}
+
+/// The modified curve's teeth of polygon `c`.
+fn teeth_of(h: &Harness<'_, EditorApp>, c: usize) -> Vec<[Pos2; 2]> {
+    segments_with(h, tooth_stroke(palette(h), c, false))
+}
+
+#[test]
+fn a_drag_holds_the_other_combs_still_and_the_scale_follows_at_the_release() {
+    // Two circles: polygon 1, of radius 1, bends the most and sets the
+    // scale; polygon 0 is dragged.
+    let mut drawing = circle_drawing();
+    let mut small = drawing.curves[0].clone();
+    for q in &mut small.pnps {
+        *q = Pnp::new(
+            DVec2::new(8.0, -1.0) + (q.p - DVec2::new(1.0, -1.0)) / 2.0,
+            q.n,
+        )
+        .unwrap();
+    }
+    drawing.curves.push(small);
+    let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+    press(&mut h, Key::K);
+    press(&mut h, Key::F);
+    let layouts =
+        |h: &Harness<'_, EditorApp>, c: usize| h.state().combs().get(c, false).unwrap().layouts();
+    // The scale's rule, from the refined curves as they are: the largest
+    // tooth over all four combs (both polygons' curves and linear twins) is
+    // the share of the drawing's larger side.
+    let rule = |h: &Harness<'_, EditorApp>| {
+        let mut max_k = 0.0_f64;
+        for c in 0..2 {
+            for q in [h.state().refined(c), h.state().refined_linear(c)] {
+                let samples = Samples::compute(q.unwrap(), true);
+                for k in samples.curvature.iter().flatten() {
+                    max_k = max_k.max(k.abs());
+                }
+            }
+        }
+        let (lo, hi) = h.state().document().bounds().unwrap();
+        style::COMB_SHARE * (hi - lo).max_element() / max_k
+    };
+    let scale = |h: &Harness<'_, EditorApp>| h.state().combs().scale().unwrap();
+    assert!((scale(&h) / rule(&h) - 1.0).abs() < 1e-9);
+    let still = teeth_of(&h, 1);
+    let laid = layouts(&h, 1);
+    let held = scale(&h);
+    // Polygon 0's leftmost point, dragged further left: the drawing grows.
+    let q = h.state().document().curves[0].pnps[4];
+    let from = h.state().screen_from_canvas(q.p);
+    let to = from - Vec2::new(120.0, 0.0);
+    h.hover_at(from);
+    h.drag_at(from);
+    let dragged = teeth_of(&h, 0);
+    for k in 1..=8 {
+        h.hover_at(from + (to - from) * (k as f32 / 8.0));
+        h.run();
+        assert_eq!(teeth_of(&h, 1), still, "step {k}");
+        assert_eq!(layouts(&h, 1), laid, "step {k}");
+        assert_eq!(scale(&h), held);
+    }
+    assert_ne!(teeth_of(&h, 0), dragged);
+    h.drop_at(to);
+    h.run();
+    assert!(h.state().document().curves[0].pnps[4].p.x < q.p.x - 0.5);
+    // During the drag the scale held; at the release it is the rule's
+    // again: shorter teeth, as the drawing is larger.
+    assert!((scale(&h) / rule(&h) - 1.0).abs() < 1e-9);
+    let now = teeth_of(&h, 1);
+    assert_eq!(now.len(), still.len());
+    let length = |t: &[[Pos2; 2]]| t.iter().map(|[b, e]| b.distance(*e)).sum::<f32>();
+    assert!(length(&now) < 0.95 * length(&still));
 }

@@ -9,17 +9,29 @@
 //! after an incremental refine (a drag) only the rewritten pairs' samples are
 //! recomputed ([`Samples::update`]).
 //!
+//! # Laid out once
+//!
+//! The shapes of a comb on a pane (its teeth mesh, its outline mesh, its
+//! inflection dots) are laid out in [`update`], which may write, and kept
+//! with what they were laid out for ([`LayoutKey`]: the samples' revision,
+//! the scale, the camera, the viewport, the density, the colour, the pixel
+//! density). [`paint`] clones them (a mesh is behind an `Arc`) while that key
+//! holds, and lays them out itself only when it does not. So an idle frame
+//! does not walk the teeth at all, and a drag lays out only the dragged
+//! polygon's combs (every comb, when the drag changes the shared scale).
+//!
 //! # Scale and density
 //!
 //! One scale serves every comb drawn, so that they compare: automatically the
 //! largest tooth is [`style::COMB_SHARE`] of the drawing's larger side
 //! ([`comb_auto_scale`], the exports' rule), times the user's
-//! [`Settings::comb_scale`](crate::app::Settings::comb_scale). Teeth are
+//! [`Settings::comb_scale`](crate::app::Settings::comb_scale). The automatic
+//! part holds while a drag lasts, and is taken anew when it ends. Teeth are
 //! thinned to about [`Settings::comb_density`](crate::app::Settings::comb_density)
 //! per 100 screen points of curve. Every screen position goes through
 //! [`finite_screen`]: a tooth with a non-finite end is not drawn.
 
-use egui::{Color32, Pos2, Rect, Shape, Stroke};
+use egui::{Color32, Context, Pos2, Rect, Shape, Stroke, TextureId};
 
 use super::line_mesh::{self, LineMesh};
 use super::palette::Palette;
@@ -27,6 +39,8 @@ use super::polyline::{CULL_MARGIN_POINTS, finite_screen};
 use crate::app::EditorApp;
 use crate::app::analysis::FollowedSamples;
 use crate::app::cache::Refined;
+use crate::app::camera::Camera;
+use crate::app::tools::Drag;
 use crate::geom::DVec2;
 use crate::geom::analysis::{CombTooth, Samples};
 use crate::render::{comb_auto_scale, style};
@@ -45,6 +59,37 @@ pub struct CurveComb {
     max_abs_curvature: f64,
     /// The curve is closed and every sample has a tooth: the outline closes.
     closed_all: bool,
+    /// Per pane (0 the main or left one, 1 the right one of side-by-side):
+    /// the shapes last laid out there.
+    laid: [Option<Laid>; 2],
+    /// How often [`update`] laid the comb out on a pane.
+    layouts: u64,
+}
+
+/// Everything a comb's shapes on a pane depend on besides its teeth; equal
+/// keys give equal shapes.
+#[derive(Debug, Clone, PartialEq)]
+struct LayoutKey {
+    /// The samples' revision ([`FollowedSamples::revision`]).
+    revision: Option<u64>,
+    /// Canvas units of tooth per unit of curvature.
+    scale: f64,
+    camera: Camera,
+    vp: Rect,
+    /// Teeth per 100 screen points of curve.
+    density: f32,
+    /// The comb's colour ([`comb_colour`]).
+    colour: Color32,
+    pixels_per_point: f32,
+    /// The coverage texture of the meshes ([`line_mesh::profile_texture`]).
+    texture: TextureId,
+}
+
+/// A comb's shapes on a pane, with what they were laid out for.
+#[derive(Debug, Clone)]
+struct Laid {
+    key: LayoutKey,
+    shapes: Vec<Shape>,
 }
 
 /// How often a [`CurveComb`] recomputed its samples, by kind.
@@ -80,6 +125,14 @@ impl CurveComb {
         self.followed.counts()
     }
 
+    /// How often [`update`] laid the comb's shapes out on a pane: once per
+    /// change of the curve, the view, the scale or the colours, not once a
+    /// frame.
+    #[must_use]
+    pub fn layouts(&self) -> u64 {
+        self.layouts
+    }
+
     /// The samples the comb stands on.
     #[must_use]
     pub fn samples(&self) -> &Samples {
@@ -94,9 +147,19 @@ pub struct Combs {
     curves: Vec<[CurveComb; 2]>,
     /// Canvas units of tooth per unit of curvature (`None`: nothing to draw).
     scale: Option<f64>,
+    /// The automatic part of `scale` ([`comb_auto_scale`]), held while a
+    /// drag lasts.
+    auto_scale: Option<f64>,
 }
 
 impl Combs {
+    /// The scale every comb is drawn at, canvas units of tooth per unit of
+    /// curvature (`None`: no comb to draw), as last brought up to date.
+    #[must_use]
+    pub fn scale(&self) -> Option<f64> {
+        self.scale
+    }
+
     /// The comb of polygon `curve`'s modified (`linear` false) or linear
     /// curve, as last brought up to date.
     #[must_use]
@@ -111,10 +174,12 @@ fn linear_shown(app: &EditorApp) -> bool {
     app.settings.show_linear || app.settings.side_by_side
 }
 
-/// Brings the combs up to date with the refine caches and fixes the frame's
-/// scale; does nothing while the comb is off. Run after
+/// Brings the combs up to date with the refine caches, fixes the frame's
+/// scale, and lays out on each of [`View::viewports_screen`](crate::app::view::View::viewports_screen)
+/// the combs that [`paint`] will draw there, in `palette`'s colours at
+/// `ctx`'s pixel density; does nothing while the comb is off. Run after
 /// [`EditorApp::update_caches`].
-pub fn update(app: &mut EditorApp) {
+pub fn update(app: &mut EditorApp, ctx: &Context, palette: Palette) {
     if !app.settings.show_comb {
         return;
     }
@@ -130,15 +195,65 @@ pub fn update(app: &mut EditorApp) {
             max_k = max_k.max(comb[1].max_abs_curvature);
         }
     }
-    let size_canvas = app
-        .doc
-        .drawing()
-        .bounds()
-        .map_or(0.0, |(lo, hi)| (hi - lo).max_element());
+    // While a drag lasts the automatic scale holds: the other polygons'
+    // combs stand still while one is dragged (and are not laid out again),
+    // and the scale follows the drawing when the drag ends.
+    let dragging = !matches!(app.view.drag, Drag::None);
+    if !(dragging && combs.auto_scale.is_some()) {
+        let size_canvas = app
+            .doc
+            .drawing()
+            .bounds()
+            .map_or(0.0, |(lo, hi)| (hi - lo).max_element());
+        combs.auto_scale = comb_auto_scale(max_k, size_canvas);
+    }
     let user = f64::from(app.settings.comb_scale);
-    combs.scale = comb_auto_scale(max_k, size_canvas)
+    combs.scale = combs
+        .auto_scale
         .map(|s| s * user)
         .filter(|s| s.is_finite() && *s > 0.0);
+    let Some(scale) = combs.scale else {
+        return;
+    };
+    // Lay out, on every pane, the combs `paint` will draw there.
+    let texture = line_mesh::profile_texture(ctx);
+    let ppp = ctx.pixels_per_point();
+    for (pane, &vp) in app.view.viewports_screen.iter().enumerate().take(2) {
+        let linear_view = pane == 1;
+        for (c, comb) in combs.curves.iter_mut().enumerate() {
+            for linear in drawn_on(linear_view, app.settings.show_linear) {
+                let key = LayoutKey {
+                    revision: comb[usize::from(linear)].followed.revision(),
+                    scale,
+                    camera: app.view.camera,
+                    vp,
+                    density: app.settings.comb_density,
+                    colour: comb_colour(palette, c, linear),
+                    pixels_per_point: ppp,
+                    texture,
+                };
+                let one = &mut comb[usize::from(linear)];
+                if one.laid[pane].as_ref().is_some_and(|l| l.key == key) {
+                    continue;
+                }
+                let shapes = one.layout(&key);
+                one.laid[pane] = Some(Laid { key, shapes });
+                one.layouts += 1;
+            }
+        }
+    }
+}
+
+/// Which combs a pane draws: the modified curve's in the modified view
+/// (`linear_view` false), the linear twin's where it is shown (the overlay
+/// `show_linear`, or the linear view). Listed as `linear` flags.
+fn drawn_on(linear_view: bool, show_linear: bool) -> impl Iterator<Item = bool> {
+    [
+        (!linear_view).then_some(false),
+        (linear_view || show_linear).then_some(true),
+    ]
+    .into_iter()
+    .flatten()
 }
 
 /// The stroke of the teeth of polygon `curve`'s comb: its own colour for the
@@ -171,7 +286,8 @@ fn comb_colour(palette: Palette, curve: usize, linear: bool) -> Color32 {
 
 /// Paints polygon `c`'s combs in viewport `vp`: the modified curve's in the
 /// modified view, the linear twin's where it is shown (the overlay, or the
-/// linear view `linear_view`).
+/// linear view `linear_view`). Draws the shapes [`update`] laid out for this
+/// pane when they are still right, and lays them out anew otherwise.
 pub fn paint(
     app: &EditorApp,
     painter: &egui::Painter,
@@ -186,98 +302,104 @@ pub fn paint(
     let Some(scale) = app.combs.scale else {
         return;
     };
-    if !linear_view {
-        paint_one(app, painter, vp, c, false, scale, palette);
-    }
-    if linear_view || app.settings.show_linear {
-        paint_one(app, painter, vp, c, true, scale, palette);
+    let pane = usize::from(linear_view);
+    for linear in drawn_on(linear_view, app.settings.show_linear) {
+        let Some(comb) = app.combs.get(c, linear) else {
+            continue;
+        };
+        let key = LayoutKey {
+            revision: comb.followed.revision(),
+            scale,
+            camera: app.view.camera,
+            vp,
+            density: app.settings.comb_density,
+            colour: comb_colour(palette, c, linear),
+            pixels_per_point: painter.pixels_per_point(),
+            texture: line_mesh::profile_texture(painter.ctx()),
+        };
+        match &comb.laid[pane] {
+            Some(laid) if laid.key == key => painter.extend(laid.shapes.iter().cloned()),
+            _ => painter.extend(comb.layout(&key)),
+        }
     }
 }
 
-/// Paints one comb: the teeth at the density's stride, their tips' outline
-/// (one line per run of visible teeth), and the inflection marks.
-fn paint_one(
-    app: &EditorApp,
-    painter: &egui::Painter,
-    vp: Rect,
-    c: usize,
-    linear: bool,
-    scale: f64,
-    palette: Palette,
-) {
-    let Some(comb) = app.combs.get(c, linear) else {
-        return;
-    };
-    if comb.teeth.is_empty() {
-        return;
-    }
-    let cam = &app.view.camera;
-    let teeth_stroke = tooth_stroke(palette, c, linear);
-    let outline = outline_stroke(palette, c, linear);
-    // About `comb_density` teeth per 100 points of curve on the screen.
-    let density = f64::from(app.settings.comb_density);
-    let wanted = (comb.samples().length * cam.points_per_unit * density / 100.0).max(1.0);
-    let stride = (comb.teeth.len() as f64 / wanted).ceil();
-    let stride = if stride.is_finite() && stride >= 1.0 {
-        stride as usize
-    } else {
-        1
-    };
-    let near = vp.expand(CULL_MARGIN_POINTS);
-    // All teeth in one mesh, all outline runs in another (see
-    // `line_mesh`): a feathered shape per tooth cost egui's tessellator
-    // 6 vertices, 12 indices and a shape each, and the frame's output size
-    // is what the combs cost.
-    let texture = line_mesh::profile_texture(painter.ctx());
-    let ppp = painter.pixels_per_point();
-    let mut teeth = LineMesh::new(texture, teeth_stroke, ppp);
-    let mut outlines = LineMesh::new(texture, outline, ppp);
-    teeth.reserve_segments(comb.teeth.len() / stride + 1);
-    let mut run: Vec<Pos2> = Vec::with_capacity(comb.teeth.len() / stride + 1);
-    let mut broken = false;
-    let flush = |run: &mut Vec<Pos2>, outlines: &mut LineMesh| {
-        outlines.polyline(run, false);
-        run.clear();
-    };
-    for tooth in comb.teeth.iter().step_by(stride) {
-        let ends = (
-            finite_screen(cam, vp, tooth.q),
-            finite_screen(cam, vp, tooth.tip(scale)),
-        );
-        match ends {
-            (Some(base), Some(tip)) if Rect::from_two_pos(base, tip).intersects(near) => {
-                teeth.segment(base, tip);
-                run.push(tip);
-            }
-            _ => {
-                broken = true;
-                flush(&mut run, &mut outlines);
+impl CurveComb {
+    /// The comb's shapes for `key`: the teeth at the density's stride, their
+    /// tips' outline (one line per run of visible teeth), and the inflection
+    /// marks.
+    fn layout(&self, key: &LayoutKey) -> Vec<Shape> {
+        let mut shapes: Vec<Shape> = Vec::new();
+        if self.teeth.is_empty() {
+            return shapes;
+        }
+        let cam = &key.camera;
+        let vp = key.vp;
+        let scale = key.scale;
+        let teeth_stroke = Stroke::new(style::COMB_WIDTH as f32, key.colour);
+        let outline = Stroke::new(style::COMB_OUTLINE_WIDTH as f32, key.colour);
+        // About `comb_density` teeth per 100 points of curve on the screen.
+        let density = f64::from(key.density);
+        let wanted = (self.samples().length * cam.points_per_unit * density / 100.0).max(1.0);
+        let stride = (self.teeth.len() as f64 / wanted).ceil();
+        let stride = if stride.is_finite() && stride >= 1.0 {
+            stride as usize
+        } else {
+            1
+        };
+        let near = vp.expand(CULL_MARGIN_POINTS);
+        // All teeth in one mesh, all outline runs in another (see
+        // `line_mesh`): a feathered shape per tooth cost egui's tessellator
+        // 6 vertices, 12 indices and a shape each, and the frame's output
+        // size is what the combs cost.
+        let ppp = key.pixels_per_point;
+        let mut teeth = LineMesh::new(key.texture, teeth_stroke, ppp);
+        let mut outlines = LineMesh::new(key.texture, outline, ppp);
+        teeth.reserve_segments(self.teeth.len() / stride + 1);
+        let mut run: Vec<Pos2> = Vec::with_capacity(self.teeth.len() / stride + 1);
+        let mut broken = false;
+        let flush = |run: &mut Vec<Pos2>, outlines: &mut LineMesh| {
+            outlines.polyline(run, false);
+            run.clear();
+        };
+        for tooth in self.teeth.iter().step_by(stride) {
+            let ends = (
+                finite_screen(cam, vp, tooth.q),
+                finite_screen(cam, vp, tooth.tip(scale)),
+            );
+            match ends {
+                (Some(base), Some(tip)) if Rect::from_two_pos(base, tip).intersects(near) => {
+                    teeth.segment(base, tip);
+                    run.push(tip);
+                }
+                _ => {
+                    broken = true;
+                    flush(&mut run, &mut outlines);
+                }
             }
         }
-    }
-    if comb.closed_all && !broken && run.len() > 2 {
-        outlines.polyline(&run, true);
-    } else {
-        flush(&mut run, &mut outlines);
-    }
-    let mut shapes: Vec<Shape> = Vec::new();
-    for lines in [teeth, outlines] {
-        if !lines.is_empty() {
-            shapes.push(lines.into_shape());
+        if self.closed_all && !broken && run.len() > 2 {
+            outlines.polyline(&run, true);
+        } else {
+            flush(&mut run, &mut outlines);
         }
-    }
-    // Filled dots, not rings: egui draws a small filled circle as one
-    // textured quad, a ring as a stroked path (on the stress drawing's 1,400
-    // inflections that was a third of the combs' tessellation).
-    let mark = comb_colour(palette, c, linear);
-    for &m in &comb.inflections_canvas {
-        if let Some(p) = finite_screen(cam, vp, m).filter(|p| near.contains(*p)) {
-            shapes.push(Shape::circle_filled(
-                p,
-                style::INFLECTION_RADIUS as f32,
-                mark,
-            ));
+        for lines in [teeth, outlines] {
+            if !lines.is_empty() {
+                shapes.push(lines.into_shape());
+            }
         }
+        // Filled dots, not rings: egui draws a small filled circle as one
+        // textured quad, a ring as a stroked path (on the stress drawing's
+        // 1,400 inflections that was a third of the combs' tessellation).
+        for &m in &self.inflections_canvas {
+            if let Some(p) = finite_screen(cam, vp, m).filter(|p| near.contains(*p)) {
+                shapes.push(Shape::circle_filled(
+                    p,
+                    style::INFLECTION_RADIUS as f32,
+                    key.colour,
+                ));
+            }
+        }
+        shapes
     }
-    painter.extend(shapes);
 }

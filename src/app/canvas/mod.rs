@@ -54,10 +54,10 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     app.sync_background(&ctx);
     input::interact(app, ui, &response);
     app.update_caches(ctx.pixels_per_point());
-    comb::update(app);
+    let palette = Palette::new(ui.visuals().dark_mode);
+    comb::update(app, &ctx, palette);
     super::analysis::update(app, &ctx);
 
-    let palette = Palette::new(ui.visuals().dark_mode);
     let mut stats = FrameStats::default();
     for (k, vp) in viewports.iter().enumerate() {
         let painter = ui.painter_at(*vp);
