@@ -4,8 +4,10 @@
 //! * `commands/…`: the `pnp-sketch analyze` and `pnp-sketch refine`
 //!   commands themselves, run as a user runs them (a process reading the
 //!   file and writing its output, CSV or JSON);
-//! * `analysis/…`: the library functions `geom::analysis::analyze` and
-//!   `geom::refine`, without files.
+//! * `analysis/…`: the library functions `geom::refine`,
+//!   `geom::analysis::sample` (what the CSV lists) and
+//!   `geom::analysis::analyze` (the summary and the level table besides),
+//!   without files.
 //!
 //! Run: `cargo bench --no-default-features --bench analysis`; a ratio is
 //! `analyze…` over `refine…` of the same scheme (and format) from that one
@@ -19,7 +21,7 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use pnp_sketch::doc::{Curve, Drawing, Levels};
-use pnp_sketch::geom::analysis::analyze;
+use pnp_sketch::geom::analysis::{analyze, sample};
 use pnp_sketch::geom::{DVec2, Pnp, Scheme, refine};
 
 /// The closed wobbly circle of the scheme benches: `n` pairs, normals radial
@@ -47,6 +49,9 @@ fn analyze_vs_refine(c: &mut Criterion) {
     for (name, scheme) in [("mlr3", Scheme::Mlr { m: 3 }), ("m4pt", Scheme::M4pt)] {
         group.bench_function(BenchmarkId::new("refine", name), |b| {
             b.iter(|| refine(black_box(&data), true, scheme, LEVELS).map(|r| r.len()))
+        });
+        group.bench_function(BenchmarkId::new("sample", name), |b| {
+            b.iter(|| sample(black_box(&data), true, scheme, LEVELS).map(|s| s.samples.length))
         });
         group.bench_function(BenchmarkId::new("analyze", name), |b| {
             b.iter(|| {

@@ -9,8 +9,8 @@ use std::path::PathBuf;
 use serde_json::{Map, Value, json};
 
 use pnp_sketch::format::write_f64;
-use pnp_sketch::geom::Scheme;
-use pnp_sketch::geom::analysis::{self, Analysis};
+use pnp_sketch::geom::analysis::{self, Analysis, Sampled};
+use pnp_sketch::geom::{GeomError, Pnp, Scheme};
 
 use super::{NormalsArg, OutputFormat, SchemeArg, format_of, load, write_output};
 
@@ -57,25 +57,44 @@ pub fn analyze(args: &AnalyzeArgs) -> Result<(), String> {
     let forced = scheme_of(args)?;
     let source = args.file.display().to_string();
     let drawing = load(&args.file, args.normals)?;
-    let mut curves = Vec::with_capacity(drawing.curves.len());
-    for (ci, curve) in drawing.curves.iter().enumerate() {
-        let scheme = forced.unwrap_or(curve.scheme);
-        let a = analysis::analyze(&curve.pnps, curve.closed, scheme, args.levels)
-            .map_err(|e| format!("{source}: curve {ci}: {e}"))?;
-        if let Some(i) = a.refined.iter().position(|q| !q.is_finite()) {
-            return Err(format!(
-                "{source}: curve {ci}: refinement overflowed to a non-finite number at refined pair {i} (the coordinates are too large)"
-            ));
-        }
-        curves.push((scheme, curve.closed, a));
-    }
     let kind = args
         .format
         .or_else(|| args.output.as_deref().map(format_of))
         .unwrap_or(OutputFormat::Csv);
+    let source = source.as_str();
+    let overflowed = |ci: usize, refined: &[Pnp]| {
+        refined.iter().position(|q| !q.is_finite()).map(|i| {
+            format!(
+                "{source}: curve {ci}: refinement overflowed to a non-finite number at refined pair {i} (the coordinates are too large)"
+            )
+        })
+    };
+    let failed = |ci: usize| move |e: GeomError| format!("{source}: curve {ci}: {e}");
+    let mut sampled = Vec::new();
+    let mut analysed = Vec::new();
+    for (ci, curve) in drawing.curves.iter().enumerate() {
+        let scheme = forced.unwrap_or(curve.scheme);
+        // The CSV lists the samples only: it needs neither the level table
+        // nor the summary.
+        if kind == OutputFormat::Csv {
+            let s = analysis::sample(&curve.pnps, curve.closed, scheme, args.levels)
+                .map_err(failed(ci))?;
+            if let Some(e) = overflowed(ci, &s.refined) {
+                return Err(e);
+            }
+            sampled.push(s);
+        } else {
+            let a = analysis::analyze(&curve.pnps, curve.closed, scheme, args.levels)
+                .map_err(failed(ci))?;
+            if let Some(e) = overflowed(ci, &a.refined) {
+                return Err(e);
+            }
+            analysed.push((scheme, curve.closed, a));
+        }
+    }
     let text = match kind {
-        OutputFormat::Csv => to_csv(&curves),
-        OutputFormat::Json => to_json(&curves, args.levels),
+        OutputFormat::Csv => to_csv(&sampled),
+        OutputFormat::Json => to_json(&analysed, args.levels),
     };
     write_output(args.output.as_deref(), text.as_bytes())
 }
@@ -88,10 +107,10 @@ fn push_number(out: &mut String, x: Option<f64>) {
     }
 }
 
-fn to_csv(curves: &[(Scheme, bool, Analysis)]) -> String {
+fn to_csv(curves: &[Sampled]) -> String {
     let mut out = String::from(ANALYZE_CSV_HEADER);
     out.push('\n');
-    for (c, (_, _, a)) in curves.iter().enumerate() {
+    for (c, a) in curves.iter().enumerate() {
         let s = &a.samples;
         for (i, q) in a.refined.iter().enumerate() {
             // Writing to a `String` cannot fail.

@@ -383,6 +383,34 @@ pub fn summarize(refined: &[Pnp], samples: &Samples, control: &[Pnp]) -> Summary
     }
 }
 
+/// The refined pairs and their [`Samples`]: the part of an [`Analysis`] a
+/// per-sample listing needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sampled {
+    /// The refined pairs, exactly as [`refine`](crate::geom::refine) returns them.
+    pub refined: Vec<Pnp>,
+    /// Per-sample quantities of `refined`.
+    pub samples: Samples,
+}
+
+/// Refines `control` by `levels` levels of `scheme` and samples the result:
+/// [`analyze`]'s `refined` and `samples`, bit for bit, without its level
+/// table and summary (the self-intersections and the Hausdorff distance are
+/// most of its cost).
+///
+/// # Errors
+/// Whatever [`refine`](crate::geom::refine) returns for these arguments.
+pub fn sample(
+    control: &[Pnp],
+    closed: bool,
+    scheme: Scheme,
+    levels: u32,
+) -> Result<Sampled, GeomError> {
+    let refined = refine_visiting(control, closed, scheme, levels, |_, _, _| {})?;
+    let samples = Samples::compute(&refined, closed);
+    Ok(Sampled { refined, samples })
+}
+
 /// Refines `control` by `levels` levels of `scheme` and measures the result:
 /// the refined pairs (the same as [`refine`](crate::geom::refine)'s), their [`Samples`], the
 /// per-level table of levels `0..=levels` and the [`Summary`].
@@ -425,6 +453,37 @@ pub fn analyze(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`sample`] gives [`analyze`]'s refined pairs and samples, open and
+    /// closed, for a non-linear and a linear scheme; and its errors.
+    #[test]
+    fn sample_is_the_analysis_without_table_and_summary() {
+        let control: Vec<Pnp> = (0..9)
+            .map(|i| {
+                let t = f64::from(i) * 0.7;
+                Pnp::new(
+                    DVec2::new(t.cos() * (2.0 + t.sin()), t.sin() * 1.5 + 0.1 * t),
+                    DVec2::from_angle(1.3 * t),
+                )
+                .unwrap()
+            })
+            .collect();
+        for closed in [false, true] {
+            for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::L4pt] {
+                let a = analyze(&control, closed, scheme, 4).unwrap();
+                let s = sample(&control, closed, scheme, 4).unwrap();
+                assert_eq!(s.refined, a.refined);
+                assert_eq!(s.samples, a.samples);
+                assert_eq!(s.samples.closed, closed);
+            }
+        }
+        let mut bad = control.clone();
+        bad[4].n = DVec2::ZERO;
+        assert_eq!(
+            sample(&bad, true, Scheme::M4pt, 3).unwrap_err(),
+            analyze(&bad, true, Scheme::M4pt, 3).unwrap_err()
+        );
+    }
 
     /// `sup d(x, B)` over `A`'s vertices and points spaced at most `step` on
     /// its edges, against every segment of `B`: the definition, slowly.
