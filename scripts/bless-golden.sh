@@ -13,7 +13,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 tests=("$@")
 [ ${#tests[@]} -eq 0 ] && tests=(render_golden)
-out=target/tmp/golden
+# Where the tests write (CARGO_TARGET_TMPDIR: under CARGO_TARGET_DIR when set).
+out="${CARGO_TARGET_DIR:-target}/tmp/golden"
 rm -rf "$out"
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT

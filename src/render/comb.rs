@@ -3,13 +3,14 @@
 //! For each drawn curve (the modified one, and the comparison curve when it
 //! is drawn) the teeth are `q_i − scale·κ_i·N_i` from
 //! [`Samples::comb`](crate::geom::analysis::Samples::comb), thinned to about
-//! one per [`style::COMB_SPACING`] pixels along the curve; their tips are
+//! one per [`style::COMB_SPACING`] pixels along the curve, each the tooth of
+//! largest `|κ|` of its run ([`thin_teeth`]); their tips are
 //! joined by an outline, and each sign change of `κ` is marked on the curve.
 //! One automatic `scale` serves the whole scene, so that combs compare: the
 //! largest tooth is [`style::COMB_SHARE`] of the picture's larger side.
 
 use super::{Scene, style};
-use crate::geom::analysis::{CombTooth, Samples};
+use crate::geom::analysis::{CombTooth, Samples, thin_teeth};
 use crate::geom::{DVec2, Pnp};
 
 /// The comb of one curve, in pixel space.
@@ -131,10 +132,7 @@ impl Scene {
                     1
                 };
                 let px = |p: DVec2| Some(self.frame.pixel_from_canvas(p)).filter(|p| p.is_finite());
-                let teeth: Vec<(DVec2, DVec2)> = c
-                    .teeth
-                    .iter()
-                    .step_by(stride)
+                let teeth: Vec<(DVec2, DVec2)> = thin_teeth(&c.teeth, stride)
                     .map(|t| Some((px(t.q)?, px(t.tip(scale))?)))
                     .collect::<Option<_>>()?;
                 let outline = teeth.iter().map(|&(_, tip)| tip).collect();

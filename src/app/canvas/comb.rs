@@ -18,7 +18,7 @@
 //! density). [`paint`] clones them (a mesh is behind an `Arc`) while that key
 //! holds, and lays them out itself only when it does not. So an idle frame
 //! does not walk the teeth at all, and a drag lays out only the dragged
-//! polygon's combs (every comb, when the drag changes the shared scale).
+//! polygon's combs (the shared scale holds while it lasts).
 //!
 //! # Scale and density
 //!
@@ -28,7 +28,8 @@
 //! [`Settings::comb_scale`](crate::app::Settings::comb_scale). The automatic
 //! part holds while a drag lasts, and is taken anew when it ends. Teeth are
 //! thinned to about [`Settings::comb_density`](crate::app::Settings::comb_density)
-//! per 100 screen points of curve. Every screen position goes through
+//! per 100 screen points of curve, each the tooth of largest `|κ|` of its run
+//! ([`thin_teeth`]: a sharp turn's spike survives). Every screen position goes through
 //! [`finite_screen`]: a tooth with a non-finite end is not drawn.
 
 use egui::{Color32, Context, Pos2, Rect, Shape, Stroke, TextureId};
@@ -42,7 +43,7 @@ use crate::app::cache::Refined;
 use crate::app::camera::Camera;
 use crate::app::tools::Drag;
 use crate::geom::DVec2;
-use crate::geom::analysis::{CombTooth, Samples};
+use crate::geom::analysis::{CombTooth, Samples, thin_teeth};
 use crate::render::{comb_auto_scale, style};
 
 /// The comb of one refined curve: its samples, teeth and inflections, as of
@@ -325,8 +326,8 @@ pub fn paint(
 }
 
 impl CurveComb {
-    /// The comb's shapes for `key`: the teeth at the density's stride, their
-    /// tips' outline (one line per run of visible teeth), and the inflection
+    /// The comb's shapes for `key`: the teeth thinned to the density
+    /// ([`thin_teeth`]), their tips' outline (one line per run of visible teeth), and the inflection
     /// marks.
     fn layout(&self, key: &LayoutKey) -> Vec<Shape> {
         let mut shapes: Vec<Shape> = Vec::new();
@@ -362,7 +363,7 @@ impl CurveComb {
             outlines.polyline(run, false);
             run.clear();
         };
-        for tooth in self.teeth.iter().step_by(stride) {
+        for tooth in thin_teeth(&self.teeth, stride) {
             let ends = (
                 finite_screen(cam, vp, tooth.q),
                 finite_screen(cam, vp, tooth.tip(scale)),

@@ -46,7 +46,9 @@ use serde::Serialize;
 
 pub use chain::{ChainTree, point_segment_distance, segments_cross};
 pub use levels::{Bounds, LevelRow, level_row, level_row_after, normal_angle};
-pub use samples::{CombTooth, Samples, circle_tangent, menger_curvature};
+pub use samples::{
+    CombTooth, STRAIGHT_TURN, Samples, circle_tangent, menger_curvature, thin_teeth,
+};
 
 use super::pnp::validated;
 use super::{GeomError, Pnp, Scheme, refine_visiting};

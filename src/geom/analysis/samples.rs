@@ -32,6 +32,13 @@
 //!   closed polygon of two has `q_{i−1} = q_{i+1}`, so no curvature either. A
 //!   single sample has neither tangent nor curvature.
 //! * A value that overflows to a non-finite number is `None`, never NaN.
+//! * **Inflections on straight stretches** ([`Samples::comb`]): on collinear
+//!   samples `κ` is rounding, `±1e-15`-ish of either sign. A sample whose
+//!   turning angle `asin(|κ_i|·|q_{i+1} − q_{i−1}|/2)` is below
+//!   [`STRAIGHT_TURN`] has no sign; an inflection is a change of sign between
+//!   two signed samples, marked in the middle of the unsigned ones between
+//!   them (a straight stretch between a left and a right turn has one, in its
+//!   middle; a straight line has none).
 //!
 //! # Recomputing a part
 //!
@@ -44,6 +51,11 @@ use std::ops::Range;
 use glam::DVec2;
 
 use crate::geom::Pnp;
+
+/// The turning angle, radians, below which a sample counts as straight when
+/// inflections are looked for ([`Samples::comb`]): far above the rounding of
+/// `κ` on collinear samples (about `1e-15`), far below any visible bend.
+pub const STRAIGHT_TURN: f64 = 1e-9;
 
 /// The per-sample quantities of one refined polygon, index for index.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -388,37 +400,79 @@ impl Samples {
     }
 
     /// The teeth of a curvature comb: one per sample that has a curvature,
-    /// with its point `q_i`, `κ_i`, left normal `N_i` and whether `κ` changes
-    /// sign (strictly) between it and the next sample that has one (the
-    /// polyline has an inflection there). A tooth is drawn from `q_i` to
-    /// `q_i − scale·κ_i·N_i`: outside a counter-clockwise circle.
+    /// with its point `q_i`, `κ_i`, left normal `N_i` and whether an
+    /// inflection lies between it and the next tooth. That is where `κ`
+    /// changes sign between two teeth that turn by at least
+    /// [`STRAIGHT_TURN`]; across straight teeth between them (whose sign is
+    /// rounding) it is the one in their middle. A tooth is drawn from `q_i`
+    /// to `q_i − scale·κ_i·N_i`: outside a counter-clockwise circle.
     #[must_use]
     pub fn comb(&self, q: &[Pnp]) -> Vec<CombTooth> {
-        let mut teeth: Vec<CombTooth> = q
+        let n = q.len();
+        // Per tooth: the tooth, and its sign (0: straight).
+        let (mut teeth, signs): (Vec<CombTooth>, Vec<i8>) = q
             .iter()
             .zip(&self.curvature)
             .zip(&self.tangent)
-            .filter_map(|((pair, k), t)| {
-                Some(CombTooth {
+            .enumerate()
+            .filter_map(|(i, ((pair, k), t))| {
+                let curvature = (*k)?;
+                let normal_left = (*t)?.perp();
+                // A sample with a curvature has both neighbours.
+                let chord = (q[(i + 1) % n].p - q[(i + n - 1) % n].p).length();
+                let turn = (0.5 * curvature.abs() * chord).min(1.0).asin();
+                let sign = if turn < STRAIGHT_TURN {
+                    0
+                } else if curvature > 0.0 {
+                    1
+                } else {
+                    -1
+                };
+                let tooth = CombTooth {
                     q: pair.p,
-                    curvature: (*k)?,
-                    normal_left: (*t)?.perp(),
+                    curvature,
+                    normal_left,
                     inflection: false,
-                })
+                };
+                Some((tooth, sign))
             })
-            .collect();
+            .unzip();
         let len = teeth.len();
-        let pairs = if self.closed {
-            len
-        } else {
-            len.saturating_sub(1)
+        let signed: Vec<usize> = (0..len).filter(|&i| signs[i] != 0).collect();
+        let mut mark = |a: usize, b: usize| {
+            if signs[a] != signs[b % len] {
+                teeth[(a + b) / 2 % len].inflection = true;
+            }
         };
-        for i in 0..pairs {
-            let next = teeth[(i + 1) % len].curvature;
-            teeth[i].inflection = teeth[i].curvature * next < 0.0;
+        for w in signed.windows(2) {
+            mark(w[0], w[1]);
+        }
+        // Closed: from the last signed tooth around to the first.
+        if self.closed
+            && let (Some(&first), Some(&last)) = (signed.first(), signed.last())
+            && signed.len() > 1
+        {
+            mark(last, first + len);
         }
         teeth
     }
+}
+
+/// `teeth` thinned to one in `stride` (all for a stride of 0 or 1): of each
+/// run of `stride` teeth, in order, the one of largest `|κ|` (the first of
+/// equals). A plain stride would skip a spike narrower than it, such as
+/// the curvature of a sharp turn, and with it the comb's largest tooth; on a
+/// comb of equal teeth this is the plain stride.
+pub fn thin_teeth(teeth: &[CombTooth], stride: usize) -> impl Iterator<Item = &CombTooth> + '_ {
+    teeth.chunks(stride.max(1)).filter_map(|run| {
+        run.iter().reduce(|a, b| {
+            if b.curvature.abs() > a.curvature.abs() {
+                b
+            } else {
+                a
+            }
+        })
+    })
 }
 
 /// One tooth of a curvature comb (see [`Samples::comb`]).
@@ -561,5 +615,88 @@ mod tests {
         let flags: Vec<bool> = s.comb(&wave).iter().map(|t| t.inflection).collect();
         // κ: −, −, +, + at samples 1..=4.
         assert_eq!(flags, vec![false, true, false, false]);
+    }
+
+    /// How often the raw sign of `κ` flips between neighbouring teeth.
+    fn raw_flips(teeth: &[CombTooth]) -> usize {
+        teeth
+            .windows(2)
+            .filter(|w| w[0].curvature * w[1].curvature < 0.0)
+            .count()
+    }
+
+    /// A square, turned by an irrational angle, refined by LLR m=1 (its own
+    /// polygon, densely sampled): the edges' `κ` is rounding of both signs,
+    /// and not one inflection is marked.
+    #[test]
+    fn straight_edges_have_no_inflections_however_kappa_rounds() {
+        let turn = DVec2::from_angle(0.3);
+        let square: Vec<Pnp> = [(0.0, 0.0), (3.1, 0.0), (3.1, 3.1), (0.0, 3.1)]
+            .iter()
+            .map(|&(x, y)| Pnp {
+                p: turn.rotate(DVec2::new(x, y)) + DVec2::new(0.7, -1.9),
+                n: turn.rotate(DVec2::new(x - 1.55, y - 1.55)).normalize(),
+            })
+            .collect();
+        let q = crate::geom::refine(&square, true, crate::geom::Scheme::Llr { m: 1 }, 6).unwrap();
+        let s = Samples::compute(&q, true);
+        let teeth = s.comb(&q);
+        assert!(raw_flips(&teeth) > 10, "{}", raw_flips(&teeth));
+        assert_eq!(teeth.iter().filter(|t| t.inflection).count(), 0);
+    }
+
+    /// A left turn, 41 collinear samples on a line of irrational slope, a
+    /// right turn: one inflection, marked in the middle of the straight
+    /// stretch; and a straight line alone has none.
+    #[test]
+    fn a_straight_stretch_between_opposite_turns_has_one_inflection_in_its_middle() {
+        let d = DVec2::new(1.0, std::f64::consts::SQRT_2).normalize() * 0.1;
+        let o = DVec2::new(0.3, 0.7);
+        let mut pts = vec![o - d + d.perp()];
+        pts.extend((0..41).map(|k| o + f64::from(k) * d));
+        pts.push(o + 41.0 * d - d.perp());
+        let q: Vec<Pnp> = pts
+            .iter()
+            .map(|&p| Pnp {
+                p,
+                n: d.perp().normalize(),
+            })
+            .collect();
+        let s = Samples::compute(&q, false);
+        let teeth = s.comb(&q);
+        assert_eq!(teeth.len(), 41);
+        let marked: Vec<usize> = (0..teeth.len()).filter(|&i| teeth[i].inflection).collect();
+        assert_eq!(marked, vec![20]);
+        // Tooth 20 stands on sample 21 of 43: the mark, between it and the
+        // next, is the stretch's middle. The stretch's `κ` is rounding of
+        // both signs, which a plain sign test would mark.
+        assert!(raw_flips(&teeth[1..40]) > 0, "{}", raw_flips(&teeth[1..40]));
+        let line = &q[1..42];
+        let s = Samples::compute(line, false);
+        assert!(s.comb(line).iter().all(|t| !t.inflection));
+    }
+
+    /// Thinning keeps a one-sample spike that a plain stride skips, and is
+    /// the plain stride on equal teeth.
+    #[test]
+    fn thinning_keeps_the_spikes() {
+        let tooth = |curvature: f64| CombTooth {
+            q: DVec2::ZERO,
+            curvature,
+            normal_left: DVec2::Y,
+            inflection: false,
+        };
+        // κ rising 1, 2, …, 20, but for one spike: each run's last tooth,
+        // and the spike in its run.
+        let mut teeth: Vec<CombTooth> = (1..=20).map(|i| tooth(f64::from(i))).collect();
+        teeth[7].curvature = -50.0;
+        let thinned: Vec<f64> = thin_teeth(&teeth, 5).map(|t| t.curvature).collect();
+        assert_eq!(thinned, vec![5.0, -50.0, 15.0, 20.0]);
+        let plain: Vec<f64> = teeth.iter().step_by(5).map(|t| t.curvature).collect();
+        assert!(!plain.contains(&-50.0));
+        let equal = vec![tooth(2.0); 9];
+        assert_eq!(thin_teeth(&equal, 4).count(), 3);
+        assert_eq!(thin_teeth(&equal, 0).count(), 9);
+        assert_eq!(thin_teeth(&[], 3).count(), 0);
     }
 }
