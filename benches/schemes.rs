@@ -190,7 +190,47 @@ fn interleaved(rounds: usize) {
     }
 }
 
+/// The minor page faults of this process so far (`/proc/self/stat`, field
+/// 10); `None` where that cannot be read.
+fn minor_faults() -> Option<u64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = stat.get(stat.rfind(')')? + 2..)?;
+    rest.split(' ').nth(7)?.parse().ok()
+}
+
+/// `PNP_BENCH_FAULTS=1`: DS4Pt, L4Pt and M4Pt on 10,000 vertices × 6
+/// levels, eight single refinements each in three rounds, with each one's
+/// time and the page faults it took: how much of a refinement is the
+/// system handing out fresh pages, which depends on what the allocator kept
+/// from the refinement before.
+fn faults() {
+    let data = polygon(10_000);
+    for round in 0..3 {
+        for (name, scheme) in [
+            ("ds4pt", Scheme::Ds4pt),
+            ("l4pt", Scheme::L4pt),
+            ("m4pt", Scheme::M4pt),
+        ] {
+            let mut runs = Vec::new();
+            for _ in 0..8 {
+                let before = minor_faults();
+                let t = std::time::Instant::now();
+                let out = refine(&data, true, scheme, 6);
+                let ms = t.elapsed().as_secs_f64() * 1e3;
+                let faults = minor_faults().zip(before).map(|(a, b)| a - b);
+                black_box(out.map(|r| r.len()).unwrap_or(0));
+                runs.push(format!("{ms:.1} ms/{} faults", faults.unwrap_or(0)));
+            }
+            eprintln!("round {round} {name}: {}", runs.join(", "));
+        }
+    }
+}
+
 fn main() {
+    if std::env::var("PNP_BENCH_FAULTS").is_ok() {
+        faults();
+        return;
+    }
     // `PNP_BENCH_INTERLEAVED=ROUNDS cargo bench --bench schemes` prints the
     // interleaved minimum table instead of running criterion.
     if let Some(rounds) = std::env::var("PNP_BENCH_INTERLEAVED")

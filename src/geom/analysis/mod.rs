@@ -408,7 +408,7 @@ pub fn sample(
     scheme: Scheme,
     levels: u32,
 ) -> Result<Sampled, GeomError> {
-    let refined = refine_visiting(control, closed, scheme, levels, |_, _, _| {})?;
+    let refined = crate::geom::refine(control, closed, scheme, levels)?;
     let samples = Samples::compute(&refined, closed);
     Ok(Sampled { refined, samples })
 }

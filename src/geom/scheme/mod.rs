@@ -249,7 +249,10 @@ pub fn refine(
     scheme: Scheme,
     levels: u32,
 ) -> Result<Vec<Pnp>, GeomError> {
-    refine_visiting(pnps, closed, scheme, levels, |_, _, _| {})
+    // Not `refine_visiting` with a visitor that does nothing: for the
+    // schemes that compute the result otherwise than level by level, that
+    // refines every level but the last once more to hand it over.
+    refine_core(pnps, closed, scheme, levels, &mut |_, _, _| {})
 }
 
 /// [`refine`], handing each level to `visit(j, level j − 1, level j)` as it
@@ -303,6 +306,8 @@ fn refine_core(
     levels: u32,
     visit: Visit<'_>,
 ) -> Result<Vec<Pnp>, GeomError> {
+    #[cfg(test)]
+    tests::REFINEMENTS.with(|n| n.set(n.get() + 1));
     if scheme.degree() == Some(0) {
         return Err(GeomError::InvalidDegree);
     }

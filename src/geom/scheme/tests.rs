@@ -4,9 +4,56 @@
 use super::kernels::{Average, Circle, Linear};
 use super::lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_level, sample_edges_on};
 use super::*;
+use crate::geom::SchemeKind;
 use crate::geom::pnp::validated;
 use glam::DVec2;
 use std::f64::consts::TAU;
+
+thread_local! {
+    /// How many refinements (`refine_core` runs) this thread has started.
+    pub(super) static REFINEMENTS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// `refine` refines once, whatever the scheme; `refine_visiting` refines
+/// once for the schemes built level by level, and for the others (MLR/LLR
+/// m = 1, Dodgson–Sabin) once more per level but the last, to hand them
+/// over. (`refine` once went through `refine_visiting` with a visitor that
+/// did nothing, and so refined Dodgson–Sabin and m = 1 nearly twice.)
+#[test]
+fn refine_refines_once() {
+    let control = circle(9, 2.0, 0.0, 5.0);
+    let count = |f: &dyn Fn()| {
+        REFINEMENTS.with(|n| n.set(0));
+        f();
+        REFINEMENTS.with(std::cell::Cell::get)
+    };
+    let schemes = SchemeKind::ALL
+        .iter()
+        .flat_map(|kind| match kind.info().m_range {
+            Some(_) => vec![kind.with_m(Some(1)), kind.with_m(Some(3))],
+            None => vec![kind.with_m(None)],
+        });
+    for scheme in schemes {
+        let scheme = scheme.unwrap();
+        for closed in [false, true] {
+            let once = count(&|| {
+                refine(&control, closed, scheme, 5).unwrap();
+            });
+            assert_eq!(once, 1, "{scheme} closed {closed}");
+        }
+    }
+    for (scheme, expected) in [
+        (Scheme::Ds4pt, 5),
+        (Scheme::Mlr { m: 1 }, 5),
+        (Scheme::Mlr { m: 3 }, 1),
+        (Scheme::M4pt, 1),
+    ] {
+        let visited = count(&|| {
+            refine_visiting(&control, true, scheme, 5, |_, _, _| {}).unwrap();
+        });
+        assert_eq!(visited, expected, "{scheme}");
+    }
+}
 
 fn circle(k: usize, radius: f64, from: f64, to: f64) -> Vec<Pnp> {
     (0..k)
