@@ -104,6 +104,16 @@ fn paths_with(h: &Harness<'_, EditorApp>, stroke: Stroke) -> usize {
     line_meshes_with(h, stroke).len()
 }
 
+/// Polygon 0's refined modified curve on the screen.
+fn refined_screen(h: &Harness<'_, EditorApp>) -> Vec<Pos2> {
+    h.state()
+        .refined(0)
+        .unwrap()
+        .iter()
+        .map(|q| h.state().screen_from_canvas(q.p))
+        .collect()
+}
+
 /// The modified curve's teeth of polygon 0.
 fn teeth(h: &Harness<'_, EditorApp>) -> Vec<[Pos2; 2]> {
     segments_with(h, tooth_stroke(palette(h), 0, false))
@@ -209,13 +219,7 @@ fn dragging_a_point_changes_the_comb_with_the_curve() {
         - lengths.iter().copied().fold(f32::INFINITY, f32::min);
     assert!(spread > 1.0, "{spread}");
     // The teeth stand on the refined curve as it is now.
-    let refined: Vec<Pos2> = h
-        .state()
-        .refined(0)
-        .unwrap()
-        .iter()
-        .map(|q| h.state().screen_from_canvas(q.p))
-        .collect();
+    let refined = refined_screen(&h);
     // … and their lengths follow its curvature as a full computation gives
     // it (one scale for all: length / |κ| is the same for every tooth).
     let pairs = h.state().refined(0).unwrap();
@@ -244,13 +248,7 @@ fn the_teeth_are_as_dense_on_screen_as_the_setting_says() {
     let mut h = circle();
     press(&mut h, Key::K);
     // The modified curve's length on the screen, from its refined pairs.
-    let screen: Vec<Pos2> = h
-        .state()
-        .refined(0)
-        .unwrap()
-        .iter()
-        .map(|q| h.state().screen_from_canvas(q.p))
-        .collect();
+    let screen = refined_screen(&h);
     let length: f32 = (0..screen.len())
         .map(|i| screen[i].distance(screen[(i + 1) % screen.len()]))
         .sum();
@@ -286,13 +284,7 @@ fn the_teeth_are_as_dense_on_screen_as_the_setting_says() {
 /// The teeth stand on the refined curve as `h` shows it now, within `tol`
 /// points.
 fn assert_teeth_on_curve(h: &Harness<'_, EditorApp>, tol: f32) {
-    let refined: Vec<Pos2> = h
-        .state()
-        .refined(0)
-        .unwrap()
-        .iter()
-        .map(|q| h.state().screen_from_canvas(q.p))
-        .collect();
+    let refined = refined_screen(h);
     let teeth = teeth(h);
     assert!(!teeth.is_empty());
     for [base, _] in teeth {
