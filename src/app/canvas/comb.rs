@@ -73,14 +73,20 @@ pub struct CurveComb {
 struct LayoutKey {
     /// The samples' revision ([`FollowedSamples::revision`]).
     revision: Option<u64>,
+    /// The comb's colour ([`comb_colour`]).
+    colour: Color32,
+    pane: PaneFrame,
+}
+
+/// What every comb on a pane is laid out for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PaneFrame {
     /// Canvas units of tooth per unit of curvature.
     scale: f64,
     camera: Camera,
     vp: Rect,
     /// Teeth per 100 screen points of curve.
     density: f32,
-    /// The comb's colour ([`comb_colour`]).
-    colour: Color32,
     pixels_per_point: f32,
     /// The coverage texture of the meshes ([`line_mesh::profile_texture`]).
     texture: TextureId,
@@ -221,19 +227,22 @@ pub fn update(app: &mut EditorApp, ctx: &Context, palette: Palette) {
     let ppp = ctx.pixels_per_point();
     for (pane, &vp) in app.view.viewports_screen.iter().enumerate().take(2) {
         let linear_view = pane == 1;
+        let frame = PaneFrame {
+            scale,
+            camera: app.view.camera,
+            vp,
+            density: app.settings.comb_density,
+            pixels_per_point: ppp,
+            texture,
+        };
         for (c, comb) in combs.curves.iter_mut().enumerate() {
             for linear in drawn_on(linear_view, app.settings.show_linear) {
-                let key = LayoutKey {
-                    revision: comb[usize::from(linear)].followed.revision(),
-                    scale,
-                    camera: app.view.camera,
-                    vp,
-                    density: app.settings.comb_density,
-                    colour: comb_colour(palette, c, linear),
-                    pixels_per_point: ppp,
-                    texture,
-                };
                 let one = &mut comb[usize::from(linear)];
+                let key = LayoutKey {
+                    revision: one.followed.revision(),
+                    colour: comb_colour(palette, c, linear),
+                    pane: frame,
+                };
                 if one.laid[pane].as_ref().is_some_and(|l| l.key == key) {
                     continue;
                 }
@@ -304,19 +313,22 @@ pub fn paint(
         return;
     };
     let pane = usize::from(linear_view);
+    let frame = PaneFrame {
+        scale,
+        camera: app.view.camera,
+        vp,
+        density: app.settings.comb_density,
+        pixels_per_point: painter.pixels_per_point(),
+        texture: line_mesh::profile_texture(painter.ctx()),
+    };
     for linear in drawn_on(linear_view, app.settings.show_linear) {
         let Some(comb) = app.combs.get(c, linear) else {
             continue;
         };
         let key = LayoutKey {
             revision: comb.followed.revision(),
-            scale,
-            camera: app.view.camera,
-            vp,
-            density: app.settings.comb_density,
             colour: comb_colour(palette, c, linear),
-            pixels_per_point: painter.pixels_per_point(),
-            texture: line_mesh::profile_texture(painter.ctx()),
+            pane: frame,
         };
         match &comb.laid[pane] {
             Some(laid) if laid.key == key => painter.extend(laid.shapes.iter().cloned()),
@@ -334,13 +346,19 @@ impl CurveComb {
         if self.teeth.is_empty() {
             return shapes;
         }
-        let cam = &key.camera;
-        let vp = key.vp;
-        let scale = key.scale;
+        let PaneFrame {
+            scale,
+            camera,
+            vp,
+            density,
+            pixels_per_point: ppp,
+            texture,
+        } = key.pane;
+        let cam = &camera;
         let teeth_stroke = Stroke::new(style::COMB_WIDTH as f32, key.colour);
         let outline = Stroke::new(style::COMB_OUTLINE_WIDTH as f32, key.colour);
         // About `comb_density` teeth per 100 points of curve on the screen.
-        let density = f64::from(key.density);
+        let density = f64::from(density);
         let wanted = (self.samples().length * cam.points_per_unit * density / 100.0).max(1.0);
         let stride = (self.teeth.len() as f64 / wanted).ceil();
         let stride = if stride.is_finite() && stride >= 1.0 {
@@ -353,9 +371,8 @@ impl CurveComb {
         // `line_mesh`): a feathered shape per tooth cost egui's tessellator
         // 6 vertices, 12 indices and a shape each, and the frame's output
         // size is what the combs cost.
-        let ppp = key.pixels_per_point;
-        let mut teeth = LineMesh::new(key.texture, teeth_stroke, ppp);
-        let mut outlines = LineMesh::new(key.texture, outline, ppp);
+        let mut teeth = LineMesh::new(texture, teeth_stroke, ppp);
+        let mut outlines = LineMesh::new(texture, outline, ppp);
         teeth.reserve_segments(self.teeth.len() / stride + 1);
         let mut run: Vec<Pos2> = Vec::with_capacity(self.teeth.len() / stride + 1);
         let mut broken = false;
