@@ -42,8 +42,9 @@ impl Headless {
         h
     }
 
-    /// One frame with `events`, tessellated; returns the number of vertices.
-    fn frame(&mut self, events: Vec<Event>) -> usize {
+    /// The editor's UI for one frame 1/60 s after the last, with `events`;
+    /// not tessellated.
+    fn run_ui(&mut self, events: Vec<Event>) -> egui::FullOutput {
         self.time += 1.0 / 60.0;
         let input = RawInput {
             screen_rect: Some(Rect::from_min_size(Pos2::ZERO, SIZE)),
@@ -53,7 +54,12 @@ impl Headless {
             ..RawInput::default()
         };
         let app = &mut self.app;
-        let out = self.ctx.run_ui(input, |ui| app.show(ui));
+        self.ctx.run_ui(input, |ui| app.show(ui))
+    }
+
+    /// One frame with `events`, tessellated; returns the number of vertices.
+    fn frame(&mut self, events: Vec<Event>) -> usize {
+        let out = self.run_ui(events);
         let prims = self.ctx.tessellate(out.shapes, out.pixels_per_point);
         prims
             .iter()
@@ -108,16 +114,7 @@ fn bench_frames(c: &mut Criterion) {
         // Idle without tessellation: the editor's own share.
         let mut h = Headless::new(drawing.clone());
         g.bench_function(format!("{name}_idle_ui_only"), |b| {
-            b.iter(|| {
-                h.time += 1.0 / 60.0;
-                let input = RawInput {
-                    screen_rect: Some(Rect::from_min_size(Pos2::ZERO, SIZE)),
-                    time: Some(h.time),
-                    ..RawInput::default()
-                };
-                let app = &mut h.app;
-                black_box(h.ctx.run_ui(input, |ui| app.show(ui)));
-            });
+            b.iter(|| black_box(h.run_ui(Vec::new())));
         });
         // A drag: one point moved per frame, back and forth.
         let mut h = Headless::new(drawing);
@@ -450,15 +447,8 @@ fn experiment() {
         let mut v = 0;
         let (mut tu, mut tt) = (Duration::ZERO, Duration::ZERO);
         for _ in 0..50 {
-            h.time += 1.0 / 60.0;
-            let input = RawInput {
-                screen_rect: Some(Rect::from_min_size(Pos2::ZERO, SIZE)),
-                time: Some(h.time),
-                ..RawInput::default()
-            };
-            let app = &mut h.app;
             let t = std::time::Instant::now();
-            let out = h.ctx.run_ui(input, |ui| app.show(ui));
+            let out = h.run_ui(Vec::new());
             tu += t.elapsed();
             let t = std::time::Instant::now();
             let prims = h.ctx.tessellate(out.shapes, out.pixels_per_point);
@@ -562,14 +552,7 @@ fn count_kinds() {
         for _ in 0..3 {
             h.frame(Vec::new());
         }
-        h.time += 1.0 / 60.0;
-        let input = RawInput {
-            screen_rect: Some(Rect::from_min_size(Pos2::ZERO, SIZE)),
-            time: Some(h.time),
-            ..RawInput::default()
-        };
-        let app = &mut h.app;
-        let out = h.ctx.run_ui(input, |ui| app.show(ui));
+        let out = h.run_ui(Vec::new());
         fn walk(s: egui::Shape, out: &mut Vec<egui::Shape>) {
             match s {
                 egui::Shape::Vec(v) => v.into_iter().for_each(|s| walk(s, out)),
