@@ -1,6 +1,6 @@
 //! The CLI through a curve's corners: `refine` keeps the corner points
 //! exactly and writes the refined corners; `analyze` takes no curvature
-//! across them.
+//! and no normal angle across them.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::process::Command;
@@ -76,4 +76,13 @@ fn analyze_takes_no_curvature_across_a_corner() {
         "{summary}"
     );
     assert_eq!(summary["self_intersections"], 0);
+    // The level table measures each straight side as its own piece: no
+    // normal turns within one, at any level (across a corner it turns by
+    // the triangle's outer angles, at least 90°).
+    let rows = v["curves"][0]["levels_table"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    for row in rows {
+        assert_eq!(row["max_normal_angle"], 0.0, "{row}");
+    }
+    assert_eq!(rows[0]["max_edge"], 5.0);
 }

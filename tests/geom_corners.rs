@@ -360,3 +360,116 @@ fn the_smoothness_verdict_takes_no_jump_across_a_corner() {
         assert_eq!(verdict.verdict.name(), "G2", "{scheme:?}");
     }
 }
+
+/// The per-level table of the D under MLR m=3 measures the chain as its two
+/// open pieces: the half circle's normals are radial and its 6 arcs of 30°
+/// halve at every level, so `θ_j = π / (6·2^j)` (the straight side adds
+/// none), where taken across a corner the normal would turn by 90° at every
+/// level; eq. 12 and eq. 13 hold on every row.
+#[test]
+fn the_level_table_of_the_d_halves_its_normal_angle() {
+    use pnp_sketch::geom::analysis::analyze_with_corners;
+    let (pnps, corners) = d_shape();
+    let a = analyze_with_corners(&pnps, true, &corners, Scheme::Mlr { m: 3 }, 6).unwrap();
+    assert_eq!(a.levels.len(), 7);
+    // A bound holds to the last bits: on the arc eq. 12 is an equality.
+    let within = |value: f64, bound: f64| value <= bound * (1.0 + 1e-12);
+    for (j, row) in a.levels.iter().enumerate() {
+        assert_eq!(row.level as usize, j);
+        let want = PI / (6.0 * f64::from(1u32 << j));
+        assert!(
+            (row.max_normal_angle - want).abs() < 1e-12,
+            "level {j}: θ = {} against π/(6·2^j) = {want}",
+            row.max_normal_angle
+        );
+        if j == 0 {
+            assert_eq!(row.angle_ratio, None);
+            continue;
+        }
+        let ratio = row.angle_ratio.unwrap();
+        assert!((ratio - 0.5).abs() < 1e-9, "level {j}: θ ratio {ratio}");
+        let before = &a.levels[j - 1];
+        let eq12 = row.bounds.eq12_max_normal_angle.unwrap();
+        assert!(
+            (eq12 - before.max_normal_angle / 2.0).abs() < 1e-15,
+            "level {j}"
+        );
+        assert!(within(row.max_normal_angle, eq12), "level {j}: eq. 12");
+        // eq. 13 from the arc's own θ (the straight side's bound is ½).
+        let eq13 = row.bounds.eq13_edge_ratio.unwrap();
+        let want13 = 0.5 / (before.max_normal_angle / 4.0).cos().powi(3);
+        assert!(
+            (eq13 - want13).abs() < 1e-15,
+            "level {j}: {eq13} vs {want13}"
+        );
+        assert!(
+            within(row.edge_ratio.unwrap(), eq13),
+            "level {j}: eq. 13, e ratio {:?} > {eq13}",
+            row.edge_ratio
+        );
+    }
+    // The longest edge is the whole chain's: at level 0 the side's 1.2.
+    assert_eq!(a.levels[0].max_edge, 1.2);
+}
+
+/// M4Pt on the D: the same halving, and eq. 23 holds on every row.
+#[test]
+fn the_level_table_of_the_d_under_m4pt_keeps_eq23() {
+    use pnp_sketch::geom::analysis::analyze_with_corners;
+    let (pnps, corners) = d_shape();
+    let a = analyze_with_corners(&pnps, true, &corners, Scheme::M4pt, 5).unwrap();
+    for (j, row) in a.levels.iter().enumerate().skip(1) {
+        let want = PI / (6.0 * f64::from(1u32 << j));
+        assert!((row.max_normal_angle - want).abs() < 1e-12, "level {j}");
+        let eq23 = row.bounds.eq23_edge_ratio.unwrap();
+        // At least the straight limit ¾ (eq. 24), and obeyed.
+        assert!(eq23 >= 0.75, "level {j}: {eq23}");
+        assert!(row.edge_ratio.unwrap() <= eq23, "level {j}");
+    }
+}
+
+/// A triangle with a corner at each vertex is three straight pieces: no
+/// normal turns within a piece, at any level, in MLR and M4Pt; and eq. 12
+/// bounds it by 0.
+#[test]
+fn the_level_table_of_a_triangle_with_corners_has_no_normal_angle() {
+    use pnp_sketch::geom::analysis::analyze_with_corners;
+    let (pnps, corners, _) = triangle();
+    for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::Ds4pt] {
+        let a = analyze_with_corners(&pnps, true, &corners, scheme, 4).unwrap();
+        assert_eq!(a.levels.len(), 5);
+        for row in &a.levels {
+            assert_eq!(row.max_normal_angle, 0.0, "{scheme} level {}", row.level);
+            assert_eq!(row.angle_ratio, None, "{scheme} level {}", row.level);
+        }
+        // The longest edge of the control triangle: the hypotenuse, 5.
+        assert_eq!(a.levels[0].max_edge, 5.0, "{scheme}");
+        if let Scheme::Mlr { .. } = scheme {
+            for row in &a.levels[1..] {
+                assert_eq!(row.bounds.eq12_max_normal_angle, Some(0.0));
+                assert_eq!(row.bounds.eq13_edge_ratio, Some(0.5));
+            }
+        }
+    }
+}
+
+/// Without corners the table measured in pieces is the one piece, the
+/// whole polygon: exactly `analyze`'s rows, open and closed, for schemes
+/// with and without bounds.
+#[test]
+fn a_curve_without_corners_keeps_its_level_table() {
+    use pnp_sketch::geom::analysis::{analyze, level_table_with_corners};
+    let (pnps, _) = d_shape();
+    for closed in [true, false] {
+        for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::L4pt] {
+            let want = analyze(&pnps, closed, scheme, 4).unwrap();
+            let mut rows = Vec::new();
+            let chain = level_table_with_corners(&pnps, closed, &[], scheme, 4, |row, _| {
+                rows.push(*row);
+            })
+            .unwrap();
+            assert_eq!(rows, want.levels, "{scheme} closed {closed}");
+            assert_eq!(chain.pnps, want.refined, "{scheme} closed {closed}");
+        }
+    }
+}

@@ -37,8 +37,10 @@
 use super::EditorApp;
 use super::cache::Refined;
 use super::view::{BottomTab, CurveHover};
-use crate::geom::analysis::{LevelRow, Samples, Summary, level_row, level_row_after, summarize};
-use crate::geom::{Corner, DVec2, Pnp, Scheme, refine, refine_visiting, refine_with_corners};
+use crate::geom::analysis::{
+    LevelRow, Samples, Summary, level_row, level_row_after, level_table_with_corners, summarize,
+};
+use crate::geom::{Corner, DVec2, Pnp, Scheme, refine, refine_visiting};
 
 /// Above this many refined pairs (modified and comparison curve together),
 /// the levels and summaries are held during a drag (see the
@@ -162,9 +164,13 @@ impl LevelData {
     /// [`crate::geom::analysis::analyze`] does: its last row is measured on
     /// the cached pairs.
     ///
-    /// A curve with corners has each level refined through them
-    /// ([`refine_with_corners`], from the control pairs each time: the
-    /// chain's levels are not one level of the scheme from the one before).
+    /// A curve with corners has its table from
+    /// [`level_table_with_corners`], as `analyze_with_corners` has it: each
+    /// level refined through the corners from the control pairs (the
+    /// chain's levels are not one level of the scheme from the one before)
+    /// and measured as its open pieces between them, so `θ^j`, the bounds
+    /// and `D_j` take nothing across a corner. Its last level is refined
+    /// again there, as the cache refined it.
     fn compute(
         control: &[Pnp],
         closed: bool,
@@ -183,6 +189,20 @@ impl LevelData {
         };
         if refined.pnps.is_empty() {
             out.error = refined.error.as_ref().map(ToString::to_string);
+            return out;
+        }
+        if !corners.is_empty() {
+            let table =
+                level_table_with_corners(control, closed, corners, scheme, levels, |row, chain| {
+                    out.rows.push(*row);
+                    if row.level < levels {
+                        out.below.push(chain.pnps.clone());
+                    }
+                });
+            if let Err(e) = table {
+                let level = out.rows.len();
+                out.error = Some(format!("level {level}: {e}"));
+            }
             return out;
         }
         if levels == 0 {
@@ -207,25 +227,13 @@ impl LevelData {
         let Some(mut last) = out.rows.last().copied() else {
             return out;
         };
-        let visited = if corners.is_empty() {
-            refine_visiting(control, closed, scheme, levels, |level, before, after| {
-                if level < levels {
-                    last = level_row_after(&last, level, after, before, closed, scheme);
-                    rows.push(last);
-                    below.push(after.to_vec());
-                }
-            })
-            .map(|_| ())
-        } else {
-            (1..levels).try_for_each(|level| {
-                let after = refine_with_corners(control, closed, corners, scheme, level)?.pnps;
-                let before = below.last().unwrap_or(&out.below[0]);
-                last = level_row_after(&last, level, &after, before, closed, scheme);
+        let visited = refine_visiting(control, closed, scheme, levels, |level, before, after| {
+            if level < levels {
+                last = level_row_after(&last, level, after, before, closed, scheme);
                 rows.push(last);
-                below.push(after);
-                Ok::<(), crate::geom::GeomError>(())
-            })
-        };
+                below.push(after.to_vec());
+            }
+        });
         if let Err(e) = visited {
             out.error = Some(e.to_string());
             return out;

@@ -4,6 +4,12 @@
 //! `"smoothness_mean_rate"`, and each level row has `max_curvature_jump` and
 //! `curvature_jump_rate`, see `geom::analysis::smoothness`).
 //!
+//! A curve with corners is refined as the chain of open pieces between
+//! them, and its level table is measured piece by piece
+//! (`analysis::analyze_with_corners`): `max_normal_angle`, the paper's
+//! bounds and `max_curvature_jump` take nothing across a corner, so `θ^j`
+//! halves there as on a smooth curve.
+//!
 //! The measures are those of [`pnp_sketch::geom::analysis`].
 
 use std::fmt::Write as _;

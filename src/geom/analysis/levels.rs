@@ -39,6 +39,28 @@
 //! ends follow this crate's rule (see [`refine`](crate::geom::refine)): the
 //! MLR end pairs are repeated, and the M4Pt ghost pairs copy the end angles,
 //! so `α_{−1} = α_0` and `α_{n−1} = α_{n−2}` here.
+//!
+//! # A level in pieces: a polygon with corners
+//!
+//! A polygon with corners is refined as the chain of open pieces between
+//! them (see [`refine_with_corners`](crate::geom::refine_with_corners)), and
+//! at a corner the normal turns by the corner's angle at every level: taken
+//! across a corner, `θ^j` would never halve. So a level is measured as its
+//! [`Pieces`]: one piece, the whole polygon (open or closed), for a smooth
+//! curve; the open pieces from one corner to the next, each starting with
+//! its corner's outgoing normal and ending with the next one's incoming
+//! normal, for a curve with corners. Then ([`pieces_row`])
+//!
+//! ```text
+//! e^j = max_k e^j(piece k)        θ^j = max_k θ^j(piece k)
+//! bound^j = max_k bound(piece k of level j − 1, as an open polygon, with its own θ)
+//! D_j = max_k D_j(piece k)        (each piece open: its ends left out)
+//! ```
+//!
+//! for each of the bounds above. Every edge of the chain is in exactly one
+//! piece, so `e^j` is the whole chain's; and since each piece's `e` and `θ`
+//! obey its own bound, the maxima obey the maximum of the bounds. With one
+//! piece, the whole polygon, the row is [`level_row`]'s, bit for bit.
 
 use glam::DVec2;
 use serde::Serialize;
@@ -315,6 +337,129 @@ pub(crate) fn level_row_with_jump(
         bounds: bounds_from(prev, closed, scheme, before.max_normal_angle),
         max_curvature_jump: jump,
         curvature_jump_rate: curvature_jump_rate(before.max_curvature_jump, jump),
+    }
+}
+
+/// One level of a polygon cut into the pieces its row is measured on (see
+/// the [module documentation](self)): the whole polygon as one piece, or the
+/// open pieces between its corners; with each piece's `e` and `θ`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Pieces {
+    /// The pieces' pairs, in order along the polygon.
+    pieces: Vec<Vec<Pnp>>,
+    /// Whether the one piece is a closed polygon (never with several).
+    closed: bool,
+    /// `(e, θ)` of each piece ([`level_extent`]).
+    extents: Vec<(f64, f64)>,
+}
+
+impl Pieces {
+    /// The whole polygon `pnps` as one piece, `closed` or open: a smooth
+    /// curve's level.
+    #[must_use]
+    pub fn whole(pnps: Vec<Pnp>, closed: bool) -> Self {
+        let extents = vec![level_extent(&pnps, closed)];
+        Self {
+            pieces: vec![pnps],
+            closed,
+            extents,
+        }
+    }
+
+    /// The open pieces `pieces`, in order: a level of a polygon with
+    /// corners, each piece from one corner (or end) to the next.
+    #[must_use]
+    pub fn open(pieces: Vec<Vec<Pnp>>) -> Self {
+        let extents = pieces.iter().map(|p| level_extent(p, false)).collect();
+        Self {
+            pieces,
+            closed: false,
+            extents,
+        }
+    }
+
+    /// The pieces' pairs, in order.
+    #[must_use]
+    pub fn pieces(&self) -> &[Vec<Pnp>] {
+        &self.pieces
+    }
+
+    /// `e` and `θ` of the level: the largest of its pieces' (0 for none).
+    #[must_use]
+    pub fn extent(&self) -> (f64, f64) {
+        self.extents
+            .iter()
+            .fold((0.0_f64, 0.0_f64), |(e, t), &(pe, pt)| {
+                (e.max(pe), t.max(pt))
+            })
+    }
+
+    /// `D_j` of the level: the largest [`max_curvature_jump`] of its pieces,
+    /// each measured as it is (open pieces leave their ends out, so no jump
+    /// is taken across a corner); `None` when no piece has two neighbouring
+    /// vertices measured.
+    #[must_use]
+    pub fn max_curvature_jump(&self, level: u32) -> Option<f64> {
+        self.pieces
+            .iter()
+            .filter_map(|p| max_curvature_jump(p, self.closed, level))
+            .reduce(f64::max)
+    }
+
+    /// The bounds for the level after this one, by `scheme`: each piece's
+    /// (as [`bounds_after`] gives it, from the piece's own `θ`), and of each
+    /// bound the largest over the pieces.
+    fn bounds_after(&self, scheme: Scheme) -> Bounds {
+        let max = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        };
+        self.pieces
+            .iter()
+            .zip(&self.extents)
+            .map(|(p, &(_, theta))| bounds_from(p, self.closed, scheme, theta))
+            .fold(Bounds::default(), |acc, b| Bounds {
+                eq12_max_normal_angle: max(acc.eq12_max_normal_angle, b.eq12_max_normal_angle),
+                eq13_edge_ratio: max(acc.eq13_edge_ratio, b.eq13_edge_ratio),
+                eq23_edge_ratio: max(acc.eq23_edge_ratio, b.eq23_edge_ratio),
+            })
+    }
+}
+
+/// The row of level `level` measured on its [`Pieces`] `cur` (see the
+/// [module documentation](self)); `before` is the level before, its row and
+/// its pieces (`None` at level 0: no ratios, no bounds, no rate).
+#[must_use]
+pub fn pieces_row(
+    before: Option<(&LevelRow, &Pieces)>,
+    level: u32,
+    cur: &Pieces,
+    scheme: Scheme,
+) -> LevelRow {
+    let (max_edge, max_normal_angle) = cur.extent();
+    let jump = cur.max_curvature_jump(level);
+    let ratio = |now: f64, before: f64| (before > 0.0).then(|| now / before);
+    match before {
+        None => LevelRow {
+            level,
+            max_edge,
+            max_normal_angle,
+            edge_ratio: None,
+            angle_ratio: None,
+            bounds: Bounds::default(),
+            max_curvature_jump: jump,
+            curvature_jump_rate: None,
+        },
+        Some((row, prev)) => LevelRow {
+            level,
+            max_edge,
+            max_normal_angle,
+            edge_ratio: ratio(max_edge, row.max_edge),
+            angle_ratio: ratio(max_normal_angle, row.max_normal_angle),
+            bounds: prev.bounds_after(scheme),
+            max_curvature_jump: jump,
+            curvature_jump_rate: curvature_jump_rate(row.max_curvature_jump, jump),
+        },
     }
 }
 

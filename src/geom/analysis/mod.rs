@@ -17,7 +17,9 @@
 //!   [`comb_curvature_limit`]: spans of values that a spike does not set
 //!   (the plot's value axis, the combs' scale);
 //! * this module: [`Summary`] and [`analyze`], which refines and measures in
-//!   one go.
+//!   one go; [`analyze_with_corners`] and [`level_table_with_corners`] for a
+//!   polygon with corners, whose levels are measured as their pieces
+//!   ([`chain_pieces`]).
 //!
 //! # Summary
 //!
@@ -51,7 +53,7 @@ use glam::DVec2;
 use serde::Serialize;
 
 pub use chain::{ChainTree, point_segment_distance, segments_cross};
-pub use levels::{Bounds, LevelRow, level_row, level_row_after, normal_angle};
+pub use levels::{Bounds, LevelRow, Pieces, level_row, level_row_after, normal_angle, pieces_row};
 pub use samples::{
     CombTooth, STRAIGHT_TURN, Samples, circle_tangent, menger_curvature, thin_teeth,
 };
@@ -64,7 +66,7 @@ mod robust;
 pub use robust::{comb_curvature_limit, fence, robust_max_abs, robust_range};
 
 use super::pnp::validated;
-use super::{Corner, GeomError, Pnp, Scheme, refine_visiting, refine_with_corners};
+use super::{Corner, CornerRefined, GeomError, Pnp, Scheme, refine_visiting, refine_with_corners};
 
 /// The summary of one refined curve (see the [module documentation](self)).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -517,8 +519,9 @@ pub fn sample_with_corners(
 /// ([`Samples::end_at_corners`]), so no curvature and no bending energy is
 /// taken across a corner. Without corners, [`analyze`].
 ///
-/// The table's paper bounds are the smooth scheme's and do not know of
-/// corners: its normal angles include the turn at each corner.
+/// The table is [`level_table_with_corners`]'s: each level measured as its
+/// open pieces between the corners, so `θ^j`, the paper's bounds and `D_j`
+/// take nothing across a corner.
 ///
 /// # Errors
 /// Whatever [`refine_with_corners`](crate::geom::refine_with_corners)
@@ -533,23 +536,50 @@ pub fn analyze_with_corners(
     if corners.is_empty() {
         return analyze(control, closed, scheme, levels);
     }
-    let mut chain = refine_with_corners(control, closed, corners, scheme, 0)?;
-    let mut prev = chain.pnps.clone();
     let mut rows = Vec::with_capacity(levels as usize + 1);
-    let mut last = level_row(0, &prev, None, closed, scheme);
-    rows.push(last);
-    for level in 1..=levels {
-        chain = refine_with_corners(control, closed, corners, scheme, level)?;
-        let jump = chain_curvature_jump(&chain, closed, level);
-        last = levels::level_row_with_jump(&last, level, &chain.pnps, &prev, closed, scheme, jump);
-        rows.push(last);
-        prev.clone_from(&chain.pnps);
-    }
+    let chain = level_table_with_corners(control, closed, corners, scheme, levels, |row, _| {
+        rows.push(*row);
+    })?;
     let refined = chain.pnps;
     let mut samples = Samples::compute(&refined, closed);
     let at: Vec<usize> = chain.corners.iter().map(|c| c.index).collect();
     samples.end_at_corners(&refined, &at);
     Ok(finish(refined, samples, rows, control))
+}
+
+/// The per-level table of a polygon with corners, levels `0..=levels`:
+/// each level refined through the corners from the control pairs
+/// ([`refine_with_corners`](crate::geom::refine_with_corners)) and measured
+/// as its open pieces between them ([`chain_pieces`],
+/// [`levels::pieces_row`]: `e^j`, `θ^j` and `D_j` the largest of the
+/// pieces', each bound the largest of the pieces' own, each piece an open
+/// polygon). `visit` gets each row, in order, with the refined chain it was
+/// measured on; the last level's chain is returned. Without corners the one
+/// piece is the whole polygon, and the rows are [`analyze`]'s.
+///
+/// # Errors
+/// Whatever [`refine_with_corners`](crate::geom::refine_with_corners)
+/// returns at the first level that fails (the rows before it were visited).
+pub fn level_table_with_corners(
+    control: &[Pnp],
+    closed: bool,
+    corners: &[Corner],
+    scheme: Scheme,
+    levels: u32,
+    mut visit: impl FnMut(&LevelRow, &CornerRefined),
+) -> Result<CornerRefined, GeomError> {
+    let mut chain = refine_with_corners(control, closed, corners, scheme, 0)?;
+    let mut prev = chain_pieces(&chain, closed);
+    let mut last = levels::pieces_row(None, 0, &prev, scheme);
+    visit(&last, &chain);
+    for level in 1..=levels {
+        chain = refine_with_corners(control, closed, corners, scheme, level)?;
+        let cur = chain_pieces(&chain, closed);
+        last = levels::pieces_row(Some((&last, &prev)), level, &cur, scheme);
+        visit(&last, &chain);
+        prev = cur;
+    }
+    Ok(chain)
 }
 
 /// The [`Analysis`] of the refined pairs, their samples and the level
@@ -567,41 +597,48 @@ fn finish(refined: Vec<Pnp>, samples: Samples, rows: Vec<LevelRow>, control: &[P
     }
 }
 
-/// `D_j` of a refined chain of pieces: the largest [`max_curvature_jump`] of
-/// its pieces, each measured as an open curve (so the vertices near a corner
-/// are left out as an open curve's ends are, and no jump is taken across a
-/// corner); `None` when no piece has two neighbouring vertices measured.
-fn chain_curvature_jump(
-    chain: &crate::geom::CornerRefined,
-    closed: bool,
-    level: u32,
-) -> Option<f64> {
+/// A refined chain cut into the pieces its level row is measured on: with
+/// corners, the open pieces from one corner (or an open chain's end) to the
+/// next, each starting with its corner's refined outgoing normal
+/// ([`RefinedCorner::out`](crate::geom::RefinedCorner::out)) and ending
+/// with the next corner's incoming one (the pair stored there); a closed
+/// chain's last piece runs on through index 0, its first corner. Without
+/// corners, the whole chain, `closed` or open.
+#[must_use]
+pub fn chain_pieces(chain: &CornerRefined, closed: bool) -> Pieces {
     let q = &chain.pnps;
     let n = q.len();
-    let mut cuts: Vec<usize> = chain.corners.iter().map(|c| c.index).collect();
+    if chain.corners.is_empty() || n < 2 {
+        return Pieces::whole(q.clone(), closed);
+    }
+    // Where the pieces start, each with its outgoing normal when it is a
+    // corner.
+    let mut cuts: Vec<(usize, Option<DVec2>)> = chain
+        .corners
+        .iter()
+        .map(|c| (c.index, Some(c.out)))
+        .collect();
     if !closed {
-        cuts.insert(0, 0);
-        cuts.push(n.saturating_sub(1));
+        cuts.insert(0, (0, None));
+        cuts.push((n - 1, None));
     }
-    cuts.dedup();
-    let pieces = if closed {
-        cuts.len()
-    } else {
-        cuts.len().saturating_sub(1)
-    };
-    let mut worst: Option<f64> = None;
-    for k in 0..pieces {
-        let a = cuts[k];
-        let piece: Vec<Pnp> = match cuts.get(k + 1) {
-            Some(&b) if b > a => q[a..=b].to_vec(),
-            // A closed chain's last piece runs on through index 0.
-            _ => q[a..].iter().chain(q.first()).copied().collect(),
-        };
-        if let Some(d) = max_curvature_jump(&piece, false, level) {
-            worst = Some(worst.map_or(d, |w| w.max(d)));
-        }
-    }
-    worst
+    cuts.dedup_by_key(|c| c.0);
+    let count = if closed { cuts.len() } else { cuts.len() - 1 };
+    let pieces = (0..count)
+        .map(|k| {
+            let (a, out) = cuts[k];
+            let mut piece: Vec<Pnp> = match cuts.get(k + 1) {
+                Some(&(b, _)) if b > a => q[a..=b].to_vec(),
+                // A closed chain's last piece runs on through index 0.
+                _ => q[a..].iter().chain(q.first()).copied().collect(),
+            };
+            if let (Some(out), Some(first)) = (out, piece.first_mut()) {
+                first.n = out;
+            }
+            piece
+        })
+        .collect();
+    Pieces::open(pieces)
 }
 
 #[cfg(test)]
