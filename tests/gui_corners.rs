@@ -1,18 +1,23 @@
 //! Corners in the editor, driven like a user through egui_kittest (no GPU):
 //! Shift+C makes the selected point a corner (each side its own piece's
 //! naive end normal) and smooth again (the incoming normal kept), each one
-//! undo step; the refined curve follows through the corner.
+//! undo step; the refined curve follows through the corner. Insert and
+//! Extend next to a corner keep it; the analysis table measures the curve
+//! piece by piece.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use egui::{Key, Modifiers, Pos2};
 use egui_kittest::Harness;
 use pnp_sketch::app::{AppOptions, EditorApp};
 use pnp_sketch::drawing::{Curve, Drawing};
-use pnp_sketch::geom::{Corner, DVec2, Pnp};
+use pnp_sketch::geom::{Corner, DVec2, Pnp, circle_average, refine_with_corners};
 
 #[path = "common/editor.rs"]
 mod editor;
-use editor::harness;
+use editor::{harness, press};
+
+#[path = "common/shapes.rs"]
+mod shapes;
 
 /// An open L, its bend at point 2 (2, 0), normals all up and to the right
 /// (the smooth curve rounds the bend off).
@@ -185,4 +190,220 @@ fn the_context_menu_toggles_the_point_under_the_pointer() {
         assert_eq!(curve(&h).is_corner(2), want_corner);
         assert_cache_fresh(&h);
     }
+}
+
+/// The editor's cached refinement is a full [`refine_with_corners`] of the
+/// document's curve at the cached depth.
+fn assert_cache_is_a_full_refine(h: &Harness<'_, EditorApp>) {
+    let c = curve(h);
+    let levels = h.state().cache(0).unwrap().modified.levels;
+    let full = refine_with_corners(&c.pnps, c.closed, &c.corners, c.scheme, levels).unwrap();
+    assert_eq!(h.state().refined(0).unwrap(), full.pnps.as_slice());
+}
+
+/// The editor on the D (tests/common/shapes.rs): closed, corners at 0
+/// (0, −1) and 6 (0, 1).
+fn d_editor() -> Harness<'static, EditorApp> {
+    let (pnps, corners) = shapes::d_shape();
+    let mut c = Curve::new(true, pnps);
+    c.corners = corners;
+    let drawing = Drawing {
+        curves: vec![c],
+        ..Drawing::default()
+    };
+    let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+    h.state_mut().set_active(0);
+    h.run();
+    h
+}
+
+/// The corner at `point` with its incoming and outgoing normal.
+fn corner_at(c: &Curve, point: DVec2) -> (usize, DVec2, DVec2) {
+    let index = c
+        .corners
+        .iter()
+        .map(|k| k.index)
+        .find(|&i| c.pnps[i].p == point)
+        .unwrap_or_else(|| panic!("no corner at {point} in {:?}", c.corners));
+    let out = c.corners.iter().find(|k| k.index == index).unwrap().out;
+    (index, c.pnps[index].n, out)
+}
+
+/// The Insert tool on the D's four edges next to a corner, a quarter of
+/// the way from it: each inserts one pair, both corners stay at their
+/// points with both normals, the corner indices after the new pair move up
+/// by one, the new normal is the circle average of its piece's pairs (the
+/// outgoing normal where the edge leaves a corner), the cache is a full
+/// refine, and one undo restores the drawing exactly.
+#[test]
+fn insert_next_to_a_corner_keeps_the_corner() {
+    let (bottom, top) = (DVec2::new(0.0, -1.0), DVec2::new(0.0, 1.0));
+    // (edge, t, the corner indices after): the edge 5 → 6 just before the
+    // corner at 6, 6 → 7 just after it, 7 → 0 just before the corner at 0
+    // (the closing edge, so the new pair is appended), 0 → 1 just after it.
+    let cases = [
+        (5, 0.75, [0, 7]),
+        (6, 0.25, [0, 6]),
+        (7, 0.75, [0, 6]),
+        (0, 0.25, [0, 7]),
+    ];
+    for (edge, t, want_corners) in cases {
+        let mut h = d_editor();
+        let before = h.state().document().clone();
+        let old = curve(&h);
+        let corners_before = [corner_at(&old, bottom), corner_at(&old, top)];
+        let (a, b) = (old.pnps[edge], old.pnps[(edge + 1) % old.pnps.len()]);
+        let at = h.state().screen_from_canvas(a.p.lerp(b.p, t));
+        press(&mut h, Key::I);
+        h.hover_at(at);
+        h.drag_at(at);
+        h.drop_at(at);
+        h.run();
+        let c = curve(&h);
+        assert_eq!(c.pnps.len(), 9, "edge {edge}: one pair inserted");
+        let index = edge + 1;
+        let mut others = c.pnps.clone();
+        let new = others.remove(index);
+        assert_eq!(others, old.pnps, "edge {edge}: the others untouched");
+        // Both corners where they were, with both their normals.
+        for (was, point) in corners_before.iter().zip([bottom, top]) {
+            let (_, n_in, out) = corner_at(&c, point);
+            assert_eq!(
+                (n_in, out),
+                (was.1, was.2),
+                "edge {edge}: corner at {point}"
+            );
+        }
+        let mut at_now: Vec<usize> = c.corners.iter().map(|k| k.index).collect();
+        at_now.sort_unstable();
+        assert_eq!(at_now, want_corners, "edge {edge}");
+        // The new normal: the circle average of the edge's pairs as its
+        // piece has them, at the parameter the new point projects to.
+        let start = old
+            .corners
+            .iter()
+            .find(|k| k.index == edge)
+            .map_or(a, |k| Pnp { p: a.p, n: k.out });
+        let t_hit = (new.p - a.p).dot(b.p - a.p) / (b.p - a.p).length_squared();
+        let want = circle_average(start, b, t_hit).unwrap().n;
+        assert!(
+            (new.n - want).length() < 1e-12,
+            "edge {edge}: normal {} vs {want}",
+            new.n
+        );
+        assert_cache_is_a_full_refine(&h);
+        h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+        h.run();
+        assert_eq!(h.state().document(), &before, "edge {edge}: undo");
+        assert_cache_is_a_full_refine(&h);
+    }
+}
+
+/// The Extend tool on an open polygon whose points next to both ends are
+/// corners: appending keeps the corners' indices, prepending moves them up
+/// by one; each time both corners keep their points and normals, the cache
+/// is a full refine, and one undo restores the drawing exactly.
+#[test]
+fn extend_next_to_a_corner_keeps_the_corner() {
+    // A zigzag (0,0) (1,0) (1,1) (2,1) (2,0), corners at 1 and 3, the
+    // naive normals of each piece.
+    let points =
+        [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (2.0, 1.0), (2.0, 0.0)].map(|(x, y)| DVec2::new(x, y));
+    let (normals, outs) = pnp_sketch::geom::naive_corner_normals(&points, false, &[1, 3]).unwrap();
+    let pnps: Vec<Pnp> = points
+        .iter()
+        .zip(&normals)
+        .map(|(&p, &n)| Pnp { p, n })
+        .collect();
+    let mut zigzag = Curve::new(false, pnps);
+    zigzag.corners = vec![
+        Corner {
+            index: 1,
+            out: outs[0],
+        },
+        Corner {
+            index: 3,
+            out: outs[1],
+        },
+    ];
+    // (beyond which end, the corner indices after).
+    for (end, want_corners) in [(4, [1, 3]), (0, [2, 4])] {
+        let drawing = Drawing {
+            curves: vec![zigzag.clone()],
+            ..Drawing::default()
+        };
+        let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+        h.state_mut().set_active(0);
+        h.run();
+        let before = h.state().document().clone();
+        let corners_before = [corner_at(&zigzag, points[1]), corner_at(&zigzag, points[3])];
+        let target = points[end] + DVec2::new(0.0, -0.5);
+        let at = h.state().screen_from_canvas(target);
+        press(&mut h, Key::E);
+        h.hover_at(at);
+        h.drag_at(at);
+        h.drop_at(at);
+        h.run();
+        let c = curve(&h);
+        assert_eq!(c.pnps.len(), 6, "end {end}: one pair added");
+        let new_ix = if end == 0 { 0 } else { 5 };
+        let ppu = h.state().camera().points_per_unit;
+        assert!(
+            (c.pnps[new_ix].p - target).length() * ppu < 1.0,
+            "end {end}"
+        );
+        for (was, point) in corners_before.iter().zip([points[1], points[3]]) {
+            let (_, n_in, out) = corner_at(&c, point);
+            assert_eq!((n_in, out), (was.1, was.2), "end {end}: corner at {point}");
+        }
+        let at_now: Vec<usize> = c.corners.iter().map(|k| k.index).collect();
+        assert_eq!(at_now, want_corners, "end {end}");
+        assert_cache_is_a_full_refine(&h);
+        h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+        h.run();
+        assert_eq!(h.state().document(), &before, "end {end}: undo");
+        assert_cache_is_a_full_refine(&h);
+    }
+}
+
+/// The analysis table (A, Table) of the D measures it piece by piece, as
+/// `analyze_with_corners` does: its normal angles halve from the half
+/// circle's 30° arcs, `θ_j = π / (6·2^j)`, and the rows are the CLI's.
+#[test]
+fn the_analysis_table_of_the_d_is_measured_piece_by_piece() {
+    use egui_kittest::kittest::Queryable;
+    use pnp_sketch::drawing::Levels;
+    use pnp_sketch::geom::analysis::analyze_with_corners;
+    let (pnps, corners) = shapes::d_shape();
+    let mut c = Curve::new(true, pnps.clone());
+    c.corners = corners.clone();
+    c.levels = Levels::Fixed(4);
+    let drawing = Drawing {
+        curves: vec![c.clone()],
+        ..Drawing::default()
+    };
+    let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+    h.state_mut().set_active(0);
+    press(&mut h, Key::A);
+    h.get_by_label("Table").click();
+    h.run();
+    let rows = h
+        .state()
+        .analysis()
+        .levels()
+        .expect("the table is shown")
+        .rows
+        .clone();
+    assert_eq!(rows.len(), 5);
+    for row in &rows {
+        let want = std::f64::consts::PI / (6.0 * f64::from(1u32 << row.level));
+        assert!(
+            (row.max_normal_angle - want).abs() < 1e-12,
+            "level {}: θ = {}",
+            row.level,
+            row.max_normal_angle
+        );
+    }
+    let cli = analyze_with_corners(&pnps, true, &corners, c.scheme, 4).unwrap();
+    assert_eq!(rows, cli.levels);
 }

@@ -40,10 +40,17 @@ impl ToolBehaviour for InsertTool {
 }
 
 /// The pair inserted at parameter `t` of edge `edge`: at `pos_canvas`, with
-/// the normal of the circle average of the edge's pairs.
+/// the normal of the circle average of the edge's pairs as its piece has
+/// them: an edge that leaves a corner starts with the corner's outgoing
+/// normal (the pair there holds the incoming one, of the piece before).
 fn inserted_pnp(curve: &Curve, edge: usize, t: f64, pos_canvas: DVec2) -> Option<Pnp> {
     let n = curve.pnps.len();
-    let (a, b) = (*curve.pnps.get(edge)?, *curve.pnps.get((edge + 1) % n)?);
+    let (mut a, b) = (*curve.pnps.get(edge)?, *curve.pnps.get((edge + 1) % n)?);
+    if let Some(out) = curve.corners.iter().find(|c| c.index == edge)
+        && let Ok(leaving) = Pnp::new(a.p, out.out)
+    {
+        a = leaving;
+    }
     let normal = match circle_average(a, b, t) {
         Ok(avg) => avg.n,
         // Opposite normals: fall back to the edge's perpendicular, on the
