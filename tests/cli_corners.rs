@@ -86,3 +86,46 @@ fn analyze_takes_no_curvature_across_a_corner() {
     }
     assert_eq!(rows[0]["max_edge"], 5.0);
 }
+
+/// The D without normals: `--normals circle` gives each piece its own circle
+/// normals, so the refined arc is on the unit circle; without it (naive)
+/// the corners' sides take their chords' normals and the arc bends off it.
+#[test]
+fn refine_with_circle_normals_keeps_the_d_on_its_circle() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("d.json");
+    let c = |a: f64| format!("[{}, {}]", a.cos(), a.sin());
+    let arc: Vec<String> = (1..6)
+        .map(|k| c(-std::f64::consts::FRAC_PI_2 + f64::from(k) * std::f64::consts::PI / 6.0))
+        .collect();
+    std::fs::write(
+        &file,
+        format!(
+            r#"{{"version": 1, "curves": [{{"closed": true, "scheme": "mlr", "m": 3,
+            "points": [[0, -1], {}, [0, 1], [0, 0.2]],
+            "corners": [{{"index": 0}}, {{"index": 6}}]}}]}}"#,
+            arc.join(", ")
+        ),
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    let off_circle = |normals: &str| {
+        let text = run(&["refine", f, "--levels", "5", "--normals", normals]);
+        text.lines()
+            .skip(1)
+            .map(|l| {
+                let v: Vec<f64> = l
+                    .split(',')
+                    .skip(2)
+                    .take(2)
+                    .map(|x| x.parse().unwrap())
+                    .collect();
+                DVec2::new(v[0], v[1])
+            })
+            .filter(|p| p.x > 1e-9)
+            .map(|p| (p.length() - 1.0).abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(off_circle("circle") < 1e-12, "{}", off_circle("circle"));
+    assert!(off_circle("naive") > 1e-3, "{}", off_circle("naive"));
+}

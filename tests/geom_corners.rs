@@ -473,3 +473,56 @@ fn a_curve_without_corners_keeps_its_level_table() {
         }
     }
 }
+
+/// The circle normals of a polygon with corners are each piece's own, as an
+/// open polygon: on the D's points the arc's normals come out radial at
+/// every point, both corners' arc sides included, and the straight side's
+/// −x; refined through the corners, the arc stays on the unit circle to the
+/// last bits (the naive end normals, the chord's, bend it by about 2 %).
+#[test]
+fn circle_normals_with_corners_make_the_d_exact() {
+    use pnp_sketch::geom::{NormalsMethod, initial_corner_normals};
+    let (shape, _) = d_shape();
+    let points: Vec<DVec2> = shape.iter().map(|q| q.p).collect();
+    let at = [6, 0];
+    let (normals, outs) =
+        initial_corner_normals(&points, true, &at, NormalsMethod::Circle).unwrap();
+    // Coming in to (0, 1) along the arc: radial, +y; leaving (0, −1) along
+    // it: radial, −y (in the order of `at`).
+    assert!((normals[6] - DVec2::Y).length() < 1e-12, "{}", normals[6]);
+    assert!((outs[1] - DVec2::NEG_Y).length() < 1e-12, "{}", outs[1]);
+    for i in 1..6 {
+        assert!((normals[i] - points[i]).length() < 1e-12, "point {i}");
+    }
+    // The straight side, (0, 1) → (0, 0.2) → (0, −1): the normal of x = 0
+    // on the polygon's outside.
+    assert!((outs[0] - DVec2::NEG_X).length() < 1e-12, "{}", outs[0]);
+    assert!((normals[7] - DVec2::NEG_X).length() < 1e-12);
+    assert!((normals[0] - DVec2::NEG_X).length() < 1e-12);
+    let pnps: Vec<Pnp> = points
+        .iter()
+        .zip(&normals)
+        .map(|(&p, &n)| Pnp { p, n })
+        .collect();
+    let with: Vec<Corner> = at
+        .iter()
+        .zip(&outs)
+        .map(|(&index, &out)| Corner { index, out })
+        .collect();
+    let fine = refine_with_corners(&pnps, true, &with, Scheme::Mlr { m: 3 }, 5).unwrap();
+    let arc_end = fine.corners[1].index;
+    for q in &fine.pnps[..=arc_end] {
+        assert!((q.p.length() - 1.0).abs() < 1e-12, "{}", q.p);
+    }
+    // The naive ones are each piece's too: a corner side is its end edge's.
+    let (naive, naive_outs) =
+        initial_corner_normals(&points, true, &at, NormalsMethod::Naive).unwrap();
+    assert_eq!(
+        (naive.clone(), naive_outs.clone()),
+        naive_corner_normals(&points, true, &at).unwrap()
+    );
+    // Leaving (0, −1): the outward normal of the edge to point 1.
+    let d = points[1] - points[0];
+    let edge_normal = DVec2::new(d.y, -d.x).normalize();
+    assert!((naive_outs[1] - edge_normal).length() < 1e-12);
+}

@@ -407,3 +407,87 @@ fn the_analysis_table_of_the_d_is_measured_piece_by_piece() {
     let cli = analyze_with_corners(&pnps, true, &corners, c.scheme, 4).unwrap();
     assert_eq!(rows, cli.levels);
 }
+
+/// Shift snaps the outgoing normal to 15° steps, as it does an incoming
+/// one; the pairs stay, and one undo takes it back.
+#[test]
+fn shift_snaps_the_outgoing_normal_to_15_degree_steps() {
+    let mut h = editor();
+    select(&mut h, 2);
+    shift_c(&mut h);
+    let corner = curve(&h);
+    let len = h.state().settings().normal_length;
+    let p = h.state().screen_from_canvas(corner.pnps[2].p);
+    let out_tip = p + egui::vec2(len, 0.0);
+    h.event(egui::Event::ModifiersChanged(Modifiers::SHIFT));
+    // 11/37 up on the screen is 16.6° up in the canvas: the nearest step is
+    // 15° (to the last bits).
+    drag(&mut h, out_tip, p + egui::vec2(37.0, -11.0));
+    h.event(egui::Event::ModifiersChanged(Modifiers::NONE));
+    h.run();
+    let turned = curve(&h);
+    assert_eq!(turned.corners.len(), 1);
+    let out = turned.corners[0].out;
+    let deg = out.y.atan2(out.x).to_degrees();
+    assert!((deg - 15.0).abs() < 1e-9, "{deg}°");
+    assert!((out.length() - 1.0).abs() < 1e-15);
+    assert_eq!(turned.pnps, corner.pnps);
+    assert_cache_fresh(&h);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(curve(&h), corner);
+}
+
+/// N with the circle method on the D whose normals are all wrong: each
+/// piece gets its own circle normals, so the arc's, its corner sides
+/// included, come out radial and the straight side's −x; the corners stay,
+/// one undo restores, and the cache is a full refine.
+#[test]
+fn circle_normals_on_a_curve_with_corners_are_each_pieces() {
+    use egui_kittest::kittest::{NodeT, Queryable};
+    let (mut pnps, mut corners) = shapes::d_shape();
+    for q in &mut pnps {
+        q.n = DVec2::new(1.0, 1.0).normalize();
+    }
+    for k in &mut corners {
+        k.out = DVec2::new(1.0, 1.0).normalize();
+    }
+    let mut c = Curve::new(true, pnps);
+    c.corners = corners;
+    let drawing = Drawing {
+        curves: vec![c],
+        ..Drawing::default()
+    };
+    let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+    h.state_mut().set_active(0);
+    h.run();
+    let before = h.state().document().clone();
+    h.get_by_role_and_label(egui::accesskit::Role::ComboBox, "Normals")
+        .click();
+    h.run();
+    h.query_all_by_label("circle")
+        .find(|n| n.accesskit_node().role() != egui::accesskit::Role::ComboBox)
+        .expect("the Normals picker offers circle")
+        .click();
+    h.run();
+    press(&mut h, Key::N);
+    let d = curve(&h);
+    let (top_ix, top_in, top_out) = corner_at(&d, DVec2::new(0.0, 1.0));
+    let (bottom_ix, bottom_in, bottom_out) = corner_at(&d, DVec2::new(0.0, -1.0));
+    assert_eq!((bottom_ix, top_ix), (0, 6));
+    let near = |a: DVec2, b: DVec2| (a - b).length() < 1e-12;
+    // The arc: radial, at both its ends too.
+    assert!(near(bottom_out, DVec2::NEG_Y), "{bottom_out}");
+    assert!(near(top_in, DVec2::Y), "{top_in}");
+    for i in 1..6 {
+        assert!(near(d.pnps[i].n, d.pnps[i].p), "point {i}: {}", d.pnps[i].n);
+    }
+    // The straight side.
+    assert!(near(top_out, DVec2::NEG_X), "{top_out}");
+    assert!(near(bottom_in, DVec2::NEG_X), "{bottom_in}");
+    assert!(near(d.pnps[7].n, DVec2::NEG_X));
+    assert_cache_is_a_full_refine(&h);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().document(), &before);
+}

@@ -239,7 +239,9 @@ pub enum Edit {
         indices: Option<Vec<usize>>,
     },
     /// Set the initial normals of a whole polygon (`indices: None`) or of
-    /// some of its points, by `method` ([`geom::initial_normals`]).
+    /// some of its points, by `method` ([`geom::initial_normals`]; on a curve
+    /// with corners each piece between them its own,
+    /// [`geom::initial_corner_normals`]).
     InitialNormals {
         /// The polygon it changes: its index in `Drawing::curves`.
         curve_ix: usize,
@@ -324,28 +326,12 @@ fn set_initial_normals(
     };
     let points: Vec<DVec2> = c.pnps.iter().map(|q| q.p).collect();
     let at: Vec<usize> = c.corners.iter().map(|k| k.index).collect();
-    // With corners, each side of a corner takes its own end edge's normal
-    // (the naive ones of its piece); the other points take the method's,
-    // the naive ones piece by piece too.
-    let (normals, outs) = if at.is_empty() {
-        let normals = geom::initial_normals(&points, c.closed, method).map_err(fail)?;
-        (normals, Vec::new())
-    } else {
-        let (naive, outs) = geom::naive_corner_normals(&points, c.closed, &at).map_err(fail)?;
-        let normals = match method {
-            NormalsMethod::Naive => naive,
-            NormalsMethod::Average | NormalsMethod::Circle => {
-                let mut all = geom::initial_normals(&points, c.closed, method).map_err(fail)?;
-                for &i in &at {
-                    if let (Some(slot), Some(&n)) = (all.get_mut(i), naive.get(i)) {
-                        *slot = n;
-                    }
-                }
-                all
-            }
-        };
-        (normals, outs)
-    };
+    // With corners, each piece between them its own normals by the method,
+    // as an open polygon: nothing is estimated across a corner, and each
+    // side of a corner takes its own piece's end normal (the CLI's rule for
+    // a file without normals).
+    let (normals, outs) =
+        geom::initial_corner_normals(&points, c.closed, &at, method).map_err(fail)?;
 
     if normals.len() != c.pnps.len() {
         return Err(fail(GeomError::ZeroLengthEdge { index: 0 }));

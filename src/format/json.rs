@@ -8,7 +8,7 @@ use super::error::{LoadError, LoadProblem, Location};
 use crate::drawing::{Curve, Drawing, Levels};
 use crate::geom::{
     Corner, DVec2, GeomError, NormalsMethod, Pnp, Scheme, SchemeKind, SchemeParamError,
-    initial_normals, naive_corner_normals,
+    initial_corner_normals, initial_normals, naive_corner_normals,
 };
 
 /// The format version this module reads and writes.
@@ -272,11 +272,11 @@ fn curve_from_value(value: Value, ci: usize, missing: NormalsMethod) -> Result<C
         Some(v) => corners_from_value(&v, ci, points.len(), closed)?,
     };
     let at: Vec<usize> = given_corners.iter().map(|&(i, _)| i).collect();
-    // Missing normals with corners: the naive ones of each piece, each
-    // side of a corner its own piece's end normal.
+    // Missing normals with corners: the initial ones of each piece (by
+    // `missing`), each side of a corner its own piece's end normal.
     let (normals, naive_outs) = match normals {
         None if !at.is_empty() => {
-            let (normals, outs) = naive_corner_normals(&points, closed, &at)
+            let (normals, outs) = initial_corner_normals(&points, closed, &at, missing)
                 .map_err(|e| naive_failure(e, ci, points.len()))?;
             (Some(normals), Some(outs))
         }

@@ -65,7 +65,9 @@
 use glam::DVec2;
 
 use super::pnp::validated;
-use super::{GeomError, MAX_REFINED_PAIRS, Pnp, Scheme, naive_normals, refine, refined_len};
+use super::{
+    GeomError, MAX_REFINED_PAIRS, NormalsMethod, Pnp, Scheme, initial_normals, refine, refined_len,
+};
 
 /// A corner of a control polygon: the index of its control pair and the
 /// outgoing normal there (the pair itself holds the incoming one).
@@ -345,13 +347,15 @@ pub fn corner_pieces(
 }
 
 /// Initial normals for the points of a polygon with corners at the control
-/// indices `corners`: the naive normals ([`naive_normals`]) of each piece as
-/// an open polygon, so each side of a corner gets the naive end normal of its
-/// own piece, the normal of its end edge.
+/// indices `corners`: the naive normals
+/// ([`naive_normals`](super::naive_normals)) of each piece as an open
+/// polygon, so each side of a corner gets the naive end normal of its
+/// own piece, the normal of its end edge. [`initial_corner_normals`] with
+/// [`NormalsMethod::Naive`].
 ///
 /// Returns the normal of every point (at a corner, the incoming one) and the
 /// outgoing normal of each corner, in the order of `corners`. Without
-/// corners, [`naive_normals`] of the whole polygon.
+/// corners, [`naive_normals`](super::naive_normals) of the whole polygon.
 ///
 /// ```
 /// use pnp_sketch::geom::{naive_corner_normals, DVec2};
@@ -364,14 +368,50 @@ pub fn corner_pieces(
 /// ```
 ///
 /// # Errors
-/// The corner errors of [`checked_corners`] (the outgoing normals play no
-/// part); [`GeomError::NonFinite`], [`GeomError::ZeroLengthEdge`] and
-/// [`GeomError::FoldBack`] with control indices (a fold back *at* a corner is
-/// no error: it is a cusp).
+/// As [`initial_corner_normals`].
 pub fn naive_corner_normals(
     points: &[DVec2],
     closed: bool,
     corners: &[usize],
+) -> Result<(Vec<DVec2>, Vec<DVec2>), GeomError> {
+    initial_corner_normals(points, closed, corners, NormalsMethod::Naive)
+}
+
+/// Initial normals by `method` ([`initial_normals`]) for the points of a
+/// polygon with corners at the control indices `corners`: each piece's own,
+/// as an open polygon, so nothing is estimated across a corner and each
+/// side of a corner gets its own piece's end normal (naive: the normal of
+/// its end edge; circle: the normal of the circle through the piece's three
+/// end points, exact on circle samples).
+///
+/// Returns the normal of every point (at a corner, the incoming one) and the
+/// outgoing normal of each corner, in the order of `corners`. Without
+/// corners, [`initial_normals`] of the whole polygon.
+///
+/// ```
+/// use pnp_sketch::geom::{initial_corner_normals, DVec2, NormalsMethod};
+/// // A quarter of the unit circle and back along the x axis, corners at
+/// // both ends of the arc: the arc's points get radial normals, its ends
+/// // included, and the straight piece the normal of its line.
+/// let arc: Vec<DVec2> = (0..4).map(|k| DVec2::from_angle(f64::from(k) * 0.5236)).collect();
+/// let points = [arc.clone(), vec![DVec2::new(0.5, 0.8), DVec2::ZERO]].concat();
+/// let (normals, out) = initial_corner_normals(&points, true, &[0, 3], NormalsMethod::Circle)?;
+/// assert!((out[0] - points[0]).length() < 1e-12);
+/// assert!((normals[3] - points[3]).length() < 1e-12);
+/// # Ok::<(), pnp_sketch::geom::GeomError>(())
+/// ```
+///
+/// # Errors
+/// The corner errors of [`checked_corners`] (the outgoing normals play no
+/// part); what [`initial_normals`] returns for a piece, with control indices
+/// ([`GeomError::NonFinite`], [`GeomError::ZeroLengthEdge`],
+/// [`GeomError::FoldBack`]; a fold back *at* a corner is no error: it is a
+/// cusp).
+pub fn initial_corner_normals(
+    points: &[DVec2],
+    closed: bool,
+    corners: &[usize],
+    method: NormalsMethod,
 ) -> Result<(Vec<DVec2>, Vec<DVec2>), GeomError> {
     if let Some(index) = points.iter().position(|p| !p.is_finite()) {
         return Err(GeomError::NonFinite { index });
@@ -389,13 +429,13 @@ pub fn naive_corner_normals(
         .map(|c| c.index)
         .collect();
     if sorted.is_empty() || n < 2 {
-        return Ok((naive_normals(points, closed)?, Vec::new()));
+        return Ok((initial_normals(points, closed, method)?, Vec::new()));
     }
     let mut normals = vec![DVec2::Y; n];
     let mut outs = vec![DVec2::Y; n];
     for (start, count) in pieces(n, closed, &sorted) {
         let piece: Vec<DVec2> = (0..count).map(|k| points[(start + k) % n]).collect();
-        let local = naive_normals(&piece, false).map_err(|e| match e {
+        let local = initial_normals(&piece, false, method).map_err(|e| match e {
             GeomError::ZeroLengthEdge { index } => GeomError::ZeroLengthEdge {
                 index: (start + index) % n,
             },

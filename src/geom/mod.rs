@@ -74,8 +74,8 @@ pub use bezier::bezier_outline_with;
 pub use biarc::{Biarc, arc_spline, biarc, merge_arcs, sample_segments, tangents};
 pub use construction::{AverageCase, AverageConstruction, Circle, average_construction};
 pub use corners::{
-    Corner, CornerRefined, RefinedCorner, checked_corners, corner_pieces, naive_corner_normals,
-    refine_with_corners, refined_len_with_corners,
+    Corner, CornerRefined, RefinedCorner, checked_corners, corner_pieces, initial_corner_normals,
+    naive_corner_normals, refine_with_corners, refined_len_with_corners,
 };
 pub use describe::{DEFAULT_M, LevelSupport, MAX_M, SchemeInfo, SchemeKind, SchemeParamError};
 pub use error::GeomError;
