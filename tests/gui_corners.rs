@@ -406,6 +406,25 @@ fn the_analysis_table_of_the_d_is_measured_piece_by_piece() {
     }
     let cli = analyze_with_corners(&pnps, true, &corners, c.scheme, 4).unwrap();
     assert_eq!(rows, cli.levels);
+    // The table says so under its rows; made smooth, it does not.
+    let note = "measured piece by piece: 2 open pieces between 2 corners";
+    assert!(h.query_by_label_contains(note).is_some());
+    // Fitted to the canvas left above the panel, to click its points.
+    press(&mut h, Key::F);
+    select(&mut h, 6);
+    shift_c(&mut h);
+    h.run();
+    assert_eq!(curve(&h).corners.len(), 1);
+    let one = "measured piece by piece: 1 open piece between 1 corner,";
+    assert!(h.query_by_label_contains(one).is_some());
+    select(&mut h, 0);
+    shift_c(&mut h);
+    h.run();
+    assert!(curve(&h).corners.is_empty());
+    assert!(
+        h.query_by_label_contains("measured piece by piece")
+            .is_none()
+    );
 }
 
 /// Shift snaps the outgoing normal to 15° steps, as it does an incoming

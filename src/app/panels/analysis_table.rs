@@ -214,6 +214,12 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     else {
         return;
     };
+    let corners = app
+        .doc
+        .drawing()
+        .curves
+        .get(c)
+        .map_or(0, |k| k.corners.len());
     let summary = app.analysis.summary().copied();
     if summary.is_none() {
         // Computed after the canvas's cache update, shown next frame.
@@ -235,7 +241,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.horizontal_top(|ui| {
             summary_grid(ui, schemes, summary.as_ref());
             ui.separator();
-            levels_grid(ui, schemes.0, app.analysis.levels(), step);
+            levels_grid(ui, schemes.0, app.analysis.levels(), step, corners);
         });
     });
 }
@@ -259,7 +265,29 @@ fn summary_grid(ui: &mut egui::Ui, schemes: (Scheme, Scheme), summary: Option<&S
         });
 }
 
-fn levels_grid(ui: &mut egui::Ui, scheme: Scheme, levels: Option<&LevelData>, step: Option<u32>) {
+/// The note under the level table of a curve with `corners` corners
+/// (`None` without): its rows are measured piece by piece
+/// ([`crate::geom::analysis::level_table_with_corners`]).
+#[must_use]
+pub fn pieces_note(corners: usize, closed: bool) -> Option<String> {
+    let pieces = if closed { corners } else { corners + 1 };
+    let s = |k: usize| if k == 1 { "" } else { "s" };
+    (corners > 0).then(|| {
+        format!(
+            "measured piece by piece: {pieces} open piece{} between {corners} corner{}, nothing taken across a corner",
+            s(pieces),
+            s(corners)
+        )
+    })
+}
+
+fn levels_grid(
+    ui: &mut egui::Ui,
+    scheme: Scheme,
+    levels: Option<&LevelData>,
+    step: Option<u32>,
+    corners: usize,
+) {
     let bounds = bounds_of(scheme);
     egui::Grid::new("analysis_levels")
         .striped(true)
@@ -305,6 +333,10 @@ fn levels_grid(ui: &mut egui::Ui, scheme: Scheme, levels: Option<&LevelData>, st
             }
             ui.label(verdict_text(&levels.rows));
             ui.end_row();
+            if let Some(note) = pieces_note(corners, levels.closed) {
+                ui.label(note);
+                ui.end_row();
+            }
             if let Some(e) = &levels.error {
                 ui.label(e);
                 ui.end_row();
