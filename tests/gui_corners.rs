@@ -510,3 +510,28 @@ fn circle_normals_on_a_curve_with_corners_are_each_pieces() {
     h.run();
     assert_eq!(h.state().document(), &before);
 }
+
+/// The inspector of a corner has a row for its outgoing normal: typing an
+/// angle turns the outgoing normal alone, exactly, in one undo step; a
+/// smooth point has no such row.
+#[test]
+fn the_inspector_sets_the_outgoing_normal_of_a_corner() {
+    use egui_kittest::kittest::Queryable;
+    let mut h = editor();
+    select(&mut h, 1);
+    assert!(h.query_by_label("out normal °").is_none());
+    select(&mut h, 2);
+    shift_c(&mut h);
+    let corner = curve(&h);
+    h.get_by_label("out normal °").set_value_accesskit(30.0);
+    h.run();
+    let turned = curve(&h);
+    let out = turned.corners[0].out;
+    assert!((out - DVec2::from_angle(30f64.to_radians())).length() < 1e-15);
+    assert!((out.y.atan2(out.x).to_degrees() - 30.0).abs() < 1e-12);
+    assert_eq!(turned.pnps, corner.pnps);
+    assert_cache_fresh(&h);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(curve(&h), corner);
+}

@@ -5,7 +5,9 @@ use crate::app::keymap::{self, Action};
 use crate::app::{Edit, EditorApp};
 use crate::geom::{DVec2, Pnp};
 
-/// The selected point: x, y and the normal's angle, exactly.
+/// The selected point: x, y and the normal's angle, exactly; at a corner
+/// the normal is the incoming one, and the outgoing one has its own row
+/// (`out normal °`, through [`Edit::SetCorners`], the pair untouched).
 pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Point");
     let Some(curve_ix) = app
@@ -30,8 +32,13 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     let Some(q) = app.doc.drawing().curves[curve_ix].pnps.get(index).copied() else {
         return;
     };
+    let corners = app.doc.drawing().curves[curve_ix].corners.clone();
+    let out_before = corners.iter().find(|k| k.index == index).map(|k| k.out);
     let (mut x, mut y) = (q.p.x, q.p.y);
     let mut angle = q.n.y.atan2(q.n.x).to_degrees();
+    let degrees = |v: DVec2| v.y.atan2(v.x).to_degrees();
+    let mut out_angle = out_before.map_or(0.0, degrees);
+    let mut out_changed = false;
     let speed = 2.0 / app.view.camera.points_per_unit;
     let exact = |v: f64, _: std::ops::RangeInclusive<usize>| format!("{v}");
     let mut changed = false;
@@ -39,12 +46,15 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut done = false;
     let mut x_rect = None;
     egui::Grid::new("inspector").num_columns(2).show(ui, |ui| {
-        let rows = [
-            (format!("#{index}  x"), &mut x, speed),
-            ("y".to_owned(), &mut y, speed),
-            ("normal °".to_owned(), &mut angle, 0.5),
+        let mut rows = vec![
+            (format!("#{index}  x"), &mut x, speed, false),
+            ("y".to_owned(), &mut y, speed, false),
+            ("normal °".to_owned(), &mut angle, 0.5, false),
         ];
-        for (label, value, row_speed) in rows {
+        if out_before.is_some() {
+            rows.push(("out normal °".to_owned(), &mut out_angle, 0.5, true));
+        }
+        for (label, value, row_speed, out_row) in rows {
             let r = labelled(
                 ui,
                 label,
@@ -53,7 +63,11 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
                     .custom_formatter(exact),
             );
             x_rect = x_rect.or(Some(r.rect));
-            changed |= r.changed();
+            if out_row {
+                out_changed |= r.changed();
+            } else {
+                changed |= r.changed();
+            }
             dragging |= r.dragged();
             done |= r.drag_stopped() || r.lost_focus();
             ui.end_row();
@@ -61,6 +75,30 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
     if let Some(rect) = x_rect {
         trace_widget(app, ui, "inspector-x", rect);
+    }
+    if out_changed && let Some(before) = out_before {
+        // The corner's outgoing normal alone: the corners with that one
+        // turned (kept bit for bit when the angle shown is unchanged).
+        let out = if out_angle == degrees(before) {
+            before
+        } else {
+            DVec2::from_angle(out_angle.to_radians())
+        };
+        let mut turned = corners;
+        for k in turned.iter_mut().filter(|k| k.index == index) {
+            k.out = out;
+        }
+        let edit = Edit::SetCorners {
+            curve_ix,
+            corners: turned,
+            normals: Vec::new(),
+        };
+        // A refused edit is shown in the status bar.
+        if dragging {
+            app.try_gesture_edit(edit);
+        } else {
+            app.try_apply(edit);
+        }
     }
     if changed {
         let n = if angle == q.n.y.atan2(q.n.x).to_degrees() {
