@@ -326,7 +326,8 @@ fn givens_update(r: &mut [[f64; 6]; 6], mut a: [f64; 6]) {
         }
         let (rjj, aj) = (r[j][j], a[j]);
         let rho = (rjj * rjj + aj * aj).sqrt();
-        let (c, s) = (rjj / rho, aj / rho);
+        let inv = 1.0 / rho;
+        let (c, s) = (rjj * inv, aj * inv);
         r[j][j] = rho;
         a[j] = 0.0;
         for k in j + 1..6 {
@@ -341,6 +342,15 @@ fn givens_update(r: &mut [[f64; 6]; 6], mut a: [f64; 6]) {
 /// data one suffices, each costs two 6 × 6 triangular solves.
 const MAX_INVERSE_STEPS: usize = 32;
 
+/// A step that moves the vector by at most this ends the iteration.
+const STEP_CONVERGED: f64 = 1e-12;
+
+/// A step below this that moves the vector by no less than the step before
+/// it ends the iteration: the vector is as close as rounding lets it come
+/// (on conic data at deep levels, where `R`'s last diagonal entry is at its
+/// floor, the steps hover around `10⁻¹²` without settling).
+const STEP_STALLED: f64 = 1e-10;
+
 /// `(A, …, F)` of unit length minimising the weighted residuals of the
 /// patch (pairs, and whether each is one of the edge's own): the right
 /// singular vector of the smallest singular value of the `2k × 6` system,
@@ -349,16 +359,29 @@ const MAX_INVERSE_STEPS: usize = 32;
 /// The system is reduced to its `R` (6 × 6, upper triangular) by Givens
 /// rotations, row by row, and the vector found by inverse iteration on
 /// `RᵀR = AᵀA` with two triangular solves per step, `Rᵀy = v`, `Rz = y`,
-/// `v ← z/|z|`; it starts from `(1, …, 1)/√6` and stops when a step moves
-/// `v` by at most `10⁻¹²`, or after [`MAX_INVERSE_STEPS`]. It never forms
-/// `AᵀA`, whose condition is the square of `A`'s (the edge's own weights are
-/// `10⁵` times the outer ones): the solves with `R` are backward stable, so
-/// the vector is as accurate as an SVD's. A diagonal entry of `R` below
-/// `10⁻¹⁵` of the largest is raised to that (on conic data the last one is
-/// zero to rounding), which moves the solution by rounding only. Each step
-/// multiplies the other singular directions by `(σ₁/σ_j)²` against the
-/// smallest: on data from a conic, `σ₁` is zero to rounding and one step
-/// suffices.
+/// `v ← z/|z|`. It never forms `AᵀA`, whose condition is the square of
+/// `A`'s (the edge's own weights are `10⁵` times the outer ones): the
+/// solves with `R` are backward stable, so the vector is as accurate as an
+/// SVD's. A diagonal entry of `R` below `10⁻¹⁵` of the largest is raised to
+/// that (on conic data the last one is zero to rounding), which moves the
+/// solution by rounding only.
+///
+/// * **Start:** `R⁻¹ e_k / |R⁻¹ e_k|` for the smallest diagonal entry
+///   `r_kk` (the estimate of the smallest singular vector that condition
+///   estimators use; on conic data, with `r_66` zero to rounding, it is
+///   the exact null vector `(−R₁₁⁻¹ r₁₆, 1)`).
+/// * **Steps:** each multiplies the other singular directions by
+///   `(σ₁/σ_j)²` against the smallest. From the second step on, the vector
+///   is replaced by the Ritz vector of span{`v`, next `v`} (the unit `x` in
+///   that plane with the least `|Rx|`, from a 2 × 2 eigenproblem), which
+///   removes most of the second direction, so the error shrinks like
+///   `(σ₁/σ₃)²` instead of `(σ₁/σ₂)²`: on the benchmark's polygon the mean
+///   count of steps fell from 7.3 to 3.8, and the fits that used all
+///   [`MAX_INVERSE_STEPS`] from 3.2 % to 0.2 % (docs/benchmarks.md). Only an
+///   inverse step ends the iteration, so a Ritz vector's own rounding
+///   never reaches the result.
+/// * **End:** when a step moves `v` by at most [`STEP_CONVERGED`], when it
+///   stalls below [`STEP_STALLED`], or after [`MAX_INVERSE_STEPS`].
 fn conic_coefficients(patch: &[(Pnp, bool)], m: DVec2, h: f64) -> Option<[f64; 6]> {
     let mut r = [[0.0; 6]; 6];
     for (q, own) in patch {
@@ -366,44 +389,122 @@ fn conic_coefficients(patch: &[(Pnp, bool)], m: DVec2, h: f64) -> Option<[f64; 6
             givens_update(&mut r, row);
         }
     }
+    smallest_singular_vector(r)
+}
+
+/// The unit right singular vector of the upper triangular `r`'s smallest
+/// singular value, by inverse iteration (see [`conic_coefficients`]);
+/// `None` for a zero or non-finite `r`.
+fn smallest_singular_vector(mut r: [[f64; 6]; 6]) -> Option<[f64; 6]> {
     let largest = (0..6).map(|j| r[j][j]).fold(0.0, f64::max);
     if !(largest > 0.0 && largest.is_finite()) {
         return None;
     }
     let floor = 1e-15 * largest;
-    for (j, row) in r.iter_mut().enumerate() {
-        row[j] = row[j].max(floor);
+    let mut inv = [0.0; 6];
+    let mut smallest = 0;
+    for j in 0..6 {
+        r[j][j] = r[j][j].max(floor);
+        inv[j] = 1.0 / r[j][j];
+        if r[j][j] < r[smallest][smallest] {
+            smallest = j;
+        }
     }
-    let mut v = [1.0 / 6f64.sqrt(); 6];
-    for _ in 0..MAX_INVERSE_STEPS {
+    let mut start = [0.0; 6];
+    start[smallest] = 1.0;
+    let mut v = unit(back_solve(&r, &inv, start))?;
+    let mut last_moved = f64::INFINITY;
+    for step in 0..MAX_INVERSE_STEPS {
         // Rᵀ y = v (forward), then R z = y (backward).
-        let mut y = [0.0; 6];
-        for i in 0..6 {
-            let sum: f64 = (0..i).map(|k| r[k][i] * y[k]).sum();
-            y[i] = (v[i] - sum) / r[i][i];
-        }
-        let mut z = [0.0; 6];
-        for i in (0..6).rev() {
-            let sum: f64 = (i + 1..6).map(|k| r[i][k] * z[k]).sum();
-            z[i] = (y[i] - sum) / r[i][i];
-        }
-        let len = z.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if !(len > 0.0 && len.is_finite()) {
-            return None;
-        }
-        let next = z.map(|x| x / len);
-        let moved = next
-            .iter()
-            .zip(&v)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>()
-            .sqrt();
-        v = next;
-        if moved <= 1e-12 {
+        let next = unit(back_solve(&r, &inv, forward_solve(&r, &inv, v)))?;
+        let moved = distance(&next, &v);
+        if moved <= STEP_CONVERGED || (moved < STEP_STALLED && moved >= last_moved) {
+            v = next;
             break;
         }
+        last_moved = moved;
+        v = if step == 0 {
+            next
+        } else {
+            ritz(&r, &v, &next).unwrap_or(next)
+        };
     }
     v.iter().all(|x| x.is_finite()).then_some(v)
+}
+
+/// `y` with `Rᵀy = v` (`inv` the reciprocals of `R`'s diagonal).
+fn forward_solve(r: &[[f64; 6]; 6], inv: &[f64; 6], v: [f64; 6]) -> [f64; 6] {
+    let mut y = [0.0; 6];
+    for i in 0..6 {
+        let sum: f64 = (0..i).map(|k| r[k][i] * y[k]).sum();
+        y[i] = (v[i] - sum) * inv[i];
+    }
+    y
+}
+
+/// `z` with `Rz = y` (`inv` the reciprocals of `R`'s diagonal).
+fn back_solve(r: &[[f64; 6]; 6], inv: &[f64; 6], y: [f64; 6]) -> [f64; 6] {
+    let mut z = [0.0; 6];
+    for i in (0..6).rev() {
+        let sum: f64 = (i + 1..6).map(|k| r[i][k] * z[k]).sum();
+        z[i] = (y[i] - sum) * inv[i];
+    }
+    z
+}
+
+/// `a/|a|`, `None` for a zero or non-finite `a`.
+fn unit(a: [f64; 6]) -> Option<[f64; 6]> {
+    let len = dot(&a, &a).sqrt();
+    (len > 0.0 && len.is_finite()).then(|| a.map(|x| x / len))
+}
+
+/// `|a − b|`.
+fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// `a · b`.
+fn dot(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `R u` for the upper triangular `R`.
+fn times_r(r: &[[f64; 6]; 6], u: &[f64; 6]) -> [f64; 6] {
+    std::array::from_fn(|i| (i..6).map(|k| r[i][k] * u[k]).sum())
+}
+
+/// The Ritz vector of the smallest singular value of `R` in the plane of
+/// the unit vectors `v` and `next`, turned to `next`'s side: with the
+/// orthonormal basis `u₁ = next`, `u₂ ∝ v − (v·u₁)u₁` and `G = BᵀB` for
+/// `B = R [u₁ u₂]`, the eigenvector `(c₁, c₂)` of `G`'s smaller eigenvalue
+/// `λ` (from the row of `G − λI` with the larger entries), and `c₁u₁ +
+/// c₂u₂` normalised. `None` when the plane is degenerate (`v` and `next`
+/// within `10⁻⁸` of parallel, where inverse iteration is nearly done
+/// anyway) or the vector is zero.
+fn ritz(r: &[[f64; 6]; 6], v: &[f64; 6], next: &[f64; 6]) -> Option<[f64; 6]> {
+    let u1 = *next;
+    let along = dot(v, &u1);
+    let w: [f64; 6] = std::array::from_fn(|k| v[k] - along * u1[k]);
+    let wl = dot(&w, &w).sqrt();
+    if !(wl > 1e-8 && wl.is_finite()) {
+        return None;
+    }
+    let u2 = w.map(|x| x / wl);
+    let (b1, b2) = (times_r(r, &u1), times_r(r, &u2));
+    let (g11, g12, g22) = (dot(&b1, &b1), dot(&b1, &b2), dot(&b2, &b2));
+    let half = 0.5 * (g11 - g22);
+    let lo = 0.5 * (g11 + g22) - (half * half + g12 * g12).sqrt();
+    let (c1, c2) = if (g11 - lo).abs() >= (g22 - lo).abs() {
+        (-g12, g11 - lo)
+    } else {
+        (g22 - lo, -g12)
+    };
+    let x = unit(std::array::from_fn(|k| c1 * u1[k] + c2 * u2[k]))?;
+    Some(if dot(&x, &u1) < 0.0 { x.map(|t| -t) } else { x })
 }
 
 /// `n` turned to the side of `n_b + n_c` (of `n_b` when that is zero).
@@ -494,6 +595,47 @@ mod tests {
             assert!(
                 (v - sign * v_t[(smallest, k)]).abs() < 1e-9,
                 "{k}: {coef:?}"
+            );
+        }
+    }
+
+    /// A system whose two smallest singular values are close (0.95 and 1,
+    /// the others 10 to 40: a pencil of conics that nearly fits). Plain
+    /// inverse iteration shrinks the second direction by only `0.95² ≈ 0.9`
+    /// a step, so after [`MAX_INVERSE_STEPS`] it would still be about
+    /// `10⁻²` off the SVD's vector. With the Ritz steps its residual `|Rx|`
+    /// is `σ₁` to `10⁻¹²` (the least-squares optimum, which is what the
+    /// fit needs) and the vector, which such a pencil determines only
+    /// weakly, the SVD's to `10⁻⁷`. `A =
+    /// diag(σ)·Vᵀ` with a fixed orthogonal `V` (the Q of a QR of a fixed
+    /// matrix), reduced to `R` by the same Givens rows.
+    #[test]
+    fn close_singular_values_still_give_the_smallest_vector() {
+        let m = SMatrix::<f64, 6, 6>::from_fn(|i, j| {
+            ((3 * i + 7 * j) % 11) as f64 - 5.0 + if i == j { 9.0 } else { 0.0 }
+        });
+        let v = m.qr().q();
+        let sigma = [0.95, 1.0, 10.0, 20.0, 30.0, 40.0];
+        let mut r = [[0.0; 6]; 6];
+        for (row, s) in sigma.iter().enumerate() {
+            // Row `row` of diag(σ)·Vᵀ: σ_row · (column `row` of V)ᵀ.
+            givens_update(&mut r, std::array::from_fn(|k| s * v[(k, row)]));
+        }
+        let Some(got) = smallest_singular_vector(r) else {
+            panic!("no vector");
+        };
+        let residual = dot(&times_r(&r, &got), &times_r(&r, &got)).sqrt();
+        assert!(
+            (residual - sigma[0]).abs() < 1e-12 * sigma[0],
+            "|Rx| = {residual} against σ₁ = {}",
+            sigma[0]
+        );
+        let want: [f64; 6] = std::array::from_fn(|k| v[(k, 0)]);
+        let sign = if dot(&got, &want) < 0.0 { -1.0 } else { 1.0 };
+        for k in 0..6 {
+            assert!(
+                (sign * got[k] - want[k]).abs() < 1e-7,
+                "{got:?} against {want:?}"
             );
         }
     }
