@@ -48,7 +48,8 @@
 //!    needed (2 pairs with normals leave a pencil of conics). The vector is
 //!    found by Givens QR and inverse iteration on `R` (see
 //!    `conic_coefficients`): 6 unknowns instead of `6 + k`, and no SVD,
-//!    which took the scheme from 168 to about 20 times L4Pt's time
+//!    which took the scheme from 168 to about 20 times L4Pt's time, and a
+//!    better start with Ritz steps to about 14
 //!    (docs/benchmarks.md, issue 21).
 //! 4. **Sample.** The new point is where `Q` meets the ray `m + t·d`: the
 //!    real root `t` of `Q(m + t d) = α t² + β t + γ = 0` nearest to 0 (roots
