@@ -27,3 +27,4 @@ render figure8-m4pt       figure8-m4pt-one-normal.json    --width 1000 --linear 
 render figure10-uneven    figure10-uneven-edges.json      --width 1000 --linear --normals
 render figure10-refined-normals figure10-uneven-edges.json --width 1000 --refined-normals
 render figure10-combs     figure10-m4pt.json              --width 1000 --linear --comb --no-polygon
+render corners           corners.json                    --width 1000 --normals

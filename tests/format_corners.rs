@@ -10,7 +10,7 @@ use pnp_sketch::format::{
     from_json_str, from_obj_str, from_svg_str, to_json_string, to_obj_string,
 };
 use pnp_sketch::geom::{Corner, DVec2};
-use pnp_sketch::render::{RenderOptions, render_svg};
+use pnp_sketch::render::{Layers, RenderOptions, render_svg};
 
 /// A closed unit square, counter-clockwise from (0,0), with the given
 /// `corners` value.
@@ -156,4 +156,128 @@ fn older_files_load_unchanged() {
     // And they are written without the key.
     assert!(!to_json_string(&d).contains("corners"));
     assert!(!to_obj_string(&d).contains("corners"));
+}
+
+/// The example drawing of corners, `assets/corners.json`, loads with its
+/// corners and draws the shapes it names, each checked against its own
+/// geometry: the D's straight side on x = 0 and its arc on the unit circle;
+/// the leaf's two arcs on their circles (centres (4, ∓1.2), radius
+/// √(1.5² + 1.2²)); the shield's top, a piece of two pairs between two
+/// corners, on y = 1; and every corner point exactly in its refinement.
+#[test]
+fn the_corners_asset_draws_the_shapes_it_names() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/corners.json");
+    let d = from_json_str(&std::fs::read_to_string(path).unwrap(), path).unwrap();
+    let names: Vec<&str> = d.curves.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["D", "leaf", "shield"]);
+    let corner_counts: Vec<usize> = d.curves.iter().map(|c| c.corners.len()).collect();
+    assert_eq!(corner_counts, [2, 2, 3]);
+    for c in &d.curves {
+        let refined = c.refine(false, 6).unwrap();
+        for corner in &c.corners {
+            let p = c.pnps[corner.index].p;
+            assert!(
+                refined.iter().any(|q| q.p == p),
+                "{}: corner {p} missing",
+                c.name
+            );
+        }
+    }
+
+    let (mut side, mut arc) = (0, 0);
+    for q in d.curves[0].refine(false, 6).unwrap() {
+        if q.p.x.abs() < 1e-12 {
+            side += 1;
+        } else {
+            assert!((q.p.length() - 1.0).abs() < 1e-9, "D: {} off both", q.p);
+            arc += 1;
+        }
+    }
+    assert!(
+        side > 10 && arc > 100,
+        "D: {side} on the side, {arc} on the arc"
+    );
+
+    let radius = 1.5f64.hypot(1.2);
+    for q in d.curves[1].refine(false, 6).unwrap() {
+        // The upper arc's centre is below, the lower arc's above.
+        let centre = DVec2::new(4.0, if q.p.y >= 0.0 { -1.2 } else { 1.2 });
+        let off = ((q.p - centre).length() - radius).abs();
+        assert!(off < 1e-9, "leaf: {} is {off} off its arc", q.p);
+    }
+
+    let shield = &d.curves[2];
+    let top = shield.refine(false, 6).unwrap();
+    let on_top = top.iter().filter(|q| (q.p.y - 1.0).abs() < 1e-12).count();
+    let between = top
+        .iter()
+        .filter(|q| q.p.y > 0.99 && q.p.x > 7.5 && q.p.x < 9.5)
+        .count();
+    assert!(between > 10, "shield: {between} pairs along its top");
+    assert!(
+        on_top >= between + 2,
+        "shield: the top bends ({on_top} of {between} + 2 on y = 1)"
+    );
+}
+
+/// A corner is a point with two normals, and a picture of the control
+/// normals draws both (SVG here; the PNG draws the same list): the square
+/// with two corners gets six strokes from four points, and at each corner
+/// one stroke along the incoming normal and one along `out`.
+#[test]
+fn pictures_draw_both_normals_of_a_corner() {
+    let d = from_json_str(
+        &square(
+            true,
+            r#"[{"index": 0, "out": [0.0, -1.0]}, {"index": 2, "out": [0.0, 1.0]}]"#,
+        ),
+        "d.json",
+    )
+    .unwrap();
+    let options = RenderOptions {
+        layers: Layers {
+            control_normals: true,
+            ..Layers::default()
+        },
+        ..RenderOptions::default()
+    };
+    let svg = render_svg(&d, &options).unwrap();
+    let path = svg
+        .split("id=\"control-normals-0\" d=\"")
+        .nth(1)
+        .and_then(|rest| rest.split('"').next())
+        .unwrap();
+    // "Mx y Lx y" per stroke: its start and its direction in pixels.
+    let strokes: Vec<(String, (f64, f64))> = path
+        .split('M')
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            let v: Vec<f64> = s
+                .split([' ', 'L'])
+                .filter(|t| !t.is_empty())
+                .map(|t| t.parse().unwrap())
+                .collect();
+            (format!("{} {}", v[0], v[1]), (v[2] - v[0], v[3] - v[1]))
+        })
+        .collect();
+    assert_eq!(strokes.len(), 6, "{path}");
+    let mut starts: Vec<&String> = strokes.iter().map(|s| &s.0).collect();
+    starts.sort();
+    starts.dedup();
+    assert_eq!(starts.len(), 4, "{path}");
+    // Corner 0 at (0, 0): incoming −x, outgoing −y (pixels: y down, so +y).
+    let at_first: Vec<(f64, f64)> = strokes
+        .iter()
+        .filter(|s| s.0 == strokes[0].0)
+        .map(|s| s.1)
+        .collect();
+    assert_eq!(at_first.len(), 2, "{path}");
+    assert!(
+        at_first[0].0 < 0.0 && at_first[0].1.abs() < 1e-9,
+        "{at_first:?}"
+    );
+    assert!(
+        at_first[1].1 > 0.0 && at_first[1].0.abs() < 1e-9,
+        "{at_first:?}"
+    );
 }

@@ -258,7 +258,8 @@ impl Scene {
         if layers.control_normals {
             let p = paint(style::NORMAL, 1.0, aa);
             for c in &self.curves {
-                if let Some(path) = self.normals(&c.control, style::NORMAL_LENGTH * s, 1) {
+                if let Some(path) = self.normals(&c.control_normals(), style::NORMAL_LENGTH * s, 1)
+                {
                     pixmap.stroke_path(&path, &p, &stroke(style::NORMAL_WIDTH * s), id, None);
                 }
             }

@@ -75,6 +75,22 @@ pub struct SceneCurve {
     pub levels: u32,
 }
 
+impl SceneCurve {
+    /// The control normals to draw: every control pair, and at each corner
+    /// its outgoing normal too (a corner is a point with two normals, so a
+    /// picture of the control polygon shows both).
+    #[must_use]
+    pub fn control_normals(&self) -> Vec<Pnp> {
+        let mut pnps = self.control.clone();
+        pnps.extend(
+            self.corners
+                .iter()
+                .filter_map(|c| self.control.get(c.index).map(|q| Pnp { p: q.p, n: c.out })),
+        );
+        pnps
+    }
+}
+
 /// A drawing refined and framed for one output.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {

@@ -335,7 +335,7 @@ impl Scene {
         let length = style::NORMAL_LENGTH * self.scale();
         let mut body = String::new();
         for c in &self.curves {
-            let d = self.normals_data(&c.control, length, 1);
+            let d = self.normals_data(&c.control_normals(), length, 1);
             if !d.is_empty() {
                 let _ = writeln!(body, "<path id=\"control-normals-{}\" d=\"{d}\"/>", c.index);
             }
