@@ -10,10 +10,13 @@ use editor::harness;
 use egui::Pos2;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use pnp_sketch::app::panels::average_view::{arc_points, pairs_of};
+use pnp_sketch::app::panels::average_view::{
+    MARKER_RADIUS, OMEGA_COLOUR, PICTURE_LABEL, PictureTransform, arc_extent, arc_points, pairs_of,
+    transform_id,
+};
 use pnp_sketch::app::{AppOptions, EditorApp};
 use pnp_sketch::drawing::{Curve, Drawing};
-use pnp_sketch::geom::{AverageCase, DVec2, Pnp, average_construction};
+use pnp_sketch::geom::{AverageCase, DVec2, Pnp, average_construction, circle_average};
 
 fn pnp(x: f64, y: f64, angle_deg: f64) -> Pnp {
     Pnp::new(DVec2::new(x, y), DVec2::from_angle(angle_deg.to_radians())).unwrap()
@@ -97,4 +100,179 @@ fn the_drawn_arc_lies_on_the_selected_circle() {
     assert_eq!(pairs_of(&[3], 4, true), Some((3, 0)));
     assert_eq!(pairs_of(&[0, 2], 4, false), Some((0, 2)));
     assert_eq!(pairs_of(&[], 4, false), None);
+}
+
+/// The centres of the painted `p_ω` markers of the last frame (filled
+/// circles of the marker's radius and colour), in screen points.
+fn omega_markers(h: &Harness<'_, EditorApp>) -> Vec<Pos2> {
+    fn walk(shape: &egui::Shape, out: &mut Vec<Pos2>) {
+        match shape {
+            egui::Shape::Vec(shapes) => shapes.iter().for_each(|s| walk(s, out)),
+            egui::Shape::Circle(c) if c.fill == OMEGA_COLOUR && c.radius == MARKER_RADIUS => {
+                out.push(c.center);
+            }
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for clipped in &h.output().shapes {
+        walk(&clipped.shape, &mut out);
+    }
+    out
+}
+
+/// The picture's transform for the pairs `a`, `b`: [`PictureTransform::fit`]
+/// on the picture's rect as the accessibility tree reports it, checked
+/// against the one the view kept for its last frame.
+fn picture_transform(h: &Harness<'_, EditorApp>, a: Pnp, b: Pnp) -> PictureTransform {
+    let rect = h.get_by_label(PICTURE_LABEL).rect();
+    let t = PictureTransform::fit(&arc_extent(a, b), rect);
+    let kept: Option<PictureTransform> = h.ctx.data(|d| d.get_temp(transform_id()));
+    assert_eq!(kept, Some(t), "the view's own map");
+    t
+}
+
+/// The one painted `p_ω` marker, mapped back to canvas space.
+fn marker_canvas(h: &Harness<'_, EditorApp>, a: Pnp, b: Pnp) -> DVec2 {
+    let markers = omega_markers(h);
+    assert_eq!(markers.len(), 1, "one p_ω marker: {markers:?}");
+    picture_transform(h, a, b).canvas_from_screen(markers[0])
+}
+
+/// Sets the ω slider through its widget (AccessKit's set-value) and runs.
+fn set_omega(h: &mut Harness<'_, EditorApp>, omega: f64) {
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "ω")
+        .set_value_accesskit(omega);
+    h.run();
+}
+
+/// For ω from −1 to 2 in steps of 1/8 (−1/8 and 9/8 among them), set on
+/// the slider, the painted `p_ω` marker, mapped back through the picture's
+/// map, is `circle_average(a, b, ω)` to within 0.05 screen points.
+#[test]
+fn the_drawn_p_omega_is_the_circle_average_for_every_omega() {
+    let mut h = harness(EditorApp::new(drawing(), None, AppOptions::default()));
+    let (a, b) = {
+        let pnps = &h.state().document().curves[0].pnps;
+        (pnps[1], pnps[2])
+    };
+    let at = h.state().screen_from_canvas(a.p);
+    click(&mut h, at);
+    let ppu = picture_transform(&h, a, b).points_per_unit;
+    for k in -8..=16 {
+        let omega = f64::from(k) / 8.0;
+        set_omega(&mut h, omega);
+        let want = circle_average(a, b, omega).unwrap().p;
+        let drawn = marker_canvas(&h, a, b);
+        let off_screen = (drawn - want).length() * ppu;
+        assert!(off_screen < 0.05, "ω = {omega}: {off_screen} points off");
+    }
+}
+
+/// A press and a move in steps with the button held, run: the drag is
+/// under way (the caller drops it).
+fn drag_without_drop(h: &mut Harness<'_, EditorApp>, from: Pos2, to: Pos2) {
+    h.hover_at(from);
+    h.drag_at(from);
+    for k in 1..=8 {
+        h.hover_at(from + (to - from) * (k as f32 / 8.0));
+    }
+    h.run();
+}
+
+/// The view's `p_ω` label for the circle average of `a` and `b` at ω = ½.
+fn p_omega_label(a: Pnp, b: Pnp) -> String {
+    let q = circle_average(a, b, 0.5).unwrap();
+    format!(
+        "p_ω = ({:.4}, {:.4})  n_ω = ({:.4}, {:.4})",
+        q.p.x, q.p.y, q.n.x, q.n.y
+    )
+}
+
+/// While a point or a normal of the shown edge is being dragged (the
+/// button still held), the view already shows the moved pairs' circle
+/// average: its label, its marker and θ, without a new selection. Both
+/// pairs of an edge are dragged: the first (pair 0 of edge 0 → 1, point and
+/// normal) and the second (pair 2 of edge 1 → 2, selected as the open
+/// polygon's last point).
+#[test]
+fn dragging_either_pair_updates_the_view_live() {
+    let drawing = Drawing {
+        curves: vec![Curve::new(
+            false,
+            vec![
+                pnp(0.0, 0.0, 100.0),
+                pnp(2.0, 0.5, 70.0),
+                pnp(4.0, 0.0, 30.0),
+            ],
+        )],
+        ..Drawing::default()
+    };
+    let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+    let pairs = |h: &Harness<'_, EditorApp>, i: usize, j: usize| {
+        let pnps = &h.state().document().curves[0].pnps;
+        (pnps[i], pnps[j])
+    };
+    let check = |h: &Harness<'_, EditorApp>, i: usize, j: usize| {
+        let (a, b) = pairs(h, i, j);
+        let label = p_omega_label(a, b);
+        assert!(h.query_by_label(&label).is_some(), "{label}");
+        let theta = format!(
+            "pairs {i} and {j}: θ = {:.2}°",
+            average_construction(a, b).theta.to_degrees()
+        );
+        assert!(h.query_by_label(&theta).is_some(), "{theta}");
+        let drawn = marker_canvas(h, a, b);
+        let want = circle_average(a, b, 0.5).unwrap().p;
+        let ppu = picture_transform(h, a, b).points_per_unit;
+        assert!(
+            (drawn - want).length() * ppu < 0.05,
+            "{drawn} against {want}"
+        );
+        label
+    };
+    // The first pair of edge 0 → 1: its point, then its normal.
+    let at = h.state().screen_from_canvas(pairs(&h, 0, 1).0.p);
+    click(&mut h, at);
+    let before = check(&h, 0, 1);
+    drag_without_drop(&mut h, at, at + egui::vec2(-30.0, 25.0));
+    let moved = check(&h, 0, 1);
+    assert_ne!(moved, before, "the point moved");
+    h.drop_at(at + egui::vec2(-30.0, 25.0));
+    h.run();
+    let theta_before = average_construction(pairs(&h, 0, 1).0, pairs(&h, 0, 1).1).theta;
+    let tip = h.state().normal_tip_screen(0, 0).unwrap();
+    let centre = h.state().screen_from_canvas(pairs(&h, 0, 1).0.p);
+    let r = tip - centre;
+    drag_without_drop(
+        &mut h,
+        tip,
+        centre + 0.7 * egui::vec2(r.x - 0.5 * r.y, r.y + 0.5 * r.x),
+    );
+    check(&h, 0, 1);
+    let theta_after = average_construction(pairs(&h, 0, 1).0, pairs(&h, 0, 1).1).theta;
+    assert!(
+        (theta_after - theta_before).abs() > 0.05,
+        "the normal turned"
+    );
+    h.drop_at(centre + 0.7 * egui::vec2(r.x - 0.5 * r.y, r.y + 0.5 * r.x));
+    h.run();
+    // The second pair of edge 1 → 2.
+    let at = h.state().screen_from_canvas(pairs(&h, 1, 2).1.p);
+    click(&mut h, at);
+    let before = check(&h, 1, 2);
+    drag_without_drop(&mut h, at, at + egui::vec2(20.0, -35.0));
+    let moved = check(&h, 1, 2);
+    assert_ne!(moved, before, "the point moved");
+    assert_eq!(
+        h.state()
+            .view()
+            .selected
+            .iter()
+            .copied()
+            .collect::<Vec<_>>(),
+        [2]
+    );
+    h.drop_at(at + egui::vec2(20.0, -35.0));
+    h.run();
 }
