@@ -5,7 +5,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use pnp_sketch::geom::{
-    DVec2, Pnp, Scheme, circle_average, naive_normals, refine, refine_update, refined_len,
+    DVec2, EdgeConic, EdgeConicError, EdgeRule, Fallback, Pnp, Scheme, circle_average,
+    conic_branch, edge_conic, naive_normals, refine, refine_update, refined_len,
 };
 
 /// A conic `Q(x, y) = a x² + b xy + c y² + d x + e y + f` given by its
@@ -235,4 +236,236 @@ fn one_moved_pair_updates_as_a_full_refine() {
             assert_eq!(fine, refine(&moved, closed, Scheme::Conic, 3).unwrap());
         }
     }
+}
+
+/// The ellipse of [`an_ellipse_stays_an_ellipse`]: semi-axes 3 and 2,
+/// rotated by 0.4, centred at (5, −1), its coefficients expanded by hand,
+/// and 7 samples of it with outward normals.
+fn ellipse_and_samples() -> (Conic, Vec<Pnp>) {
+    let (rot, centre) = (DVec2::from_angle(0.4), DVec2::new(5.0, -1.0));
+    let points: Vec<DVec2> = [0.1, 0.9, 1.7, 2.2, 3.3, 4.4, 5.5]
+        .iter()
+        .map(|&t: &f64| centre + rot.rotate(DVec2::new(3.0 * t.cos(), 2.0 * t.sin())))
+        .collect();
+    let (co, si) = (rot.x, rot.y);
+    let (p, q) = (1.0 / 9.0, 0.25);
+    let (a, b, c) = (
+        p * co * co + q * si * si,
+        2.0 * (p - q) * co * si,
+        p * si * si + q * co * co,
+    );
+    let (cx, cy) = (centre.x, centre.y);
+    let ellipse = Conic([
+        a,
+        b,
+        c,
+        -2.0 * a * cx - b * cy,
+        -2.0 * c * cy - b * cx,
+        a * cx * cx + b * cx * cy + c * cy * cy - 1.0,
+    ]);
+    (ellipse, on(ellipse, &points, 1.0))
+}
+
+/// Every edge's report of `pnps`, after asserting that its new pair is
+/// level 1's inserted pair, bit for bit (or that level 1 fails where the
+/// report has none).
+fn reports_match_level_one(pnps: &[Pnp], closed: bool) -> Vec<EdgeConic> {
+    let edges = if closed { pnps.len() } else { pnps.len() - 1 };
+    let level = refine(pnps, closed, Scheme::Conic, 1);
+    let reports: Vec<EdgeConic> = (0..edges)
+        .map(|i| edge_conic(pnps, closed, i).unwrap())
+        .collect();
+    match level {
+        Ok(level) => {
+            for (i, r) in reports.iter().enumerate() {
+                assert_eq!(r.edge, i);
+                assert_eq!(r.new_pair, Some(level[2 * i + 1]), "edge {i}: {:?}", r.rule);
+            }
+        }
+        Err(_) => assert!(reports.iter().any(|r| r.new_pair.is_none())),
+    }
+    assert_eq!(
+        edge_conic(pnps, closed, edges),
+        Err(EdgeConicError::NotAnEdge { edge: edges, edges })
+    );
+    reports
+}
+
+/// Ellipse samples: every edge is fitted to its starting patch of 4 pairs,
+/// the reported conic is the ellipse (its coefficients proportional to the
+/// hand-expanded ones, to 1e-9), and the reported new pair is level 1's.
+#[test]
+fn edge_reports_of_an_ellipse_name_the_ellipse() {
+    let (ellipse, pnps) = ellipse_and_samples();
+    let n = pnps.len();
+    for (i, r) in reports_match_level_one(&pnps, true).iter().enumerate() {
+        assert_eq!(r.rule, EdgeRule::Fitted, "edge {i}");
+        assert_eq!(r.patch, [(i + n - 1) % n, i, (i + 1) % n, (i + 2) % n]);
+        let got = r.conic.unwrap().coefficients;
+        let scale = got[0] / ellipse.0[0];
+        for k in 0..6 {
+            assert!(
+                (got[k] - scale * ellipse.0[k]).abs() < 1e-9 * scale.abs(),
+                "edge {i}, coefficient {k}: {got:?}"
+            );
+        }
+        let q = r.new_pair.unwrap();
+        assert!(ellipse.distance(q.p) < 1e-9);
+    }
+}
+
+/// A wavy open polygon (15 points of y = sin x with its normals) with
+/// inflections: the non-convex edges between edges bending opposite ways
+/// report the inflection point, the others a fitted conic through the new
+/// point, and the ends' edges a patch that stops at the end; every reported
+/// new pair is level 1's.
+#[test]
+fn edge_reports_of_a_wave_name_its_inflections() {
+    let pnps: Vec<Pnp> = (0..15)
+        .map(|k| {
+            let x = (2.0 * f64::from(k) + 1.0) * std::f64::consts::PI / 12.0;
+            Pnp::new(DVec2::new(x, x.sin()), DVec2::new(-x.cos(), 1.0)).unwrap()
+        })
+        .collect();
+    let reports = reports_match_level_one(&pnps, false);
+    let inflections: Vec<usize> = reports
+        .iter()
+        .filter(|r| r.rule == EdgeRule::Inflection)
+        .map(|r| r.edge)
+        .collect();
+    // x = (2k + 1)·π/12: sin turns at π, the middle of edge 5, and at 2π,
+    // the middle of edge 11.
+    assert_eq!(inflections, [5, 11]);
+    for r in &reports {
+        if let EdgeRule::Fitted | EdgeRule::Grown = r.rule {
+            let conic = r.conic.unwrap();
+            let q = r.new_pair.unwrap();
+            let g = conic.gradient(q.p);
+            assert!(
+                conic.value(q.p).abs() / g.length() < 1e-9,
+                "edge {}",
+                r.edge
+            );
+            assert!(g.normalize().perp_dot(q.n).abs() < 1e-9, "edge {}", r.edge);
+            assert!(r.patch.contains(&r.edge) && r.patch.contains(&(r.edge + 1)));
+            assert!(
+                r.patch.windows(2).all(|w| w[1] == w[0] + 1),
+                "{:?}",
+                r.patch
+            );
+        } else {
+            assert!(r.patch.is_empty() && r.conic.is_none(), "edge {}", r.edge);
+        }
+    }
+    assert_eq!(reports[0].patch.first(), Some(&0));
+    assert!(
+        reports
+            .iter()
+            .filter(|r| r.rule == EdgeRule::Fitted)
+            .count()
+            >= 8
+    );
+}
+
+/// The fallbacks, each named: coincident points, a straight stretch (no
+/// inflection), two pairs (no patch of three), and opposite normals, whose
+/// circle average fails (no new pair, and level 1 fails too).
+#[test]
+fn edge_reports_name_each_fallback() {
+    let pair = |x: f64, y: f64, deg: f64| {
+        Pnp::new(DVec2::new(x, y), DVec2::from_angle(deg.to_radians())).unwrap()
+    };
+    // A straight stretch with the line's normals, then a repeated point.
+    let line = [
+        pair(0.0, 0.0, 90.0),
+        pair(1.0, 0.0, 90.0),
+        pair(2.0, 0.0, 90.0),
+        pair(2.0, 0.0, 80.0),
+    ];
+    let reports = reports_match_level_one(&line, false);
+    let rules: Vec<EdgeRule> = reports.iter().map(|r| r.rule).collect();
+    assert_eq!(
+        rules,
+        [
+            EdgeRule::CircleAverage(Fallback::NoInflection),
+            EdgeRule::CircleAverage(Fallback::NoInflection),
+            EdgeRule::CircleAverage(Fallback::SamePoint),
+        ]
+    );
+    assert_eq!(
+        reports[1].new_pair,
+        Some(circle_average(line[1], line[2], 0.5).unwrap())
+    );
+    let two = [pair(0.0, 0.0, 135.0), pair(2.0, 0.0, 45.0)];
+    assert_eq!(
+        reports_match_level_one(&two, false)[0].rule,
+        EdgeRule::CircleAverage(Fallback::TooFewPairs)
+    );
+    // Opposite normals on a convex-looking edge of an open 3-gon: the
+    // inflection test sees no neighbours, the circle average fails.
+    let opposite = [
+        pair(0.0, 0.0, 180.0),
+        pair(2.0, 0.0, 0.0),
+        pair(3.0, 1.0, 45.0),
+    ];
+    let reports = reports_match_level_one(&opposite, false);
+    assert_eq!(reports[0].new_pair, None);
+    assert!(refine(&opposite, false, Scheme::Conic, 1).is_err());
+    let bad = [
+        pair(0.0, 0.0, 0.0),
+        Pnp {
+            p: DVec2::X,
+            n: DVec2::ZERO,
+        },
+    ];
+    assert!(matches!(
+        edge_conic(&bad, false, 0),
+        Err(EdgeConicError::Pair(_))
+    ));
+}
+
+/// The traced branch of the ellipse through an edge's new point: closed,
+/// every point on the ellipse to 1e-9, spaced at most 1/100 of the box's
+/// half diagonal, going round once; of a line pair `xy = 0` through (1, 0):
+/// the x axis straight across the crossing, to the box's edges; of an empty
+/// conic: nothing.
+#[test]
+fn the_branch_follows_the_conic() {
+    let (ellipse, pnps) = ellipse_and_samples();
+    let r = edge_conic(&pnps, true, 2).unwrap();
+    let conic = r.conic.unwrap();
+    let start = r.new_pair.unwrap().p;
+    let (lo, hi) = (DVec2::new(0.0, -6.0), DVec2::new(10.0, 4.0));
+    let branch = conic_branch(&conic, start, pnps[3].p - pnps[2].p, lo, hi);
+    assert!(branch.closed);
+    let half = 0.5 * (hi - lo).length();
+    let mut turned = 0.0;
+    let centre = DVec2::new(5.0, -1.0);
+    for w in branch.points.windows(2) {
+        assert!(ellipse.distance(w[1]) < 1e-9);
+        assert!((w[1] - w[0]).length() < half / 100.0);
+        turned += (w[0] - centre).angle_to(w[1] - centre);
+    }
+    assert!(
+        (turned.abs() - std::f64::consts::TAU).abs() < 0.05,
+        "{turned}"
+    );
+    let cross = pnp_sketch::geom::ImplicitConic {
+        coefficients: [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+    };
+    let (lo, hi) = (DVec2::new(-2.0, -2.0), DVec2::new(2.0, 2.0));
+    let axis = conic_branch(&cross, DVec2::new(1.0, 0.0), DVec2::NEG_X, lo, hi);
+    assert!(!axis.closed);
+    assert!(axis.points.iter().all(|p| p.y.abs() < 1e-12));
+    let xs: Vec<f64> = axis.points.iter().map(|p| p.x).collect();
+    assert!(xs.windows(2).all(|w| w[1] < w[0]), "runs along −x");
+    assert!(xs[0] >= 2.0 && *xs.last().unwrap() <= -2.0, "{xs:?}");
+    let empty = pnp_sketch::geom::ImplicitConic {
+        coefficients: [1.0, 0.0, 1.0, 0.0, 0.0, 1.0],
+    };
+    assert!(
+        conic_branch(&empty, DVec2::ZERO, DVec2::X, lo, hi)
+            .points
+            .is_empty()
+    );
 }

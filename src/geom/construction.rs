@@ -31,11 +31,34 @@
 //! * [`AverageCase::SamePoint`]: `p₀ = p₁`, the point stays and only the
 //!   normal is averaged; no circle.
 //! * [`AverageCase::Arc`]: every other pair of pairs.
+//!
+//! # The branch of a conic, for the conic scheme's edge
+//!
+//! [`conic_branch`] traces the branch of an [`ImplicitConic`] through a
+//! point of it (the conic scheme's new point of an edge, see
+//! [`edge_conic`](super::edge_conic)) within a box, as a polyline: from the
+//! point both ways along the tangent `R(π/2)·∇Q/|∇Q|`, in steps of `1/200`
+//! of the box's half diagonal, each predicted step taken back onto `Q = 0`
+//! by Newton's steps along the gradient, `u ← u − Q(u)·∇Q/|∇Q|²`, in a frame
+//! centred at the point and scaled by that half diagonal (coefficients
+//! scaled to a largest of 1). A step that lands more than twice its length
+//! away, or backwards, or on no point of the conic, is halved, up to 6
+//! times. A way ends at its first point outside the box (so the polyline,
+//! clipped to the box, reaches its edge), when the conic is left, or when it
+//! comes back to the start (an ellipse: the polyline is
+//! [`closed`](ConicBranch::closed)).
+//!
+//! Decided cases: a start off the conic (more than `10⁻⁹` of the half
+//! diagonal, after Newton), or an empty conic, gives no points. Where
+//! `∇Q = 0` (the crossing of a line pair, or anywhere on a double line), the
+//! way keeps the direction it came with, so a line pair draws the line
+//! through the point straight across the crossing; a double line `ℓ² = 0`
+//! is followed along the `along` direction given. Every point is finite.
 
 use glam::DVec2;
 
-use super::Pnp;
 use super::average::rotation_between;
+use super::{ImplicitConic, Pnp};
 
 /// A circle in the pairs' coordinate space.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -148,6 +171,151 @@ pub fn average_construction(a: Pnp, b: Pnp) -> AverageConstruction {
         candidates: Some(candidates),
         selected: Some(usize::from(sigma < 0.0)),
     }
+}
+
+/// A traced branch of a conic (see the [module documentation](self)).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ConicBranch {
+    /// The points along the branch, in the conic's coordinates, in order.
+    pub points: Vec<DVec2>,
+    /// Whether the branch came back to its start (an ellipse inside the box):
+    /// the last point joins the first.
+    pub closed: bool,
+}
+
+/// The most steps of one way of [`conic_branch`].
+const BRANCH_MAX_STEPS: usize = 4000;
+
+/// The branch of `conic` through `start` inside the box `lo`…`hi`, its
+/// ways ordered so that the polyline runs in the direction `along` at
+/// `start` (see the [module documentation](self)).
+#[must_use]
+pub fn conic_branch(
+    conic: &ImplicitConic,
+    start: DVec2,
+    along: DVec2,
+    lo: DVec2,
+    hi: DVec2,
+) -> ConicBranch {
+    let scale = 0.5 * (hi - lo).length();
+    if !(scale > 0.0 && scale.is_finite() && start.is_finite() && along.is_finite()) {
+        return ConicBranch::default();
+    }
+    let local = conic.in_frame(start, scale);
+    let big = local
+        .coefficients
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    if !(big > 0.0 && big.is_finite()) {
+        return ConicBranch::default();
+    }
+    let q = ImplicitConic {
+        coefficients: local.coefficients.map(|v| v / big),
+    };
+    let (lo_u, hi_u) = ((lo - start) / scale, (hi - start) / scale);
+    let inside = |u: DVec2| u.cmpge(lo_u).all() && u.cmple(hi_u).all();
+    let Some(u0) = project(&q, DVec2::ZERO).filter(|u| u.length() <= 1e-9) else {
+        return ConicBranch::default();
+    };
+    let along = along.normalize_or_zero();
+    let t0 = tangent(&q, u0, along).unwrap_or(along);
+    if t0 == DVec2::ZERO {
+        return ConicBranch::default();
+    }
+    let step = 1.0 / 200.0;
+    let (forward, closed) = march(&q, u0, t0, step, &inside);
+    let mut points_u = if closed {
+        vec![u0]
+    } else {
+        let (mut backward, _) = march(&q, u0, -t0, step, &inside);
+        backward.reverse();
+        backward.push(u0);
+        backward
+    };
+    points_u.extend(forward);
+    ConicBranch {
+        points: points_u
+            .into_iter()
+            .map(|u| start + scale * u)
+            .filter(|p| p.is_finite())
+            .collect(),
+        closed,
+    }
+}
+
+/// The unit tangent of `q` at `u` turned to the side of `towards`, `None`
+/// where `∇Q` vanishes (below `10⁻⁹`).
+fn tangent(q: &ImplicitConic, u: DVec2, towards: DVec2) -> Option<DVec2> {
+    let g = q.gradient(u);
+    let len = g.length();
+    if !(len > 1e-9 && len.is_finite()) {
+        return None;
+    }
+    let t = g.perp() / len;
+    Some(if t.dot(towards) < 0.0 { -t } else { t })
+}
+
+/// `u` taken onto `Q = 0` by Newton's steps along the gradient, `None` when
+/// that does not reach `|Q| ≤ 10⁻¹²` in 16 steps (or meets `∇Q = 0` off
+/// the conic).
+fn project(q: &ImplicitConic, mut u: DVec2) -> Option<DVec2> {
+    for _ in 0..16 {
+        let v = q.value(u);
+        if !v.is_finite() {
+            return None;
+        }
+        if v.abs() <= 1e-12 {
+            return Some(u);
+        }
+        let g = q.gradient(u);
+        let gg = g.length_squared();
+        if !(gg > 1e-30 && gg.is_finite()) {
+            return None;
+        }
+        u -= (v / gg) * g;
+    }
+    (q.value(u).abs() <= 1e-12 && u.is_finite()).then_some(u)
+}
+
+/// One way of [`conic_branch`] from `u0` in direction `t0`: the points after
+/// `u0`, and whether it came back to `u0`.
+fn march(
+    q: &ImplicitConic,
+    u0: DVec2,
+    t0: DVec2,
+    step: f64,
+    inside: &impl Fn(DVec2) -> bool,
+) -> (Vec<DVec2>, bool) {
+    let (mut u, mut dir) = (u0, t0);
+    let mut out = Vec::new();
+    for _ in 0..BRANCH_MAX_STEPS {
+        let mut h = step;
+        let mut next = None;
+        for _ in 0..=6 {
+            if let Some(p) = project(q, u + h * dir) {
+                let d = p - u;
+                if d.length() <= 2.0 * h && d.dot(dir) > 0.0 {
+                    next = Some(p);
+                    break;
+                }
+            }
+            h *= 0.5;
+        }
+        let Some(p) = next else {
+            break;
+        };
+        dir = tangent(q, p, dir).unwrap_or(dir);
+        out.push(p);
+        if !inside(p) {
+            break;
+        }
+        if out.len() > 8 && (p - u0).length() < step {
+            out.pop();
+            return (out, true);
+        }
+        u = p;
+    }
+    (out, false)
 }
 
 #[cfg(test)]

@@ -72,7 +72,9 @@ pub use arc::{ArcSeg, Carrier, FLAT_BULGE};
 pub use average::{OPPOSITE_TOLERANCE, circle_average, geodesic_average, linear_average};
 pub use bezier::bezier_outline_with;
 pub use biarc::{Biarc, arc_spline, biarc, merge_arcs, sample_segments, tangents};
-pub use construction::{AverageCase, AverageConstruction, Circle, average_construction};
+pub use construction::{
+    AverageCase, AverageConstruction, Circle, ConicBranch, average_construction, conic_branch,
+};
 pub use corners::{
     Corner, CornerRefined, RefinedCorner, checked_corners, corner_pieces, naive_corner_normals,
     refine_with_corners, refined_len_with_corners,
@@ -92,6 +94,7 @@ pub use outline::{
     arc_outline_with, limit_reference, measure, outline_with_corners, polyline_outline,
 };
 pub use pnp::Pnp;
+pub use scheme::conic::{EdgeConic, EdgeConicError, EdgeRule, Fallback, ImplicitConic, edge_conic};
 pub use scheme::{MAX_REFINED_PAIRS, Scheme, refine, refine_visiting, refined_len};
 pub use stroke::{
     CLOSE_MIN_LENGTH_FACTOR, StrokeError, StrokeOptions, StrokePolygon, StrokeSamples,

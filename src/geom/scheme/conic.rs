@@ -174,23 +174,260 @@ fn convex_sense(b: &Pnp, c: &Pnp) -> Option<bool> {
     (sb * sc < 0.0).then_some(sc > sb)
 }
 
+/// Why an edge's new pair is the circle average's midpoint `b ⊙_½ c` (see
+/// the [module documentation](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Fallback {
+    /// The edge's two points coincide.
+    SamePoint,
+    /// The edge is not convex, and the edges on either side are not convex
+    /// with opposite senses (a straight stretch, an open end, two such edges
+    /// in a row, or normals that disagree with the points): no inflection.
+    NoInflection,
+    /// No patch of at least 3 pairs: no neighbour joins on either side (an
+    /// open or closed polygon of 2 pairs, or the edges beside this one not
+    /// convex with its sense, or an open end beyond them).
+    TooFewPairs,
+    /// No patch up to [`PATCH_SIDE_MAX`] gave a valid sample (no real
+    /// intersection with the ray, one farther than `|e|` from the chord, a
+    /// zero gradient there, or a failed fit).
+    NoValidSample,
+}
+
+/// Which rule of the scheme gave an edge its new pair (see the
+/// [module documentation](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum EdgeRule {
+    /// The conic fitted to the starting patch ([`PATCH_SIDE`]).
+    Fitted,
+    /// The conic fitted to a grown patch (the starting one had no valid sample).
+    Grown,
+    /// The inflection point of a non-convex edge (the cubic Hermite middle).
+    Inflection,
+    /// The circle average's midpoint, and why.
+    CircleAverage(Fallback),
+}
+
+impl EdgeRule {
+    /// The rule's name, as the editor's average view shows it.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Fitted => "conic fitted to the patch",
+            Self::Grown => "conic fitted to a grown patch",
+            Self::Inflection => "inflection point (the edge is not convex)",
+            Self::CircleAverage(Fallback::SamePoint) => {
+                "circle average's midpoint: the edge's points coincide"
+            }
+            Self::CircleAverage(Fallback::NoInflection) => {
+                "circle average's midpoint: not convex, and no inflection between its neighbours"
+            }
+            Self::CircleAverage(Fallback::TooFewPairs) => {
+                "circle average's midpoint: fewer than 3 pairs for a patch"
+            }
+            Self::CircleAverage(Fallback::NoValidSample) => {
+                "circle average's midpoint: no patch's conic meets the edge's ray validly"
+            }
+        }
+    }
+}
+
+/// A conic `Q(x, y) = A x² + B xy + C y² + D x + E y + F = 0`, its
+/// coefficients `[A, B, C, D, E, F]` in the coordinates of the pairs it was
+/// fitted to (the curve's canvas space), any scale.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImplicitConic {
+    /// `[A, B, C, D, E, F]`.
+    pub coefficients: [f64; 6],
+}
+
+impl ImplicitConic {
+    /// `Q(p)`.
+    #[must_use]
+    pub fn value(&self, p: DVec2) -> f64 {
+        let [a, b, c, d, e, f] = self.coefficients;
+        a * p.x * p.x + b * p.x * p.y + c * p.y * p.y + d * p.x + e * p.y + f
+    }
+
+    /// `∇Q(p) = (2A x + B y + D, B x + 2C y + E)`.
+    #[must_use]
+    pub fn gradient(&self, p: DVec2) -> DVec2 {
+        let [a, b, c, d, e, _] = self.coefficients;
+        DVec2::new(2.0 * a * p.x + b * p.y + d, b * p.x + 2.0 * c * p.y + e)
+    }
+
+    /// The same conic in coordinates `u = (p − origin)/scale`:
+    /// `Q'(u) = Q(origin + scale·u)`, whose coefficients are
+    /// `A s², B s², C s², (2A oₓ + B o_y + D)·s, (B oₓ + 2C o_y + E)·s, Q(o)`.
+    #[must_use]
+    pub fn in_frame(&self, origin: DVec2, scale: f64) -> Self {
+        let [a, b, c, _, _, _] = self.coefficients;
+        let g = self.gradient(origin);
+        let s2 = scale * scale;
+        Self {
+            coefficients: [
+                a * s2,
+                b * s2,
+                c * s2,
+                g.x * scale,
+                g.y * scale,
+                self.value(origin),
+            ],
+        }
+    }
+
+    /// The conic fitted in the scheme's local coordinates `x = (p − m)/h`
+    /// (coefficients `coef`), in the pairs' own: `h²·Q_local((p − m)/h)`,
+    /// so that `[A, B, C]` are kept and the rest follow from
+    /// [`in_frame`](Self::in_frame)'s rule with origin `−m/h`, scale `1/h`,
+    /// times `h²`.
+    fn from_local(coef: [f64; 6], m: DVec2, h: f64) -> Self {
+        let local = Self { coefficients: coef }.in_frame(-m / h, 1.0 / h);
+        Self {
+            coefficients: local.coefficients.map(|v| v * h * h),
+        }
+    }
+}
+
+/// What the scheme does at one edge: [`edge_conic`]'s report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EdgeConic {
+    /// The edge: from pair `edge` to the next.
+    pub edge: usize,
+    /// The rule that gave the new pair.
+    pub rule: EdgeRule,
+    /// The pairs of the patch, by index in the polygon, in order along it:
+    /// the patch whose conic gave the new pair ([`EdgeRule::Fitted`],
+    /// [`EdgeRule::Grown`]), the last one tried
+    /// ([`Fallback::NoValidSample`]), else empty.
+    pub patch: Vec<usize>,
+    /// The conic of that patch, in the pairs' (canvas) coordinates; `None`
+    /// without a patch or where its fit failed.
+    pub conic: Option<ImplicitConic>,
+    /// The pair the level inserts after pair `edge`; `None` where the
+    /// circle average's midpoint meets opposite normals (the level fails).
+    pub new_pair: Option<Pnp>,
+}
+
+/// [`edge_conic`]'s refusals.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EdgeConicError {
+    /// The index names no edge of the polygon.
+    #[error("edge {edge} is out of range: the polygon has {edges} edges")]
+    NotAnEdge {
+        /// The index asked for.
+        edge: usize,
+        /// The polygon's edge count (`n` closed, `n − 1` open, 0 below 2 pairs).
+        edges: usize,
+    },
+    /// A pair is not finite or has a zero normal.
+    #[error(transparent)]
+    Pair(#[from] crate::geom::GeomError),
+}
+
+/// What one level of [`Scheme::Conic`](super::Scheme::Conic) does at edge
+/// `edge_ix` of `pnps` (the pair `edge_ix` to the next): the rule that
+/// applied, the patch, its conic in the pairs' coordinates and the new
+/// pair; by the very code the level runs, so
+/// `edge_conic(pnps, closed, i)?.new_pair` is pair `2i + 1` of level 1 of
+/// `refine(pnps, closed, Scheme::Conic, 1)`. The normals are normalised
+/// first, as `refine` does.
+///
+/// # Errors
+/// [`EdgeConicError::NotAnEdge`] for an index past the last edge (every
+/// index below 2 pairs); [`EdgeConicError::Pair`] for a non-finite pair or a
+/// zero normal, with its index.
+pub fn edge_conic(pnps: &[Pnp], closed: bool, edge_ix: usize) -> Result<EdgeConic, EdgeConicError> {
+    let n = pnps.len();
+    let edges = match n {
+        0 | 1 => 0,
+        _ if closed => n,
+        _ => n - 1,
+    };
+    if edge_ix >= edges {
+        return Err(EdgeConicError::NotAnEdge {
+            edge: edge_ix,
+            edges,
+        });
+    }
+    let src = crate::geom::pnp::validated(pnps)?;
+    let outcome = edge_outcome(&src, closed, edge_ix);
+    let patch = outcome.patch.map_or_else(Vec::new, |(left, right)| {
+        (-(left as isize)..=1 + right as isize)
+            .map(|k| index_at(n, closed, edge_ix, k).unwrap_or(edge_ix))
+            .collect()
+    });
+    let conic = outcome.conic.map(|coef| {
+        let (b, c) = (src[edge_ix].p, src[(edge_ix + 1) % n].p);
+        ImplicitConic::from_local(coef, 0.5 * (b + c), 0.5 * (c - b).length())
+    });
+    Ok(EdgeConic {
+        edge: edge_ix,
+        rule: outcome.rule,
+        patch,
+        conic,
+        new_pair: outcome.pair,
+    })
+}
+
+/// What the rule did at one edge, without allocating: the rule, the patch
+/// as its neighbours left and right of the edge's two pairs, the conic's
+/// local coefficients (`x = (p − m)/h`) and the new pair.
+#[derive(Debug, Clone, Copy)]
+struct Outcome {
+    rule: EdgeRule,
+    patch: Option<(usize, usize)>,
+    conic: Option<[f64; 6]>,
+    pair: Option<Pnp>,
+}
+
+/// The index `(i + k) mod n` for a signed offset `k`, or `None` past an
+/// open end.
+fn index_at(n: usize, closed: bool, i: usize, k: isize) -> Option<usize> {
+    let n = n as isize;
+    let j = i as isize + k;
+    if closed {
+        Some(j.rem_euclid(n) as usize)
+    } else {
+        (0..n).contains(&j).then_some(j as usize)
+    }
+}
+
 /// The new pair of edge `i` (`src[i]` to the next), `None` when its
 /// fallback circle average fails.
 fn edge_pair(src: &[Pnp], closed: bool, i: usize) -> Option<Pnp> {
+    edge_outcome(src, closed, i).pair
+}
+
+/// The rule at edge `i` (`src[i]` to the next) and its new pair, `None`
+/// when its fallback circle average fails: the one copy of the rule, which
+/// both the level and [`edge_conic`] run.
+fn edge_outcome(src: &[Pnp], closed: bool, i: usize) -> Outcome {
     let n = src.len();
     let b = src[i];
     let c = src[(i + 1) % n];
     let e = c.p - b.p;
+    let fallback = |why, patch, conic| Outcome {
+        rule: EdgeRule::CircleAverage(why),
+        patch,
+        conic,
+        pair: circle_average(b, c, 0.5).ok(),
+    };
     if e == DVec2::ZERO {
-        return circle_average(b, c, 0.5).ok();
+        return fallback(Fallback::SamePoint, None, None);
     }
     let Some(sense) = convex_sense(&b, &c) else {
         // An inflection only between two edges that bend opposite ways.
         let before = pair_at(src, closed, i, -1).and_then(|a| convex_sense(a, &b));
         let after = pair_at(src, closed, i, 2).and_then(|d| convex_sense(&c, d));
         return match (before, after) {
-            (Some(x), Some(y)) if x != y => Some(inflection(&b, &c)),
-            _ => circle_average(b, c, 0.5).ok(),
+            (Some(x), Some(y)) if x != y => Outcome {
+                rule: EdgeRule::Inflection,
+                patch: None,
+                conic: None,
+                pair: Some(inflection(&b, &c)),
+            },
+            _ => fallback(Fallback::NoInflection, None, None),
         };
     };
     // How many neighbours each side may join: while the edges on the way
@@ -223,7 +460,10 @@ fn edge_pair(src: &[Pnp], closed: bool, i: usize) -> Option<Pnp> {
         left_max = left_max.min(n.saturating_sub(2));
         right_max = right_max.min(n.saturating_sub(2 + left_max));
     }
+    let m = 0.5 * (b.p + c.p);
+    let h = 0.5 * e.length();
     let mut last_len = 0;
+    let mut tried = None;
     for side in PATCH_SIDE..=PATCH_SIDE_MAX {
         let (left, right) = ((side - 1).min(left_max), (side - 1).min(right_max));
         let len = 2 + left + right;
@@ -236,22 +476,33 @@ fn edge_pair(src: &[Pnp], closed: bool, i: usize) -> Option<Pnp> {
         }
         let patch = (-(left as isize)..=1 + right as isize)
             .filter_map(|k| pair_at(src, closed, i, k).map(|q| (*q, k == 0 || k == 1)));
-        if let Some(q) = fit_and_sample(patch, &b, &c) {
-            return Some(q);
+        let coef = conic_coefficients(patch, m, h);
+        tried = Some(((left, right), coef));
+        if let Some(q) = coef.and_then(|coef| sample(coef, &b, &c)) {
+            return Outcome {
+                rule: if side == PATCH_SIDE {
+                    EdgeRule::Fitted
+                } else {
+                    EdgeRule::Grown
+                },
+                patch: Some((left, right)),
+                conic: coef,
+                pair: Some(q),
+            };
         }
     }
-    circle_average(b, c, 0.5).ok()
+    match tried {
+        Some((patch, coef)) => fallback(Fallback::NoValidSample, Some(patch), coef),
+        None => fallback(Fallback::TooFewPairs, None, None),
+    }
 }
 
-/// Fits the conic of the patch (pairs, and whether each is one of the
-/// edge's own) and samples it on the edge's perpendicular ray; `None` when
-/// the sample is not valid.
-fn fit_and_sample(patch: impl Iterator<Item = (Pnp, bool)>, b: &Pnp, c: &Pnp) -> Option<Pnp> {
+/// Samples the patch's conic (local coefficients `coef`, `x = (p − m)/h`)
+/// on the edge's perpendicular ray; `None` when the sample is not valid.
+fn sample(coef: [f64; 6], b: &Pnp, c: &Pnp) -> Option<Pnp> {
     let m = 0.5 * (b.p + c.p);
     let e = c.p - b.p;
     let h = 0.5 * e.length();
-    let patch: Vec<(Pnp, bool)> = patch.collect();
-    let coef = conic_coefficients(&patch, m, h)?;
     let [ca, cb, cc, cd, ce, cf] = coef;
     if !coef.iter().all(|v| v.is_finite()) {
         return None;
@@ -359,10 +610,14 @@ const MAX_INVERSE_STEPS: usize = 32;
 /// multiplies the other singular directions by `(σ₁/σ_j)²` against the
 /// smallest: on data from a conic, `σ₁` is zero to rounding and one step
 /// suffices.
-fn conic_coefficients(patch: &[(Pnp, bool)], m: DVec2, h: f64) -> Option<[f64; 6]> {
+fn conic_coefficients(
+    patch: impl Iterator<Item = (Pnp, bool)>,
+    m: DVec2,
+    h: f64,
+) -> Option<[f64; 6]> {
     let mut r = [[0.0; 6]; 6];
     for (q, own) in patch {
-        for row in rows(q, *own, m, h) {
+        for row in rows(&q, own, m, h) {
             givens_update(&mut r, row);
         }
     }
@@ -482,7 +737,7 @@ mod tests {
         };
         // Off a conic: the smallest singular value is far from rounding.
         assert!(*sigma > 1e-3, "σ₁ = {sigma:e}");
-        let Some(coef) = conic_coefficients(&patch, m, h) else {
+        let Some(coef) = conic_coefficients(patch.iter().copied(), m, h) else {
             panic!("no fit");
         };
         let sign = if (0..6).map(|k| coef[k] * v_t[(smallest, k)]).sum::<f64>() < 0.0 {
@@ -515,7 +770,7 @@ mod tests {
                 (q, k == 1 || k == 2)
             })
             .collect();
-        let Some(coef) = conic_coefficients(&patch, DVec2::ZERO, 0.5) else {
+        let Some(coef) = conic_coefficients(patch.iter().copied(), DVec2::ZERO, 0.5) else {
             panic!("no fit");
         };
         let [a, _, _, d, _, f] = coef;
