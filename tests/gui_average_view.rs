@@ -11,12 +11,14 @@ use egui::Pos2;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use pnp_sketch::app::panels::average_view::{
-    MARKER_RADIUS, OMEGA_COLOUR, PICTURE_LABEL, PictureTransform, arc_extent, arc_points, pairs_of,
-    transform_id,
+    CONIC_COLOUR, MARKER_RADIUS, OMEGA_COLOUR, PICTURE_LABEL, PictureTransform, arc_extent,
+    arc_points, pairs_of, picture_extent, primitive_of, transform_id,
 };
 use pnp_sketch::app::{AppOptions, EditorApp};
 use pnp_sketch::drawing::{Curve, Drawing};
-use pnp_sketch::geom::{AverageCase, DVec2, Pnp, average_construction, circle_average};
+use pnp_sketch::geom::{
+    AverageCase, DVec2, EdgeRule, Pnp, Scheme, average_construction, circle_average, edge_conic,
+};
 
 fn pnp(x: f64, y: f64, angle_deg: f64) -> Pnp {
     Pnp::new(DVec2::new(x, y), DVec2::from_angle(angle_deg.to_radians())).unwrap()
@@ -275,4 +277,145 @@ fn dragging_either_pair_updates_the_view_live() {
     );
     h.drop_at(at + egui::vec2(20.0, -35.0));
     h.run();
+}
+
+/// Seven samples of the ellipse with semi-axes 3 and 2 about (5, −1), with
+/// their outward normals, as a closed curve of `scheme`.
+fn ellipse_curve(scheme: Scheme) -> Curve {
+    let centre = DVec2::new(5.0, -1.0);
+    let pnps = [0.1, 0.9, 1.7, 2.2, 3.3, 4.4, 5.5]
+        .iter()
+        .map(|&t: &f64| {
+            let p = centre + DVec2::new(3.0 * t.cos(), 2.0 * t.sin());
+            // ∇(x²/9 + y²/4) at p − centre.
+            let g = DVec2::new(2.0 * (p.x - centre.x) / 9.0, (p.y - centre.y) / 2.0);
+            Pnp::new(p, g).unwrap()
+        })
+        .collect();
+    let mut curve = Curve::new(true, pnps);
+    curve.scheme = scheme;
+    curve
+}
+
+/// The painted polylines of the last frame stroked in `colour`, in screen
+/// points.
+fn polylines(h: &Harness<'_, EditorApp>, colour: egui::Color32) -> Vec<Vec<Pos2>> {
+    fn walk(shape: &egui::Shape, colour: egui::Color32, out: &mut Vec<Vec<Pos2>>) {
+        match shape {
+            egui::Shape::Vec(shapes) => shapes.iter().for_each(|s| walk(s, colour, out)),
+            egui::Shape::Path(path)
+                if path.stroke.color == egui::epaint::ColorMode::Solid(colour) =>
+            {
+                out.push(path.points.clone());
+            }
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for clipped in &h.output().shapes {
+        walk(&clipped.shape, colour, &mut out);
+    }
+    out
+}
+
+/// For an edge of a `conic` curve the view names the scheme's rule and its
+/// patch, and for an MLR and an LLR curve it says whose rule the arc is.
+#[test]
+fn the_view_names_the_schemes_rule_for_the_edge() {
+    let mut wave = Curve::new(
+        false,
+        (0..9)
+            .map(|k| {
+                let x = (2.0 * f64::from(k) + 1.0) * std::f64::consts::PI / 12.0;
+                Pnp::new(DVec2::new(x, x.sin()), DVec2::new(-x.cos(), 1.0)).unwrap()
+            })
+            .collect(),
+    );
+    wave.scheme = Scheme::Conic;
+    // The first edge of `drawing()` is straight, with no edge before it.
+    let mut straight = drawing().curves[0].clone();
+    straight.scheme = Scheme::Conic;
+    for (curve, point, want) in [
+        (
+            ellipse_curve(Scheme::Conic),
+            2,
+            "conic: conic fitted to the patch",
+        ),
+        (ellipse_curve(Scheme::Conic), 2, "patch: pairs 1, 2, 3, 4"),
+        (wave, 5, "conic: inflection point (the edge is not convex)"),
+        (
+            straight,
+            0,
+            "conic: circle average's midpoint: not convex, and no inflection between its neighbours",
+        ),
+        (
+            ellipse_curve(Scheme::Mlr { m: 3 }),
+            2,
+            "its primitive here is this arc",
+        ),
+        (ellipse_curve(Scheme::Llr { m: 3 }), 2, "not LLR's rule"),
+    ] {
+        let drawing = Drawing {
+            curves: vec![curve],
+            ..Drawing::default()
+        };
+        let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+        let at = h
+            .state()
+            .screen_from_canvas(h.state().document().curves[0].pnps[point].p);
+        click(&mut h, at);
+        assert!(
+            h.query_by_label_contains(want).is_some(),
+            "point {point}: {want}"
+        );
+    }
+}
+
+/// The conic drawn for an edge of a `conic` curve of ellipse samples: every
+/// point of its polyline, mapped back through the picture's map, lies on the
+/// conic `edge_conic` reports (to 0.05 screen points), and that conic is
+/// the ellipse the samples came from.
+#[test]
+fn the_drawn_conic_is_the_reported_one() {
+    let curve = ellipse_curve(Scheme::Conic);
+    let report = edge_conic(&curve.pnps, true, 2).unwrap();
+    assert_eq!(report.rule, EdgeRule::Fitted);
+    let conic = report.conic.unwrap();
+    // The ellipse (x − 5)²/9 + (y + 1)²/4 = 1, up to the report's scale.
+    let want = [
+        1.0 / 9.0,
+        0.0,
+        0.25,
+        -10.0 / 9.0,
+        0.5,
+        25.0 / 9.0 + 0.25 - 1.0,
+    ];
+    let scale = conic.coefficients[0] / want[0];
+    for (got, want) in conic.coefficients.iter().zip(want) {
+        assert!((got - scale * want).abs() < 1e-9 * scale.abs(), "{conic:?}");
+    }
+    let drawing = Drawing {
+        curves: vec![curve.clone()],
+        ..Drawing::default()
+    };
+    let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+    let at = h.state().screen_from_canvas(curve.pnps[2].p);
+    click(&mut h, at);
+    let (a, b) = (curve.pnps[2], curve.pnps[3]);
+    let rect = h.get_by_label(PICTURE_LABEL).rect();
+    let primitive = primitive_of(&curve, 2, 3);
+    let t = PictureTransform::fit(&picture_extent(a, b, &primitive), rect);
+    let kept: Option<PictureTransform> = h.ctx.data(|d| d.get_temp(transform_id()));
+    assert_eq!(kept, Some(t));
+    let lines = polylines(&h, CONIC_COLOUR);
+    assert_eq!(lines.len(), 1, "one conic");
+    assert!(lines[0].len() > 100, "{} points", lines[0].len());
+    for &s in &lines[0] {
+        let p = t.canvas_from_screen(s);
+        let off = conic.value(p).abs() / conic.gradient(p).length() * t.points_per_unit;
+        assert!(off < 0.05, "{p}: {off} points off the conic");
+    }
+    // The new pair is on the drawn branch.
+    let new = t.screen_from_canvas(report.new_pair.unwrap().p).unwrap();
+    assert!(lines[0].iter().any(|s| (*s - new).length() < 1.0));
 }

@@ -10,11 +10,31 @@
 //! selected, else the edge from the one selected point to the next (to the
 //! one before at an open polygon's end). Dragging either pair updates the
 //! view, since it reads the document each frame.
+//!
+//! Below, **the scheme's primitive** for the edge ([`primitive_of`]), by the
+//! active curve's own scheme: for MLR and M4Pt the arc above, named as
+//! theirs; for `conic` what [`crate::geom::edge_conic`] reports, the very
+//! rule the level runs (through the curve's corners: the edge's piece):
+//! the rule by name, the patch's pairs (ringed), the branch of the fitted
+//! conic through the edge ([`crate::geom::conic_branch`], traced within the
+//! picture and so clipped to it; Conis draws the whole implicit conic, we
+//! the branch that carries the new point), the new pair with its normal; for
+//! LLR, L4Pt and DS4Pt their rule in words, saying that the arc is the
+//! circle average's and not theirs. Two pairs that are no edge have no
+//! primitive, and the view says so.
+//!
+//! The picture's map is [`PictureTransform`], fitted to [`picture_extent`];
+//! the view keeps the one it drew with under [`transform_id`], so a test
+//! maps painted shapes back to canvas space with the same map.
 
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};
 
 use crate::app::EditorApp;
-use crate::geom::{AverageCase, DVec2, Pnp, average_construction, circle_average};
+use crate::drawing::Curve;
+use crate::geom::{
+    AverageCase, DVec2, EdgeConic, EdgeRule, Pnp, Scheme, average_construction, circle_average,
+    conic_branch, edge_conic,
+};
 
 /// The pairs the view shows, by index in the active polygon.
 #[must_use]
@@ -121,6 +141,122 @@ pub fn arc_extent(a: Pnp, b: Pnp) -> Vec<DVec2> {
     points
 }
 
+/// The colour of the conic scheme's edge conic, its patch pairs and its
+/// new pair (a test finds the conic's polyline by it).
+pub const CONIC_COLOUR: Color32 = Color32::from_rgb(200, 40, 160);
+
+/// What the active curve's scheme builds at the shown edge (issue 21 §2:
+/// "the local primitive that the scheme builds there").
+#[derive(Debug, Clone, PartialEq)]
+pub enum Primitive {
+    /// MLR and M4Pt: every new pair is made of circle averages, so the
+    /// circle average's arc of the edge is the scheme's primitive.
+    Arc,
+    /// The conic scheme: its report for the edge, with the pairs it read
+    /// (the piece's, where the curve has corners: a piece's first pair holds
+    /// its corner's outgoing normal) and the patch's indices in the curve.
+    Conic {
+        /// The scheme's report, its indices those of `pairs`.
+        report: EdgeConic,
+        /// The pairs the report's indices refer to.
+        pairs: Vec<Pnp>,
+        /// The patch's pairs by index in the curve.
+        patch_in_curve: Vec<usize>,
+    },
+    /// A scheme whose rule is no circle average (LLR, L4Pt, DS4Pt): only
+    /// said in words.
+    Described,
+    /// The shown pairs are no edge of the polygon (two points picked apart),
+    /// or the scheme's report failed: the message says why.
+    NotAnEdge(String),
+}
+
+/// The edge from pair `i` to pair `j`: `Some(i)` when `j` follows `i` in a
+/// polygon of `len` pairs, `Some(j)` when `i` follows `j`, else `None`.
+#[must_use]
+pub fn edge_of(i: usize, j: usize, len: usize, closed: bool) -> Option<usize> {
+    let follows = |from: usize, to: usize| {
+        (from + 1 < len && to == from + 1) || (closed && len >= 2 && from == len - 1 && to == 0)
+    };
+    if follows(i, j) {
+        Some(i)
+    } else if follows(j, i) {
+        Some(j)
+    } else {
+        None
+    }
+}
+
+/// The conic scheme's report for `edge` of `curve`, through its corners:
+/// a curve with corners is refined as open pieces between them, so the
+/// edge's conic is its piece's (see [`crate::geom::corner_pieces`]).
+fn conic_primitive(curve: &Curve, edge: usize) -> Primitive {
+    let n = curve.pnps.len();
+    let failed = |e: String| Primitive::NotAnEdge(format!("the conic scheme's report failed: {e}"));
+    let pieces = match crate::geom::corner_pieces(&curve.pnps, curve.closed, &curve.corners) {
+        Ok(pieces) => pieces,
+        Err(e) => return failed(e.to_string()),
+    };
+    let (pairs, closed, start, local) = match pieces {
+        None => (curve.pnps.clone(), curve.closed, 0, edge),
+        Some(pieces) => {
+            let mut corners: Vec<usize> = curve.corners.iter().map(|c| c.index).collect();
+            corners.sort_unstable();
+            let mut starts = if curve.closed { Vec::new() } else { vec![0] };
+            starts.extend(corners);
+            let found = starts.iter().zip(pieces).find_map(|(&s, piece)| {
+                let local = (edge + n - s) % n;
+                (local + 1 < piece.len()).then_some((piece, s, local))
+            });
+            let Some((piece, s, local)) = found else {
+                return Primitive::NotAnEdge(format!("edge {edge} lies in no piece"));
+            };
+            (piece, false, s, local)
+        }
+    };
+    match edge_conic(&pairs, closed, local) {
+        Ok(report) => Primitive::Conic {
+            patch_in_curve: report.patch.iter().map(|k| (start + k) % n).collect(),
+            report,
+            pairs,
+        },
+        Err(e) => failed(e.to_string()),
+    }
+}
+
+/// The primitive of `curve`'s own scheme for the pairs `i`, `j`.
+#[must_use]
+pub fn primitive_of(curve: &Curve, i: usize, j: usize) -> Primitive {
+    let Some(edge) = edge_of(i, j, curve.pnps.len(), curve.closed) else {
+        return Primitive::NotAnEdge(format!(
+            "pairs {i} and {j} are no edge: the scheme's primitive needs two consecutive pairs"
+        ));
+    };
+    match curve.scheme {
+        Scheme::Mlr { .. } | Scheme::M4pt => Primitive::Arc,
+        Scheme::Conic => conic_primitive(curve, edge),
+        Scheme::Llr { .. } | Scheme::L4pt | Scheme::Ds4pt => Primitive::Described,
+    }
+}
+
+/// The sentence that names `scheme`'s local rule at the edge, for
+/// [`Primitive::Arc`] and [`Primitive::Described`].
+#[must_use]
+pub fn rule_text(scheme: Scheme) -> String {
+    match scheme {
+        Scheme::Mlr { m } => format!(
+            "MLR (m = {m}): every new pair is made of circle averages; its primitive here is this arc"
+        ),
+        Scheme::M4pt => "M4Pt: the new pair is (P₀ ⊙₋⅛ P₋₁) ⊙½ (P₁ ⊙₋⅛ P₂), all circle averages; its primitive here is this arc (and its extension)".to_owned(),
+        Scheme::Llr { m } => format!(
+            "LLR (m = {m}): linear averages of the pairs, the uniform B-spline of degree {m}; no circle: the arc drawn is the circle average only, not LLR's rule"
+        ),
+        Scheme::L4pt => "L4Pt: the new point is (−p₋₁ + 9p₀ + 9p₁ − p₂)/16, linear; no circle: the arc drawn is the circle average only, not L4Pt's rule".to_owned(),
+        Scheme::Ds4pt => "DS4Pt (Dodgson–Sabin): the new point on a circle through the edge's points whose curvature averages the three-point circles beside it, from the points alone; the arc drawn is the circle average only, not DS4Pt's rule".to_owned(),
+        Scheme::Conic => "conic: a conic fitted to the pairs around the edge".to_owned(),
+    }
+}
+
 /// The section.
 pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Average view");
@@ -163,16 +299,74 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
             q.p.x, q.p.y, q.n.x, q.n.y
         ));
     }
-    draw(ui, a, b, at, &c);
+    let primitive = primitive_of(curve, i, j);
+    ui.separator();
+    ui.strong(format!(
+        "The scheme's primitive ({})",
+        curve.scheme.info().label
+    ));
+    match &primitive {
+        Primitive::Arc | Primitive::Described => {
+            ui.label(rule_text(curve.scheme));
+        }
+        Primitive::Conic {
+            report,
+            patch_in_curve,
+            ..
+        } => {
+            ui.label(format!("conic: {}", report.rule.name()));
+            if !patch_in_curve.is_empty() {
+                let list: Vec<String> = patch_in_curve.iter().map(ToString::to_string).collect();
+                ui.label(format!("patch: pairs {}", list.join(", ")));
+            }
+            match report.new_pair {
+                Some(q) => ui.monospace(format!(
+                    "new pair p = ({:.4}, {:.4})  n = ({:.4}, {:.4})",
+                    q.p.x, q.p.y, q.n.x, q.n.y
+                )),
+                None => ui.label("no new pair: the circle average is undefined (opposite normals)"),
+            };
+        }
+        Primitive::NotAnEdge(why) => {
+            ui.label(why.as_str());
+        }
+    }
+    draw(ui, a, b, at, &c, &primitive);
+}
+
+/// The canvas points the picture fits: [`arc_extent`], and for the conic
+/// scheme the patch's pairs and the new point.
+#[must_use]
+pub fn picture_extent(a: Pnp, b: Pnp, primitive: &Primitive) -> Vec<DVec2> {
+    let mut points = arc_extent(a, b);
+    if let Primitive::Conic { report, pairs, .. } = primitive {
+        points.extend(
+            report
+                .patch
+                .iter()
+                .filter_map(|&k| pairs.get(k))
+                .map(|q| q.p),
+        );
+        points.extend(report.new_pair.map(|q| q.p));
+    }
+    points
 }
 
 /// The picture: canvas space fitted into a square, y up, by
-/// [`PictureTransform::fit`] on [`arc_extent`].
-fn draw(ui: &mut egui::Ui, a: Pnp, b: Pnp, at: Option<Pnp>, c: &crate::geom::AverageConstruction) {
+/// [`PictureTransform::fit`] on [`picture_extent`].
+fn draw(
+    ui: &mut egui::Ui,
+    a: Pnp,
+    b: Pnp,
+    at: Option<Pnp>,
+    c: &crate::geom::AverageConstruction,
+    primitive: &Primitive,
+) {
     let side = ui.available_width().clamp(120.0, 320.0);
     let (response, painter) = ui.allocate_painter(Vec2::splat(side), Sense::hover());
     response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, PICTURE_LABEL));
-    let transform = PictureTransform::fit(&arc_extent(a, b), response.rect);
+    let rect = response.rect;
+    let transform = PictureTransform::fit(&picture_extent(a, b, primitive), rect);
     ui.data_mut(|d| d.insert_temp(transform_id(), transform));
     let size = f64::from(side) / transform.points_per_unit;
     let to_screen = |p: DVec2| transform.screen_from_canvas(p);
@@ -214,6 +408,39 @@ fn draw(ui: &mut egui::Ui, a: Pnp, b: Pnp, at: Option<Pnp>, c: &crate::geom::Ave
     };
     pair(a, Color32::from_rgb(60, 60, 60));
     pair(b, Color32::from_rgb(60, 60, 60));
+    if let Primitive::Conic { report, pairs, .. } = primitive {
+        let (lo, hi) = {
+            let (p, q) = (
+                transform.canvas_from_screen(rect.left_bottom()),
+                transform.canvas_from_screen(rect.right_top()),
+            );
+            (p.min(q), p.max(q))
+        };
+        if let (Some(conic), Some(new)) = (report.conic, report.new_pair)
+            && matches!(report.rule, EdgeRule::Fitted | EdgeRule::Grown)
+        {
+            let along = pairs
+                .get((report.edge + 1) % pairs.len().max(1))
+                .zip(pairs.get(report.edge))
+                .map_or(DVec2::X, |(c, b)| c.p - b.p);
+            let branch = conic_branch(&conic, new.p, along, lo, hi);
+            let mut points = branch.points;
+            if branch.closed
+                && let Some(&first) = points.first()
+            {
+                points.push(first);
+            }
+            painter.add(line(&points, Stroke::new(2.0, CONIC_COLOUR)));
+        }
+        for q in report.patch.iter().filter_map(|&k| pairs.get(k)) {
+            if let Some(p) = to_screen(q.p) {
+                painter.circle_stroke(p, MARKER_RADIUS + 3.0, Stroke::new(1.5, CONIC_COLOUR));
+            }
+        }
+        if let Some(q) = report.new_pair {
+            pair(q, CONIC_COLOUR);
+        }
+    }
     if let Some(q) = at {
         pair(q, OMEGA_COLOUR);
     }
