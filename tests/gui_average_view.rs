@@ -419,3 +419,37 @@ fn the_drawn_conic_is_the_reported_one() {
     let new = t.screen_from_canvas(report.new_pair.unwrap().p).unwrap();
     assert!(lines[0].iter().any(|s| (*s - new).length() < 1.0));
 }
+
+/// A `conic` curve with a corner is refined as the open piece between its
+/// corners, so the view's report for an edge is the piece's: edge 5 → 6 of
+/// a closed 7-gon with a corner at 3 is edge 2 of the piece 3, 4, …, 0, …, 3
+/// (its patch the curve's pairs 4, 5, 6, 0), and edge 2 → 3, the piece's
+/// last, has a patch that stops at the corner (pairs 1, 2, 3).
+#[test]
+fn a_conic_curve_with_a_corner_reports_the_pieces_edge() {
+    use pnp_sketch::app::panels::average_view::Primitive;
+    use pnp_sketch::geom::{Corner, corner_pieces};
+    let mut curve = ellipse_curve(Scheme::Conic);
+    curve.corners = vec![Corner {
+        index: 3,
+        out: curve.pnps[3].n,
+    }];
+    let pieces = corner_pieces(&curve.pnps, true, &curve.corners)
+        .unwrap()
+        .unwrap();
+    assert_eq!(pieces.len(), 1);
+    assert_eq!(pieces[0].len(), 8);
+    for (edge, local, patch) in [(5, 2, vec![4, 5, 6, 0]), (2, 6, vec![1, 2, 3])] {
+        let Primitive::Conic {
+            report,
+            patch_in_curve,
+            ..
+        } = primitive_of(&curve, edge, (edge + 1) % 7)
+        else {
+            panic!("edge {edge}: no conic");
+        };
+        assert_eq!(report, edge_conic(&pieces[0], false, local).unwrap());
+        assert_eq!(report.rule, EdgeRule::Fitted);
+        assert_eq!(patch_in_curve, patch, "edge {edge}");
+    }
+}
