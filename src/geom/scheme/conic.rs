@@ -92,6 +92,15 @@
 //! * A zero system, or a non-finite fit: as an invalid
 //!   sample (grow, then the circle average).
 //!
+//! # The report of one edge
+//!
+//! [`edge_conic`] says what a level does at one edge: the [`EdgeRule`]
+//! (with the [`Fallback`]'s reason), the patch's pair indices, the patch's
+//! conic as an [`ImplicitConic`] in the pairs' own coordinates (the local
+//! fit `Q_local((p − m)/h)` times `h²`) and the new pair. The level and the
+//! report run the same function (`edge_outcome`, which allocates nothing),
+//! so the reported pair is the level's, bit for bit.
+//!
 //! # Locality
 //!
 //! The new pair of edge `i` reads the pairs `i − 3 … i + 4` only (the
