@@ -18,6 +18,7 @@ use pnp_sketch::app::{AppOptions, EditorApp};
 use pnp_sketch::drawing::{Curve, Drawing};
 use pnp_sketch::geom::{
     AverageCase, DVec2, EdgeRule, Pnp, Scheme, average_construction, circle_average, edge_conic,
+    refine,
 };
 
 fn pnp(x: f64, y: f64, angle_deg: f64) -> Pnp {
@@ -335,6 +336,8 @@ fn the_view_names_the_schemes_rule_for_the_edge() {
     // The first edge of `drawing()` is straight, with no edge before it.
     let mut straight = drawing().curves[0].clone();
     straight.scheme = Scheme::Conic;
+    let mut l4pt_end = straight.clone();
+    l4pt_end.scheme = Scheme::L4pt;
     for (curve, point, want) in [
         (
             ellipse_curve(Scheme::Conic),
@@ -354,6 +357,18 @@ fn the_view_names_the_schemes_rule_for_the_edge() {
             "its primitive here is this arc",
         ),
         (ellipse_curve(Scheme::Llr { m: 3 }), 2, "not LLR's rule"),
+        (
+            ellipse_curve(Scheme::M4pt),
+            2,
+            "M4Pt: the new pair is the circle average at",
+        ),
+        (
+            ellipse_curve(Scheme::L4pt),
+            2,
+            "the value at 1/2 of the cubic",
+        ),
+        (l4pt_end, 0, "not L4Pt's rule"),
+        (ellipse_curve(Scheme::Ds4pt), 2, "DS4Pt (Dodgson-Sabin)"),
     ] {
         let drawing = Drawing {
             curves: vec![curve],
@@ -451,5 +466,83 @@ fn a_conic_curve_with_a_corner_reports_the_pieces_edge() {
         assert_eq!(report, edge_conic(&pieces[0], false, local).unwrap());
         assert_eq!(report.rule, EdgeRule::Fitted);
         assert_eq!(patch_in_curve, patch, "edge {edge}");
+    }
+}
+
+/// The centres of the last frame's filled circles of the marker's radius in
+/// `colour`, in screen points.
+fn filled_markers(h: &Harness<'_, EditorApp>, colour: egui::Color32) -> Vec<Pos2> {
+    fn walk(shape: &egui::Shape, colour: egui::Color32, out: &mut Vec<Pos2>) {
+        match shape {
+            egui::Shape::Vec(shapes) => shapes.iter().for_each(|s| walk(s, colour, out)),
+            egui::Shape::Circle(c) if c.fill == colour && c.radius == MARKER_RADIUS => {
+                out.push(c.center);
+            }
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for clipped in &h.output().shapes {
+        walk(&clipped.shape, colour, &mut out);
+    }
+    out
+}
+
+/// The editor showing `curve` with point 2 selected: the drawn primitive's
+/// polyline and new point in canvas space (through the view's kept map),
+/// and screen points per canvas unit.
+fn drawn_primitive(curve: &Curve) -> (Vec<DVec2>, DVec2, f64) {
+    let drawing = Drawing {
+        curves: vec![curve.clone()],
+        ..Drawing::default()
+    };
+    let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+    let at = h.state().screen_from_canvas(curve.pnps[2].p);
+    click(&mut h, at);
+    let t: PictureTransform = h.ctx.data(|d| d.get_temp(transform_id())).unwrap();
+    let lines = polylines(&h, CONIC_COLOUR);
+    assert_eq!(lines.len(), 1);
+    let markers = filled_markers(&h, CONIC_COLOUR);
+    assert_eq!(markers.len(), 1);
+    (
+        lines[0].iter().map(|&s| t.canvas_from_screen(s)).collect(),
+        t.canvas_from_screen(markers[0]),
+        t.points_per_unit,
+    )
+}
+
+/// For an edge of an L4Pt curve the view draws the cubic through the four
+/// points (at its samples 0, 32, 64, 96) and marks the pair that a level of
+/// the whole polygon inserts there, which is the cubic's sample at ½.
+#[test]
+fn an_l4pt_edge_shows_its_cubic() {
+    let curve = ellipse_curve(Scheme::L4pt);
+    let (line, new, ppu) = drawn_primitive(&curve);
+    let want = refine(&curve.pnps, true, Scheme::L4pt, 1).unwrap()[5].p;
+    assert!((new - want).length() * ppu < 0.05, "{new} against {want}");
+    assert_eq!(line.len(), 97);
+    for (k, i) in [(0, 1), (32, 2), (64, 3), (96, 4)] {
+        assert!(
+            (line[k] - curve.pnps[i].p).length() * ppu < 0.05,
+            "sample {k}"
+        );
+    }
+    assert!((line[48] - want).length() * ppu < 0.05);
+}
+
+/// For an edge of a DS4Pt curve the view draws a circle through the edge's
+/// points and the new point that a level of the whole polygon inserts.
+#[test]
+fn a_ds4pt_edge_shows_its_circle() {
+    let curve = ellipse_curve(Scheme::Ds4pt);
+    let (line, new, ppu) = drawn_primitive(&curve);
+    let want = refine(&curve.pnps, true, Scheme::Ds4pt, 1).unwrap()[5].p;
+    assert!((new - want).length() * ppu < 0.05, "{new} against {want}");
+    // 128 evenly spaced points and the first again: their mean is the centre.
+    assert_eq!(line.len(), 129);
+    let centre = line[..128].iter().sum::<DVec2>() / 128.0;
+    let radius = (line[0] - centre).length();
+    for p in [curve.pnps[2].p, want, curve.pnps[3].p].iter().chain(&line) {
+        assert!(((*p - centre).length() - radius).abs() * ppu < 0.05, "{p}");
     }
 }

@@ -20,8 +20,13 @@
 //! picture and so clipped to it; Conis draws the whole implicit conic, we
 //! the branch that carries the new point), the new pair with its normal; for
 //! LLR, L4Pt and DS4Pt their rule in words, saying that the arc is the
-//! circle average's and not theirs. Two pairs that are no edge have no
-//! primitive, and the view says so.
+//! circle average's and not theirs, and, for L4Pt and DS4Pt at an edge with
+//! a neighbour each side, the four pairs read (ringed), the pair the scheme
+//! inserts (the scheme run on them) and what is exact and cheap: L4Pt's
+//! cubic through the four points ([`l4pt_cubic`]), DS4Pt's circle through
+//! the edge's points and the new one ([`circle_through`]). Two pairs that
+//! are no edge have no primitive, and the view says so. The labels keep to
+//! glyphs the editor's font has (no subscripts).
 //!
 //! The picture's map is [`PictureTransform`], fitted to [`picture_extent`];
 //! the view keeps the one it drew with under [`transform_id`], so a test
@@ -163,8 +168,21 @@ pub enum Primitive {
         /// The patch's pairs by index in the curve.
         patch_in_curve: Vec<usize>,
     },
-    /// A scheme whose rule is no circle average (LLR, L4Pt, DS4Pt): only
-    /// said in words.
+    /// L4Pt and DS4Pt at an edge with a neighbour on each side: the four
+    /// pairs the rule reads and the pair it inserts (drawn: for L4Pt the
+    /// cubic through the four points, at parameters −1, 0, 1, 2, whose value
+    /// at ½ the new point is; for DS4Pt the circle through the edge's points
+    /// and the new one).
+    FourPoint {
+        /// L4Pt or DS4Pt.
+        scheme: Scheme,
+        /// `P₋₁, P₀, P₁, P₂`.
+        window: [Pnp; 4],
+        /// The inserted pair.
+        new: Pnp,
+    },
+    /// A scheme whose rule is no circle average (LLR; L4Pt and DS4Pt at an
+    /// open end): only said in words.
     Described,
     /// The shown pairs are no edge of the polygon (two points picked apart),
     /// or the scheme's report failed: the message says why.
@@ -187,32 +205,41 @@ pub fn edge_of(i: usize, j: usize, len: usize, closed: bool) -> Option<usize> {
     }
 }
 
+/// The pairs a scheme refines `edge` of `curve` within: the whole polygon,
+/// or where the curve has corners the open piece between them that holds
+/// the edge (see [`crate::geom::corner_pieces`]; a piece's first pair holds
+/// its corner's outgoing normal). Returns the pairs, whether they are
+/// closed, the curve index of their first and the edge's index in them.
+fn edge_piece(curve: &Curve, edge: usize) -> Result<(Vec<Pnp>, bool, usize, usize), String> {
+    let n = curve.pnps.len();
+    let pieces = crate::geom::corner_pieces(&curve.pnps, curve.closed, &curve.corners)
+        .map_err(|e| e.to_string())?;
+    let Some(pieces) = pieces else {
+        return Ok((curve.pnps.clone(), curve.closed, 0, edge));
+    };
+    let mut corners: Vec<usize> = curve.corners.iter().map(|c| c.index).collect();
+    corners.sort_unstable();
+    let mut starts = if curve.closed { Vec::new() } else { vec![0] };
+    starts.extend(corners);
+    starts
+        .iter()
+        .zip(pieces)
+        .find_map(|(&s, piece)| {
+            let local = (edge + n - s) % n;
+            (local + 1 < piece.len()).then_some((piece, false, s, local))
+        })
+        .ok_or_else(|| format!("edge {edge} lies in no piece"))
+}
+
 /// The conic scheme's report for `edge` of `curve`, through its corners:
 /// a curve with corners is refined as open pieces between them, so the
-/// edge's conic is its piece's (see [`crate::geom::corner_pieces`]).
+/// edge's conic is its piece's.
 fn conic_primitive(curve: &Curve, edge: usize) -> Primitive {
     let n = curve.pnps.len();
     let failed = |e: String| Primitive::NotAnEdge(format!("the conic scheme's report failed: {e}"));
-    let pieces = match crate::geom::corner_pieces(&curve.pnps, curve.closed, &curve.corners) {
-        Ok(pieces) => pieces,
-        Err(e) => return failed(e.to_string()),
-    };
-    let (pairs, closed, start, local) = match pieces {
-        None => (curve.pnps.clone(), curve.closed, 0, edge),
-        Some(pieces) => {
-            let mut corners: Vec<usize> = curve.corners.iter().map(|c| c.index).collect();
-            corners.sort_unstable();
-            let mut starts = if curve.closed { Vec::new() } else { vec![0] };
-            starts.extend(corners);
-            let found = starts.iter().zip(pieces).find_map(|(&s, piece)| {
-                let local = (edge + n - s) % n;
-                (local + 1 < piece.len()).then_some((piece, s, local))
-            });
-            let Some((piece, s, local)) = found else {
-                return Primitive::NotAnEdge(format!("edge {edge} lies in no piece"));
-            };
-            (piece, false, s, local)
-        }
+    let (pairs, closed, start, local) = match edge_piece(curve, edge) {
+        Ok(piece) => piece,
+        Err(e) => return failed(e),
     };
     match edge_conic(&pairs, closed, local) {
         Ok(report) => Primitive::Conic {
@@ -222,6 +249,30 @@ fn conic_primitive(curve: &Curve, edge: usize) -> Primitive {
         },
         Err(e) => failed(e.to_string()),
     }
+}
+
+/// The four pairs `P₋₁, P₀, P₁, P₂` around `edge` (of `curve`'s piece),
+/// and the pair that one level of the 4-point `scheme` inserts there (the
+/// scheme itself run on those four, whose middle edge reads nothing else);
+/// `None` at an open end (where the scheme's end rule applies) or where the
+/// level fails.
+fn four_point_window(curve: &Curve, edge: usize, scheme: Scheme) -> Option<([Pnp; 4], Pnp)> {
+    let (pairs, closed, _, local) = edge_piece(curve, edge).ok()?;
+    let len = pairs.len();
+    let at = |k: isize| -> Option<Pnp> {
+        let j = local as isize + k;
+        if closed {
+            pairs.get(j.rem_euclid(len as isize) as usize).copied()
+        } else {
+            usize::try_from(j).ok().and_then(|j| pairs.get(j)).copied()
+        }
+    };
+    if closed && len < 4 {
+        return None;
+    }
+    let window = [at(-1)?, at(0)?, at(1)?, at(2)?];
+    let level = crate::geom::refine(&window, false, scheme, 1).ok()?;
+    Some((window, *level.get(3)?))
 }
 
 /// The primitive of `curve`'s own scheme for the pairs `i`, `j`.
@@ -235,7 +286,15 @@ pub fn primitive_of(curve: &Curve, i: usize, j: usize) -> Primitive {
     match curve.scheme {
         Scheme::Mlr { .. } | Scheme::M4pt => Primitive::Arc,
         Scheme::Conic => conic_primitive(curve, edge),
-        Scheme::Llr { .. } | Scheme::L4pt | Scheme::Ds4pt => Primitive::Described,
+        Scheme::L4pt | Scheme::Ds4pt => match four_point_window(curve, edge, curve.scheme) {
+            Some((window, new)) => Primitive::FourPoint {
+                scheme: curve.scheme,
+                window,
+                new,
+            },
+            None => Primitive::Described,
+        },
+        Scheme::Llr { .. } => Primitive::Described,
     }
 }
 
@@ -247,12 +306,12 @@ pub fn rule_text(scheme: Scheme) -> String {
         Scheme::Mlr { m } => format!(
             "MLR (m = {m}): every new pair is made of circle averages; its primitive here is this arc"
         ),
-        Scheme::M4pt => "M4Pt: the new pair is (P₀ ⊙₋⅛ P₋₁) ⊙½ (P₁ ⊙₋⅛ P₂), all circle averages; its primitive here is this arc (and its extension)".to_owned(),
+        Scheme::M4pt => "M4Pt: the new pair is the circle average at ω = 1/2 of two circle averages at ω = -1/8 (each end of the edge with the neighbour beyond it); its primitive here is this arc (and its extension)".to_owned(),
         Scheme::Llr { m } => format!(
             "LLR (m = {m}): linear averages of the pairs, the uniform B-spline of degree {m}; no circle: the arc drawn is the circle average only, not LLR's rule"
         ),
-        Scheme::L4pt => "L4Pt: the new point is (−p₋₁ + 9p₀ + 9p₁ − p₂)/16, linear; no circle: the arc drawn is the circle average only, not L4Pt's rule".to_owned(),
-        Scheme::Ds4pt => "DS4Pt (Dodgson–Sabin): the new point on a circle through the edge's points whose curvature averages the three-point circles beside it, from the points alone; the arc drawn is the circle average only, not DS4Pt's rule".to_owned(),
+        Scheme::L4pt => "L4Pt: the new point is (-p[-1] + 9 p[0] + 9 p[1] - p[2])/16, the value at 1/2 of the cubic drawn through the four ringed points; linear, no circle: the arc drawn is the circle average only, not L4Pt's rule".to_owned(),
+        Scheme::Ds4pt => "DS4Pt (Dodgson-Sabin): the new point on the circle drawn through the edge's points, whose curvature averages the three-point circles of the ringed points, from the points alone; the arc drawn is the circle average only, not DS4Pt's rule".to_owned(),
         Scheme::Conic => "conic: a conic fitted to the pairs around the edge".to_owned(),
     }
 }
@@ -306,7 +365,7 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
         curve.scheme.info().label
     ));
     match &primitive {
-        Primitive::Arc | Primitive::Described => {
+        Primitive::Arc | Primitive::Described | Primitive::FourPoint { .. } => {
             ui.label(rule_text(curve.scheme));
         }
         Primitive::Conic {
@@ -349,7 +408,47 @@ pub fn picture_extent(a: Pnp, b: Pnp, primitive: &Primitive) -> Vec<DVec2> {
         );
         points.extend(report.new_pair.map(|q| q.p));
     }
+    if let Primitive::FourPoint { window, new, .. } = primitive {
+        points.extend(window.iter().map(|q| q.p));
+        points.push(new.p);
+    }
     points
+}
+
+/// The L4Pt cubic through `window`'s points at the parameters −1, 0, 1, 2,
+/// sampled at `t = −1 + 3k/96` (so the four points are samples 0, 32, 64,
+/// 96): `Σ L_j(t)·p_j` with the Lagrange basis of those nodes, whose value at
+/// `t = ½` is `(−p₋₁ + 9p₀ + 9p₁ − p₂)/16`.
+#[must_use]
+pub fn l4pt_cubic(window: &[Pnp; 4]) -> Vec<DVec2> {
+    let [a, b, c, d] = window.map(|q| q.p);
+    (0..=96)
+        .map(|k| {
+            let t = -1.0 + 3.0 * f64::from(k) / 96.0;
+            let la = -t * (t - 1.0) * (t - 2.0) / 6.0;
+            let lb = (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0;
+            let lc = -(t + 1.0) * t * (t - 2.0) / 2.0;
+            let ld = (t + 1.0) * t * (t - 1.0) / 6.0;
+            la * a + lb * b + lc * c + ld * d
+        })
+        .collect()
+}
+
+/// The circle through `p`, `q` and `r`, as 129 points round it, or the
+/// segment from `p` to `r` when they are collinear (to rounding: a
+/// circumradius beyond `10⁶` times `|r − p|`).
+#[must_use]
+pub fn circle_through(p: DVec2, q: DVec2, r: DVec2) -> Vec<DVec2> {
+    let (u, v) = (q - p, r - p);
+    let den = 2.0 * u.perp_dot(v);
+    let centre = p + (v.length_squared() * u.perp() - u.length_squared() * v.perp()) / den;
+    let radius = (centre - p).length();
+    if !(radius.is_finite() && radius <= 1e6 * v.length()) {
+        return vec![p, r];
+    }
+    (0..=128)
+        .map(|k| centre + radius * DVec2::from_angle(f64::from(k) / 128.0 * std::f64::consts::TAU))
+        .collect()
 }
 
 /// The picture: canvas space fitted into a square, y up, by
@@ -440,6 +539,25 @@ fn draw(
         if let Some(q) = report.new_pair {
             pair(q, CONIC_COLOUR);
         }
+    }
+    if let Primitive::FourPoint {
+        scheme,
+        window,
+        new,
+    } = primitive
+    {
+        let curve = if *scheme == Scheme::L4pt {
+            l4pt_cubic(window)
+        } else {
+            circle_through(window[1].p, new.p, window[2].p)
+        };
+        painter.add(line(&curve, Stroke::new(2.0, CONIC_COLOUR)));
+        for q in window {
+            if let Some(p) = to_screen(q.p) {
+                painter.circle_stroke(p, MARKER_RADIUS + 3.0, Stroke::new(1.5, CONIC_COLOUR));
+            }
+        }
+        pair(*new, CONIC_COLOUR);
     }
     if let Some(q) = at {
         pair(q, OMEGA_COLOUR);
