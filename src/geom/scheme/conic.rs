@@ -48,8 +48,10 @@
 //!    needed (2 pairs with normals leave a pencil of conics). The vector is
 //!    found by Givens QR and inverse iteration on `R` (see
 //!    `conic_coefficients`): 6 unknowns instead of `6 + k`, and no SVD,
-//!    which took the scheme from 168 to about 20 times L4Pt's time
-//!    (docs/benchmarks.md, issue 21).
+//!    which took the scheme from 168 to about 20 times L4Pt's time; the
+//!    iteration starts from the Ritz vector of one block step (see
+//!    `start_vector`), which took it to about 15 times (docs/benchmarks.md,
+//!    issue 21).
 //! 4. **Sample.** The new point is where `Q` meets the ray `m + t·d`: the
 //!    real root `t` of `Q(m + t d) = α t² + β t + γ = 0` nearest to 0 (roots
 //!    by the cancellation-free formula). It is **valid** when it exists, is
@@ -609,7 +611,7 @@ const MAX_INVERSE_STEPS: usize = 32;
 /// The system is reduced to its `R` (6 × 6, upper triangular) by Givens
 /// rotations, row by row, and the vector found by inverse iteration on
 /// `RᵀR = AᵀA` with two triangular solves per step, `Rᵀy = v`, `Rz = y`,
-/// `v ← z/|z|`; it starts from `(1, …, 1)/√6` and stops when a step moves
+/// `v ← z/|z|`; it starts from [`start_vector`]'s Ritz vector and stops when a step moves
 /// `v` by at most `10⁻¹²`, or after [`MAX_INVERSE_STEPS`]. It never forms
 /// `AᵀA`, whose condition is the square of `A`'s (the edge's own weights are
 /// `10⁵` times the outer ones): the solves with `R` are backward stable, so
@@ -638,19 +640,9 @@ fn conic_coefficients(
     for (j, row) in r.iter_mut().enumerate() {
         row[j] = row[j].max(floor);
     }
-    let mut v = [1.0 / 6f64.sqrt(); 6];
+    let mut v = start_vector(&r)?;
     for _ in 0..MAX_INVERSE_STEPS {
-        // Rᵀ y = v (forward), then R z = y (backward).
-        let mut y = [0.0; 6];
-        for i in 0..6 {
-            let sum: f64 = (0..i).map(|k| r[k][i] * y[k]).sum();
-            y[i] = (v[i] - sum) / r[i][i];
-        }
-        let mut z = [0.0; 6];
-        for i in (0..6).rev() {
-            let sum: f64 = (i + 1..6).map(|k| r[i][k] * z[k]).sum();
-            z[i] = (y[i] - sum) / r[i][i];
-        }
+        let z = solve_normal(&r, &v);
         let len = z.iter().map(|x| x * x).sum::<f64>().sqrt();
         if !(len > 0.0 && len.is_finite()) {
             return None;
@@ -668,6 +660,92 @@ fn conic_coefficients(
         }
     }
     v.iter().all(|x| x.is_finite()).then_some(v)
+}
+
+/// `z = (RᵀR)⁻¹ v` for the upper triangular `r` (non-zero diagonal): `Rᵀy = v`
+/// forwards, then `Rz = y` backwards.
+fn solve_normal(r: &[[f64; 6]; 6], v: &[f64; 6]) -> [f64; 6] {
+    let mut y = [0.0; 6];
+    for i in 0..6 {
+        let sum: f64 = (0..i).map(|k| r[k][i] * y[k]).sum();
+        y[i] = (v[i] - sum) / r[i][i];
+    }
+    let mut z = [0.0; 6];
+    for i in (0..6).rev() {
+        let sum: f64 = (i + 1..6).map(|k| r[i][k] * z[k]).sum();
+        z[i] = (y[i] - sum) / r[i][i];
+    }
+    z
+}
+
+fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The start of [`conic_coefficients`]'s inverse iteration: one step of
+/// block inverse iteration from two fixed vectors, then the Ritz vector of
+/// the smallest Ritz value in the plane they span (`R·W`'s 2 × 2 Gram
+/// matrix). The edge's own equations weigh `10⁵` times the others, so
+/// `σ₃ … σ₆` are about `10⁴` times `σ₁, σ₂` and one block step puts the
+/// plane within about `(σ₂/σ₃)² ≈ 10⁻⁸` of the two smallest singular
+/// directions, however close `σ₁` and `σ₂` are; the single-vector steps
+/// after it then need one or two steps instead of up to 32. `None` when a
+/// solve is not finite.
+fn start_vector(r: &[[f64; 6]; 6]) -> Option<[f64; 6]> {
+    let k = 1.0 / 6f64.sqrt();
+    let a = solve_normal(r, &[k; 6]);
+    let b = solve_normal(r, &[k, -k, k, -k, k, -k]);
+    let la = dot6(&a, &a).sqrt();
+    if !(la > 0.0 && la.is_finite()) {
+        return None;
+    }
+    let q0 = a.map(|x| x / la);
+    // Gram–Schmidt twice.
+    let lb0 = dot6(&b, &b).sqrt();
+    let mut b = b;
+    for _ in 0..2 {
+        let c = dot6(&q0, &b);
+        for (x, y) in b.iter_mut().zip(&q0) {
+            *x -= c * y;
+        }
+    }
+    let lb = dot6(&b, &b).sqrt();
+    if !(lb > 1e-12 * lb0 && lb.is_finite()) {
+        return Some(q0);
+    }
+    let q1 = b.map(|x| x / lb);
+    let times_r = |q: &[f64; 6]| -> [f64; 6] {
+        let mut out = [0.0; 6];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = (i..6).map(|j| r[i][j] * q[j]).sum();
+        }
+        out
+    };
+    let (b0, b1) = (times_r(&q0), times_r(&q1));
+    let (p, q, s) = (dot6(&b0, &b0), dot6(&b0, &b1), dot6(&b1, &b1));
+    // The smallest eigenvalue of [[p, q], [q, s]] and its eigenvector, from
+    // the larger of the two rows of M − λI.
+    let lambda = 0.5 * (p + s) - (0.25 * (p - s) * (p - s) + q * q).sqrt();
+    let (y0, y1) = {
+        let u = (q, lambda - p);
+        let w = (lambda - s, q);
+        if u.0 * u.0 + u.1 * u.1 >= w.0 * w.0 + w.1 * w.1 {
+            u
+        } else {
+            w
+        }
+    };
+    let (y0, y1) = if y0 == 0.0 && y1 == 0.0 {
+        if p <= s { (1.0, 0.0) } else { (0.0, 1.0) }
+    } else {
+        (y0, y1)
+    };
+    let mut v = [0.0; 6];
+    for i in 0..6 {
+        v[i] = y0 * q0[i] + y1 * q1[i];
+    }
+    let lv = dot6(&v, &v).sqrt();
+    (lv > 0.0 && lv.is_finite()).then(|| v.map(|x| x / lv))
 }
 
 /// `n` turned to the side of `n_b + n_c` (of `n_b` when that is zero).
@@ -760,6 +838,46 @@ mod tests {
                 "{k}: {coef:?}"
             );
         }
+    }
+
+    /// The start vector alone (one block step and the Ritz vector) is
+    /// already within 10⁻⁵ (3·10⁻⁶ measured) of the SVD's smallest singular vector of the
+    /// off-conic patch, where the fixed vector `(1, …, 1)/√6` is far from it.
+    #[test]
+    fn the_start_vector_is_near_the_smallest_singular_vector() {
+        let patch = off_conic_patch();
+        let (b, c) = (patch[1].0, patch[2].0);
+        let m = 0.5 * (b.p + c.p);
+        let h = 0.5 * (c.p - b.p).length();
+        let mut a = SMatrix::<f64, 8, 6>::zeros();
+        let mut r = [[0.0; 6]; 6];
+        for (j, (q, own)) in patch.iter().enumerate() {
+            for (k, row) in rows(q, *own, m, h).iter().enumerate() {
+                givens_update(&mut r, *row);
+                for (col, v) in row.iter().enumerate() {
+                    a[(2 * j + k, col)] = *v;
+                }
+            }
+        }
+        let svd = a.svd(false, true);
+        let v_t = svd.v_t.unwrap();
+        let (smallest, _) = svd
+            .singular_values
+            .iter()
+            .enumerate()
+            .min_by(|x, y| x.1.total_cmp(y.1))
+            .unwrap();
+        let want: [f64; 6] = std::array::from_fn(|k| v_t[(smallest, k)]);
+        let off = |v: [f64; 6]| {
+            let d = dot6(&v, &want).signum();
+            (0..6)
+                .map(|k| (v[k] - d * want[k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let start = start_vector(&r).unwrap();
+        assert!(off(start) < 1e-5, "{}", off(start));
+        assert!(off([1.0 / 6f64.sqrt(); 6]) > 0.1);
     }
 
     #[test]
