@@ -469,3 +469,74 @@ fn the_branch_follows_the_conic() {
             .is_empty()
     );
 }
+
+/// A closed 7-gon with wobbly normals (found by a search of random ones)
+/// whose edge 2 → 3 has no valid sample on its starting patch 1, 2, 3, 4
+/// and gets one from the patch grown to 0, …, 5: the report says
+/// `Grown`, its new pair is level 1's and lies on the reported conic; and
+/// the starting patch alone, as an open polygon that cannot grow, reports
+/// the fallback with no valid sample.
+#[test]
+fn an_edge_whose_patch_grows_says_so() {
+    let pnps: Vec<Pnp> = [
+        (
+            3.511536179110408,
+            0.0,
+            0.9733792417302365,
+            -0.22920046197307223,
+        ),
+        (
+            2.4920872889507963,
+            3.124978618337672,
+            0.7339551176970762,
+            0.6791979720275018,
+        ),
+        (
+            -0.8133642393311035,
+            3.563581572285272,
+            -0.02746410795050461,
+            0.9996227902436414,
+        ),
+        (
+            -2.966535297079622,
+            1.4286081048701984,
+            -0.7763535593231053,
+            0.6302976685077818,
+        ),
+        (
+            -3.550317207112455,
+            -1.7097426556609896,
+            -0.9466342886384013,
+            -0.3223096703080251,
+        ),
+        (
+            -0.8253598053588954,
+            -3.61613758099414,
+            -0.36066931739653074,
+            -0.9326937565400127,
+        ),
+        (
+            2.4214192034095623,
+            -3.036363641930411,
+            0.4041619415167012,
+            -0.9146874466337944,
+        ),
+    ]
+    .iter()
+    .map(|&(x, y, nx, ny)| Pnp::new(DVec2::new(x, y), DVec2::new(nx, ny)).unwrap())
+    .collect();
+    let reports = reports_match_level_one(&pnps, true);
+    let grown = &reports[2];
+    assert_eq!(grown.rule, EdgeRule::Grown);
+    assert_eq!(grown.patch, [0, 1, 2, 3, 4, 5]);
+    let conic = grown.conic.unwrap();
+    let q = grown.new_pair.unwrap();
+    assert!(conic.value(q.p).abs() / conic.gradient(q.p).length() < 1e-9);
+    let start = edge_conic(&pnps[1..5], false, 1).unwrap();
+    assert_eq!(start.rule, EdgeRule::CircleAverage(Fallback::NoValidSample));
+    assert_eq!(start.patch, [0, 1, 2, 3]);
+    assert_eq!(
+        start.new_pair,
+        Some(circle_average(pnps[2], pnps[3], 0.5).unwrap())
+    );
+}
