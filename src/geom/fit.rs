@@ -35,12 +35,15 @@
 //!
 //! (the derivative holds the foot fixed, which is exact to first order
 //! since `t_k − c_k` is normal to the curve there); then one residual per
-//! refined pair `q_j`, `w (n_j · t_j)` with `t_j` the unit chord of its
-//! neighbours, the sine of its normal's deviation from the polyline's
-//! normal, weighted by `w = `[`DEVIATION_WEIGHT`]` · ε · √(N/M)` (`M`
-//! refined pairs): without it the points alone carry the fit and the
-//! normals drift to nearly parallel (a B-spline-like polygon whose refined
-//! normals miss the curve's by tens of degrees); plus one tiny Tikhonov
+//! `s`-th refined pair `q_j` (`j = 0, s, 2s, …`, `s = 2^L / 8`: about 8
+//! a control edge, see `deviation_stride`), `w (n_j · t_j)` with `t_j`
+//! the unit chord of its neighbours, the sine of its normal's deviation
+//! from the polyline's normal, weighted by
+//! `w = `[`DEVIATION_WEIGHT`]` · ε · √(N/M′)` (`M′` such rows, so that
+//! their sum of squares does not depend on `s`): without it the points
+//! alone carry the fit and the normals drift to nearly parallel (a
+//! B-spline-like polygon whose refined normals miss the curve's by tens of
+//! degrees); plus one tiny Tikhonov
 //! residual `λ (x_j − x_j⁰)`, `λ` = [`REGULARISATION`], per unknown, which
 //! keeps the problem determined when the target has few samples. They are
 //! minimised in the least-squares sense by Levenberg–Marquardt (the
@@ -87,11 +90,16 @@
 //!    (`PATIENCE`) on every sample, and kept when it comes no farther.
 //!
 //! The fits of steps 1–3 are cheap ones: their residuals read at most
-//! `CLIMB_SAMPLES` of the samples (every `⌈N/200⌉`-th) and the solver
-//! gets `CLIMB_PATIENCE`; each is measured against every sample, and one
-//! that misses `ε` by less than `NEAR``·ε` is fitted again in full
-//! before the search decides on it, so that the cheap fit does not cost a
-//! pair.
+//! `CLIMB_SAMPLES` of the samples (every `⌈N/200⌉`-th), the solver
+//! gets `CLIMB_PATIENCE`, and from `2 n₀` pairs on they refine one level
+//! less than the working depth (`Search::climb_levels`: as many refined
+//! edges as the depth's bound asks for); each is measured against every
+//! sample at the working depth, and one that misses `ε` by less than
+//! `NEAR``·ε` is fitted again in full before the search decides on it,
+//! so that the cheap fit does not cost a pair (step 2's fresh start only
+//! when its cheap fit comes closer than the insertion's). Every solve
+//! stops once a step gains less than `SOLVER_FTOL` of the sum of
+//! squares.
 //!
 //! When [`FitOptions::max_pairs`] pairs do not meet `ε`, the best fit found
 //! comes back with [`Fit::meets_tolerance`] false.
@@ -141,6 +149,17 @@ pub const DEVIATION_WEIGHT: f64 = 10.0;
 /// How many of the best-scored pairs the removal step refits before it
 /// gives up (see the [module documentation](self)).
 pub const REMOVAL_TRIES: usize = 2;
+
+/// How many normal-deviation residuals each control edge gets, about (see
+/// `deviation_stride`).
+const DEVIATIONS_PER_EDGE: usize = 8;
+
+/// The solver's `ftol`: it stops once a step lowers the sum of squares by
+/// less than this fraction (and predicts no more). A millionth moves the
+/// distance by far less than any tolerance; the `1e-10` this was first
+/// took several more evaluations a fit for digits that the distance did
+/// not show.
+const SOLVER_FTOL: f64 = 1e-6;
 
 /// The forward-difference step of the Jacobian's columns, in normalised
 /// units (points) and radians (angles).
@@ -538,20 +557,24 @@ pub fn fit(samples: &[DVec2], options: FitOptions) -> Result<Fit, FitError> {
             tolerance / target.scale,
             start_pairs,
         ),
+        start_pairs,
     };
     let first = start_count(&target, tolerance / target.scale, start_pairs, max_pairs);
-    let (mut poly, mut distance) = search.solve_climb(search.start(first))?;
+    let (mut poly, mut distance) = search.solve_climb(search.start(first), f64::INFINITY)?;
     let mut best = (poly.clone(), distance);
     while distance > tolerance && poly.pnps.len() < max_pairs {
         let count = poly.pnps.len() + 1;
         let mut next: Option<(Candidate, f64)> = None;
         if let Some(inserted) = search.insert(&poly) {
-            next = Some(search.solve_climb(inserted)?);
+            next = Some(search.solve_climb(inserted, f64::INFINITY)?);
         }
         // Where the insertion left the solver in a poor minimum, a fresh
-        // start at this count (step 1's placement) may do better.
+        // start at this count (step 1's placement) may do better; it is
+        // refitted in full only when its cheap fit already beats the
+        // insertion's (refitted) one.
         if next.as_ref().is_none_or(|(_, d)| *d > tolerance) && count <= target.points.len() {
-            let (fresh, d) = search.solve_climb(search.start(count))?;
+            let bar = next.as_ref().map_or(f64::INFINITY, |(_, d)| *d);
+            let (fresh, d) = search.solve_climb(search.start(count), bar)?;
             if next.as_ref().is_none_or(|(_, best)| d < *best) {
                 next = Some((fresh, d));
             }
@@ -619,9 +642,25 @@ struct Search<'a> {
     options: FitOptions,
     /// The working depth.
     levels: u32,
+    /// The least count `n₀` the working depth was chosen for.
+    start_pairs: usize,
 }
 
 impl Search<'_> {
+    /// The depth of the climb's fits at `count` pairs: `L − 1` once
+    /// `count ≥ 2 n₀`, whose refined polygon then has at least the
+    /// `n₀ · 2^L` edges that [`working_depth`]'s bound asks for, so that
+    /// its chords are as close to the limit; `L` below that. Each refine
+    /// of the climb then costs half; the distance that decides is measured
+    /// at `L` all the same.
+    fn climb_levels(&self, count: usize) -> u32 {
+        if count >= 2 * self.start_pairs && self.levels > 1 {
+            self.levels - 1
+        } else {
+            self.levels
+        }
+    }
+
     /// `count` pairs at equal steps of arc length plus turning (see the
     /// [module documentation](self), step 1).
     fn start(&self, count: usize) -> Candidate {
@@ -701,18 +740,21 @@ impl Search<'_> {
     /// sample, and the anchors moved to the samples nearest to the new
     /// points.
     fn solve(&self, poly: Candidate) -> Result<Candidate, FitError> {
-        self.solve_on(poly, self.target, PATIENCE)
+        self.solve_on(poly, self.target, PATIENCE, self.levels)
     }
 
     /// A fit at a count the search passes through, with its distance: the
-    /// solver on the climb's samples with `CLIMB_PATIENCE`, then, when
-    /// that misses `ε` by less than `NEAR``·ε`, `Self::solve` from
-    /// there (kept when it comes closer).
-    fn solve_climb(&self, poly: Candidate) -> Result<(Candidate, f64), FitError> {
-        let quick = self.solve_on(poly, self.climb, CLIMB_PATIENCE)?;
+    /// solver on the climb's samples with `CLIMB_PATIENCE` at
+    /// `Self::climb_levels`, then, when that misses `ε` by less than
+    /// `NEAR``·ε` and comes closer than `bar` (another fit's distance
+    /// at this count), `Self::solve` from there (kept when it comes
+    /// closer).
+    fn solve_climb(&self, poly: Candidate, bar: f64) -> Result<(Candidate, f64), FitError> {
+        let levels = self.climb_levels(poly.pnps.len());
+        let quick = self.solve_on(poly, self.climb, CLIMB_PATIENCE, levels)?;
         let d = self.measure(&quick.pnps)?;
         let tolerance = self.options.tolerance;
-        if d <= tolerance || d > NEAR * tolerance {
+        if d <= tolerance || d > NEAR * tolerance || d >= bar {
             return Ok((quick, d));
         }
         let full = self.solve(quick.clone())?;
@@ -732,17 +774,18 @@ impl Search<'_> {
         poly: Candidate,
         residuals: &Target,
         patience: usize,
+        levels: u32,
     ) -> Result<Candidate, FitError> {
         let problem = Problem::new(
             residuals,
             self.options.scheme,
-            self.levels,
+            levels,
             self.options.tolerance / self.target.scale,
             poly.pnps,
         )?;
         let (problem, _report) = LevenbergMarquardt::new()
             .with_patience(patience)
-            .with_ftol(1e-10)
+            .with_ftol(SOLVER_FTOL)
             .with_xtol(1e-10)
             .with_gtol(1e-10)
             .minimize(problem);
@@ -912,13 +955,24 @@ impl Search<'_> {
             .collect();
         scored.sort_by(|a, b| a.0.total_cmp(&b.0));
         for &(_, i) in scored.iter().take(REMOVAL_TRIES) {
-            let (fewer, d) = self.solve_climb(without(i))?;
+            let (fewer, d) = self.solve_climb(without(i), f64::INFINITY)?;
             if d <= self.options.tolerance {
                 return Ok(Some((fewer, d)));
             }
         }
         Ok(None)
     }
+}
+
+/// The stride `s = max(1, 2^L / DEVIATIONS_PER_EDGE)` of the refined pairs
+/// whose normal deviations are residuals at working depth `L`: about
+/// `DEVIATIONS_PER_EDGE` a control edge, which the smooth deviations
+/// need no more of, and far fewer rows for the solver's QR than one per
+/// refined pair.
+fn deviation_stride(levels: u32) -> usize {
+    (1usize << levels.min(16))
+        .div_ceil(DEVIATIONS_PER_EDGE)
+        .max(1)
 }
 
 /// Which number of a pair an unknown is.
@@ -966,6 +1020,9 @@ struct Problem<'a> {
     deviations: Vec<f64>,
     /// The weight `w` of the deviation residuals.
     deviation_weight: f64,
+    /// The stride `s` of the refined pairs whose deviations are residuals
+    /// (`deviation_stride`).
+    deviation_stride: usize,
     /// The samples by foot segment: those of segment `j` are
     /// `by_segment[seg_start[j]..seg_start[j + 1]]`.
     seg_start: Vec<usize>,
@@ -1014,12 +1071,13 @@ impl<'a> Problem<'a> {
             feet: Vec::new(),
             deviations: Vec::new(),
             deviation_weight: 0.0,
+            deviation_stride: deviation_stride(levels),
             seg_start: Vec::new(),
             by_segment: Vec::new(),
         };
-        let refined_len = super::refined_len(count, target.closed, scheme, levels).max(1);
+        let rows = problem.deviation_rows().max(1);
         problem.deviation_weight =
-            DEVIATION_WEIGHT * tolerance * (target.points.len() as f64 / refined_len as f64).sqrt();
+            DEVIATION_WEIGHT * tolerance * (target.points.len() as f64 / rows as f64).sqrt();
         problem.evaluate();
         if problem.refined.is_none() {
             let err = refine(&problem.pnps, target.closed, scheme, levels)
@@ -1040,10 +1098,16 @@ impl<'a> Problem<'a> {
         )
     }
 
-    /// The number of residuals: one per sample, one per refined pair and one
-    /// per unknown.
+    /// The number of deviation residuals: one per `s`-th refined pair
+    /// (`0, s, 2s, …`).
+    fn deviation_rows(&self) -> usize {
+        self.refined_count().div_ceil(self.deviation_stride)
+    }
+
+    /// The number of residuals: one per sample, one per `s`-th refined pair
+    /// and one per unknown.
     fn residual_count(&self) -> usize {
-        self.target.points.len() + self.refined_count() + self.slots.len()
+        self.target.points.len() + self.deviation_rows() + self.slots.len()
     }
 
     /// Refines the current pairs and finds every sample's foot.
@@ -1139,10 +1203,11 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
             for (k, f) in self.feet.iter().enumerate() {
                 r[k] = f.r;
             }
-            for (j, d) in self.deviations.iter().enumerate() {
-                r[samples + j] = self.deviation_weight * d;
+            let stride = self.deviation_stride;
+            for (row, d) in self.deviations.iter().step_by(stride).enumerate() {
+                r[samples + row] = self.deviation_weight * d;
             }
-            let reg = samples + self.deviations.len();
+            let reg = samples + self.deviation_rows();
             for j in 0..self.slots.len() {
                 r[reg + j] = REGULARISATION * (self.x[j] - self.x0[j]);
             }
@@ -1162,7 +1227,8 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
         let mut pert = self.pnps.clone();
         let mut work = refined.clone();
         let mut dq = vec![DVec2::ZERO; m];
-        let reg = samples + m;
+        let stride = self.deviation_stride;
+        let reg = samples + self.deviation_rows();
         for (j, &slot) in self.slots.iter().enumerate() {
             jac[(reg + j, j)] = REGULARISATION;
             let (i, _) = slot;
@@ -1190,8 +1256,11 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
                 };
                 let after = if range.end < m { range.end } else { 0 };
                 for q in range.clone().chain([before, after]) {
+                    if q % stride != 0 {
+                        continue;
+                    }
                     let changed = deviation(&work, closed, q);
-                    jac[(samples + q, j)] =
+                    jac[(samples + q / stride, j)] =
                         self.deviation_weight * (changed - self.deviations[q]) / DIFF_STEP;
                 }
             }
@@ -1264,6 +1333,7 @@ mod tests {
                     samples: &[],
                     options: FitOptions::new(scheme, closed, 0.01),
                     levels: 5,
+                    start_pairs: 3,
                 };
                 let start = search.start(14);
                 let problem = Problem::new(&t, scheme, 5, 0.01, start.pnps).unwrap();
@@ -1299,7 +1369,7 @@ mod tests {
                     // The normal-deviation rows, which read the refined
                     // normals and their neighbours' points.
                     let samples = t.points.len();
-                    for q in samples..samples + problem.refined_count() {
+                    for q in samples..samples + problem.deviation_rows() {
                         let quotient = (rh[q] - r0[q]) / h;
                         assert!(
                             (jac[(q, j)] - quotient).abs() <= 1e-3 * (1e-3 + quotient.abs()),
@@ -1368,6 +1438,76 @@ mod tests {
         let wave = target(&wave, false).unwrap();
         // Capped at the most pairs asked for.
         assert_eq!(start_count(&wave, tolerance / wave.scale, 2, 4), 4);
+    }
+
+    /// The deviation rows are about eight a control edge at any depth
+    /// (one per refined pair below depth 3), and the climb refines one
+    /// level less from twice the least count on: on a 14-pair closed
+    /// polygon at depth 5 (`M = 14 · 32 = 448` refined pairs, stride 4)
+    /// there are 112 deviation rows among `N + 112 + 42` residuals.
+    #[test]
+    fn deviations_are_read_eight_an_edge_and_the_climb_one_level_coarser() {
+        assert_eq!([1, 2, 3, 4, 5, 6].map(deviation_stride), [1, 1, 1, 2, 4, 8]);
+        let t = wavy(true);
+        let search = Search {
+            target: &t,
+            climb: &t,
+            samples: &[],
+            options: FitOptions::new(Scheme::Mlr { m: 3 }, true, 0.01),
+            levels: 5,
+            start_pairs: 3,
+        };
+        assert_eq!(
+            [3, 5, 6, 14].map(|count| search.climb_levels(count)),
+            [5, 5, 4, 4]
+        );
+        let problem =
+            Problem::new(&t, Scheme::Mlr { m: 3 }, 5, 0.01, search.start(14).pnps).unwrap();
+        assert_eq!(problem.refined_count(), 448);
+        assert_eq!(problem.deviation_rows(), 112);
+        let r = problem.residuals().unwrap();
+        assert_eq!(r.len(), 400 + 112 + 42);
+        // Row `i` is the deviation of refined pair `4 i`, recomputed here
+        // from the refined polygon.
+        let refined = refine(&problem.pnps, true, Scheme::Mlr { m: 3 }, 5).unwrap();
+        for i in [0, 1, 57, 111] {
+            let q = 4 * i;
+            let (a, b) = (refined[(q + 447) % 448].p, refined[(q + 1) % 448].p);
+            let want = refined[q].n.dot((b - a).normalize());
+            assert!(
+                (r[400 + i] - problem.deviation_weight * want).abs() < 1e-12,
+                "row {i}"
+            );
+        }
+    }
+
+    /// The two strokes of `benches/fit.rs` (1,000 samples, ±0.5 px of
+    /// jitter, tolerance 1.5 px) keep the counts they had before the
+    /// climb got cheaper: 3 pairs for the circle of radius 150 px, 8 for
+    /// one and a half waves of amplitude 60 px over 600 px, each within
+    /// the tolerance.
+    #[test]
+    fn the_bench_strokes_keep_their_counts() {
+        let circle: Vec<DVec2> = (0..1000)
+            .map(|k| {
+                let t = k as f64 / 1000.0 * std::f64::consts::TAU;
+                (150.0 + 0.5 * jitter(k)) * DVec2::from_angle(t)
+            })
+            .collect();
+        let wave: Vec<DVec2> = (0..1000)
+            .map(|k| {
+                let x = 600.0 * k as f64 / 999.0;
+                DVec2::new(
+                    x,
+                    60.0 * (x / 600.0 * 3.0 * std::f64::consts::PI).sin() + 0.5 * jitter(k),
+                )
+            })
+            .collect();
+        for (samples, closed, pairs) in [(&circle, true, 3), (&wave, false, 8)] {
+            let done = fit(samples, FitOptions::new(Scheme::Mlr { m: 3 }, closed, 1.5)).unwrap();
+            assert!(done.pnps.len() <= pairs, "{}", done.pnps.len());
+            assert!(done.meets_tolerance(), "{}", done.distance);
+        }
     }
 
     /// The climb's target keeps every fifth of 1,000 samples, the open
