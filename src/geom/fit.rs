@@ -92,8 +92,8 @@
 //! The fits of steps 1–3 are cheap ones: their residuals read at most
 //! `CLIMB_SAMPLES` of the samples (every `⌈N/200⌉`-th), the solver
 //! gets `CLIMB_PATIENCE`, and from `2 n₀` pairs on they refine one level
-//! less than the working depth (`Search::climb_levels`: as many refined
-//! edges as the depth's bound asks for); each is measured against every
+//! less than the working depth (`Search::climb_levels`: still the
+//! `n₀ · 2^L` refined edges the depth gives the least count); each is measured against every
 //! sample at the working depth, and one that misses `ε` by less than
 //! `NEAR``·ε` is fitted again in full before the search decides on it,
 //! so that the cheap fit does not cost a pair (step 2's fresh start only
@@ -648,9 +648,10 @@ struct Search<'a> {
 
 impl Search<'_> {
     /// The depth of the climb's fits at `count` pairs: `L − 1` once
-    /// `count ≥ 2 n₀`, whose refined polygon then has at least the
-    /// `n₀ · 2^L` edges that [`working_depth`]'s bound asks for, so that
-    /// its chords are as close to the limit; `L` below that. Each refine
+    /// `count ≥ 2 n₀`, whose refined polygon then still has at least the
+    /// `n₀ · 2^L` edges that [`working_depth`] gives the least count `n₀`
+    /// (the edges its chord bound is reckoned on), so that its chords are
+    /// as close to the limit; `L` below that. Each refine
     /// of the climb then costs half; the distance that decides is measured
     /// at `L` all the same.
     fn climb_levels(&self, count: usize) -> u32 {
