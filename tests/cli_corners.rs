@@ -46,9 +46,34 @@ fn refine_keeps_the_corners_and_writes_them() {
         let on = q.p.y == 0.0 || q.p.x == 0.0 || (3.0 * q.p.x + 4.0 * q.p.y - 12.0).abs() < 1e-12;
         assert!(on, "{}", q.p);
     }
-    // The CSV lists the same pairs.
+    // The CSV lists the same pairs, and each corner's outgoing normal in
+    // the two corner columns (the naive rule: the normal of the side that
+    // leaves it), empty on every other row.
     let csv = run(&["refine", f, "--levels", "3"]);
-    assert_eq!(csv.lines().count(), 1 + 24);
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 1 + 24);
+    assert_eq!(
+        rows[0],
+        ["curve", "index", "x", "y", "nx", "ny", "out_nx", "out_ny"]
+    );
+    let want_out = [(0, [0.0, -1.0]), (8, [0.6, 0.8]), (16, [-1.0, 0.0])];
+    for (i, row) in rows[1..].iter().enumerate() {
+        assert_eq!(row.len(), 8, "row {i}: {row:?}");
+        let number = |k: usize| row[k].parse::<f64>().unwrap();
+        assert_eq!(number(2), c.pnps[i].p.x);
+        match want_out.iter().find(|(at, _)| *at == i) {
+            Some((_, out)) => {
+                let got = [number(6), number(7)];
+                assert!(
+                    (got[0] - out[0]).abs() < 1e-12 && (got[1] - out[1]).abs() < 1e-12,
+                    "corner row {i}: {got:?} against {out:?}"
+                );
+                let incoming = [number(4), number(5)];
+                assert_ne!(incoming, got, "corner row {i}: the same normal twice");
+            }
+            None => assert_eq!(&row[6..], ["", ""], "row {i}"),
+        }
+    }
 }
 
 #[test]

@@ -225,3 +225,51 @@ fn pdf_from_the_dialog_is_a_vector_pdf() {
     assert!(text.contains("/Page"));
     assert!(!text.contains("/Subtype /Image"));
 }
+
+/// The CSV export of a drawing with corners (`assets/corners.json`) writes
+/// the pairs the editor shows and, in the two corner columns, each corner's
+/// outgoing normal at its place in them, as `refine` does: the same rows as
+/// the curves' own `refine_chain` at the levels shown.
+#[test]
+fn csv_export_marks_the_corners_with_their_outgoing_normals() {
+    let dir = tempfile::tempdir().unwrap();
+    let drawing = pnp_sketch::format::load_path(&asset("corners.json")).unwrap();
+    let mut h = editor::harness(EditorApp::new(drawing, None, AppOptions::default()));
+    h.run();
+    h.state_mut().export_options_mut().format = pnp_sketch::app::export::ExportFormat::Csv;
+    let csv = dir.path().join("corners.csv");
+    h.state_mut().export_to(&csv);
+    h.run();
+    assert!(
+        h.state().error_message().is_none(),
+        "{:?}",
+        h.state().error_message()
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows[0].join(","), "curve,index,x,y,nx,ny,out_nx,out_ny");
+    let mut corner_rows = 0;
+    for (ci, curve) in h.state().document().curves.iter().enumerate() {
+        let shown = h.state().refined(ci).unwrap();
+        let levels = h.state().refined_levels(ci).unwrap();
+        let chain = curve.refine_chain(false, levels).unwrap();
+        assert_eq!(chain.pnps, shown, "curve {ci}: the chain is what is shown");
+        let own: Vec<&Vec<&str>> = rows[1..]
+            .iter()
+            .filter(|r| r[0] == ci.to_string())
+            .collect();
+        assert_eq!(own.len(), shown.len(), "curve {ci}");
+        for (i, row) in own.iter().enumerate() {
+            assert_eq!(row[2].parse::<f64>().unwrap(), shown[i].p.x);
+            match chain.corners.iter().find(|c| c.index == i) {
+                Some(c) => {
+                    corner_rows += 1;
+                    let out = DVec2::new(row[6].parse().unwrap(), row[7].parse().unwrap());
+                    assert_eq!(out, c.out, "curve {ci}, corner row {i}");
+                }
+                None => assert_eq!(&row[6..], ["", ""], "curve {ci}, row {i}"),
+            }
+        }
+    }
+    assert_eq!(corner_rows, 2 + 2 + 3);
+}

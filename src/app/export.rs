@@ -179,7 +179,25 @@ pub fn export(app: &EditorApp, path: &Path) -> Result<Option<String>, String> {
         ExportFormat::Csv => {
             let mut refined = drawing.clone();
             for (curve, cache) in refined.curves.iter_mut().zip(&app.caches) {
-                curve.pnps.clone_from(&cache.modified.pnps);
+                if curve.corners.is_empty() {
+                    curve.pnps.clone_from(&cache.modified.pnps);
+                    continue;
+                }
+                // The chain again at the cache's levels, for the corners'
+                // places in it and their refined outgoing normals (the
+                // CSV's corner columns); its pairs are the cache's.
+                let chain = curve
+                    .refine_chain(false, cache.modified.levels)
+                    .map_err(|e| named(&e))?;
+                curve.pnps = chain.pnps;
+                curve.corners = chain
+                    .corners
+                    .iter()
+                    .map(|c| crate::geom::Corner {
+                        index: c.index,
+                        out: c.out,
+                    })
+                    .collect();
             }
             crate::format::to_csv_string(&refined).into_bytes()
         }

@@ -232,6 +232,14 @@ impl EditorApp {
             .map(|c| c.modified.pnps.as_slice())
     }
 
+    /// The levels the refined pairs of curve `curve_ix` ([`Self::refined`])
+    /// were made with: the screen depth of `"auto"`, or fewer when a deeper
+    /// level failed.
+    #[must_use]
+    pub fn refined_levels(&self, curve_ix: usize) -> Option<u32> {
+        self.caches.get(curve_ix).map(|c| c.modified.levels)
+    }
+
     /// The refined pairs of curve `curve_ix` by its comparison scheme (the linear twin
     /// unless the curve picks another), as last drawn.
     #[must_use]

@@ -36,7 +36,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-pub use csv::{CSV_HEADER, to_csv_string};
+pub use csv::{CSV_CORNER_COLUMNS, CSV_HEADER, to_csv_string};
 pub use error::{LoadError, LoadProblem, Location, SaveError, SaveProblem};
 pub use export::{
     AUTO_POLYLINE_LEVELS, DrawingOutlines, OutlineError, curve_label, outline_drawing,
