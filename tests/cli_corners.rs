@@ -154,3 +154,80 @@ fn refine_with_circle_normals_keeps_the_d_on_its_circle() {
     assert!(off_circle("circle") < 1e-12, "{}", off_circle("circle"));
     assert!(off_circle("naive") > 1e-3, "{}", off_circle("naive"));
 }
+
+/// `analyze` says where the corners are: the JSON's `"corners"` are the
+/// refined corner indices `refine` writes, and the CSV's `corner` column
+/// marks exactly those rows (their curvature empty, as none is taken across
+/// a corner); a drawing without corners keeps the plain header.
+#[test]
+fn analyze_lists_the_corners_among_the_samples() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("t.json");
+    std::fs::write(&file, TRIANGLE).unwrap();
+    let f = file.to_str().unwrap();
+    let refined = from_json_str(
+        &run(&["refine", f, "--levels", "3", "--format", "json"]),
+        "r.json",
+    )
+    .unwrap();
+    let want: Vec<usize> = refined.curves[0].corners.iter().map(|c| c.index).collect();
+    assert_eq!(want, [0, 8, 16]);
+    let v: Value =
+        serde_json::from_str(&run(&["analyze", f, "--levels", "3", "--format", "json"])).unwrap();
+    let got: Vec<usize> = v["curves"][0]["corners"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_u64().unwrap() as usize)
+        .collect();
+    assert_eq!(got, want);
+
+    let csv = run(&["analyze", f, "--levels", "3"]);
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(
+        rows[0],
+        [
+            "curve",
+            "index",
+            "s",
+            "x",
+            "y",
+            "curvature",
+            "normal_deviation",
+            "corner"
+        ]
+    );
+    let marked: Vec<usize> = rows[1..]
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r[7] == "1")
+        .map(|(i, r)| {
+            assert_eq!(r[5], "", "row {i}: a curvature at a corner");
+            i
+        })
+        .collect();
+    assert_eq!(marked, want);
+    assert!(rows[1..].iter().all(|r| r[7] == "1" || r[7].is_empty()));
+
+    let smooth = dir.path().join("s.json");
+    std::fs::write(
+        &smooth,
+        r#"{"version": 1, "curves": [{"closed": true, "points": [[0, 0], [4, 0], [0, 3]]}]}"#,
+    )
+    .unwrap();
+    let plain = run(&["analyze", smooth.to_str().unwrap(), "--levels", "2"]);
+    assert_eq!(
+        plain.lines().next(),
+        Some("curve,index,s,x,y,curvature,normal_deviation")
+    );
+    let v: Value = serde_json::from_str(&run(&[
+        "analyze",
+        smooth.to_str().unwrap(),
+        "--levels",
+        "2",
+        "--format",
+        "json",
+    ]))
+    .unwrap();
+    assert_eq!(v["curves"][0]["corners"], serde_json::json!([]));
+}

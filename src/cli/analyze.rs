@@ -5,7 +5,9 @@
 //! `curvature_jump_rate`, see `geom::analysis::smoothness`).
 //!
 //! A curve with corners is refined as the chain of open pieces between
-//! them, and its level table is measured piece by piece
+//! them (the JSON lists each curve's `"corners"`, their indices among the
+//! refined samples; the CSV then has a `corner` column, `1` on their rows),
+//! and its level table is measured piece by piece
 //! (`analysis::analyze_with_corners`): `max_normal_angle`, the paper's
 //! bounds and `max_curvature_jump` take nothing across a corner, so `θ^j`
 //! halves there as on a smooth curve.
@@ -25,6 +27,11 @@ use super::{NormalsArg, OutputFormat, SchemeArg, cli_levels, format_of, load, wr
 
 /// The CSV header of `analyze`.
 pub const ANALYZE_CSV_HEADER: &str = "curve,index,s,x,y,curvature,normal_deviation";
+
+/// The column `analyze`'s CSV appends to [`ANALYZE_CSV_HEADER`] when a
+/// curve has corners: `1` on a corner's row (where the curvature is empty,
+/// as at an open end, since none is taken across a corner), empty elsewhere.
+pub const ANALYZE_CSV_CORNER_COLUMN: &str = ",corner";
 
 /// Arguments of `analyze`.
 #[derive(Debug, clap::Args)]
@@ -131,7 +138,11 @@ fn push_number(out: &mut String, x: Option<f64>) {
 }
 
 fn to_csv(curves: &[Sampled]) -> String {
+    let with_corners = curves.iter().any(|a| !a.corners.is_empty());
     let mut out = String::from(ANALYZE_CSV_HEADER);
+    if with_corners {
+        out.push_str(ANALYZE_CSV_CORNER_COLUMN);
+    }
     out.push('\n');
     for (c, a) in curves.iter().enumerate() {
         let s = &a.samples;
@@ -147,6 +158,13 @@ fn to_csv(curves: &[Sampled]) -> String {
             push_number(&mut out, s.curvature[i]);
             out.push(',');
             push_number(&mut out, s.normal_deviation[i]);
+            if with_corners {
+                out.push_str(if a.corners.binary_search(&i).is_ok() {
+                    ",1"
+                } else {
+                    ","
+                });
+            }
             out.push('\n');
         }
     }
@@ -169,6 +187,9 @@ fn to_json(curves: &[(Scheme, u32, bool, Analysis)]) -> String {
             );
             o.insert("levels".into(), (*levels).into());
             o.insert("closed".into(), (*closed).into());
+            // Where the corners are among the refined samples (none for a
+            // smooth curve).
+            o.insert("corners".into(), a.corners.clone().into());
             let mut summary = serde_json::to_value(a.summary).unwrap_or(Value::Null);
             if let Value::Object(fields) = &mut summary {
                 // The verdict of the level table (`analysis::smoothness`).

@@ -102,6 +102,10 @@ pub struct Analysis {
     pub summary: Summary,
     /// The smoothness verdict from the level table ([`smoothness()`]).
     pub smoothness: Option<Smoothness>,
+    /// The indices in `refined` of the curve's corners, sorted (where
+    /// `samples` has no curvature, as at an open end); empty for a smooth
+    /// curve.
+    pub corners: Vec<usize>,
 }
 
 /// The absolute area of the closed polygon through `q` (shoelace).
@@ -411,6 +415,9 @@ pub struct Sampled {
     pub refined: Vec<Pnp>,
     /// Per-sample quantities of `refined`.
     pub samples: Samples,
+    /// The indices in `refined` of the curve's corners, sorted; empty for a
+    /// smooth curve ([`Analysis::corners`]).
+    pub corners: Vec<usize>,
 }
 
 /// Refines `control` by `levels` levels of `scheme` and samples the result:
@@ -428,7 +435,11 @@ pub fn sample(
 ) -> Result<Sampled, GeomError> {
     let refined = crate::geom::refine(control, closed, scheme, levels)?;
     let samples = Samples::compute(&refined, closed);
-    Ok(Sampled { refined, samples })
+    Ok(Sampled {
+        refined,
+        samples,
+        corners: Vec::new(),
+    })
 }
 
 /// Refines `control` by `levels` levels of `scheme` and measures the result:
@@ -510,6 +521,7 @@ pub fn sample_with_corners(
     Ok(Sampled {
         refined: chain.pnps,
         samples,
+        corners: at,
     })
 }
 
@@ -544,7 +556,10 @@ pub fn analyze_with_corners(
     let mut samples = Samples::compute(&refined, closed);
     let at: Vec<usize> = chain.corners.iter().map(|c| c.index).collect();
     samples.end_at_corners(&refined, &at);
-    Ok(finish(refined, samples, rows, control))
+    Ok(Analysis {
+        corners: at,
+        ..finish(refined, samples, rows, control)
+    })
 }
 
 /// The per-level table of a polygon with corners, levels `0..=levels`:
@@ -594,6 +609,7 @@ fn finish(refined: Vec<Pnp>, samples: Samples, rows: Vec<LevelRow>, control: &[P
         levels: rows,
         summary,
         smoothness,
+        corners: Vec::new(),
     }
 }
 
