@@ -1,31 +1,8 @@
 //! The circular arc segment, written by its *bulge* as DXF writes it.
 //!
-//! An [`ArcSeg`] runs from `a` to `b` (chord `c = b − a`) and turns its
-//! tangent by the signed sweep `θ = 4·atan(β)`, `β` the bulge: `β > 0` turns
-//! counter-clockwise, `β = 0` is the straight segment, `|β| = 1` a half circle
-//! and `|β| > 1` more than half a circle (`|θ| < 2π` for every finite `β`).
-//! With `ĉ = c/|c|` and `R(α)` the rotation by `α`:
-//!
-//! ```text
-//! tangent(u) = R((u − ½)·θ) ĉ                       u ∈ [0, 1], the fraction of the sweep
-//! point(u)   = a + |c| · sin(uθ/2)/sin(θ/2) · R((u − 1)·θ/2) ĉ
-//! radius     = |c| (1 + β²) / (4|β|),   sagitta = |β| |c| / 2
-//! centre     = (a + b)/2 + J(c) · (1 − β²)/(4β)     J = R(90°)
-//! ```
-//!
-//! `point` is the chord from `a` to `point(u)`: its length is
-//! `2r sin(uθ/2)` and it leaves `a` at half the turn so far. The ratio
-//! `sin(uθ/2)/sin(θ/2)` tends to `u` as `θ → 0`, so flat arcs evaluate as
-//! accurately as lines; past a half circle (`|β| > 1`) `2r` is used instead of
-//! `|c|/sin(θ/2)`, whose denominator vanishes as `θ → ±2π`.
-//!
-//! Degenerate cases, decided:
-//!
-//! * `a = b` (a zero-length chord): the segment is the point `a`; its tangent
-//!   is `0` and it has no circle. The arc-spline code never makes one.
-//! * `|β| ≤ FLAT_BULGE`: treated as the straight segment wherever a circle
-//!   would be needed (its centre is farther than `|c|/(4·FLAT_BULGE)`); the
-//!   error, the sagitta `|β||c|/2`, is added to every distance bound.
+//! Its formulas and the decided degenerate cases are in the docs of
+//! [`ArcSeg`], which render (this module is private; `geom::ArcSeg` is the
+//! public path).
 
 use glam::DVec2;
 
@@ -33,8 +10,34 @@ use glam::DVec2;
 /// sagitta of `5·10⁻¹³` of the chord).
 pub const FLAT_BULGE: f64 = 1e-12;
 
-/// A straight segment (`bulge = 0`) or circular arc from `a` to `b` (see the
-/// [module documentation](self)).
+/// A straight segment (`bulge = 0`) or circular arc from `a` to `b`.
+///
+/// An [`ArcSeg`] runs from `a` to `b` (chord `c = b − a`) and turns its
+/// tangent by the signed sweep `θ = 4·atan(β)`, `β` the bulge: `β > 0` turns
+/// counter-clockwise, `β = 0` is the straight segment, `|β| = 1` a half circle
+/// and `|β| > 1` more than half a circle (`|θ| < 2π` for every finite `β`).
+/// With `ĉ = c/|c|` and `R(α)` the rotation by `α`:
+///
+/// ```text
+/// tangent(u) = R((u − ½)·θ) ĉ                       u ∈ [0, 1], the fraction of the sweep
+/// point(u)   = a + |c| · sin(uθ/2)/sin(θ/2) · R((u − 1)·θ/2) ĉ
+/// radius     = |c| (1 + β²) / (4|β|),   sagitta = |β| |c| / 2
+/// centre     = (a + b)/2 + J(c) · (1 − β²)/(4β)     J = R(90°)
+/// ```
+///
+/// `point` is the chord from `a` to `point(u)`: its length is
+/// `2r sin(uθ/2)` and it leaves `a` at half the turn so far. The ratio
+/// `sin(uθ/2)/sin(θ/2)` tends to `u` as `θ → 0`, so flat arcs evaluate as
+/// accurately as lines; past a half circle (`|β| > 1`) `2r` is used instead of
+/// `|c|/sin(θ/2)`, whose denominator vanishes as `θ → ±2π`.
+///
+/// Degenerate cases, decided:
+///
+/// * `a = b` (a zero-length chord): the segment is the point `a`; its tangent
+///   is `0` and it has no circle. The arc-spline code never makes one.
+/// * `|β| ≤ FLAT_BULGE`: treated as the straight segment wherever a circle
+///   would be needed (its centre is farther than `|c|/(4·FLAT_BULGE)`); the
+///   error, the sagitta `|β||c|/2`, is added to every distance bound.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArcSeg {
     /// The start point.
@@ -163,7 +166,7 @@ impl ArcSeg {
         self.chord().length() * (1.0 + b * b) / (4.0 * b)
     }
 
-    /// The centre (see the module documentation); `None` for a flat one.
+    /// The centre (see [`ArcSeg`]); `None` for a flat one.
     #[must_use]
     pub fn centre(&self) -> Option<DVec2> {
         if self.is_flat() {

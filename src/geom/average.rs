@@ -1,55 +1,9 @@
 //! The circle average of two point-normal pairs, the geodesic average of two
 //! unit normals, and the linear average that the linear twins use.
 //!
-//! # The circle average in closed form
-//!
-//! The paper defines `P₀ ⊙_ω P₁` by a ruler-and-compass construction (its
-//! section 2.1). That construction collapses to one formula with no circle
-//! centre and no branch:
-//!
-//! ```text
-//! σ   = atan2(n₀ × n₁, n₀ · n₁) ∈ (−π, π]        signed angle from n₀ to n₁
-//! p_ω = p₀ + [sin(ωσ/2) / sin(σ/2)] · R(−(1−ω)σ/2) · (p₁ − p₀)
-//! n_ω = R(ωσ) · n₀                               (the geodesic average)
-//! ```
-//!
-//! The arc from `p₀` to `p₁` bulges to the side `−sign(n₀ × n₁)` of the
-//! directed chord `p₀ → p₁`: the curve turns the way the normals turn.
-//! Flipping both normals leaves the point unchanged.
-//!
-//! # Special cases, all decided
-//!
-//! * `θ = |σ| = 0` (parallel normals, the paper's case (i)): the bracket tends
-//!   to `ω`, so `p_ω = (1−ω)p₀ + ωp₁`. The bracket is evaluated as
-//!   `ω · sinc(ωσ/2) / sinc(σ/2)`, which has no `0/0` anywhere and is exact at
-//!   `σ = 0`.
-//! * `p₀ = p₁` (case (iv)): the formula gives `p₀`; the normal is still the
-//!   geodesic average.
-//! * `θ = π` (opposite normals): `σ` jumps from `π` to `−π`, so no continuous
-//!   choice exists. This is [`GeomError::OppositeNormals`], never a guess.
-//!   Normals count as opposite when `n₀ · n₁ < 0` and
-//!   `|n₀ × n₁| ≤` [`OPPOSITE_TOLERANCE`], that is, when `θ` is within about
-//!   `10⁻¹²` of `π`.
-//! * `ω` outside `[0, 1]` (the 4-point scheme uses `−1/8`, its boundary rule
-//!   uses `−1`): the same formula runs along the same circle beyond `p₀` or
-//!   `p₁`, which is the paper's extension.
-//! * `ω = 0` returns `P₀` and `ω = 1` returns `P₁`, bit for bit.
-//!
-//! # Trig-free weights
-//!
-//! With `e(α) = (cos α, sin α)`, the half angle follows from
-//! `cos(α/2) = √((1 + cos α)/2)` and `sin(α/2) = sin α / (2 cos(α/2))` (for
-//! `cos α ≥ 0`; otherwise `sin(α/2) = ±√((1 − cos α)/2)`). Starting from
-//! `e(σ) = (n₀·n₁, n₀×n₁)`, the dyadic weights need only square roots:
-//!
-//! * `ω = ½`: `p_½ = (p₀+p₁)/2 − ½·tan(σ/4)·(p₁−p₀)^⊥` with
-//!   `tan(σ/4) = sin(σ/2)/(1 + cos(σ/2))`, and `n_½ = R(σ/2)·n₀`;
-//! * `ω = −⅛`: the bracket is `−1 / (8 cos(σ/16) cos(σ/8) cos(σ/4))`, by
-//!   `sin 8x = 8 sin x cos x cos 2x cos 4x`;
-//! * `ω = −1`: `p = p₀ − R(−σ)(p₁ − p₀)` and `n = R(−σ)·n₀`.
-//!
-//! [`circle_average`] takes these paths for these exact weights; they agree
-//! with the general formula to rounding (a property test checks it).
+//! Their formulas, the special cases and the trig-free weights are in the
+//! docs of [`circle_average`], which render (this module is private;
+//! `geom::circle_average` is the public path).
 
 use glam::DVec2;
 
@@ -159,8 +113,58 @@ fn circle_general_with(a: &Pnp, b: &Pnp, w: f64, e: DVec2) -> Pnp {
 
 /// The circle average `P₀ ⊙_ω P₁` of the paper, for any finite weight `ω`.
 ///
-/// See the [module documentation](self) for the formula and every special
-/// case. Normals must be unit length (as [`Pnp::new`] makes them).
+/// Normals must be unit length (as [`Pnp::new`] makes them). The formula
+/// and every special case, decided, follow.
+///
+/// # The circle average in closed form
+///
+/// The paper defines `P₀ ⊙_ω P₁` by a ruler-and-compass construction (its
+/// section 2.1). That construction collapses to one formula with no circle
+/// centre and no branch:
+///
+/// ```text
+/// σ   = atan2(n₀ × n₁, n₀ · n₁) ∈ (−π, π]        signed angle from n₀ to n₁
+/// p_ω = p₀ + [sin(ωσ/2) / sin(σ/2)] · R(−(1−ω)σ/2) · (p₁ − p₀)
+/// n_ω = R(ωσ) · n₀                               (the geodesic average)
+/// ```
+///
+/// The arc from `p₀` to `p₁` bulges to the side `−sign(n₀ × n₁)` of the
+/// directed chord `p₀ → p₁`: the curve turns the way the normals turn.
+/// Flipping both normals leaves the point unchanged.
+///
+/// # Special cases, all decided
+///
+/// * `θ = |σ| = 0` (parallel normals, the paper's case (i)): the bracket tends
+///   to `ω`, so `p_ω = (1−ω)p₀ + ωp₁`. The bracket is evaluated as
+///   `ω · sinc(ωσ/2) / sinc(σ/2)`, which has no `0/0` anywhere and is exact at
+///   `σ = 0`.
+/// * `p₀ = p₁` (case (iv)): the formula gives `p₀`; the normal is still the
+///   geodesic average.
+/// * `θ = π` (opposite normals): `σ` jumps from `π` to `−π`, so no continuous
+///   choice exists. This is [`GeomError::OppositeNormals`], never a guess.
+///   Normals count as opposite when `n₀ · n₁ < 0` and
+///   `|n₀ × n₁| ≤` [`OPPOSITE_TOLERANCE`], that is, when `θ` is within about
+///   `10⁻¹²` of `π`.
+/// * `ω` outside `[0, 1]` (the 4-point scheme uses `−1/8`, its boundary rule
+///   uses `−1`): the same formula runs along the same circle beyond `p₀` or
+///   `p₁`, which is the paper's extension.
+/// * `ω = 0` returns `P₀` and `ω = 1` returns `P₁`, bit for bit.
+///
+/// # Trig-free weights
+///
+/// With `e(α) = (cos α, sin α)`, the half angle follows from
+/// `cos(α/2) = √((1 + cos α)/2)` and `sin(α/2) = sin α / (2 cos(α/2))` (for
+/// `cos α ≥ 0`; otherwise `sin(α/2) = ±√((1 − cos α)/2)`). Starting from
+/// `e(σ) = (n₀·n₁, n₀×n₁)`, the dyadic weights need only square roots:
+///
+/// * `ω = ½`: `p_½ = (p₀+p₁)/2 − ½·tan(σ/4)·(p₁−p₀)^⊥` with
+///   `tan(σ/4) = sin(σ/2)/(1 + cos(σ/2))`, and `n_½ = R(σ/2)·n₀`;
+/// * `ω = −⅛`: the bracket is `−1 / (8 cos(σ/16) cos(σ/8) cos(σ/4))`, by
+///   `sin 8x = 8 sin x cos x cos 2x cos 4x`;
+/// * `ω = −1`: `p = p₀ − R(−σ)(p₁ − p₀)` and `n = R(−σ)·n₀`.
+///
+/// [`circle_average`] takes these paths for these exact weights; they agree
+/// with the general formula to rounding (a property test checks it).
 ///
 /// ```
 /// use pnp_sketch::geom::{circle_average, DVec2, Pnp};

@@ -1,21 +1,8 @@
 //! Cubic Béziers within a tolerance of the limit curve, fitted with kurbo.
 //!
-//! The source is the curve's arc spline ([`arc_outline_with`] at `T/2`, the
-//! plain biarcs of that level, exactly G1), parametrised by arc length over
-//! `[0, 1]`. kurbo's `fit_to_bezpath_opt` fits it with the fewest cubics
-//! whose (approximate, kurbo's own) Fréchet distance stays below an accuracy
-//! `a`; the result is **measured** against the limit reference as every
-//! outline is ([`measure`](super::outline::measure)), starting from
-//! `a = T/2` and halving `a` up to four times until the distance is within
-//! `T`. Should that fail, each arc becomes the cubics of kurbo's arc
-//! conversion at `T/4` (lines stay lines), measured as well. Where the path
-//! comes from arcs, `T/2` of the budget is the arcs' and `T/2` the fit's.
-//!
-//! kurbo's `ParamCurveFit` needs a point and derivative at each `t` (the
-//! arc's point, and its unit tangent times the total length) and cusps: an
-//! arc spline has none (its joins are G1), so `break_cusp` reports none.
-//! Corners, once they exist, will cut the source into runs fitted one by
-//! one.
+//! How it is fitted, and how the tolerance is shared, is in the docs of
+//! [`bezier_outline_with`], which render (this module is private;
+//! `geom::bezier_outline_with` is the public path).
 
 use glam::DVec2;
 use kurbo::{ParamCurveFit, PathEl, Point, Vec2};
@@ -160,7 +147,24 @@ fn arcs_to_cubics(segs: &[ArcSeg], tolerance: f64) -> Vec<PathSeg> {
 }
 
 /// The Bézier outline of the curve whose limit `reference` stands in for,
-/// within `tol` (see the [module documentation](self)).
+/// within `tol` (`T` below).
+///
+/// The source is the curve's arc spline ([`arc_outline_with`] at `T/2`, the
+/// plain biarcs of that level, exactly G1), parametrised by arc length over
+/// `[0, 1]`. kurbo's `fit_to_bezpath_opt` fits it with the fewest cubics
+/// whose (approximate, kurbo's own) Fréchet distance stays below an accuracy
+/// `a`; the result is **measured** against the limit reference as every
+/// outline is ([`measure`](super::outline::measure)), starting from
+/// `a = T/2` and halving `a` up to four times until the distance is within
+/// `T`. Should that fail, each arc becomes the cubics of kurbo's arc
+/// conversion at `T/4` (lines stay lines), measured as well. Where the path
+/// comes from arcs, `T/2` of the budget is the arcs' and `T/2` the fit's.
+///
+/// kurbo's `ParamCurveFit` needs a point and derivative at each `t` (the
+/// arc's point, and its unit tangent times the total length) and cusps: an
+/// arc spline has none (its joins are G1), so `break_cusp` reports none.
+/// Corners, once they exist, will cut the source into runs fitted one by
+/// one.
 ///
 /// # Errors
 /// [`GeomError::BadTolerance`]; [`GeomError::ToleranceNotMet`] when neither

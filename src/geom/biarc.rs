@@ -1,52 +1,9 @@
 //! Biarcs: the arc spline of a polygon of point-normal pairs, and the
 //! merging of consecutive arcs that agree within a tolerance.
 //!
-//! # The biarc of an edge
-//!
-//! An edge from `p₀` to `p₁` with unit tangents `t₀`, `t₁` (the normals
-//! turned by ∓90°, see [`tangents`]) gets two arcs that meet at a join point
-//! `J` with a common tangent there, so the spline is G1 everywhere (Bolton,
-//! *Biarc curves*, CAD 7, 1975; Meek & Walton, *Approximating smooth planar
-//! curves by arc splines*, JCAM 59, 1995). Each arc is tangent to the legs
-//! of an isosceles triangle: with leg lengths `d₀`, `d₁`, the control points
-//! `q₀ = p₀ + d₀t₀`, `q₁ = p₁ − d₁t₁` must satisfy `|q₁ − q₀| = d₀ + d₁`,
-//! and then `J = (d₁q₀ + d₀q₁)/(d₀ + d₁)`. Every such `J` lies on one circle
-//! through `p₀` and `p₁` (the joint circle); which one is the *J point
-//! choice*. This module takes the **equal legs** `d₀ = d₁ = d`: with
-//! `v = p₁ − p₀`, `t = t₀ + t₁`,
-//!
-//! ```text
-//! |v − d·t|² = 4d²   ⇔   2(1 − t₀·t₁)·d² + 2(v·t)·d − v·v = 0
-//! d = v·v / ((v·t) + √((v·t)² + 2(1 − t₀·t₁)·v·v))          (v·t ≥ 0)
-//! d = (√((v·t)² + 2(1 − t₀·t₁)·v·v) − (v·t)) / (2(1 − t₀·t₁))  (v·t < 0)
-//! J = (p₀ + p₁ + d·(t₀ − t₁)) / 2
-//! ```
-//!
-//! (each form free of cancellation on its side). Its join tangent is the
-//! direction of `q₁ − q₀`, so both arcs are found from their chords: the
-//! first leaves `p₀` along `t₀` and ends at `J` (sweep `2σ(t₀, J − p₀)`), the
-//! second ends at `p₁` along `t₁` (sweep `2σ(p₁ − J, t₁)`). Equal legs is
-//! the common choice: it is symmetric in the two ends, exists for every
-//! `v ≠ 0` with `t₀ ≠ t₁`, and gives a single arc (both arcs on one circle)
-//! whenever the ends lie on a common circle with its tangents. The error of
-//! an arc spline from data on a smooth curve falls with the cube of the edge
-//! length (Meek & Walton), a chord's with the square.
-//!
-//! # Degenerate cases, decided
-//!
-//! * **Zero-length edge** (`p₀ = p₁`): no segment; the spline goes on from
-//!   the same point (a repeated point adds nothing to the path).
-//! * **Collinear** (`t₀` and `t₁` along `v` to `10⁻¹²`): one straight
-//!   segment, not a flat arc.
-//! * **Cocircular** (the single arc from `p₀` along `t₀` through `p₁` ends
-//!   along `t₁` to `10⁻⁹` rad): that single arc.
-//! * **Parallel tangents** (`t₀ = t₁`): the quadratic is linear,
-//!   `d = v·v/(2 v·t₀)`, fine while `v·t₀ > 0`; with `v·t₀ ≤ 0` no equal-leg
-//!   biarc exists and `J` is the chord's midpoint (for `t₀ = t₁ ⊥ v` the two
-//!   half circles of an S, still G1).
-//! * A tangent that points backwards along the edge gives a long looping
-//!   biarc; the callers measure every spline against the curve, so such a
-//!   coarse edge is refined away rather than trusted.
+//! The biarc of an edge, its formulas and the decided degenerate cases are
+//! in the docs of [`biarc()`], which render (this module is private;
+//! `geom::biarc` is the public path).
 
 use glam::DVec2;
 
@@ -64,7 +21,7 @@ const COCIRCULAR_ANGLE: f64 = 1e-9;
 /// The longest run of arcs [`merge_arcs`] replaces by one.
 const MAX_RUN: usize = 128;
 
-/// The biarc of one edge (see the [module documentation](self)).
+/// The biarc of one edge (see [`biarc()`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Biarc {
     /// A zero-length edge: nothing to draw.
@@ -95,8 +52,54 @@ fn angle(a: DVec2, b: DVec2) -> f64 {
 }
 
 /// The biarc from `p0` with unit tangent `t0` to `p1` with unit tangent
-/// `t1`, with the equal-leg join point (see the [module
-/// documentation](self)).
+/// `t1`, with the equal-leg join point.
+///
+/// # The biarc of an edge
+///
+/// An edge from `p₀` to `p₁` with unit tangents `t₀`, `t₁` (the normals
+/// turned by ∓90°, see [`tangents`]) gets two arcs that meet at a join point
+/// `J` with a common tangent there, so the spline is G1 everywhere (Bolton,
+/// *Biarc curves*, CAD 7, 1975; Meek & Walton, *Approximating smooth planar
+/// curves by arc splines*, JCAM 59, 1995). Each arc is tangent to the legs
+/// of an isosceles triangle: with leg lengths `d₀`, `d₁`, the control points
+/// `q₀ = p₀ + d₀t₀`, `q₁ = p₁ − d₁t₁` must satisfy `|q₁ − q₀| = d₀ + d₁`,
+/// and then `J = (d₁q₀ + d₀q₁)/(d₀ + d₁)`. Every such `J` lies on one circle
+/// through `p₀` and `p₁` (the joint circle); which one is the *J point
+/// choice*. This module takes the **equal legs** `d₀ = d₁ = d`: with
+/// `v = p₁ − p₀`, `t = t₀ + t₁`,
+///
+/// ```text
+/// |v − d·t|² = 4d²   ⇔   2(1 − t₀·t₁)·d² + 2(v·t)·d − v·v = 0
+/// d = v·v / ((v·t) + √((v·t)² + 2(1 − t₀·t₁)·v·v))          (v·t ≥ 0)
+/// d = (√((v·t)² + 2(1 − t₀·t₁)·v·v) − (v·t)) / (2(1 − t₀·t₁))  (v·t < 0)
+/// J = (p₀ + p₁ + d·(t₀ − t₁)) / 2
+/// ```
+///
+/// (each form free of cancellation on its side). Its join tangent is the
+/// direction of `q₁ − q₀`, so both arcs are found from their chords: the
+/// first leaves `p₀` along `t₀` and ends at `J` (sweep `2σ(t₀, J − p₀)`), the
+/// second ends at `p₁` along `t₁` (sweep `2σ(p₁ − J, t₁)`). Equal legs is
+/// the common choice: it is symmetric in the two ends, exists for every
+/// `v ≠ 0` with `t₀ ≠ t₁`, and gives a single arc (both arcs on one circle)
+/// whenever the ends lie on a common circle with its tangents. The error of
+/// an arc spline from data on a smooth curve falls with the cube of the edge
+/// length (Meek & Walton), a chord's with the square.
+///
+/// # Degenerate cases, decided
+///
+/// * **Zero-length edge** (`p₀ = p₁`): no segment; the spline goes on from
+///   the same point (a repeated point adds nothing to the path).
+/// * **Collinear** (`t₀` and `t₁` along `v` to `10⁻¹²`): one straight
+///   segment, not a flat arc.
+/// * **Cocircular** (the single arc from `p₀` along `t₀` through `p₁` ends
+///   along `t₁` to `10⁻⁹` rad): that single arc.
+/// * **Parallel tangents** (`t₀ = t₁`): the quadratic is linear,
+///   `d = v·v/(2 v·t₀)`, fine while `v·t₀ > 0`; with `v·t₀ ≤ 0` no equal-leg
+///   biarc exists and `J` is the chord's midpoint (for `t₀ = t₁ ⊥ v` the two
+///   half circles of an S, still G1).
+/// * A tangent that points backwards along the edge gives a long looping
+///   biarc; the callers measure every spline against the curve, so such a
+///   coarse edge is refined away rather than trusted.
 #[must_use]
 pub fn biarc(p0: DVec2, t0: DVec2, p1: DVec2, t1: DVec2) -> Biarc {
     let v = p1 - p0;

@@ -4,56 +4,10 @@
 //! average itself is [`circle_average`](super::circle_average); this module
 //! only explains it.
 //!
-//! # The construction
-//!
-//! For pairs `P₀ = (p₀, n₀)`, `P₁ = (p₁, n₁)` with `σ` the signed angle from
-//! `n₀` to `n₁` and `θ = |σ|`, the chord `p₀ → p₁` of half length
-//! `h = |p₁ − p₀|/2`, its midpoint `m` and unit left normal `ℓ = R(π/2)·ê`:
-//!
-//! ```text
-//! radius   r = h / sin(θ/2)
-//! centres  c± = m ± (h / tan(θ/2)) · ℓ        (the two candidates: central angle θ over the chord)
-//! selected c₊ when σ > 0, c₋ when σ < 0
-//! ```
-//!
-//! The selected circle is the one whose arc of angle `θ` over the chord
-//! bulges to the side `−sign(σ)` of the chord (the curve turns the way the
-//! normals turn), so its centre lies on the side `sign(σ)`. Every `p_ω` of
-//! the circle average lies on it, for `ω` in `[0, 1]` on the arc between the
-//! pairs and outside it on the arc's extension beyond them (Figure 5).
-//!
-//! # Special cases, by name
-//!
-//! * [`AverageCase::Parallel`]: `θ = 0`, the average is the segment (the
-//!   linear average), no circle.
-//! * [`AverageCase::Opposite`]: `θ = π`, undefined (the circle average
-//!   refuses it).
-//! * [`AverageCase::SamePoint`]: `p₀ = p₁`, the point stays and only the
-//!   normal is averaged; no circle.
-//! * [`AverageCase::Arc`]: every other pair of pairs.
-//!
-//! # The branch of a conic, for the conic scheme's edge
-//!
-//! [`conic_branch`] traces the branch of an [`ImplicitConic`] through a
-//! point of it (the conic scheme's new point of an edge, see
-//! [`edge_conic`](super::edge_conic)) within a box, as a polyline: from the
-//! point both ways along the tangent `R(π/2)·∇Q/|∇Q|`, in steps of `1/200`
-//! of the box's half diagonal, each predicted step taken back onto `Q = 0`
-//! by Newton's steps along the gradient, `u ← u − Q(u)·∇Q/|∇Q|²`, in a frame
-//! centred at the point and scaled by that half diagonal (coefficients
-//! scaled to a largest of 1). A step that lands more than twice its length
-//! away, or backwards, or on no point of the conic, is halved, up to 6
-//! times. A way ends at its first point outside the box (so the polyline,
-//! clipped to the box, reaches its edge), when the conic is left, or when it
-//! comes back to the start (an ellipse: the polyline is
-//! [`closed`](ConicBranch::closed)).
-//!
-//! Decided cases: a start off the conic (more than `10⁻⁹` of the half
-//! diagonal, after Newton), or an empty conic, gives no points. Where
-//! `∇Q = 0` (the crossing of a line pair, or anywhere on a double line), the
-//! way keeps the direction it came with, so a line pair draws the line
-//! through the point straight across the crossing; a double line `ℓ² = 0`
-//! is followed along the `along` direction given. Every point is finite.
+//! The construction and its special cases are in the docs of
+//! [`average_construction`], the conic branch in those of [`conic_branch`],
+//! which render (this module is private; `geom::average_construction` and
+//! `geom::conic_branch` are the public paths).
 
 use glam::DVec2;
 
@@ -69,8 +23,8 @@ pub struct Circle {
     pub radius: f64,
 }
 
-/// Which case of the construction two pairs are (see the
-/// [module documentation](self)).
+/// Which case of the construction two pairs are (see
+/// [`average_construction`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum AverageCase {
     /// Two candidate circles, one selected.
@@ -120,7 +74,35 @@ impl AverageConstruction {
 }
 
 /// The construction of the circle average of `a` and `b` (unit normals, as
-/// [`Pnp::new`] makes them); see the [module documentation](self).
+/// [`Pnp::new`] makes them).
+///
+/// # The construction
+///
+/// For pairs `P₀ = (p₀, n₀)`, `P₁ = (p₁, n₁)` with `σ` the signed angle from
+/// `n₀` to `n₁` and `θ = |σ|`, the chord `p₀ → p₁` of half length
+/// `h = |p₁ − p₀|/2`, its midpoint `m` and unit left normal `ℓ = R(π/2)·ê`:
+///
+/// ```text
+/// radius   r = h / sin(θ/2)
+/// centres  c± = m ± (h / tan(θ/2)) · ℓ        (the two candidates: central angle θ over the chord)
+/// selected c₊ when σ > 0, c₋ when σ < 0
+/// ```
+///
+/// The selected circle is the one whose arc of angle `θ` over the chord
+/// bulges to the side `−sign(σ)` of the chord (the curve turns the way the
+/// normals turn), so its centre lies on the side `sign(σ)`. Every `p_ω` of
+/// the circle average lies on it, for `ω` in `[0, 1]` on the arc between the
+/// pairs and outside it on the arc's extension beyond them (Figure 5).
+///
+/// # Special cases, by name
+///
+/// * [`AverageCase::Parallel`]: `θ = 0`, the average is the segment (the
+///   linear average), no circle.
+/// * [`AverageCase::Opposite`]: `θ = π`, undefined (the circle average
+///   refuses it).
+/// * [`AverageCase::SamePoint`]: `p₀ = p₁`, the point stays and only the
+///   normal is averaged; no circle.
+/// * [`AverageCase::Arc`]: every other pair of pairs.
 #[must_use]
 pub fn average_construction(a: Pnp, b: Pnp) -> AverageConstruction {
     let Some(e) = rotation_between(a.n, b.n) else {
@@ -173,7 +155,7 @@ pub fn average_construction(a: Pnp, b: Pnp) -> AverageConstruction {
     }
 }
 
-/// A traced branch of a conic (see the [module documentation](self)).
+/// A traced branch of a conic (see [`conic_branch`]).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ConicBranch {
     /// The points along the branch, in the conic's coordinates, in order.
@@ -188,7 +170,30 @@ const BRANCH_MAX_STEPS: usize = 4000;
 
 /// The branch of `conic` through `start` inside the box `lo`…`hi`, its
 /// ways ordered so that the polyline runs in the direction `along` at
-/// `start` (see the [module documentation](self)).
+/// `start`.
+///
+/// # The branch of a conic, for the conic scheme's edge
+///
+/// [`conic_branch`] traces the branch of an [`ImplicitConic`] through a
+/// point of it (the conic scheme's new point of an edge, see
+/// [`edge_conic`](super::edge_conic)) within a box, as a polyline: from the
+/// point both ways along the tangent `R(π/2)·∇Q/|∇Q|`, in steps of `1/200`
+/// of the box's half diagonal, each predicted step taken back onto `Q = 0`
+/// by Newton's steps along the gradient, `u ← u − Q(u)·∇Q/|∇Q|²`, in a frame
+/// centred at the point and scaled by that half diagonal (coefficients
+/// scaled to a largest of 1). A step that lands more than twice its length
+/// away, or backwards, or on no point of the conic, is halved, up to 6
+/// times. A way ends at its first point outside the box (so the polyline,
+/// clipped to the box, reaches its edge), when the conic is left, or when it
+/// comes back to the start (an ellipse: the polyline is
+/// [`closed`](ConicBranch::closed)).
+///
+/// Decided cases: a start off the conic (more than `10⁻⁹` of the half
+/// diagonal, after Newton), or an empty conic, gives no points. Where
+/// `∇Q = 0` (the crossing of a line pair, or anywhere on a double line), the
+/// way keeps the direction it came with, so a line pair draws the line
+/// through the point straight across the crossing; a double line `ℓ² = 0`
+/// is followed along the `along` direction given. Every point is finite.
 #[must_use]
 pub fn conic_branch(
     conic: &ImplicitConic,

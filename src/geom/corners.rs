@@ -1,66 +1,9 @@
 //! Corners: sharp points inside a smooth curve, and refining a polygon that
 //! has them.
 //!
-//! A **corner** is a control point where the curve arrives with one normal
-//! and leaves with another. The pair `Pᵢ = (pᵢ, nᵢ)` of the polygon holds the
-//! *incoming* normal (for the piece that ends at `pᵢ`); the [`Corner`] holds
-//! the index `i` and the *outgoing* normal (for the piece that starts there).
-//!
-//! # The chain of pieces
-//!
-//! With corners `c₀ < c₁ < … < c_{k−1}` the polygon is refined as the chain
-//! of **open pieces** between consecutive corners, each with the curve's
-//! scheme and that scheme's open-end rules (see [`refine`](super::refine)):
-//!
-//! * **open** polygon of `n` pairs: the pieces `0…c₀`, `c₀…c₁`, …,
-//!   `c_{k−1}…n−1`;
-//! * **closed** polygon: the pieces `c₀…c₁`, …, `c_{k−1}…c₀` (running on
-//!   through index 0 where they wrap); with one corner, the one piece runs
-//!   from the corner round the whole polygon back to it (`n + 1` pairs whose
-//!   first and last points coincide).
-//!
-//! A piece's first pair is `(p_c, out)` when it starts at a corner, and its
-//! last pair is `(p_c, n_c)` when it ends at one. Every scheme keeps the end
-//! points of an open polygon, so the refined curve passes **exactly** through
-//! each corner point; no piece rounds it off.
-//!
-//! # The output
-//!
-//! [`refine_with_corners`] returns one polyline ([`CornerRefined::pnps`]):
-//! the refined pieces in order, each corner's point stored **once** (shared
-//! between the piece that ends there and the one that starts there). The pair
-//! stored at a corner is the *incoming* piece's last refined pair, so its
-//! normal is the refined **incoming** normal, as in the control polygon; the
-//! refined **outgoing** normal (the next piece's first refined normal) is in
-//! [`RefinedCorner::out`]. A consumer finds the corners in the output through
-//! [`CornerRefined::corners`], sorted by position.
-//!
-//! An open polygon's output starts at control point 0 and ends at `n − 1`. A
-//! closed polygon's output is closed too (its last pair joins its first) and
-//! **starts at the first corner** `c₀`, which is therefore at output index 0.
-//!
-//! The refined normals of the open-end rules: MLR, LLR, M4Pt and L4Pt keep
-//! the end normals as given, so `RefinedCorner::out` is the corner's `out`
-//! (normalised) and the stored normal is `n_c`; DS4Pt gives each end the
-//! normal of its end circle, turned to the side of the given one.
-//!
-//! # Decided cases
-//!
-//! * No corners: exactly [`refine`](super::refine), with no corners out.
-//! * Fewer than two pairs: returned unchanged (validated); a polygon of one
-//!   or no pairs has no corners to speak of, but the corners are still
-//!   checked.
-//! * A corner index `≥ n` is [`GeomError::CornerOutOfRange`], an index given
-//!   twice [`GeomError::CornerTwice`], a corner at the first or last point of
-//!   an open polygon (an end already) [`GeomError::CornerAtEnd`], a zero or
-//!   non-finite outgoing normal [`GeomError::CornerNormal`]. The corners may
-//!   come in any order.
-//! * A piece that fails to refine is [`GeomError::InPiece`], naming the
-//!   control index where the piece starts and holding the piece's own error
-//!   (whose indices count within the piece).
-//! * The output's length is checked against
-//!   [`MAX_REFINED_PAIRS`](super::MAX_REFINED_PAIRS) as a whole before any
-//!   piece is refined ([`GeomError::TooManyPairs`]).
+//! What a corner is, the chain of pieces, the output and the decided cases
+//! are in the docs of [`refine_with_corners`], which render (this module is
+//! private; `geom::refine_with_corners` is the public path).
 
 use glam::DVec2;
 
@@ -97,8 +40,8 @@ pub struct RefinedCorner {
 /// and where its corners are in it.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CornerRefined {
-    /// The refined pairs, each corner point once (see the
-    /// [module documentation](self)).
+    /// The refined pairs, each corner point once (see
+    /// [`refine_with_corners`]).
     pub pnps: Vec<Pnp>,
     /// The corners in the output, sorted by [`RefinedCorner::index`].
     pub corners: Vec<RefinedCorner>,
@@ -203,9 +146,68 @@ pub fn refined_len_with_corners(
 }
 
 /// Refines the polygon `pnps` with `corners` by `levels` levels of `scheme`,
-/// as the chain of open pieces between the corners (see the
-/// [module documentation](self) for the pieces, the output and the decided
-/// cases).
+/// as the chain of open pieces between the corners.
+///
+/// A **corner** is a control point where the curve arrives with one normal
+/// and leaves with another. The pair `Pᵢ = (pᵢ, nᵢ)` of the polygon holds the
+/// *incoming* normal (for the piece that ends at `pᵢ`); the [`Corner`] holds
+/// the index `i` and the *outgoing* normal (for the piece that starts there).
+///
+/// # The chain of pieces
+///
+/// With corners `c₀ < c₁ < … < c_{k−1}` the polygon is refined as the chain
+/// of **open pieces** between consecutive corners, each with the curve's
+/// scheme and that scheme's open-end rules (see [`refine`](super::refine)):
+///
+/// * **open** polygon of `n` pairs: the pieces `0…c₀`, `c₀…c₁`, …,
+///   `c_{k−1}…n−1`;
+/// * **closed** polygon: the pieces `c₀…c₁`, …, `c_{k−1}…c₀` (running on
+///   through index 0 where they wrap); with one corner, the one piece runs
+///   from the corner round the whole polygon back to it (`n + 1` pairs whose
+///   first and last points coincide).
+///
+/// A piece's first pair is `(p_c, out)` when it starts at a corner, and its
+/// last pair is `(p_c, n_c)` when it ends at one. Every scheme keeps the end
+/// points of an open polygon, so the refined curve passes **exactly** through
+/// each corner point; no piece rounds it off.
+///
+/// # The output
+///
+/// [`refine_with_corners`] returns one polyline ([`CornerRefined::pnps`]):
+/// the refined pieces in order, each corner's point stored **once** (shared
+/// between the piece that ends there and the one that starts there). The pair
+/// stored at a corner is the *incoming* piece's last refined pair, so its
+/// normal is the refined **incoming** normal, as in the control polygon; the
+/// refined **outgoing** normal (the next piece's first refined normal) is in
+/// [`RefinedCorner::out`]. A consumer finds the corners in the output through
+/// [`CornerRefined::corners`], sorted by position.
+///
+/// An open polygon's output starts at control point 0 and ends at `n − 1`. A
+/// closed polygon's output is closed too (its last pair joins its first) and
+/// **starts at the first corner** `c₀`, which is therefore at output index 0.
+///
+/// The refined normals of the open-end rules: MLR, LLR, M4Pt and L4Pt keep
+/// the end normals as given, so `RefinedCorner::out` is the corner's `out`
+/// (normalised) and the stored normal is `n_c`; DS4Pt gives each end the
+/// normal of its end circle, turned to the side of the given one.
+///
+/// # Decided cases
+///
+/// * No corners: exactly [`refine`](super::refine), with no corners out.
+/// * Fewer than two pairs: returned unchanged (validated); a polygon of one
+///   or no pairs has no corners to speak of, but the corners are still
+///   checked.
+/// * A corner index `≥ n` is [`GeomError::CornerOutOfRange`], an index given
+///   twice [`GeomError::CornerTwice`], a corner at the first or last point of
+///   an open polygon (an end already) [`GeomError::CornerAtEnd`], a zero or
+///   non-finite outgoing normal [`GeomError::CornerNormal`]. The corners may
+///   come in any order.
+/// * A piece that fails to refine is [`GeomError::InPiece`], naming the
+///   control index where the piece starts and holding the piece's own error
+///   (whose indices count within the piece).
+/// * The output's length is checked against
+///   [`MAX_REFINED_PAIRS`](super::MAX_REFINED_PAIRS) as a whole before any
+///   piece is refined ([`GeomError::TooManyPairs`]).
 ///
 /// ```
 /// use pnp_sketch::geom::{refine_with_corners, Corner, DVec2, Pnp, Scheme};
@@ -303,7 +305,7 @@ pub fn refine_with_corners(
 /// The open control pieces of `pnps` between the (checked, sorted) corners,
 /// each with the control index it starts at: a piece's first pair carries
 /// its corner's outgoing normal, its last pair the next corner's incoming one
-/// (see the [module documentation](self) for the pieces).
+/// (see [`refine_with_corners`] for the pieces).
 fn cut_pieces(pnps: &[Pnp], closed: bool, corners: &[Corner]) -> Vec<(usize, Vec<Pnp>)> {
     let n = pnps.len();
     let indices: Vec<usize> = corners.iter().map(|c| c.index).collect();
@@ -320,8 +322,8 @@ fn cut_pieces(pnps: &[Pnp], closed: bool, corners: &[Corner]) -> Vec<(usize, Vec
         .collect()
 }
 
-/// The open pieces a polygon with corners is refined as (see the [module
-/// documentation](self)): the control pairs of each, in order, a piece's
+/// The open pieces a polygon with corners is refined as (see
+/// [`refine_with_corners`]): the control pairs of each, in order, a piece's
 /// first pair with its corner's outgoing normal. A consumer that works on
 /// open curves only (the outlines of the exports) handles each piece and
 /// joins them at the corners, sharply. Without corners (or with fewer than

@@ -3,27 +3,10 @@
 //! help, the editor's picker and checks, [`refined_len`](super::refined_len)
 //! and the incremental planner).
 //!
-//! A new scheme is a new [`SchemeKind`] variant: every `match` over the kinds
-//! (here, in [`Scheme`]'s methods and in the kernels) then fails to compile
-//! until it is decided, and the lists pick it up from [`SchemeKind::ALL`].
-//!
-//! # Support, for the incremental planner
-//!
-//! One level maps a window of `ℓ` pairs (treated as an open polygon) to the
-//! next level's window. With the numbers of [`LevelSupport`]:
-//!
-//! ```text
-//! open length   2ℓ − 1 + open_extra          (closed: 2ℓ)
-//! valid         [2v₀ + valid_lo, 2v₁ − valid_hi]
-//! affected      [2a₀ − affected_lo, 2a₁ + affected_hi]
-//! offset        2·off − closed_shift  (closed),  2·off  (open)
-//! ```
-//!
-//! and after the last level both intervals move by `final_reach`.
-//!
-//! where *valid* are the window's pairs computed with the global arithmetic
-//! (not touched by the window's artificial ends) and *affected* those that
-//! depend on one changed control pair (see [`incremental`](super::incremental)).
+//! How a new scheme is added is in the docs of [`SchemeKind`], the numbers
+//! of the incremental planner in those of [`LevelSupport`], which render
+//! (this module is private; `geom::SchemeKind` and `geom::LevelSupport` are
+//! the public paths).
 
 use std::ops::RangeInclusive;
 
@@ -38,6 +21,10 @@ pub const MAX_M: u32 = 8;
 pub const DEFAULT_M: u32 = 3;
 
 /// A scheme without its parameter.
+///
+/// A new scheme is a new [`SchemeKind`] variant: every `match` over the kinds
+/// (here, in [`Scheme`]'s methods and in the kernels) then fails to compile
+/// until it is decided, and the lists pick it up from [`SchemeKind::ALL`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SchemeKind {
     /// [`Scheme::Mlr`].
@@ -282,8 +269,25 @@ pub enum SchemeParamError {
     },
 }
 
-/// How far one level reaches, for the incremental planner (see the
-/// [module documentation](self)).
+/// How far one level reaches, for the incremental planner.
+///
+/// # Support, for the incremental planner
+///
+/// One level maps a window of `ℓ` pairs (treated as an open polygon) to the
+/// next level's window. With the numbers of [`LevelSupport`]:
+///
+/// ```text
+/// open length   2ℓ − 1 + open_extra          (closed: 2ℓ)
+/// valid         [2v₀ + valid_lo, 2v₁ − valid_hi]
+/// affected      [2a₀ − affected_lo, 2a₁ + affected_hi]
+/// offset        2·off − closed_shift  (closed),  2·off  (open)
+/// ```
+///
+/// and after the last level both intervals move by `final_reach`.
+///
+/// where *valid* are the window's pairs computed with the global arithmetic
+/// (not touched by the window's artificial ends) and *affected* those that
+/// depend on one changed control pair (see [`refine_update`](super::refine_update)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LevelSupport {
     /// An open level maps `ℓ` pairs to `2ℓ − 1 + open_extra`.
@@ -344,8 +348,8 @@ impl Scheme {
         self.kind().info()
     }
 
-    /// How far one level of this scheme reaches (see the
-    /// [module documentation](self)).
+    /// How far one level of this scheme reaches (see
+    /// [`LevelSupport`]).
     #[must_use]
     pub fn support(self) -> LevelSupport {
         match self {

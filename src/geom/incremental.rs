@@ -1,44 +1,9 @@
 //! Incremental recompute: after one control pair changes, rewrite only the
 //! part of the refined polygon that depends on it.
 //!
-//! # Why it works
-//!
-//! Every scheme is local. One level of MLR/LLR of degree `m` makes each new
-//! pair from `m + 1` consecutive pairs of the midpoint-inserted sequence `Q⁰`;
-//! one level of M4Pt/L4Pt makes each new pair from 4 consecutive pairs. So a
-//! changed control pair `c` affects, at level `j`, a window of refined pairs
-//! whose length roughly doubles per level but stays a few control spans wide
-//! in the limit, whatever the size of the polygon.
-//!
-//! [`refine_update`] takes a window of control pairs around `c`, refines it
-//! as an *open* polygon with [`refine`], and copies back the pairs that
-//! `c` affects. Two intervals are followed level by level, in the window's
-//! own indices:
-//!
-//! * **affected**: the refined pairs that depend on `c`;
-//! * **valid**: the refined pairs that depend only on window pairs through the
-//!   same arithmetic as the global refinement, so not on the window's
-//!   artificial open ends (unless the window's end *is* the open polygon's
-//!   end, where the rule is the global one).
-//!
-//! The window grows (doubling its radius) until *valid* contains *affected*
-//! at the last level; if it would cover the whole polygon, the full
-//! [`refine`] runs instead. The window runs the very same kernels in the same
-//! order, so the rewritten pairs equal a full recompute **bit for bit** (a
-//! test checks every scheme, open and closed).
-//!
-//! Index bookkeeping, with `off` the global index of the window's index 0:
-//!
-//! | level step | window length | valid | affected | `off` |
-//! |---|---|---|---|---|
-//! | MLR/LLR, degree `m` | `2ℓ − 1 + (m − 1)` | `[2v₀ + m − 1, 2v₁]` | `[2a₀ − 1, 2a₁ + m]` | `2·off − (m − 1)` closed, `2·off` open |
-//! | M4Pt/L4Pt | `2ℓ − 1` | `[2v₀ + 2, 2v₁ − 2]` | `[2a₀ − 3, 2a₁ + 3]` | `2·off` |
-//! | Conic (reads 3 pairs beyond its edge) | `2ℓ − 1` | `[2v₀ + 6, 2v₁ − 6]` | `[2a₀ − 7, 2a₁ + 7]` | `2·off` |
-//!
-//! (The closed global polygon's smoothing steps each shift its indices by half
-//! an edge, which is the `m − 1`; the open rule repeats the ends instead.)
-//! Each scheme states its row as a [`LevelSupport`](super::LevelSupport)
-//! ([`Scheme::support`]), so the planner has no case of its own.
+//! Why it works and the index bookkeeping are in the docs of
+//! [`refine_update`], which render (this module is private;
+//! `geom::refine_update` is the public path).
 
 use std::ops::Range;
 
@@ -188,6 +153,45 @@ fn plan(
 /// `refine(pnps, closed, scheme, levels)`, bit for bit, and the returned span
 /// says which pairs were rewritten. The work is proportional to the span,
 /// a few control spans' worth of refined pairs, not to the polygon.
+///
+/// # Why it works
+///
+/// Every scheme is local. One level of MLR/LLR of degree `m` makes each new
+/// pair from `m + 1` consecutive pairs of the midpoint-inserted sequence `Q⁰`;
+/// one level of M4Pt/L4Pt makes each new pair from 4 consecutive pairs. So a
+/// changed control pair `c` affects, at level `j`, a window of refined pairs
+/// whose length roughly doubles per level but stays a few control spans wide
+/// in the limit, whatever the size of the polygon.
+///
+/// [`refine_update`] takes a window of control pairs around `c`, refines it
+/// as an *open* polygon with [`refine`], and copies back the pairs that
+/// `c` affects. Two intervals are followed level by level, in the window's
+/// own indices:
+///
+/// * **affected**: the refined pairs that depend on `c`;
+/// * **valid**: the refined pairs that depend only on window pairs through the
+///   same arithmetic as the global refinement, so not on the window's
+///   artificial open ends (unless the window's end *is* the open polygon's
+///   end, where the rule is the global one).
+///
+/// The window grows (doubling its radius) until *valid* contains *affected*
+/// at the last level; if it would cover the whole polygon, the full
+/// [`refine`] runs instead. The window runs the very same kernels in the same
+/// order, so the rewritten pairs equal a full recompute **bit for bit** (a
+/// test checks every scheme, open and closed).
+///
+/// Index bookkeeping, with `off` the global index of the window's index 0:
+///
+/// | level step | window length | valid | affected | `off` |
+/// |---|---|---|---|---|
+/// | MLR/LLR, degree `m` | `2ℓ − 1 + (m − 1)` | `[2v₀ + m − 1, 2v₁]` | `[2a₀ − 1, 2a₁ + m]` | `2·off − (m − 1)` closed, `2·off` open |
+/// | M4Pt/L4Pt | `2ℓ − 1` | `[2v₀ + 2, 2v₁ − 2]` | `[2a₀ − 3, 2a₁ + 3]` | `2·off` |
+/// | Conic (reads 3 pairs beyond its edge) | `2ℓ − 1` | `[2v₀ + 6, 2v₁ − 6]` | `[2a₀ − 7, 2a₁ + 7]` | `2·off` |
+///
+/// (The closed global polygon's smoothing steps each shift its indices by half
+/// an edge, which is the `m − 1`; the open rule repeats the ends instead.)
+/// Each scheme states its row as a [`LevelSupport`](super::LevelSupport)
+/// ([`Scheme::support`]), so the planner has no case of its own.
 ///
 /// ```
 /// use pnp_sketch::geom::{refine, refine_update, DVec2, Pnp, Scheme};

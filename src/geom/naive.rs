@@ -2,29 +2,9 @@
 //! normals (section 3.3), the default, and two documented alternatives
 //! ([`NormalsMethod`]).
 //!
-//! For the edge `pᵢ → pᵢ₊₁` with direction `dᵢ = pᵢ₊₁ − pᵢ` and length
-//! `|dᵢ|`, the edge normal `vᵢ` is the unit vector with `vᵢ × dᵢ > 0`, that is
-//! `dᵢ` turned clockwise by 90°: `vᵢ = (dᵢ.y, −dᵢ.x) / |dᵢ|`. For a polygon
-//! running counter-clockwise the edge normals point outwards.
-//!
-//! The normal at an inner vertex is the geodesic average of its two edge
-//! normals, weighted towards the *shorter* edge:
-//!
-//! ```text
-//! nᵢ = GA(vᵢ₋₁, vᵢ; |dᵢ₋₁| / (|dᵢ₋₁| + |dᵢ|))
-//! ```
-//!
-//! # Decided cases
-//!
-//! * The end vertices of an open polygon take the normal of their only edge.
-//! * A closed polygon treats every vertex as inner, cyclically.
-//! * An empty polygon has no normals. A single point has no edge; it gets the
-//!   normal `+y`, `(0, 1)`, so that a polygon being started has a normal to show.
-//! * A zero-length edge (two equal consecutive points) is
-//!   [`GeomError::ZeroLengthEdge`].
-//! * A vertex where the polygon folds back by exactly 180°, so that its two edge
-//!   normals are opposite, is [`GeomError::FoldBack`]. A closed polygon of two
-//!   points folds back at point 0.
+//! The edge normals, the weighted average and the decided cases are in the
+//! docs of [`naive_normals`], which render (this module is private;
+//! `geom::naive_normals` is the public path).
 
 use glam::DVec2;
 
@@ -32,6 +12,30 @@ use super::GeomError;
 use super::average::{geodesic_with, rotation_between};
 
 /// The naive normals of the polygon `points`, one unit normal per point.
+///
+/// For the edge `pᵢ → pᵢ₊₁` with direction `dᵢ = pᵢ₊₁ − pᵢ` and length
+/// `|dᵢ|`, the edge normal `vᵢ` is the unit vector with `vᵢ × dᵢ > 0`, that is
+/// `dᵢ` turned clockwise by 90°: `vᵢ = (dᵢ.y, −dᵢ.x) / |dᵢ|`. For a polygon
+/// running counter-clockwise the edge normals point outwards.
+///
+/// The normal at an inner vertex is the geodesic average of its two edge
+/// normals, weighted towards the *shorter* edge:
+///
+/// ```text
+/// nᵢ = GA(vᵢ₋₁, vᵢ; |dᵢ₋₁| / (|dᵢ₋₁| + |dᵢ|))
+/// ```
+///
+/// # Decided cases
+///
+/// * The end vertices of an open polygon take the normal of their only edge.
+/// * A closed polygon treats every vertex as inner, cyclically.
+/// * An empty polygon has no normals. A single point has no edge; it gets the
+///   normal `+y`, `(0, 1)`, so that a polygon being started has a normal to show.
+/// * A zero-length edge (two equal consecutive points) is
+///   [`GeomError::ZeroLengthEdge`].
+/// * A vertex where the polygon folds back by exactly 180°, so that its two edge
+///   normals are opposite, is [`GeomError::FoldBack`]. A closed polygon of two
+///   points folds back at point 0.
 ///
 /// ```
 /// use pnp_sketch::geom::{naive_normals, DVec2};
@@ -49,14 +53,14 @@ use super::average::{geodesic_with, rotation_between};
 ///
 /// # Errors
 /// [`GeomError::NonFinite`], [`GeomError::ZeroLengthEdge`] and
-/// [`GeomError::FoldBack`], each naming the index (see the module docs).
+/// [`GeomError::FoldBack`], each naming the index (see above).
 pub fn naive_normals(points: &[DVec2], closed: bool) -> Result<Vec<DVec2>, GeomError> {
     edge_average(points, closed, |d0, d1| d0 / (d0 + d1))
 }
 
 /// The geodesic average of each vertex's two edge normals with the weight
-/// `weight(|dᵢ₋₁|, |dᵢ|)` towards the second, with the decided cases of the
-/// module docs.
+/// `weight(|dᵢ₋₁|, |dᵢ|)` towards the second, with the decided cases of
+/// [`naive_normals`].
 fn edge_average(
     points: &[DVec2],
     closed: bool,
@@ -110,7 +114,7 @@ fn edge_average(
 
 /// How to estimate initial normals for a polygon given without them.
 ///
-/// All three use the edge normals `vᵢ` of the [module docs](self) (`dᵢ`
+/// All three use the edge normals `vᵢ` of [`naive_normals`] (`dᵢ`
 /// turned clockwise, outward for a counter-clockwise polygon) and decide the
 /// same cases: open ends, a single point, [`GeomError::ZeroLengthEdge`] and
 /// [`GeomError::FoldBack`].
