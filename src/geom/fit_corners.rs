@@ -1,49 +1,9 @@
 //! Fitting a target with corners: the pieces between the corner samples
 //! fitted open, and assembled into one polygon with [`Corner`]s.
 //!
-//! Given target samples `t₀ … t_{N−1}` and corner samples
-//! `k₀ < k₁ < … < k_{c−1}` (indices into the samples, any order on input),
-//! [`fit_with_corners`] cuts the target into **open pieces** the way
-//! [`refine_with_corners`](super::refine_with_corners) cuts a polygon:
-//!
-//! * **open** target: `t₀ … t_{k₀}`, `t_{k₀} … t_{k₁}`, …,
-//!   `t_{k_{c−1}} … t_{N−1}`;
-//! * **closed** target: `t_{k₀} … t_{k₁}`, …, `t_{k_{c−1}} … t_{k₀}`,
-//!   running on through sample 0 where they wrap (one corner: one piece round
-//!   the whole loop, from the corner back to it).
-//!
-//! Each piece is fitted open with [`fit`](super::fit()) and the curve's
-//! scheme and tolerance, except a **straight piece** — one whose every
-//! sample lies within the tolerance of the chord `t_a t_b` between its end
-//! samples (`t_a ≠ t_b`) — which becomes the chord itself: the two pairs
-//! `(t_a, ν)`, `(t_b, ν)` with `ν = R(90°)(t_b − t_a)/|t_b − t_a|`, left of
-//! the drawing direction as [`fit`](super::fit()) puts its normals. Every
-//! scheme refines two pairs with one normal perpendicular to their chord to
-//! points of the chord, so such a side comes out straight, and its distance
-//! to the piece's polyline is exactly the largest sample distance to the
-//! chord (the polyline runs from `t_a` to `t_b`, so its projection covers
-//! the chord).
-//!
-//! The pieces are assembled into one polygon: each piece's end points are
-//! set to its end samples **exactly** (the fit keeps them up to rounding),
-//! each corner's point is stored once, its pair's normal is the **incoming**
-//! piece's last normal, and its [`Corner::out`] the **outgoing** piece's
-//! first normal. A closed polygon starts at the first corner, `k₀`. The
-//! distance is the largest of the pieces' distances (the polylines of the
-//! pieces make up the target's), and [`Fit::levels`] the largest of their
-//! working depths.
-//!
-//! # Decided cases
-//!
-//! * No corners: exactly [`fit`](super::fit()), with no corners out.
-//! * A corner index `≥ N` is [`CornerFitError::CornerOutOfRange`], one given
-//!   twice [`CornerFitError::CornerTwice`], one at the first or last sample
-//!   of an open target (an end already) [`CornerFitError::CornerAtEnd`].
-//! * A tolerance that is not positive and finite, or a sample that is not
-//!   finite, is the [`FitError`] of the whole target
-//!   ([`CornerFitError::Fit`]), before any piece is fitted.
-//! * A piece that cannot be fitted (say, all its samples on one point) is
-//!   [`CornerFitError::Piece`], naming its first and last sample.
+//! The cut, the straight pieces, the assembly and the decided cases are in
+//! the docs of [`fit_with_corners`], which render (this module is private;
+//! `geom::fit_with_corners` is the public path).
 
 use thiserror::Error;
 
@@ -70,8 +30,8 @@ impl CornerFit {
     }
 }
 
-/// Why a target with corners cannot be fitted (see the
-/// [module documentation](self)).
+/// Why a target with corners cannot be fitted (see
+/// [`fit_with_corners`]).
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum CornerFitError {
     /// A corner index past the last sample.
@@ -110,9 +70,53 @@ pub enum CornerFitError {
     },
 }
 
-/// Fits `samples` with corners at the samples `corner_samples` (see the
-/// [module documentation](self)): each piece between corners fitted open
+/// Fits `samples` with corners at the samples `corner_samples` (see
+/// below): each piece between corners fitted open
 /// with `options`' scheme and tolerance, and assembled into one polygon.
+///
+/// Given target samples `t₀ … t_{N−1}` and corner samples
+/// `k₀ < k₁ < … < k_{c−1}` (indices into the samples, any order on input),
+/// [`fit_with_corners`] cuts the target into **open pieces** the way
+/// [`refine_with_corners`](super::refine_with_corners) cuts a polygon:
+///
+/// * **open** target: `t₀ … t_{k₀}`, `t_{k₀} … t_{k₁}`, …,
+///   `t_{k_{c−1}} … t_{N−1}`;
+/// * **closed** target: `t_{k₀} … t_{k₁}`, …, `t_{k_{c−1}} … t_{k₀}`,
+///   running on through sample 0 where they wrap (one corner: one piece round
+///   the whole loop, from the corner back to it).
+///
+/// Each piece is fitted open with [`fit`](super::fit()) and the curve's
+/// scheme and tolerance, except a **straight piece** — one whose every
+/// sample lies within the tolerance of the chord `t_a t_b` between its end
+/// samples (`t_a ≠ t_b`) — which becomes the chord itself: the two pairs
+/// `(t_a, ν)`, `(t_b, ν)` with `ν = R(90°)(t_b − t_a)/|t_b − t_a|`, left of
+/// the drawing direction as [`fit`](super::fit()) puts its normals. Every
+/// scheme refines two pairs with one normal perpendicular to their chord to
+/// points of the chord, so such a side comes out straight, and its distance
+/// to the piece's polyline is exactly the largest sample distance to the
+/// chord (the polyline runs from `t_a` to `t_b`, so its projection covers
+/// the chord).
+///
+/// The pieces are assembled into one polygon: each piece's end points are
+/// set to its end samples **exactly** (the fit keeps them up to rounding),
+/// each corner's point is stored once, its pair's normal is the **incoming**
+/// piece's last normal, and its [`Corner::out`] the **outgoing** piece's
+/// first normal. A closed polygon starts at the first corner, `k₀`. The
+/// distance is the largest of the pieces' distances (the polylines of the
+/// pieces make up the target's), and [`Fit::levels`] the largest of their
+/// working depths.
+///
+/// # Decided cases
+///
+/// * No corners: exactly [`fit`](super::fit()), with no corners out.
+/// * A corner index `≥ N` is [`CornerFitError::CornerOutOfRange`], one given
+///   twice [`CornerFitError::CornerTwice`], one at the first or last sample
+///   of an open target (an end already) [`CornerFitError::CornerAtEnd`].
+/// * A tolerance that is not positive and finite, or a sample that is not
+///   finite, is the [`FitError`] of the whole target
+///   ([`CornerFitError::Fit`]), before any piece is fitted.
+/// * A piece that cannot be fitted (say, all its samples on one point) is
+///   [`CornerFitError::Piece`], naming its first and last sample.
 ///
 /// ```
 /// use pnp_sketch::geom::{fit_with_corners, DVec2, FitOptions, Scheme};
@@ -234,8 +238,8 @@ fn fit_piece(piece: &[DVec2], options: FitOptions) -> Result<Fit, FitError> {
 }
 
 /// The fitted pieces `fits` (at least one, each of at least two pairs, in
-/// order) joined at their shared corner points (see the
-/// [module documentation](self)).
+/// order) joined at their shared corner points (see
+/// [`fit_with_corners`]).
 fn assemble(fits: &[Fit], options: FitOptions) -> CornerFit {
     let mut pnps: Vec<Pnp> = Vec::new();
     let mut corners = Vec::with_capacity(fits.len());

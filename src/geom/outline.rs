@@ -1,46 +1,15 @@
 //! The outline of a curve in few native primitives (lines, circular arcs,
 //! cubic Béziers), within a tolerance `T` of the limit curve, **measured**.
 //!
-//! # The reference for the limit curve
-//!
-//! The limit curve has no closed form, so it is stood in for by a refined
-//! polygon ([`limit_reference`]): the pairs are refined one level at a time,
-//! `Q⁰, Q¹, …`, until the polylines of two successive levels lie within
-//! `T/64` of each other (Hausdorff distance, [`hausdorff_distance`]), and
-//! the finer one is the reference. A level's distance to the next shrinks
-//! about fourfold a level on smooth data, so the reference lies within about
-//! `(1/3)·T/64 < T/190` of the limit. A reference that would need more than
-//! [`REFERENCE_MAX_PAIRS`] pairs stops there, and says so in
-//! [`LimitReference::last_step`].
-//!
-//! # Measuring
-//!
-//! A path is sampled along its exact geometry (arcs evenly in the sweep,
-//! cubics evenly in `t`) so that the polyline through the samples stays
-//! within `g = T/1000` of it, and its Hausdorff distance `h` to the
-//! reference polyline is measured with bisection step `s = T/64` (found to
-//! within `s/2`, never above). [`Outline::distance`] is `h + s/2 + g`, an
-//! upper bound of the distance between the path and the reference polyline.
-//!
-//! # Arcs
-//!
-//! [`arc_outline`]: for levels `j = 0, 1, …` the [arc spline](super::arc_spline)
-//! of `Qʲ` (a biarc on every edge) is measured; the first level within `T`
-//! is the coarsest that keeps the path within `T`. Its arcs are merged where
-//! they agree within what is left, `0.9·(T − distance)` ([`merge_arcs`]),
-//! and the merge is measured again (and dropped if it went past `T`); the
-//! next finer level, merged the same way, is tried as well, and the path with
-//! fewer segments wins (a finer level leaves more of `T` to merging).
-//!
-//! # Polyline
-//!
-//! [`polyline_outline`]: the refined polygon at given levels, every refined
-//! point, measured the same way (it is today's dense export, kept for
-//! comparison).
-//!
 //! Corners (sharp joins) do not exist in the data yet. When they do, each
 //! smooth piece between two corners is one run of segments here: the spline
 //! breaks there and merging never crosses it.
+//!
+//! The reference for the limit curve is in the docs of [`limit_reference`],
+//! the measuring in those of [`measure`], the arcs in those of
+//! [`arc_outline_with`] and the polyline in those of [`polyline_outline`],
+//! which render (this module is private; the flat re-exports in `geom` are
+//! the public paths).
 
 use glam::DVec2;
 
@@ -175,7 +144,7 @@ pub struct Outline {
     /// Whether the path is closed.
     pub closed: bool,
     /// An upper bound of the Hausdorff distance between the path and the
-    /// reference polyline (see the [module documentation](self)).
+    /// reference polyline (see [`measure`]).
     pub distance: f64,
     /// The refinement level the pieces come from (the arcs' edges, the
     /// Béziers' source arcs, the polyline's points).
@@ -216,8 +185,8 @@ impl Outline {
     }
 }
 
-/// The refined polygons standing in for a limit curve (see the [module
-/// documentation](self)).
+/// The refined polygons standing in for a limit curve (see
+/// [`limit_reference`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LimitReference {
     /// Every level made, `levels[0]` the control pairs (validated), the last
@@ -336,7 +305,19 @@ fn check_tolerance(tol: f64) -> Result<(), GeomError> {
 }
 
 /// The reference for the limit curve of `pnps` under `scheme` at tolerance
-/// `tol` (see the [module documentation](self)).
+/// `tol`.
+///
+/// # The reference for the limit curve
+///
+/// The limit curve has no closed form, so it is stood in for by a refined
+/// polygon ([`limit_reference`]): the pairs are refined one level at a time,
+/// `Q⁰, Q¹, …`, until the polylines of two successive levels lie within
+/// `T/64` of each other (Hausdorff distance, [`hausdorff_distance`]), and
+/// the finer one is the reference. A level's distance to the next shrinks
+/// about fourfold a level on smooth data, so the reference lies within about
+/// `(1/3)·T/64 < T/190` of the limit. A reference that would need more than
+/// [`REFERENCE_MAX_PAIRS`] pairs stops there, and says so in
+/// [`LimitReference::last_step`].
 ///
 /// # Errors
 /// [`GeomError::BadTolerance`] for a `tol` that is not finite and positive;
@@ -376,8 +357,16 @@ pub fn limit_reference(
     })
 }
 
-/// The measured distance bound of `path` to the reference points `reference`
-/// (see the [module documentation](self)).
+/// The measured distance bound of `path` to the reference points `reference`.
+///
+/// # Measuring
+///
+/// A path is sampled along its exact geometry (arcs evenly in the sweep,
+/// cubics evenly in `t`) so that the polyline through the samples stays
+/// within `g = T/1000` of it, and its Hausdorff distance `h` to the
+/// reference polyline is measured with bisection step `s = T/64` (found to
+/// within `s/2`, never above). [`Outline::distance`] is `h + s/2 + g`, an
+/// upper bound of the distance between the path and the reference polyline.
 #[must_use]
 pub fn measure(path: &Outline, reference: &[DVec2], tol: f64) -> f64 {
     let gap = tol / 1000.0;
@@ -426,8 +415,17 @@ fn merged_at(
     Some((plain, segs))
 }
 
-/// The arc outline of the curve (see the [module documentation](self)),
-/// with the arc segments themselves.
+/// The arc outline of the curve (see below), with the arc segments themselves.
+///
+/// # Arcs
+///
+/// [`arc_outline`]: for levels `j = 0, 1, …` the [arc spline](super::arc_spline)
+/// of `Qʲ` (a biarc on every edge) is measured; the first level within `T`
+/// is the coarsest that keeps the path within `T`. Its arcs are merged where
+/// they agree within what is left, `0.9·(T − distance)` ([`merge_arcs`]),
+/// and the merge is measured again (and dropped if it went past `T`); the
+/// next finer level, merged the same way, is tried as well, and the path with
+/// fewer segments wins (a finer level leaves more of `T` to merging).
 ///
 /// # Errors
 /// As [`limit_reference`]; [`GeomError::ToleranceNotMet`] when no level of
@@ -477,9 +475,15 @@ pub fn arc_outline(
     arc_outline_with(&reference, tol).map(|(o, _)| o)
 }
 
-/// The refined polyline at `levels`, measured against `reference` (see the
-/// [module documentation](self)); it is returned even when its distance
+/// The refined polyline at `levels`, measured against `reference` (see
+/// below); it is returned even when its distance
 /// exceeds `tol` (the caller decides).
+///
+/// # Polyline
+///
+/// [`polyline_outline`]: the refined polygon at given levels, every refined
+/// point, measured the same way (it is today's dense export, kept for
+/// comparison).
 ///
 /// # Errors
 /// [`GeomError::BadTolerance`]; what [`refine`] returns.

@@ -1,57 +1,8 @@
 //! Freehand strokes to control polygons of point-normal pairs.
 //!
-//! A stroke is the pointer's path `s₀, s₁, …, s_{N−1}` as it was drawn.
-//! [`polygon_from_stroke`] turns it into a control polygon whose limit curve
-//! follows the stroke, in five steps (all lengths in the units of the
-//! points; the editor passes canvas units converted from screen pixels):
-//!
-//! 1. **Resample** at equal arc-length steps `h` ([`StrokeOptions::step`]),
-//!    by linear interpolation along the path, keeping both ends. Pointer
-//!    events come at uneven spacing (fast strokes far apart, slow ones piled
-//!    up); after this step the filter below acts the same everywhere.
-//! 2. **Close or not**: the stroke is closed when its two ends are within
-//!    [`StrokeOptions::close_distance`] of each other and the path is at
-//!    least [`CLOSE_MIN_LENGTH_FACTOR`] times longer than that (a short
-//!    scribble or a dab stays open). A closed stroke drops its trailing
-//!    samples within `h` of its start, so that the closing edge is not a
-//!    sliver.
-//! 3. **Smooth** the pointer jitter with `k` passes
-//!    ([`StrokeOptions::passes`]) of the binomial filter
-//!
-//!    ```text
-//!    s'ᵢ = (sᵢ₋₁ + 2·sᵢ + sᵢ₊₁) / 4,
-//!    ```
-//!
-//!    cyclic for a closed stroke; an open stroke keeps its two ends where
-//!    they were drawn. `k` passes approach a Gaussian of standard deviation
-//!    `σ = h·√(k/2)`. The filter shrinks curved parts a little: one pass
-//!    moves a circle of radius `r` sampled at step `h` inwards by
-//!    `r·(1 − cos(h/r))/2 ≈ h²/(4r)` (for `h = 2`, `r = 150` that is
-//!    0.007, so 0.03 for four passes).
-//! 4. **Simplify** the smoothed samples with Ramer–Douglas–Peucker
-//!    ([`simplify`]) at tolerance `ε` ([`StrokeOptions::tolerance`]): every
-//!    dropped sample lies within `ε` of the kept polygon.
-//! 5. **Normals** from the stroke's own direction, not from the simplified
-//!    polygon: at each kept sample `i` the tangent is the central difference
-//!    `tᵢ = s_{i+w} − s_{i−w}` of the smoothed samples (`w` =
-//!    [`TANGENT_REACH`] samples; cyclic when closed; near an open end `w`
-//!    shrinks to the samples there are, and at the end itself the difference
-//!    is one-sided over [`TANGENT_REACH`]` / 2`), and
-//!    the normal is `tᵢ` turned a quarter counter-clockwise, `R(90°)·tᵢ/|tᵢ|`:
-//!    **left of the drawing direction** (with y up; the editor's canvas is
-//!    shown y up, so it is left on the screen too). A stroke drawn
-//!    counter-clockwise gets inward normals, one drawn clockwise outward
-//!    ones. Where `tᵢ` vanishes (the stroke ran back over itself exactly),
-//!    the chord between the neighbouring kept points gives the direction.
-//!
-//! A circle drawn through step 1–5 comes back as points on a circle with
-//! its radial normals, which the circle-average schemes reproduce exactly;
-//! elsewhere the normals are the smoothed curve's own, which is what makes
-//! the limit curve follow the stroke rather than the simplified polygon.
-//!
-//! Ramer–Douglas–Peucker is written here (a few lines, on `DVec2`) rather
-//! than taken from a geometry crate: the well-kept one (`geo`'s `Simplify`)
-//! would bring a large dependency tree and its own point types for it.
+//! The five steps, and why Ramer–Douglas–Peucker is written here, are in
+//! the docs of [`polygon_from_stroke`], which render (this module is
+//! private; `geom::polygon_from_stroke` is the public path).
 
 use thiserror::Error;
 
@@ -108,11 +59,63 @@ pub struct StrokePolygon {
     pub closed: bool,
 }
 
-/// The control polygon of the stroke `points` (steps 1–5 of the module
-/// documentation).
+/// The control polygon of the stroke `points` (steps 1–5 below).
 ///
 /// A closed stroke that simplifies to fewer than three points (a loop
 /// thinner than the tolerance) comes back open, as its two or so points.
+///
+/// A stroke is the pointer's path `s₀, s₁, …, s_{N−1}` as it was drawn.
+/// [`polygon_from_stroke`] turns it into a control polygon whose limit curve
+/// follows the stroke, in five steps (all lengths in the units of the
+/// points; the editor passes canvas units converted from screen pixels):
+///
+/// 1. **Resample** at equal arc-length steps `h` ([`StrokeOptions::step`]),
+///    by linear interpolation along the path, keeping both ends. Pointer
+///    events come at uneven spacing (fast strokes far apart, slow ones piled
+///    up); after this step the filter below acts the same everywhere.
+/// 2. **Close or not**: the stroke is closed when its two ends are within
+///    [`StrokeOptions::close_distance`] of each other and the path is at
+///    least [`CLOSE_MIN_LENGTH_FACTOR`] times longer than that (a short
+///    scribble or a dab stays open). A closed stroke drops its trailing
+///    samples within `h` of its start, so that the closing edge is not a
+///    sliver.
+/// 3. **Smooth** the pointer jitter with `k` passes
+///    ([`StrokeOptions::passes`]) of the binomial filter
+///
+///    ```text
+///    s'ᵢ = (sᵢ₋₁ + 2·sᵢ + sᵢ₊₁) / 4,
+///    ```
+///
+///    cyclic for a closed stroke; an open stroke keeps its two ends where
+///    they were drawn. `k` passes approach a Gaussian of standard deviation
+///    `σ = h·√(k/2)`. The filter shrinks curved parts a little: one pass
+///    moves a circle of radius `r` sampled at step `h` inwards by
+///    `r·(1 − cos(h/r))/2 ≈ h²/(4r)` (for `h = 2`, `r = 150` that is
+///    0.007, so 0.03 for four passes).
+/// 4. **Simplify** the smoothed samples with Ramer–Douglas–Peucker
+///    (the crate's `simplify`) at tolerance `ε` ([`StrokeOptions::tolerance`]): every
+///    dropped sample lies within `ε` of the kept polygon.
+/// 5. **Normals** from the stroke's own direction, not from the simplified
+///    polygon: at each kept sample `i` the tangent is the central difference
+///    `tᵢ = s_{i+w} − s_{i−w}` of the smoothed samples (`w` =
+///    [`TANGENT_REACH`] samples; cyclic when closed; near an open end `w`
+///    shrinks to the samples there are, and at the end itself the difference
+///    is one-sided over [`TANGENT_REACH`]` / 2`), and
+///    the normal is `tᵢ` turned a quarter counter-clockwise, `R(90°)·tᵢ/|tᵢ|`:
+///    **left of the drawing direction** (with y up; the editor's canvas is
+///    shown y up, so it is left on the screen too). A stroke drawn
+///    counter-clockwise gets inward normals, one drawn clockwise outward
+///    ones. Where `tᵢ` vanishes (the stroke ran back over itself exactly),
+///    the chord between the neighbouring kept points gives the direction.
+///
+/// A circle drawn through step 1–5 comes back as points on a circle with
+/// its radial normals, which the circle-average schemes reproduce exactly;
+/// elsewhere the normals are the smoothed curve's own, which is what makes
+/// the limit curve follow the stroke rather than the simplified polygon.
+///
+/// Ramer–Douglas–Peucker is written here (a few lines, on `DVec2`) rather
+/// than taken from a geometry crate: the well-kept one (`geo`'s `Simplify`)
+/// would bring a large dependency tree and its own point types for it.
 ///
 /// # Errors
 /// [`StrokeError::NonFinite`] for a NaN or infinite point,
@@ -167,7 +170,7 @@ pub struct StrokeSamples {
     pub closed: bool,
 }
 
-/// Steps 1–3 of the [module documentation](self): the stroke `points`
+/// Steps 1–3 of [`polygon_from_stroke`]: the stroke `points`
 /// resampled, decided closed or open, and smoothed; what
 /// [`polygon_from_stroke`] simplifies, and what a fit
 /// ([`fit`](super::fit())) takes as its target.

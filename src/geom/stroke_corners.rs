@@ -1,45 +1,16 @@
 //! The sharp turns of a stroke: where it changes direction abruptly, to be
 //! made corners.
 //!
-//! # The rule
-//!
-//! On samples `s₀ … s_{N−1}` at about equal arc-length steps (a resampled
-//! stroke, see [`stroke_samples`](super::stroke_samples)), the **turn** at
-//! sample `i` over a reach of `w` samples is the unsigned angle between the
-//! chord arriving at it and the chord leaving it,
-//!
-//! ```text
-//! θᵢ = ∠(sᵢ − s_{i−w}, s_{i+w} − sᵢ)   ∈ [0, π]
-//! ```
-//!
-//! (indices cyclic for a closed stroke; an open stroke has turns only at
-//! `w ≤ i < N − w`, where both chords exist; a chord of zero length gives no
-//! turn). Sample `i` is **sharp** when `θᵢ > threshold`. Each run of
-//! consecutive sharp samples (cyclic when closed) is one turn of the stroke
-//! and gives **one** corner, the sample of greatest `θᵢ` in the run (the
-//! first of equals). A smooth curve of radius `r` turns by about
-//! `2wh/r` over the two chords (`h` the step), so with the editor's
-//! [`SHARP_TURN_REACH`] of 3 samples at 2 screen points and
-//! [`SHARP_TURN_DEGREES`] = 60° only bends tighter than a radius of about
-//! 11 points are sharp; a vertex of a polygon turning by more than the
-//! threshold is sharp at the samples next to it, and greatest at the
-//! sample nearest it.
-//!
-//! # Corners and smoothing
-//!
-//! The pointer jitter is smoothed as in
-//! [`stroke_samples`](super::stroke_samples), but the smoothing would round
-//! a corner off; so [`stroke_samples_with_corners`] finds the sharp turns on
-//! the resampled samples *before* smoothing and smooths each piece between
-//! corners as an open stroke, holding its ends (the corner samples) where
-//! they were drawn. Without sharp turns it is exactly
-//! [`stroke_samples`](super::stroke_samples).
+//! The rule is in the docs of [`sharp_turns`], the smoothing with corners
+//! held in those of [`stroke_samples_with_corners`], which render (this
+//! module is private; `geom::sharp_turns` and
+//! `geom::stroke_samples_with_corners` are the public paths).
 
 use super::stroke::smooth;
 use super::{DVec2, StrokeError, StrokeOptions, StrokeSamples, stroke_samples};
 
 /// The turn, in degrees, beyond which a stroke's direction change is a
-/// corner (see the [module documentation](self)).
+/// corner (see [`sharp_turns`]).
 pub const SHARP_TURN_DEGREES: f64 = 60.0;
 
 /// The reach `w` of the chords a turn is measured over, in samples.
@@ -57,11 +28,35 @@ pub struct CorneredStroke {
     pub corners: Vec<usize>,
 }
 
-/// The sharp turns of the samples `points` (see the
-/// [module documentation](self)): one sample index per run of samples
+/// The sharp turns of the samples `points` (see
+/// below): one sample index per run of samples
 /// turning by more than `threshold` radians over `reach` samples, in
 /// ascending order. A reach of zero, or too few samples for two chords of
 /// that reach, gives none.
+///
+/// # The rule
+///
+/// On samples `s₀ … s_{N−1}` at about equal arc-length steps (a resampled
+/// stroke, see [`stroke_samples`](super::stroke_samples)), the **turn** at
+/// sample `i` over a reach of `w` samples is the unsigned angle between the
+/// chord arriving at it and the chord leaving it,
+///
+/// ```text
+/// θᵢ = ∠(sᵢ − s_{i−w}, s_{i+w} − sᵢ)   ∈ [0, π]
+/// ```
+///
+/// (indices cyclic for a closed stroke; an open stroke has turns only at
+/// `w ≤ i < N − w`, where both chords exist; a chord of zero length gives no
+/// turn). Sample `i` is **sharp** when `θᵢ > threshold`. Each run of
+/// consecutive sharp samples (cyclic when closed) is one turn of the stroke
+/// and gives **one** corner, the sample of greatest `θᵢ` in the run (the
+/// first of equals). A smooth curve of radius `r` turns by about
+/// `2wh/r` over the two chords (`h` the step), so with the editor's
+/// [`SHARP_TURN_REACH`] of 3 samples at 2 screen points and
+/// [`SHARP_TURN_DEGREES`] = 60° only bends tighter than a radius of about
+/// 11 points are sharp; a vertex of a polygon turning by more than the
+/// threshold is sharp at the samples next to it, and greatest at the
+/// sample nearest it.
 #[must_use]
 pub fn sharp_turns(points: &[DVec2], closed: bool, threshold: f64, reach: usize) -> Vec<usize> {
     let n = points.len();
@@ -127,8 +122,18 @@ pub fn sharp_turns(points: &[DVec2], closed: bool, threshold: f64, reach: usize)
 /// The stroke `points` resampled, closed or not, with its sharp turns
 /// ([`sharp_turns`] at [`SHARP_TURN_DEGREES`] over [`SHARP_TURN_REACH`]
 /// samples, found before smoothing) as corners, and each piece between
-/// corners smoothed as an open stroke with its ends held (see the
-/// [module documentation](self)).
+/// corners smoothed as an open stroke with its ends held (see
+/// below).
+///
+/// # Corners and smoothing
+///
+/// The pointer jitter is smoothed as in
+/// [`stroke_samples`](super::stroke_samples), but the smoothing would round
+/// a corner off; so [`stroke_samples_with_corners`] finds the sharp turns on
+/// the resampled samples *before* smoothing and smooths each piece between
+/// corners as an open stroke, holding its ends (the corner samples) where
+/// they were drawn. Without sharp turns it is exactly
+/// [`stroke_samples`](super::stroke_samples).
 ///
 /// # Errors
 /// As [`stroke_samples`](super::stroke_samples).
