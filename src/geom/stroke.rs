@@ -93,8 +93,9 @@ pub struct StrokePolygon {
 ///    `r·(1 − cos(h/r))/2 ≈ h²/(4r)` (for `h = 2`, `r = 150` that is
 ///    0.007, so 0.03 for four passes).
 /// 4. **Simplify** the smoothed samples with Ramer–Douglas–Peucker
-///    (the crate's `simplify`) at tolerance `ε` ([`StrokeOptions::tolerance`]): every
-///    dropped sample lies within `ε` of the kept polygon.
+///    (the crate's `simplify`) at tolerance `ε`
+///    ([`StrokeOptions::tolerance`]): every dropped sample lies within `ε`
+///    of the kept polygon.
 /// 5. **Normals** from the stroke's own direction, not from the simplified
 ///    polygon: at each kept sample `i` the tangent is the central difference
 ///    `tᵢ = s_{i+w} − s_{i−w}` of the smoothed samples (`w` =
