@@ -1,125 +1,13 @@
 //! Fitting: the fewest point-normal pairs whose refined curve stays within a
 //! tolerance of a target curve given by samples.
 //!
-//! # The problem
-//!
-//! The target is a polyline `T` through samples `t_0 … t_{N−1}` (closed or
-//! open), a scheme `S` and a tolerance `ε` in the target's units. The answer
-//! is a control polygon `P_0 … P_{n−1}`, `P_i = (p_i, n_i)`, whose curve
-//! `C = S^L(P)` at the **working depth** `L` ([`working_depth`])
-//! satisfies
-//!
-//! ```text
-//! d_H(C, T) = max( sup_{x∈C} d(x, T), sup_{y∈T} d(y, C) ) ≤ ε
-//! ```
-//!
-//! with `n` as small as the search below finds. [`Fit::levels`] is `L`, so
-//! the curve measured is the one a drawing with those levels shows.
-//!
-//! # The fit at a fixed count
-//!
-//! The unknowns are the points `p_i` and the normal angles `φ_i`
-//! (`n_i = (cos φ_i, sin φ_i)`); an open target keeps `p_0 = t_0` and
-//! `p_{n−1} = t_{N−1}` (every scheme here interpolates the end points of an
-//! open polygon), and a scheme whose points do not read the normals
-//! ([`SchemeInfo::reads_normals`](super::SchemeInfo::reads_normals)) has no
-//! angle unknowns (its normals are the target's, see below). The residuals,
-//! one per target sample, are signed foot-point distances:
-//!
-//! ```text
-//! c_k   = the point of C nearest to t_k, on segment j_k at parameter u_k
-//! g_k   = (t_k − c_k)/|t_k − c_k|      (the segment's left normal ν_k if t_k = c_k)
-//! r_k   = sign(g_k · ν_k) |t_k − c_k|
-//! ∂r_k  = −sign(g_k · ν_k) g_k · ((1 − u_k) ∂q_{j_k} + u_k ∂q_{j_k + 1})
-//! ```
-//!
-//! (the derivative holds the foot fixed, which is exact to first order
-//! since `t_k − c_k` is normal to the curve there); then one residual per
-//! `s`-th refined pair `q_j` (`j = 0, s, 2s, …`, `s = 2^L / 8`: about 8
-//! a control edge, see `deviation_stride`), `w (n_j · t_j)` with `t_j`
-//! the unit chord of its neighbours, the sine of its normal's deviation
-//! from the polyline's normal, weighted by
-//! `w = `[`DEVIATION_WEIGHT`]` · ε · √(N/M′)` (`M′` such rows, so that
-//! their sum of squares does not depend on `s`): without it the points
-//! alone carry the fit and the normals drift to nearly parallel (a
-//! B-spline-like polygon whose refined normals miss the curve's by tens of
-//! degrees); plus one tiny Tikhonov
-//! residual `λ (x_j − x_j⁰)`, `λ` = [`REGULARISATION`], per unknown, which
-//! keeps the problem determined when the target has few samples. They are
-//! minimised in the least-squares sense by Levenberg–Marquardt (the
-//! `levenberg-marquardt` crate, MINPACK's trust-region algorithm on
-//! nalgebra).
-//!
-//! **The Jacobian is local.** A control pair moves only the refined pairs in
-//! its support: each column `∂q/∂x_j` is a forward difference whose
-//! perturbed curve comes from [`refine_update`] (a window of the polygon,
-//! not a full refine, once the polygon is longer than the window), and only
-//! the residuals whose foot segment touches the rewritten span get an entry.
-//!
-//! Everything runs on the target moved and scaled to a bounding-box diagonal
-//! of 1 (every scheme here commutes with similarities), so that points and
-//! angles have comparable sizes; the answer is scaled back, and its distance
-//! measured again in the target's own units.
-//!
-//! # The count
-//!
-//! 1. **Start coarse**: `n₀` pairs (`start_count`: the least count, 3
-//!    closed and 2 open, plus one pair per 60° of the turning the target
-//!    has beyond what that count makes alone, measured on its
-//!    Ramer–Douglas–Peucker simplification at `ε`), placed at equal
-//!    steps of the measure `s/Λ + τ/Θ` along the target (arc length `s` of
-//!    total `Λ`, plus the turning `τ` of its smoothed tangent of total `Θ`;
-//!    arc length alone on a straight target), so that bends get more pairs
-//!    than straight runs. Each normal is the target's smoothed tangent
-//!    turned a quarter counter-clockwise (left of the target's direction:
-//!    inward on a counter-clockwise loop). The tangent at `t_k` is the
-//!    central difference `t_{k+w} − t_{k−w}` over `w = clamp(N/50, 1, 8)`
-//!    samples, which averages the noise of a digitised or drawn curve.
-//! 2. **Insert** where the error is largest: at the target sample farthest
-//!    from `C`, or, when `C` runs farther from `T` than any sample from `C`,
-//!    at the sample nearest to the worst point of `C`; the new pair goes
-//!    between the pairs whose samples bracket it, and everything is fitted
-//!    again from there. When that misses `ε` (the solver may settle in a
-//!    poor local minimum from there), a fresh start of step 1's placement
-//!    at the same count is fitted too, and the better of the two goes on.
-//! 3. **Stop** at the first count that meets `ε`, then **remove**: each pair
-//!    but an open polygon's ends is scored by the distance without it (no
-//!    refit), and the best [`REMOVAL_TRIES`] are refitted in turn; one that
-//!    still meets `ε` is dropped, and the step repeats.
-//! 4. **Polish**: the answer is fitted once more with full patience
-//!    (`PATIENCE`) on every sample, and kept when it comes no farther.
-//!
-//! The fits of steps 1–3 are cheap ones: their residuals read at most
-//! `CLIMB_SAMPLES` of the samples (every `⌈N/200⌉`-th), the solver
-//! gets `CLIMB_PATIENCE`, and from `2 n₀` pairs on they refine one level
-//! less than the working depth (`Search::climb_levels`: still the
-//! `n₀ · 2^L` refined edges the depth gives the least count); each is measured against every
-//! sample at the working depth, and one that misses `ε` by less than
-//! `NEAR``·ε` is fitted again in full before the search decides on it,
-//! so that the cheap fit does not cost a pair (step 2's fresh start only
-//! when its cheap fit comes closer than the insertion's). Every solve
-//! stops once a step gains less than `SOLVER_FTOL` of the sum of
-//! squares.
-//!
-//! When [`FitOptions::max_pairs`] pairs do not meet `ε`, the best fit found
-//! comes back with [`Fit::meets_tolerance`] false.
-//!
-//! # Degenerate targets
-//!
-//! Each is a [`FitError`], never a panic or a NaN: fewer than two samples
-//! ([`FitError::TooFewSamples`]); samples all on one point
-//! ([`FitError::OnePoint`]); a NaN or infinite coordinate
-//! ([`FitError::NonFinite`]); a tolerance that is not a positive finite
-//! number ([`FitError::BadTolerance`]); a closed target whose samples all
-//! lie on one line, which has no inside to loop round
-//! ([`FitError::ClosedStraight`]); and a scheme the geometry refuses
-//! (`m = 0`, [`FitError::Scheme`]). Repeated consecutive samples are
-//! dropped first, and a closed target's last sample when it repeats the
-//! first. A straight open target gets two pairs at its ends with parallel
-//! normals (its tangent's), whose curve is the segment, exactly.
 //!
 //! Corners (samples where the target turns abruptly) are not treated apart:
 //! the caller fits the pieces between them as open targets.
+//!
+//! The problem, the fit at a fixed count, the search for the count and the
+//! decided degenerate targets are in the docs of [`fit()`], which render
+//! (this module is private; `geom::fit` is the public path).
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
@@ -143,11 +31,11 @@ pub const DEFAULT_MAX_PAIRS: usize = 64;
 pub const REGULARISATION: f64 = 1e-4;
 
 /// The weight of the normal-deviation residuals, as a multiple of the
-/// normalised tolerance (see the [module documentation](self)).
+/// normalised tolerance (see [`fit()`]).
 pub const DEVIATION_WEIGHT: f64 = 10.0;
 
 /// How many of the best-scored pairs the removal step refits before it
-/// gives up (see the [module documentation](self)).
+/// gives up (see [`fit()`], step 3).
 pub const REMOVAL_TRIES: usize = 2;
 
 /// How many normal-deviation residuals each control edge gets, about (see
@@ -174,7 +62,7 @@ const PENALTY: f64 = 10.0;
 const PATIENCE: usize = 5;
 
 /// The solver's evaluations per unknown (and one), at the counts the search
-/// passes through (see the [module documentation](self)).
+/// passes through (see [`fit()`]).
 const CLIMB_PATIENCE: usize = 1;
 
 /// The most target samples the residuals read at the counts the search
@@ -247,7 +135,7 @@ impl Fit {
     }
 }
 
-/// Why a target cannot be fitted (see the [module documentation](self)).
+/// Why a target cannot be fitted (see [`fit()`]'s degenerate targets).
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum FitError {
     /// Fewer than two samples: no curve to follow.
@@ -513,7 +401,124 @@ fn start_count(target: &Target, tolerance: f64, min_pairs: usize, max_pairs: usi
 
 /// Fits the fewest pairs whose curve under `options.scheme`, refined
 /// to the working depth ([`working_depth`]), stays within `options.tolerance` of the polyline
-/// through `samples` (see the [module documentation](self)).
+/// through `samples`.
+///
+/// # The problem
+///
+/// The target is a polyline `T` through samples `t_0 … t_{N−1}` (closed or
+/// open), a scheme `S` and a tolerance `ε` in the target's units. The answer
+/// is a control polygon `P_0 … P_{n−1}`, `P_i = (p_i, n_i)`, whose curve
+/// `C = S^L(P)` at the **working depth** `L` ([`working_depth`])
+/// satisfies
+///
+/// ```text
+/// d_H(C, T) = max( sup_{x∈C} d(x, T), sup_{y∈T} d(y, C) ) ≤ ε
+/// ```
+///
+/// with `n` as small as the search below finds. [`Fit::levels`] is `L`, so
+/// the curve measured is the one a drawing with those levels shows.
+///
+/// # The fit at a fixed count
+///
+/// The unknowns are the points `p_i` and the normal angles `φ_i`
+/// (`n_i = (cos φ_i, sin φ_i)`); an open target keeps `p_0 = t_0` and
+/// `p_{n−1} = t_{N−1}` (every scheme here interpolates the end points of an
+/// open polygon), and a scheme whose points do not read the normals
+/// ([`SchemeInfo::reads_normals`](super::SchemeInfo::reads_normals)) has no
+/// angle unknowns (its normals are the target's, see below). The residuals,
+/// one per target sample, are signed foot-point distances:
+///
+/// ```text
+/// c_k   = the point of C nearest to t_k, on segment j_k at parameter u_k
+/// g_k   = (t_k − c_k)/|t_k − c_k|      (the segment's left normal ν_k if t_k = c_k)
+/// r_k   = sign(g_k · ν_k) |t_k − c_k|
+/// ∂r_k  = −sign(g_k · ν_k) g_k · ((1 − u_k) ∂q_{j_k} + u_k ∂q_{j_k + 1})
+/// ```
+///
+/// (the derivative holds the foot fixed, which is exact to first order
+/// since `t_k − c_k` is normal to the curve there); then one residual per
+/// `s`-th refined pair `q_j` (`j = 0, s, 2s, …`, `s = 2^L / 8`: about 8
+/// a control edge, see `deviation_stride`), `w (n_j · t_j)` with `t_j`
+/// the unit chord of its neighbours, the sine of its normal's deviation
+/// from the polyline's normal, weighted by
+/// `w = DEVIATION_WEIGHT · ε · √(N/M′)` (`M′` such rows, so that
+/// their sum of squares does not depend on `s`): without it the points
+/// alone carry the fit and the normals drift to nearly parallel (a
+/// B-spline-like polygon whose refined normals miss the curve's by tens of
+/// degrees); plus one tiny Tikhonov
+/// residual `λ (x_j − x_j⁰)`, `λ` = [`REGULARISATION`], per unknown, which
+/// keeps the problem determined when the target has few samples. They are
+/// minimised in the least-squares sense by Levenberg–Marquardt (the
+/// `levenberg-marquardt` crate, MINPACK's trust-region algorithm on
+/// nalgebra).
+///
+/// **The Jacobian is local.** A control pair moves only the refined pairs in
+/// its support: each column `∂q/∂x_j` is a forward difference whose
+/// perturbed curve comes from [`refine_update`] (a window of the polygon,
+/// not a full refine, once the polygon is longer than the window), and only
+/// the residuals whose foot segment touches the rewritten span get an entry.
+///
+/// Everything runs on the target moved and scaled to a bounding-box diagonal
+/// of 1 (every scheme here commutes with similarities), so that points and
+/// angles have comparable sizes; the answer is scaled back, and its distance
+/// measured again in the target's own units.
+///
+/// # The count
+///
+/// 1. **Start coarse**: `n₀` pairs (`start_count`: the least count, 3
+///    closed and 2 open, plus one pair per 60° of the turning the target
+///    has beyond what that count makes alone, measured on its
+///    Ramer–Douglas–Peucker simplification at `ε`), placed at equal
+///    steps of the measure `s/Λ + τ/Θ` along the target (arc length `s` of
+///    total `Λ`, plus the turning `τ` of its smoothed tangent of total `Θ`;
+///    arc length alone on a straight target), so that bends get more pairs
+///    than straight runs. Each normal is the target's smoothed tangent
+///    turned a quarter counter-clockwise (left of the target's direction:
+///    inward on a counter-clockwise loop). The tangent at `t_k` is the
+///    central difference `t_{k+w} − t_{k−w}` over `w = clamp(N/50, 1, 8)`
+///    samples, which averages the noise of a digitised or drawn curve.
+/// 2. **Insert** where the error is largest: at the target sample farthest
+///    from `C`, or, when `C` runs farther from `T` than any sample from `C`,
+///    at the sample nearest to the worst point of `C`; the new pair goes
+///    between the pairs whose samples bracket it, and everything is fitted
+///    again from there. When that misses `ε` (the solver may settle in a
+///    poor local minimum from there), a fresh start of step 1's placement
+///    at the same count is fitted too, and the better of the two goes on.
+/// 3. **Stop** at the first count that meets `ε`, then **remove**: each pair
+///    but an open polygon's ends is scored by the distance without it (no
+///    refit), and the best [`REMOVAL_TRIES`] are refitted in turn; one that
+///    still meets `ε` is dropped, and the step repeats.
+/// 4. **Polish**: the answer is fitted once more with full patience
+///    (`PATIENCE`) on every sample, and kept when it comes no farther.
+///
+/// The fits of steps 1–3 are cheap ones: their residuals read at most
+/// `CLIMB_SAMPLES` of the samples (every `⌈N/200⌉`-th), the solver
+/// gets `CLIMB_PATIENCE`, and from `2 n₀` pairs on they refine one level
+/// less than the working depth (`Search::climb_levels`: still the
+/// `n₀ · 2^L` refined edges the depth gives the least count); each is measured against every
+/// sample at the working depth, and one that misses `ε` by less than
+/// `NEAR``·ε` is fitted again in full before the search decides on it,
+/// so that the cheap fit does not cost a pair (step 2's fresh start only
+/// when its cheap fit comes closer than the insertion's). Every solve
+/// stops once a step gains less than `SOLVER_FTOL` of the sum of
+/// squares.
+///
+/// When [`FitOptions::max_pairs`] pairs do not meet `ε`, the best fit found
+/// comes back with [`Fit::meets_tolerance`] false.
+///
+/// # Degenerate targets
+///
+/// Each is a [`FitError`], never a panic or a NaN: fewer than two samples
+/// ([`FitError::TooFewSamples`]); samples all on one point
+/// ([`FitError::OnePoint`]); a NaN or infinite coordinate
+/// ([`FitError::NonFinite`]); a tolerance that is not a positive finite
+/// number ([`FitError::BadTolerance`]); a closed target whose samples all
+/// lie on one line, which has no inside to loop round
+/// ([`FitError::ClosedStraight`]); and a scheme the geometry refuses
+/// (`m = 0`, [`FitError::Scheme`]). Repeated consecutive samples are
+/// dropped first, and a closed target's last sample when it repeats the
+/// first. A straight open target gets two pairs at its ends with parallel
+/// normals (its tangent's), whose curve is the segment, exactly.
 ///
 /// ```
 /// use pnp_sketch::geom::{fit, DVec2, FitOptions, Scheme};
@@ -662,8 +667,8 @@ impl Search<'_> {
         }
     }
 
-    /// `count` pairs at equal steps of arc length plus turning (see the
-    /// [module documentation](self), step 1).
+    /// `count` pairs at equal steps of arc length plus turning (see
+    /// [`fit()`], step 1).
     fn start(&self, count: usize) -> Candidate {
         let pts = &self.target.points;
         let n = pts.len();
