@@ -8,110 +8,10 @@
 //! MLR/LLR levels, `four_point` the 4-point levels, `conic` the conic
 //! scheme's level.
 //!
-//! # One level of each scheme
-//!
-//! Write `⊙` for the circle average (modified schemes) or the linear average
-//! (linear twins, see [`linear_average`](super::linear_average)); the two
-//! families run the very same code with the average swapped.
-//!
-//! **MLR / LLR of degree `m ≥ 1`** (the paper's Algorithm 1). From the pairs
-//! `Pᵢ` of one level:
-//!
-//! ```text
-//! Q⁰₂ᵢ = Pᵢ,   Q⁰₂ᵢ₊₁ = Pᵢ ⊙_½ Pᵢ₊₁                (midpoint insertion)
-//! Qᵏᵢ  = Qᵏ⁻¹ᵢ ⊙_½ Qᵏ⁻¹ᵢ₊₁,   k = 1, …, m − 1      (smoothing steps)
-//! ```
-//!
-//! and the next level is `Qᵐ⁻¹`. LLR of degree `m` is the uniform B-spline of
-//! degree `m`; `m = 1` keeps the polygon, `m = 3` is the cubic B-spline.
-//!
-//! **M4Pt / L4Pt** (Algorithm 2):
-//!
-//! ```text
-//! P'₂ᵢ = Pᵢ,   P'₂ᵢ₊₁ = (Pᵢ ⊙_{−⅛} Pᵢ₋₁) ⊙_½ (Pᵢ₊₁ ⊙_{−⅛} Pᵢ₊₂)
-//! ```
-//!
-//! With the linear average this is the classic 4-point scheme with weights
-//! `(−1/16, 9/16, 9/16, −1/16)`.
-//!
-//! **DS4Pt**, the circle-preserving 4-point scheme of Sabin and Dodgson
-//! (2005), refines the *points* alone and reproduces every circle from
-//! unevenly spaced samples. With `κ(p, q, r) = 2 (q − p) × (r − q) /
-//! (|q − p| |r − p| |r − q|)` the signed curvature of the circle through three
-//! points and `J` the turn by +90°, the new point between `b = Pᵢ` and
-//! `c = Pᵢ₊₁` (neighbours `a = Pᵢ₋₁`, `d = Pᵢ₊₂`) is
-//!
-//! ```text
-//! κ̄ = (κ(a,b,c)·|bd| + κ(b,c,d)·|ac|) / (|ac| + |bd|)
-//! μ = |ac|/|bd|,  s = κ̄²|bc|²/4,  H = s / (1 + √(1 − s))
-//! λ = ((μ − 1)/(μ + 1)) / (1 − 2Hμ/(μ + 1)²)
-//! D = c − b,  δ = |D|²
-//! f_a = 1 / (1 + √(1 − κ̄²δ/4)),  f_b = λ² / (1 + √(1 − λ²κ̄²δ/4))
-//! new = (b + c)/2 + (λ/2)·D − κ̄·(|D|/4)·(f_a − f_b)·J(D)
-//! ```
-//!
-//! the point on the circle of curvature `κ̄` through `b` and `c` whose
-//! projection on the chord lies `λ|bc|/2` from its midpoint. Both roots have
-//! non-negative arguments in exact arithmetic (rounding is clamped to 0), and
-//! `|λ| < 1`. Collinear points give `κ̄ = 0` and stay on their line; evenly
-//! spaced ones give `λ = 0`, the midpoint. The input normals are not read for
-//! the points: the output normals are those of the circle through each refined
-//! point and its two neighbours, turned to the side of the input normal of the
-//! nearest control pair (so exactly radial on circle data). Two points that a
-//! circle needs apart (neighbours, or two apart) that coincide are
-//! [`GeomError::CoincidentPoints`]. A polygon of two pairs has no circle: it
-//! gets the midpoints and the edge normal.
-//!
-//! **Conic**, the conic-preserving interpolatory scheme of Bugel, Romani and
-//! Kosinka (2024, Conis): each new pair lies on a conic fitted by weighted
-//! least squares to the edge's pairs and their neighbours (points and
-//! normals), where it meets the perpendicular ray from the edge's midpoint;
-//! its normal is the conic's. An edge whose normals lean the same way gets an
-//! inflection point instead when its neighbours bend opposite ways (the
-//! circle average's midpoint otherwise), and a fit without a valid
-//! intersection grows its patch, then falls back to the circle average's
-//! midpoint. Every conic
-//! sampled with its normals is reproduced. See `conic.rs` for the rule and
-//! its decided cases.
-//!
-//! # Closed and open polygons
-//!
-//! A closed polygon of `n` pairs is periodic (indices mod `n`) and has `n`
-//! edges; each level doubles it to `2n` pairs. Under MLR the smoothing steps
-//! shift the parametrisation by half an edge each, so the first refined pair is
-//! not the first control pair; the curve is the same.
-//!
-//! The paper treats bi-infinite data only. For an **open** polygon of `n ≥ 2`
-//! pairs this crate uses the following rule, which keeps both ends and never
-//! leaves a circle:
-//!
-//! * **MLR/LLR:** before every smoothing step the end pairs are repeated, so
-//!   the step keeps `Q₀` and `Q_last` and averages every neighbouring couple in
-//!   between. A level maps `n` pairs to `2n − 1 + (m − 1)`. The first and last
-//!   refined pairs are always `P₀` and `Pₙ₋₁`, so the limit curve starts at the
-//!   first control point and ends at the last, tangent to the first and last
-//!   edge's arc. Every new pair is a circle average of pairs, so data sampled
-//!   from a circle stays on it, for every `m`.
-//! * **M4Pt/L4Pt:** each level adds a ghost pair beyond each end,
-//!   `P₋₁ = P₀ ⊙_{−1} P₁` and `Pₙ = Pₙ₋₁ ⊙_{−1} Pₙ₋₂`: the neighbour reflected
-//!   through the end pair along their circle (for the linear twin,
-//!   `2P₀ − P₁`). Ghosts of circle data lie on that circle. A level maps `n`
-//!   pairs to `2n − 1`, and the scheme interpolates, so the ends stay.
-//! * **Conic:** the patches stop at the ends (the first and last edges have
-//!   one neighbour only). A level maps `n` pairs to `2n − 1`; the scheme
-//!   interpolates.
-//! * **DS4Pt:** the first and last edges use the circle through the three end
-//!   points with `λ = 0` (the midpoint of that circle's arc over the edge), and
-//!   the end normals that circle's. A level maps `n` pairs to `2n − 1`.
-//!
-//! Fewer than two pairs cannot be refined: they come back unchanged (but
-//! validated and normalised).
-//!
-//! # Cost and limits
-//!
-//! [`refine`] allocates the output once; [`refined_len`] predicts its length.
-//! Outputs above [`MAX_REFINED_PAIRS`] are refused with
-//! [`GeomError::TooManyPairs`] instead of exhausting memory.
+//! Each scheme's level is in the docs of [`Scheme`], the rule at the ends of
+//! an open polygon and the limits in those of [`refine`], which render (this
+//! module is private; `geom::Scheme` and `geom::refine` are the public
+//! paths).
 
 use std::fmt;
 
@@ -133,6 +33,72 @@ use lane_riesenfeld::{lane_riesenfeld_fused, sample_edges};
 pub const MAX_REFINED_PAIRS: usize = 1 << 26;
 
 /// A subdivision scheme for point-normal pairs.
+///
+/// # One level of each scheme
+///
+/// Write `⊙` for the circle average (modified schemes) or the linear average
+/// (linear twins, see [`linear_average`](super::linear_average)); the two
+/// families run the very same code with the average swapped.
+///
+/// **MLR / LLR of degree `m ≥ 1`** (the paper's Algorithm 1). From the pairs
+/// `Pᵢ` of one level:
+///
+/// ```text
+/// Q⁰₂ᵢ = Pᵢ,   Q⁰₂ᵢ₊₁ = Pᵢ ⊙_½ Pᵢ₊₁                (midpoint insertion)
+/// Qᵏᵢ  = Qᵏ⁻¹ᵢ ⊙_½ Qᵏ⁻¹ᵢ₊₁,   k = 1, …, m − 1      (smoothing steps)
+/// ```
+///
+/// and the next level is `Qᵐ⁻¹`. LLR of degree `m` is the uniform B-spline of
+/// degree `m`; `m = 1` keeps the polygon, `m = 3` is the cubic B-spline.
+///
+/// **M4Pt / L4Pt** (Algorithm 2):
+///
+/// ```text
+/// P'₂ᵢ = Pᵢ,   P'₂ᵢ₊₁ = (Pᵢ ⊙_{−⅛} Pᵢ₋₁) ⊙_½ (Pᵢ₊₁ ⊙_{−⅛} Pᵢ₊₂)
+/// ```
+///
+/// With the linear average this is the classic 4-point scheme with weights
+/// `(−1/16, 9/16, 9/16, −1/16)`.
+///
+/// **DS4Pt**, the circle-preserving 4-point scheme of Sabin and Dodgson
+/// (2005), refines the *points* alone and reproduces every circle from
+/// unevenly spaced samples. With `κ(p, q, r) = 2 (q − p) × (r − q) /
+/// (|q − p| |r − p| |r − q|)` the signed curvature of the circle through three
+/// points and `J` the turn by +90°, the new point between `b = Pᵢ` and
+/// `c = Pᵢ₊₁` (neighbours `a = Pᵢ₋₁`, `d = Pᵢ₊₂`) is
+///
+/// ```text
+/// κ̄ = (κ(a,b,c)·|bd| + κ(b,c,d)·|ac|) / (|ac| + |bd|)
+/// μ = |ac|/|bd|,  s = κ̄²|bc|²/4,  H = s / (1 + √(1 − s))
+/// λ = ((μ − 1)/(μ + 1)) / (1 − 2Hμ/(μ + 1)²)
+/// D = c − b,  δ = |D|²
+/// f_a = 1 / (1 + √(1 − κ̄²δ/4)),  f_b = λ² / (1 + √(1 − λ²κ̄²δ/4))
+/// new = (b + c)/2 + (λ/2)·D − κ̄·(|D|/4)·(f_a − f_b)·J(D)
+/// ```
+///
+/// the point on the circle of curvature `κ̄` through `b` and `c` whose
+/// projection on the chord lies `λ|bc|/2` from its midpoint. Both roots have
+/// non-negative arguments in exact arithmetic (rounding is clamped to 0), and
+/// `|λ| < 1`. Collinear points give `κ̄ = 0` and stay on their line; evenly
+/// spaced ones give `λ = 0`, the midpoint. The input normals are not read for
+/// the points: the output normals are those of the circle through each refined
+/// point and its two neighbours, turned to the side of the input normal of the
+/// nearest control pair (so exactly radial on circle data). Two points that a
+/// circle needs apart (neighbours, or two apart) that coincide are
+/// [`GeomError::CoincidentPoints`]. A polygon of two pairs has no circle: it
+/// gets the midpoints and the edge normal.
+///
+/// **Conic**, the conic-preserving interpolatory scheme of Bugel, Romani and
+/// Kosinka (2024, Conis): each new pair lies on a conic fitted by weighted
+/// least squares to the edge's pairs and their neighbours (points and
+/// normals), where it meets the perpendicular ray from the edge's midpoint;
+/// its normal is the conic's. An edge whose normals lean the same way gets an
+/// inflection point instead when its neighbours bend opposite ways (the
+/// circle average's midpoint otherwise), and a fit without a valid
+/// intersection grows its patch, then falls back to the circle average's
+/// midpoint. Every conic
+/// sampled with its normals is reproduced. See `conic.rs` for the rule and
+/// its decided cases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Scheme {
     /// The modified Lane–Riesenfeld algorithm of degree `m ≥ 1` (circle average).
@@ -153,7 +119,7 @@ pub enum Scheme {
     L4pt,
     /// The circle-preserving 4-point scheme of Sabin and Dodgson, on the
     /// points alone (interpolating); its normals are the three-point
-    /// circles' (see the [module documentation](self)).
+    /// circles' (see DS4Pt in [`Scheme`]'s levels).
     Ds4pt,
     /// The conic-preserving interpolatory scheme of Bugel, Romani and
     /// Kosinka: each new pair on a conic fitted to the pairs around its edge
@@ -237,8 +203,47 @@ pub fn refined_len(n: usize, closed: bool, scheme: Scheme, levels: u32) -> usize
 
 /// Refines the polygon `pnps` by `levels` levels of `scheme`.
 ///
-/// The normals are normalised first. See the [module documentation](self)
-/// for the schemes and the rule at the ends of an open polygon.
+/// The normals are normalised first. Each scheme's level is in the docs
+/// of [`Scheme`]; the rule at the ends of an open polygon follows.
+///
+/// # Closed and open polygons
+///
+/// A closed polygon of `n` pairs is periodic (indices mod `n`) and has `n`
+/// edges; each level doubles it to `2n` pairs. Under MLR the smoothing steps
+/// shift the parametrisation by half an edge each, so the first refined pair is
+/// not the first control pair; the curve is the same.
+///
+/// The paper treats bi-infinite data only. For an **open** polygon of `n ≥ 2`
+/// pairs this crate uses the following rule, which keeps both ends and never
+/// leaves a circle:
+///
+/// * **MLR/LLR:** before every smoothing step the end pairs are repeated, so
+///   the step keeps `Q₀` and `Q_last` and averages every neighbouring couple in
+///   between. A level maps `n` pairs to `2n − 1 + (m − 1)`. The first and last
+///   refined pairs are always `P₀` and `Pₙ₋₁`, so the limit curve starts at the
+///   first control point and ends at the last, tangent to the first and last
+///   edge's arc. Every new pair is a circle average of pairs, so data sampled
+///   from a circle stays on it, for every `m`.
+/// * **M4Pt/L4Pt:** each level adds a ghost pair beyond each end,
+///   `P₋₁ = P₀ ⊙_{−1} P₁` and `Pₙ = Pₙ₋₁ ⊙_{−1} Pₙ₋₂`: the neighbour reflected
+///   through the end pair along their circle (for the linear twin,
+///   `2P₀ − P₁`). Ghosts of circle data lie on that circle. A level maps `n`
+///   pairs to `2n − 1`, and the scheme interpolates, so the ends stay.
+/// * **Conic:** the patches stop at the ends (the first and last edges have
+///   one neighbour only). A level maps `n` pairs to `2n − 1`; the scheme
+///   interpolates.
+/// * **DS4Pt:** the first and last edges use the circle through the three end
+///   points with `λ = 0` (the midpoint of that circle's arc over the edge), and
+///   the end normals that circle's. A level maps `n` pairs to `2n − 1`.
+///
+/// Fewer than two pairs cannot be refined: they come back unchanged (but
+/// validated and normalised).
+///
+/// # Cost and limits
+///
+/// [`refine`] allocates the output once; [`refined_len`] predicts its length.
+/// Outputs above [`MAX_REFINED_PAIRS`] are refused with
+/// [`GeomError::TooManyPairs`] instead of exhausting memory.
 ///
 /// ```
 /// use pnp_sketch::geom::{refine, DVec2, Pnp, Scheme};
