@@ -15,7 +15,7 @@
 //! `angle_ratio = θ^j / θ^{j−1}` (`None` at level 0, and where the level
 //! before has `e = 0` or `θ = 0`). Each row also has the curvature jump
 //! `D_j` and its rate `r_j` of the smoothness verdict (see
-//! [`smoothness`](super::smoothness)).
+//! [`smoothness`](mod@super::smoothness)).
 //!
 //! # The bounds, each computed from the data of level `j − 1`
 //!

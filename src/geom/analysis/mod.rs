@@ -9,7 +9,7 @@
 //!   recomputable over an index range ([`Samples::update`]);
 //! * [`levels`]: `e^j`, `θ^j`, their ratios and the bounds of eq. 12, 13 and
 //!   23 per level;
-//! * [`smoothness`]: the curvature jumps `D_j`, their rates and the G0/G1/G2
+//! * [`smoothness`](mod@smoothness): the curvature jumps `D_j`, their rates and the G0/G1/G2
 //!   verdict from the levels;
 //! * [`chain`]: a bounding-box tree over the polyline, in its order, for
 //!   self-intersections and distances;
@@ -121,19 +121,7 @@ const CHAIN_CAP: usize = 1024;
 
 /// `sup d(·, tree)` over the polyline `points` in one ordered pass.
 ///
-/// Every point measured gets an upper bound `u ≥ d` first, cheaply: the
-/// distance to a segment near the last point's nearest one
-/// ([`ChainTree::walk`]). Only where `u` exceeds the largest distance found
-/// so far, `worst`, is the exact distance looked up in the tree (and `worst`
-/// raised). So all vertices are covered. An edge longer than `step` is
-/// covered stretch by stretch: a stretch `ab` whose ends have the bounds
-/// `u_a`, `u_b` (at segments `h_a`, `h_b`) is done when `(u_a + u_b +
-/// |ab|)/2 ≤ worst` (the distance is 1-Lipschitz along it), or when the
-/// tree's vertices between `h_a` and `h_b` all lie within `worst` of `ab`
-/// (then every point of `ab` does, [`ChainTree::vertices_within`]);
-/// otherwise it is bisected, down to pieces of length `step`. The result is
-/// an attained distance, so never above the continuous supremum, and at
-/// most `step / 2` below it. Distances are compared squared.
+/// The algorithm is in [`directed_distance`]'s docs.
 struct Directed<'a> {
     tree: &'a ChainTree,
     step: f64,
@@ -221,9 +209,23 @@ impl Directed<'_> {
 }
 
 /// `max(floor, sup_{x ∈ P} d(x, tree))` over the polyline `P` through
-/// `points` (see [`Directed`]); `floor` only spares the work of proving
+/// `points` (see below); `floor` only spares the work of proving
 /// smaller values. Long polylines are cut in two, measured on two threads
 /// where rayon has them.
+///
+/// Every point measured gets an upper bound `u ≥ d` first, cheaply: the
+/// distance to a segment near the last point's nearest one
+/// ([`ChainTree::walk`]). Only where `u` exceeds the largest distance found
+/// so far, `worst`, is the exact distance looked up in the tree (and `worst`
+/// raised). So all vertices are covered. An edge longer than `step` is
+/// covered stretch by stretch: a stretch `ab` whose ends have the bounds
+/// `u_a`, `u_b` (at segments `h_a`, `h_b`) is done when `(u_a + u_b +
+/// |ab|)/2 ≤ worst` (the distance is 1-Lipschitz along it), or when the
+/// tree's vertices between `h_a` and `h_b` all lie within `worst` of `ab`
+/// (then every point of `ab` does, [`ChainTree::vertices_within`]);
+/// otherwise it is bisected, down to pieces of length `step`. The result is
+/// an attained distance, so never above the continuous supremum, and at
+/// most `step / 2` below it. Distances are compared squared.
 pub fn directed_distance(
     points: &[DVec2],
     closed: bool,
@@ -297,7 +299,7 @@ fn directed_run(
 
 /// The Hausdorff distance between the polylines through `a` and `b` (both
 /// `closed` or both open), found to within `step / 2` and never above it
-/// (see [`Directed`]); 0 when either is empty. The second direction starts
+/// (see [`directed_distance`]); 0 when either is empty. The second direction starts
 /// from the first's value: only a larger one matters.
 #[must_use]
 pub fn hausdorff_distance(a: &[DVec2], b: &[DVec2], closed: bool, step: f64) -> f64 {
@@ -486,12 +488,12 @@ pub fn analyze(
 }
 
 /// [`sample`] of a polygon with corners: refined as the chain of pieces
-/// between them ([`refine_with_corners`](crate::geom::refine_with_corners)),
+/// between them ([`refine_with_corners`]),
 /// and the corners' samples treated as ends ([`Samples::end_at_corners`]).
 /// Without corners, [`sample`].
 ///
 /// # Errors
-/// Whatever [`refine_with_corners`](crate::geom::refine_with_corners)
+/// Whatever [`refine_with_corners`]
 /// returns.
 pub fn sample_with_corners(
     control: &[Pnp],
@@ -524,7 +526,7 @@ pub fn sample_with_corners(
 /// take nothing across a corner.
 ///
 /// # Errors
-/// Whatever [`refine_with_corners`](crate::geom::refine_with_corners)
+/// Whatever [`refine_with_corners`]
 /// returns.
 pub fn analyze_with_corners(
     control: &[Pnp],
@@ -549,7 +551,7 @@ pub fn analyze_with_corners(
 
 /// The per-level table of a polygon with corners, levels `0..=levels`:
 /// each level refined through the corners from the control pairs
-/// ([`refine_with_corners`](crate::geom::refine_with_corners)) and measured
+/// ([`refine_with_corners`]) and measured
 /// as its open pieces between them ([`chain_pieces`],
 /// [`levels::pieces_row`]: `e^j`, `θ^j` and `D_j` the largest of the
 /// pieces', each bound the largest of the pieces' own, each piece an open
@@ -558,7 +560,7 @@ pub fn analyze_with_corners(
 /// piece is the whole polygon, and the rows are [`analyze`]'s.
 ///
 /// # Errors
-/// Whatever [`refine_with_corners`](crate::geom::refine_with_corners)
+/// Whatever [`refine_with_corners`]
 /// returns at the first level that fails (the rows before it were visited).
 pub fn level_table_with_corners(
     control: &[Pnp],
