@@ -7,7 +7,7 @@
 //!   schemes MLR, M4Pt, DS4Pt, LLR and L4Pt. Pure math on `f64`, no I/O.
 //! * [`drawing`]: the drawing (curves with their settings) that files, the CLI and
 //!   the editor share.
-//! * [`format`]: reading and writing drawings (file format v1 and OBJ-style text).
+//! * [`format`](mod@format): reading and writing drawings (file format v1 and OBJ-style text).
 //! * [`render`]: CPU rendering of drawings to PNG (tiny-skia) and SVG.
 //! * `app` (feature `gui`, on by default): the egui editor.
 //!

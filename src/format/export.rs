@@ -1,26 +1,9 @@
 //! Geometry-only exports for other tools: each curve's outline in native
 //! primitives (see [`crate::geom::Outline`]) as SVG paths or DXF entities.
 //!
-//! * **SVG**: one `<path>` per curve, `id` its name (made a valid, unique
-//!   XML id: other characters become `_`, an empty or repeated name gets
-//!   `curve-<index>`), in document units with `(x, −y)` so that it looks as
-//!   in the editor; arcs are `A r r 0 large sweep x y` (the flip turns a
-//!   counter-clockwise arc of the document into SVG's sweep flag 0), cubics
-//!   `C`, lines `L`, a closed curve ends in `Z`. A `viewBox` frames all
-//!   paths (their samples, so arcs' bulges count) with 2% of the larger side
-//!   to spare; the style is a plain stroke with no fill. The drawing itself
-//!   is embedded as in the render SVG ([`SVG_METADATA_ID`]), so the file
-//!   opens in pnp-sketch again unchanged.
-//! * **DXF** (AutoCAD 2000 text, the document's own coordinates, y up):
-//!   arcs and polylines are an `LWPOLYLINE` per curve (group 42 the bulge of
-//!   the segment that starts at each vertex, flag 1 when closed; a closed
-//!   curve's last vertex is not repeated), Béziers a `SPLINE` of degree 3 per
-//!   curve whose control points are the cubics' `p₀ c₁ c₂ p₁ c₁ c₂ p₂ …`
-//!   with the clamped knot vector `0 0 0 0 1 1 1 2 2 2 … n n n n`, so each
-//!   Bézier is one knot span (lines are cubics with controls at the thirds).
-//!   A `999` comment before each entity names its curve.
-//!
-//! Numbers are the shortest decimals that read back to the same `f64`.
+//! What each format writes is in the docs of [`outlines_to_svg`] and
+//! [`outlines_to_dxf`], which render (this module is private; the
+//! re-exports in `format` are the public paths).
 
 use std::collections::HashSet;
 use std::fmt::Write;
@@ -357,8 +340,20 @@ fn svg_path_data(o: &Outline) -> String {
     d
 }
 
-/// The outlines as a geometry-only SVG document, with `source` embedded
-/// (see the [module documentation](self)).
+/// The outlines as a geometry-only SVG document, with `source` embedded.
+///
+/// * **SVG**: one `<path>` per curve, `id` its name (made a valid, unique
+///   XML id: other characters become `_`, an empty or repeated name gets
+///   `curve-<index>`), in document units with `(x, −y)` so that it looks as
+///   in the editor; arcs are `A r r 0 large sweep x y` (the flip turns a
+///   counter-clockwise arc of the document into SVG's sweep flag 0), cubics
+///   `C`, lines `L`, a closed curve ends in `Z`. A `viewBox` frames all
+///   paths (their samples, so arcs' bulges count) with 2% of the larger side
+///   to spare; the style is a plain stroke with no fill. The drawing itself
+///   is embedded as in the render SVG ([`SVG_METADATA_ID`]), so the file
+///   opens in pnp-sketch again unchanged.
+///
+/// Numbers are the shortest decimals that read back to the same `f64`.
 #[must_use]
 pub fn outlines_to_svg(curves: &[CurveOutline], source: &Drawing) -> String {
     // The box of the pieces' ends first, then of samples within 10⁻³ of its
@@ -454,7 +449,18 @@ fn bezier_controls(o: &Outline) -> Vec<DVec2> {
     pts
 }
 
-/// The outlines as a DXF document (see the [module documentation](self)).
+/// The outlines as a DXF document.
+///
+/// * **DXF** (AutoCAD 2000 text, the document's own coordinates, y up):
+///   arcs and polylines are an `LWPOLYLINE` per curve (group 42 the bulge of
+///   the segment that starts at each vertex, flag 1 when closed; a closed
+///   curve's last vertex is not repeated), Béziers a `SPLINE` of degree 3 per
+///   curve whose control points are the cubics' `p₀ c₁ c₂ p₁ c₁ c₂ p₂ …`
+///   with the clamped knot vector `0 0 0 0 1 1 1 2 2 2 … n n n n`, so each
+///   Bézier is one knot span (lines are cubics with controls at the thirds).
+///   A `999` comment before each entity names its curve.
+///
+/// Numbers are the shortest decimals that read back to the same `f64`.
 #[must_use]
 pub fn outlines_to_dxf(curves: &[CurveOutline]) -> String {
     let mut out = String::new();

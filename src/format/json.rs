@@ -48,7 +48,7 @@ const UNIT_TOLERANCE: f64 = 1e-12;
 /// Parses a v1 JSON document. `source` names the file in error messages.
 ///
 /// Normals are normalised; missing normals are filled in with the naive
-/// normals of [`naive_normals`]. Keys this crate does not interpret are kept in
+/// normals of [`naive_normals`](crate::geom::naive_normals). Keys this crate does not interpret are kept in
 /// [`Drawing::extra`] and [`Curve::extra`].
 ///
 /// ```

@@ -1,53 +1,9 @@
 //! OBJ-style point-normal text, the plain exchange format of point-normal
-//! subdivision tools:
+//! subdivision tools.
 //!
-//! ```text
-//! # comment
-//! o head
-//! v 0 0
-//! v 1 0
-//! v 1 1
-//! v 0 0
-//! vn -1 -1
-//! vn 1 -1
-//! vn 1 1
-//! vn -1 -1
-//! ```
-//!
-//! * A curve is its `v x y` lines followed by its `vn nx ny` lines, one per
-//!   point (a third coordinate, as 3D tools write it, is ignored).
-//! * Curves are separated by `o NAME` or `g NAME` lines (the name is the rest
-//!   of the line), or by a `v` line that follows `vn` lines. An `o`/`g` line
-//!   before the first `v` of a curve only names it.
-//! * No `vn` lines: the naive normals. Normals need not be unit length.
-//! * A curve whose last point repeats its first exactly is closed (the repeat
-//!   is dropped, and so is the repeated normal).
-//! * A comment `# pnp-sketch: scheme=mlr m=3 levels=auto closed=false`
-//!   gives the curve's settings (any of the keys, in any order; the writer
-//!   puts one after each `o` line). `comparison=llr comparison_m=2` gives
-//!   its comparison scheme ([`Curve::comparison`]; any scheme, absent: the
-//!   twin). `corners=2:-1.0,0.0;5` gives its corners ([`Curve::corners`]):
-//!   `INDEX:NX,NY` with the outgoing normal, or `INDEX` alone for the naive
-//!   end normal of the outgoing piece, `;` between them, checked as the JSON
-//!   reader checks them. Other tools skip it as a comment. Without
-//!   it, a curve gets the defaults of [`Curve::new`] and is closed when its
-//!   last point repeats its first; with `closed=false` a repeated point stays.
-//! * Blank lines, other `#` comments, `%` comments (which Conis uses) and
-//!   every other keyword (`l`, `f`, `s`, …) are ignored.
-//! * A line that starts with a number (a digit, `+`, `-` or `.`) is a point
-//!   without its `v`: Conis saves a curve without normals as bare `x y`
-//!   lines. Such a line is read as a `v` line, so the rules above hold for
-//!   it: naive normals, closed when the last point repeats the first (which is
-//!   how Conis writes a closed curve), open otherwise.
-//! * The numbers of a line may be separated by commas as well as by white
-//!   space, so CSV rows `x,y` are bare points too; a header line such as
-//!   `x,y` starts with a letter and is skipped as an unknown keyword. A
-//!   `.csv` file (an extension [`FileKind`] does not name) is read by its
-//!   content, which makes it this kind.
-//! * Text that holds no point at all is an error ([`LoadProblem::NoPoints`]),
-//!   except pnp-sketch's own text: a file that starts with [`OBJ_HEADER`],
-//!   the line [`to_obj_string`] writes first, is an empty drawing (which is
-//!   what it writes for one).
+//! The format, line by line, is in the docs of [`from_obj_str`], which
+//! render (this module is private; `format::from_obj_str` is the public
+//! path).
 
 use super::FileKind;
 use super::error::{LoadError, LoadProblem, Location};
@@ -80,7 +36,7 @@ struct Settings {
 }
 
 /// The first line of [`to_obj_string`]'s text, which marks pnp-sketch's own
-/// files (see the [module docs](self)).
+/// files (see [`from_obj_str`]).
 pub const OBJ_HEADER: &str =
     "# pnp-sketch point-normal text: per curve, v x y lines then vn nx ny lines";
 
@@ -207,8 +163,57 @@ fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
     Ok(out)
 }
 
-/// Parses OBJ-style point-normal text (see the [module docs](self)).
-/// `source` names the file in error messages.
+/// Parses OBJ-style point-normal text, the plain exchange format of
+/// point-normal subdivision tools. `source` names the file in error
+/// messages. The format:
+///
+/// ```text
+/// # comment
+/// o head
+/// v 0 0
+/// v 1 0
+/// v 1 1
+/// v 0 0
+/// vn -1 -1
+/// vn 1 -1
+/// vn 1 1
+/// vn -1 -1
+/// ```
+///
+/// * A curve is its `v x y` lines followed by its `vn nx ny` lines, one per
+///   point (a third coordinate, as 3D tools write it, is ignored).
+/// * Curves are separated by `o NAME` or `g NAME` lines (the name is the rest
+///   of the line), or by a `v` line that follows `vn` lines. An `o`/`g` line
+///   before the first `v` of a curve only names it.
+/// * No `vn` lines: the naive normals. Normals need not be unit length.
+/// * A curve whose last point repeats its first exactly is closed (the repeat
+///   is dropped, and so is the repeated normal).
+/// * A comment `# pnp-sketch: scheme=mlr m=3 levels=auto closed=false`
+///   gives the curve's settings (any of the keys, in any order; the writer
+///   puts one after each `o` line). `comparison=llr comparison_m=2` gives
+///   its comparison scheme ([`Curve::comparison`]; any scheme, absent: the
+///   twin). `corners=2:-1.0,0.0;5` gives its corners ([`Curve::corners`]):
+///   `INDEX:NX,NY` with the outgoing normal, or `INDEX` alone for the naive
+///   end normal of the outgoing piece, `;` between them, checked as the JSON
+///   reader checks them. Other tools skip it as a comment. Without
+///   it, a curve gets the defaults of [`Curve::new`] and is closed when its
+///   last point repeats its first; with `closed=false` a repeated point stays.
+/// * Blank lines, other `#` comments, `%` comments (which Conis uses) and
+///   every other keyword (`l`, `f`, `s`, …) are ignored.
+/// * A line that starts with a number (a digit, `+`, `-` or `.`) is a point
+///   without its `v`: Conis saves a curve without normals as bare `x y`
+///   lines. Such a line is read as a `v` line, so the rules above hold for
+///   it: naive normals, closed when the last point repeats the first (which is
+///   how Conis writes a closed curve), open otherwise.
+/// * The numbers of a line may be separated by commas as well as by white
+///   space, so CSV rows `x,y` are bare points too; a header line such as
+///   `x,y` starts with a letter and is skipped as an unknown keyword. A
+///   `.csv` file (an extension [`FileKind`] does not name) is read by its
+///   content, which makes it this kind.
+/// * Text that holds no point at all is an error ([`LoadProblem::NoPoints`]),
+///   except pnp-sketch's own text: a file that starts with [`OBJ_HEADER`],
+///   the line [`to_obj_string`] writes first, is an empty drawing (which is
+///   what it writes for one).
 ///
 /// ```
 /// let d = pnp_sketch::format::from_obj_str("v 0 0\nv 1 0\nv 1 1\nv 0 0\n", "sq.obj")?;
@@ -394,7 +399,7 @@ fn parse_vec(rest: &str) -> Result<DVec2, LoadProblem> {
     Ok(DVec2::new(xy[0], xy[1]))
 }
 
-/// Writes `drawing` as OBJ-style point-normal text (see the [module docs](self)):
+/// Writes `drawing` as OBJ-style point-normal text (see [`from_obj_str`] for the format):
 /// per curve an `o NAME` line (control characters in the name become spaces, and it is trimmed), its
 /// `v` lines and its `vn` lines, a closed curve repeating its first pair at
 /// the end, after the line [`OBJ_HEADER`]. Empty curves are left out. Numbers

@@ -1,37 +1,9 @@
 //! Any SVG in: every subpath of every shape becomes curves, fitted with
 //! [`crate::geom::fit`].
 //!
-//! usvg parses the file and resolves what SVG can say about geometry:
-//! transforms, `<use>`, styles, and the shapes (`circle`, `ellipse`, `rect`
-//! with `rx`, `polygon`, `polyline`, `line`, and `path` with every command,
-//! arcs as cubics). Each path's pieces (lines, quadratics, cubics, in f32 as
-//! usvg keeps them) are mapped by the path's absolute transform, then back
-//! from the viewport to **user units** (the inverse of the root `viewBox`
-//! map, `xMidYMid meet` as usvg applies it when `preserveAspectRatio` is
-//! absent), and y is flipped: canvas `(x, −y)`, one user unit one canvas
-//! unit.
-//!
-//! Each subpath is sampled along its exact geometry: a cubic evenly in `t`
-//! so that the chords stay within `ε/20` of it (`M/(8n²) ≤ ε/20`, `M` the
-//! bound of `|B''|`), at least 4 steps a piece. Where the exact tangent
-//! jumps by more than [`CORNER_ANGLE`] between two pieces the join is a
-//! **corner**: each subpath is one curve (a closed one starting at its
-//! first corner), fitted with [`fit_with_corners`] (MLR, `m = 3`) at the
-//! import tolerance `ε`, by default 0.1% of the diagonal of all the
-//! samples' bounding box, the corner samples its corners, so that each
-//! corner is a point of the curve exactly and a straight side its chord.
-//! Where that fit misses `ε` (or refuses the target), the subpath is cut
-//! at its corners instead: each run between corners is an open curve whose
-//! ends are the corners themselves (the fit keeps an open target's end
-//! points exactly), fitted with [`fit`]; a run whose fit does not meet `ε`
-//! within its pair budget becomes pairs sampled on its exact geometry.
-//! Curves are named after the shape's `id` (with `-k` for the `k`-th run
-//! when a subpath was cut into several).
-//!
-//! Bad input is one error naming the file: text usvg cannot read as SVG
-//! (not XML, or no `<svg>` root), and an SVG without any shape with two
-//! distinct points (a path whose data turns to NaN is cut there by the
-//! path parser, so `M 0 0 L NaN 1` has no shape).
+//! How a file is read, sampled and fitted, and the bad input, are in the
+//! docs of [`import_svg_str`], which render (this module is private;
+//! `format::import_svg_str` is the public path).
 
 use super::error::{LoadError, LoadProblem, Location};
 use crate::drawing::{Curve, Drawing};
@@ -87,7 +59,7 @@ impl Piece {
         }
     }
 
-    /// Appends points after the start (see the module documentation).
+    /// Appends points after the start (see [`import_svg_str`]).
     fn sample_into(&self, gap: f64, out: &mut Vec<DVec2>) {
         match *self {
             Self::Line(a, b) => {
@@ -396,9 +368,41 @@ fn sampled_curve(pieces: &[Piece], closed: bool, tol: f64) -> Curve {
     curve
 }
 
-/// Imports any SVG (see the [module documentation](self)), at `tolerance`
+/// Imports any SVG (see below), at `tolerance`
 /// (default: [`IMPORT_TOLERANCE_FRACTION`] of the samples' diagonal).
 /// `source` names the file in errors.
+///
+/// usvg parses the file and resolves what SVG can say about geometry:
+/// transforms, `<use>`, styles, and the shapes (`circle`, `ellipse`, `rect`
+/// with `rx`, `polygon`, `polyline`, `line`, and `path` with every command,
+/// arcs as cubics). Each path's pieces (lines, quadratics, cubics, in f32 as
+/// usvg keeps them) are mapped by the path's absolute transform, then back
+/// from the viewport to **user units** (the inverse of the root `viewBox`
+/// map, `xMidYMid meet` as usvg applies it when `preserveAspectRatio` is
+/// absent), and y is flipped: canvas `(x, −y)`, one user unit one canvas
+/// unit.
+///
+/// Each subpath is sampled along its exact geometry: a cubic evenly in `t`
+/// so that the chords stay within `ε/20` of it (`M/(8n²) ≤ ε/20`, `M` the
+/// bound of `|B''|`), at least 4 steps a piece. Where the exact tangent
+/// jumps by more than [`CORNER_ANGLE`] between two pieces the join is a
+/// **corner**: each subpath is one curve (a closed one starting at its
+/// first corner), fitted with [`fit_with_corners`] (MLR, `m = 3`) at the
+/// import tolerance `ε`, by default 0.1% of the diagonal of all the
+/// samples' bounding box, the corner samples its corners, so that each
+/// corner is a point of the curve exactly and a straight side its chord.
+/// Where that fit misses `ε` (or refuses the target), the subpath is cut
+/// at its corners instead: each run between corners is an open curve whose
+/// ends are the corners themselves (the fit keeps an open target's end
+/// points exactly), fitted with [`fit`]; a run whose fit does not meet `ε`
+/// within its pair budget becomes pairs sampled on its exact geometry.
+/// Curves are named after the shape's `id` (with `-k` for the `k`-th run
+/// when a subpath was cut into several).
+///
+/// Bad input is one error naming the file: text usvg cannot read as SVG
+/// (not XML, or no `<svg>` root), and an SVG without any shape with two
+/// distinct points (a path whose data turns to NaN is cut there by the
+/// path parser, so `M 0 0 L NaN 1` has no shape).
 ///
 /// # Errors
 /// [`LoadProblem::Syntax`] for text usvg cannot read as SVG or a shape the

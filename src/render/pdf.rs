@@ -2,13 +2,8 @@
 //! through usvg and svg2pdf, with every curve drawn as its arc outline
 //! ([`crate::geom::arc_outline`]) instead of the refined polyline.
 //!
-//! An arc outline within a quarter of a pixel of the limit curve
-//! (`T = 0.25 / pixels_per_unit` canvas units) replaces the `d` of each
-//! `modified-<i>` and `linear-<i>` path; the frame's map is a uniform scale
-//! with y flipped, so an arc stays an arc (radius times the scale, the sweep
-//! flag flipped as in the export SVG). A curve whose outline cannot be made
-//! keeps its polyline. The background image is left out (svg2pdf is built
-//! without raster images), as are texts (the picture has none).
+//! How the curves become arcs is in the docs of
+//! [`Scene::to_pdf`], which render (this module is private).
 
 use std::fmt::Write;
 
@@ -91,8 +86,15 @@ impl Scene {
     }
 
     /// The picture as a PDF page of the frame's size, in points (one pixel
-    /// one point), with the curves as arcs (see the [module
-    /// documentation](self)).
+    /// one point), with the curves as arcs.
+    ///
+    /// An arc outline within a quarter of a pixel of the limit curve
+    /// (`T = 0.25 / pixels_per_unit` canvas units) replaces the `d` of each
+    /// `modified-<i>` and `linear-<i>` path; the frame's map is a uniform scale
+    /// with y flipped, so an arc stays an arc (radius times the scale, the sweep
+    /// flag flipped as in the export SVG). A curve whose outline cannot be made
+    /// keeps its polyline. The background image is left out (svg2pdf is built
+    /// without raster images), as are texts (the picture has none).
     ///
     /// # Errors
     /// A message if usvg cannot read the SVG or svg2pdf cannot convert it
