@@ -2,19 +2,9 @@
 //! that two editors never write the same copy, and a copy left behind by one
 //! that died is offered to the next start.
 //!
-//! A recovery folder holds numbered slots, each up to three files:
-//!
-//! | file | what |
-//! |---|---|
-//! | `N.lock` | locked by the editor that uses slot `N`, for as long as it runs |
-//! | `N.json` | the autosaved drawing (v1 JSON) |
-//! | `N.path` | the path of the document it came from (may be empty) |
-//!
-//! The locks are the operating system's advisory file locks
-//! ([`std::fs::File::try_lock`]), which end with the process however it
-//! ends: a slot whose `N.json` exists while nobody holds `N.lock` is an
-//! orphan, the work of an editor that did not exit cleanly. Lock files are
-//! never deleted (a deleted lock file could be locked twice), only reused.
+//! The slots, their files and their locks are in the docs of
+//! [`RecoverySlot`], which render (this module is private;
+//! `format::RecoverySlot` is the public path).
 
 use std::fs::{self, File, OpenOptions};
 use std::io;
@@ -25,6 +15,20 @@ pub const MAX_SLOTS: usize = 1024;
 
 /// One slot of a recovery folder, held (locked) for as long as the value
 /// lives.
+///
+/// A recovery folder holds numbered slots, each up to three files:
+///
+/// | file | what |
+/// |---|---|
+/// | `N.lock` | locked by the editor that uses slot `N`, for as long as it runs |
+/// | `N.json` | the autosaved drawing (v1 JSON) |
+/// | `N.path` | the path of the document it came from (may be empty) |
+///
+/// The locks are the operating system's advisory file locks
+/// ([`std::fs::File::try_lock`]), which end with the process however it
+/// ends: a slot whose `N.json` exists while nobody holds `N.lock` is an
+/// orphan, the work of an editor that did not exit cleanly. Lock files are
+/// never deleted (a deleted lock file could be locked twice), only reused.
 #[derive(Debug)]
 pub struct RecoverySlot {
     dir: PathBuf,

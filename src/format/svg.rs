@@ -1,11 +1,9 @@
 //! Reading back the drawing embedded in an SVG made by
 //! [`crate::render::render_svg`].
 //!
-//! The SVG carries the v1 JSON document, XML-escaped, as the text of
-//! `<metadata id="pnp-sketch-document">`. [`from_svg_str`] finds that element,
-//! unescapes it (the five XML entities, numeric character references and
-//! `CDATA` sections, so an SVG re-saved by another tool still reads) and parses
-//! the JSON.
+//! Where the document sits and how it is read back is in the docs of
+//! [`from_svg_str`], which render (this module is private;
+//! `format::from_svg_str` is the public path).
 
 use super::error::{LoadError, LoadProblem, Location};
 use super::json::from_json_str_using;
@@ -46,6 +44,12 @@ fn escape(text: &str, quotes: bool) -> String {
 /// Reads the drawing embedded in an SVG exported by pnp-sketch; any other
 /// SVG is imported instead ([`import_svg_str`](super::import_svg_str): its
 /// shapes become fitted curves). `source` names the file in error messages.
+///
+/// The SVG carries the v1 JSON document, XML-escaped, as the text of
+/// `<metadata id="pnp-sketch-document">`. [`from_svg_str`] finds that element,
+/// unescapes it (the five XML entities, numeric character references and
+/// `CDATA` sections, so an SVG re-saved by another tool still reads) and parses
+/// the JSON.
 ///
 /// # Errors
 /// Those of [`import_svg_str`](super::import_svg_str) for an SVG without the

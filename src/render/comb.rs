@@ -1,17 +1,8 @@
 //! The curvature comb layer, shared by the PNG and SVG painters.
 //!
-//! For each drawn curve (the modified one, and the comparison curve when it
-//! is drawn) the teeth are `q_i − scale·κ_i·N_i` from
-//! [`Samples::comb`](crate::geom::analysis::Samples::comb), thinned to about
-//! one per [`style::COMB_SPACING`] pixels along the curve, each the tooth of
-//! largest `|κ|` of its run ([`thin_teeth`]); their tips are
-//! joined by an outline, and each sign change of `κ` is marked on the curve.
-//! One automatic `scale` serves the whole scene, so that combs compare: the
-//! largest tooth that is not a spike, of curvature
-//! [`comb_curvature_limit`] over every drawn comb, is [`style::COMB_SHARE`]
-//! of the picture's larger side, and a tooth beyond that limit is cut to it
-//! ([`CombTooth::tip_within`]): the sharp turn of a short edge no longer
-//! flattens every other tooth.
+//! The teeth and their one automatic scale are in the docs of
+//! [`auto_scale`], which render as `render::comb_auto_scale` (this module is
+//! private).
 
 use super::{Frame, RenderError, Scene, SceneCurve, Size, style};
 use crate::geom::analysis::{CombTooth, Samples, comb_curvature_limit, thin_teeth};
@@ -68,6 +59,19 @@ type Drawn<'a> = (Option<&'a [Pnp]>, String, [u8; 3]);
 /// assert!((s * 0.5 - 0.12 * 10.0).abs() < 1e-12);
 /// assert_eq!(comb_auto_scale(0.0, 10.0), None);
 /// ```
+///
+/// For each drawn curve (the modified one, and the comparison curve when it
+/// is drawn) the teeth are `q_i − scale·κ_i·N_i` from
+/// [`Samples::comb`](crate::geom::analysis::Samples::comb), thinned to about
+/// one per [`style::COMB_SPACING`] pixels along the curve, each the tooth of
+/// largest `|κ|` of its run ([`thin_teeth`]); their tips are
+/// joined by an outline, and each sign change of `κ` is marked on the curve.
+/// One automatic `scale` serves the whole scene, so that combs compare: the
+/// largest tooth that is not a spike, of curvature
+/// [`comb_curvature_limit`] over every drawn comb, is [`style::COMB_SHARE`]
+/// of the picture's larger side, and a tooth beyond that limit is cut to it
+/// ([`CombTooth::tip_within`]): the sharp turn of a short edge no longer
+/// flattens every other tooth.
 #[must_use]
 pub fn auto_scale(limit_curvature: f64, size_canvas: f64) -> Option<f64> {
     let scale = style::COMB_SHARE * size_canvas / limit_curvature;
