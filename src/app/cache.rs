@@ -515,7 +515,7 @@ impl CurveCache {
     /// [`Change::Nothing`] no pair is compared, with [`Change::Pair`] only
     /// that one. The answer is the same as [`CurveCache::plan`]'s whenever
     /// `change` is true, which debug builds check (so every editor test
-    /// checks the edits' [`Touched`](super::edit::Touched) records).
+    /// checks the edits' [`Touched`] records).
     #[must_use]
     pub fn plan_with(&self, curve: &Curve, levels: u32, change: Change) -> Update {
         let Some(k) = &self.key else {

@@ -13,7 +13,7 @@
 //!
 //! The shapes of a comb on a pane (its teeth mesh, its outline mesh, its
 //! inflection dots) are laid out in [`update`], which may write, and kept
-//! with what they were laid out for ([`LayoutKey`]: the samples' revision,
+//! with what they were laid out for (`LayoutKey`: the samples' revision,
 //! the scale, the camera, the viewport, the density, the colour, the pixel
 //! density). [`paint`] clones them (a mesh is behind an `Arc`) while that key
 //! holds, and lays them out itself only when it does not. So an idle frame

@@ -70,8 +70,8 @@ pub const DASH_DECIMATE_POINTS: f32 = 1.5;
 pub const CURVE_DECIMATE_POINTS: f32 = 1.0;
 
 /// The dashes along `pts`, the first starting `offset` points in (the
-/// pattern of `egui`'s `Shape::dashed_line_with_offset`, [`DASH`] on,
-/// [`DASH_GAP`] off), each dash one polyline shape through the points it
+/// pattern of `egui`'s `Shape::dashed_line_with_offset`, `DASH` on,
+/// `DASH_GAP` off: one [`DASH_PERIOD`]), each dash one polyline shape through the points it
 /// spans rather than one shape per segment.
 #[must_use]
 pub fn dashes(pts: &[Pos2], stroke: Stroke, offset: f32) -> Vec<Shape> {

@@ -1,5 +1,5 @@
 //! The menu bar (File, Edit, View, Help) with the tool buttons. A menu item
-//! is made from its [`Action`] ([`item`]): the label and key hint come from
+//! is made from its [`Action`] (`item`): the label and key hint come from
 //! the keymap, and a click runs the action through [`keymap::run`], so a
 //! menu item does exactly what its key does.
 
