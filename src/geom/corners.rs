@@ -48,7 +48,7 @@ pub struct CornerRefined {
 }
 
 /// The corners' control indices, sorted, after checking them against a
-/// polygon of `n` pairs (see the module's decided cases).
+/// polygon of `n` pairs (see [`refine_with_corners`]'s decided cases).
 ///
 /// # Errors
 /// [`GeomError::CornerOutOfRange`], [`GeomError::CornerTwice`],

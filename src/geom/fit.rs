@@ -996,8 +996,8 @@ struct Foot {
     seg: usize,
     /// The parameter on it, `0 ≤ u ≤ 1`.
     u: f64,
-    /// `sign(g · ν) g`, the residual's direction (see the module
-    /// documentation).
+    /// `sign(g · ν) g`, the residual's direction (see
+    /// [`fit()`]).
     dir: DVec2,
     /// The signed distance.
     r: f64,

@@ -96,7 +96,7 @@ pub(super) type Coincident = (usize, usize);
 
 /// `levels ≥ 1` levels of the Dodgson–Sabin circle-preserving 4-point rule
 /// on the points of `src` (at least 2 pairs), then the output normals; see
-/// the [module documentation](super) for the rule.
+/// [`Scheme`](super::Scheme) for the rule.
 ///
 /// `Err((level, (i, j)))` names the first coincident points `i` and `j`, in
 /// the points of `level` (0: the control points).
