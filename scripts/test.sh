@@ -5,6 +5,9 @@
 #   1. clippy on every target (lib, bins, tests, benches, examples) with
 #      warnings denied, with and without the default `gui` feature: this also
 #      compiles the benchmarks, which no other step builds;
+#   1b. the API docs of both feature sets with rustdoc's warnings denied
+#      (private links, unresolved or redundant ones): they reuse the
+#      metadata step 1 compiled, so they cost seconds;
 #   2. every unit, integration and doc test, in debug (dependencies at opt-level 2);
 #   3. the library's and the CLI's tests without the GUI feature (the build
 #      that ships as the headless library is tested, not only checked);
@@ -18,6 +21,8 @@ cd "$(dirname "$0")/.."
 bash scripts/check-feature-unify.sh
 cargo clippy --all-targets -- -D warnings
 cargo clippy --no-default-features --all-targets -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --no-default-features
 cargo test
 cargo test --no-default-features --lib --tests
 PNP_SKETCH_PROFILE=debug bash scripts/real-window-test.sh

@@ -48,6 +48,11 @@
 //! One sub-namespace stays public because it has many items of its own:
 //! [`analysis`], curvature, normal deviation, the per-level table with the
 //! paper's bounds and a summary of a refined curve.
+//!
+//! The private files' own docs do not render, so each file's formulas and
+//! decided cases are in the docs of the item it exports, named above (the
+//! schemes' levels on [`Scheme`], their open ends on [`refine`], the fit on
+//! [`fit()`], …).
 
 pub mod analysis;
 mod arc;
