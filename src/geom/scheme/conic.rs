@@ -186,7 +186,7 @@ fn convex_sense(b: &Pnp, c: &Pnp) -> Option<bool> {
 }
 
 /// Why an edge's new pair is the circle average's midpoint `b ⊙_½ c` (see
-/// the [module documentation](self)).
+/// [`edge_conic`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Fallback {
     /// The edge's two points coincide.
@@ -199,17 +199,17 @@ pub enum Fallback {
     /// open or closed polygon of 2 pairs, or the edges beside this one not
     /// convex with its sense, or an open end beyond them).
     TooFewPairs,
-    /// No patch up to [`PATCH_SIDE_MAX`] gave a valid sample (no real
+    /// No patch up to `PATCH_SIDE_MAX` (4) pairs a side gave a valid sample (no real
     /// intersection with the ray, one farther than `|e|` from the chord, a
     /// zero gradient there, or a failed fit).
     NoValidSample,
 }
 
-/// Which rule of the scheme gave an edge its new pair (see the
-/// [module documentation](self)).
+/// Which rule of the scheme gave an edge its new pair (see
+/// [`edge_conic`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum EdgeRule {
-    /// The conic fitted to the starting patch ([`PATCH_SIDE`]).
+    /// The conic fitted to the starting patch (`PATCH_SIDE`, 2 pairs a side).
     Fitted,
     /// The conic fitted to a grown patch (the starting one had no valid sample).
     Grown,
