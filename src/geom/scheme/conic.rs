@@ -35,16 +35,22 @@
 //!    w_n · ∇Q(p_k) · t_k = 0               (normal equation)
 //!    ```
 //!
-//!    with `(A, …, F)` of unit length: the right singular vector of the
-//!    smallest singular value of this `2k × 6` system. The normal equation
+//!    with the conic's symmetric matrix `[[A, B/2, D/2], [B/2, C, E/2],
+//!    [D/2, E/2, F]]` of unit Frobenius norm (so that the fit turns with the
+//!    pairs, as it moves and scales with them: the scheme commutes with
+//!    similarities): the right singular vector of the smallest singular
+//!    value of this `2k × 6` system in the unknowns `(A, B/√2, C, D/√2,
+//!    E/√2, F)`. The normal equation
 //!    is the paper's (and Conis's) `w_n·(∇Q(p_k) − λ_k n_k) = 0` with its
 //!    scale `λ_k` eliminated: for a unit `n_k`, `min_λ |g − λ n|² =
 //!    (g·t)²`, so each pair's weighted residual is the same; only the unit
 //!    length no longer includes the `λ_k` (which changes the fit of data off
-//!    a conic slightly, not the reproduction of a conic). The edge's own
+//!    a conic, by as much as Conis's fit changes when its input is
+//!    translated, docs/conic.md; not the reproduction of a conic). The edge's own
 //!    pairs weigh [`MIDDLE_WEIGHT`] in both kinds of equation, the
 //!    outer ones [`OUTER_POINT_WEIGHT`] and [`OUTER_NORMAL_WEIGHT`] (the
-//!    paper's `τ` is their ratio, 10, as in Conis). At least 3 pairs are
+//!    paper's `τ` is their ratio, 10, as Conis's default is today; its test
+//!    curves of 2023 were made with 100, docs/conic.md). At least 3 pairs are
 //!    needed (2 pairs with normals leave a pencil of conics). The vector is
 //!    found by Givens QR and inverse iteration on `R` (see
 //!    `conic_coefficients`): 6 unknowns instead of `6 + k`, and no SVD,
@@ -555,7 +561,7 @@ fn sample(coef: [f64; 6], b: &Pnp, c: &Pnp) -> Option<Pnp> {
 /// The two weighted rows of a patch pair in local coordinates `x = (p − m)/h`
 /// (see the [module documentation](self)): the point equation `w_p·Q(x)` and
 /// the tangent equation `w_n·∇Q(x)·t`, `t = R(π/2)·n`, as coefficients of
-/// `(A, …, F)`.
+/// the unknowns `u = (A, B/√2, C, D/√2, E/√2, F)` (see [`from_unknowns`]).
 fn rows(q: &Pnp, own: bool, m: DVec2, h: f64) -> [[f64; 6]; 2] {
     let x = (q.p - m) / h;
     let t = q.n.perp();
@@ -564,18 +570,40 @@ fn rows(q: &Pnp, own: bool, m: DVec2, h: f64) -> [[f64; 6]; 2] {
     } else {
         (OUTER_POINT_WEIGHT, OUTER_NORMAL_WEIGHT)
     };
+    let r2 = std::f64::consts::SQRT_2;
     [
-        [x.x * x.x, x.x * x.y, x.y * x.y, x.x, x.y, 1.0].map(|v| wp * v),
+        [
+            x.x * x.x,
+            r2 * x.x * x.y,
+            x.y * x.y,
+            r2 * x.x,
+            r2 * x.y,
+            1.0,
+        ]
+        .map(|v| wp * v),
         [
             2.0 * x.x * t.x,
-            x.y * t.x + x.x * t.y,
+            r2 * (x.y * t.x + x.x * t.y),
             2.0 * x.y * t.y,
-            t.x,
-            t.y,
+            r2 * t.x,
+            r2 * t.y,
             0.0,
         ]
         .map(|v| wn * v),
     ]
+}
+
+/// `(A, …, F)` from the unknowns `u = (A, B/√2, C, D/√2, E/√2, F)` that
+/// [`rows`] solves for: `|u|` is the Frobenius norm of the conic's
+/// symmetric matrix `[[A, B/2, D/2], [B/2, C, E/2], [D/2, E/2, F]]`, which
+/// a rotation of the coordinates keeps (the matrix changes by congruence
+/// with an orthogonal one), so the fit turns with the pairs. With `|(A, …,
+/// F)| = 1` instead, the least-squares optimum of data off a conic depended
+/// on the polygon's direction (a polygon of Conis's examples turned by 30°
+/// gave pairs up to `4·10⁻³` of its size off the turned ones).
+fn from_unknowns(u: [f64; 6]) -> [f64; 6] {
+    let r2 = std::f64::consts::SQRT_2;
+    [u[0], r2 * u[1], u[2], r2 * u[3], r2 * u[4], u[5]]
 }
 
 /// Folds the row `a` into the upper triangular `r` by Givens rotations, so
@@ -613,9 +641,10 @@ const STEP_CONVERGED: f64 = 1e-12;
 /// floor, the steps hover around `10⁻¹²` without settling).
 const STEP_STALLED: f64 = 1e-10;
 
-/// `(A, …, F)` of unit length minimising the weighted residuals of the
-/// patch (pairs, and whether each is one of the edge's own): the right
-/// singular vector of the smallest singular value of the `2k × 6` system,
+/// `(A, …, F)`, with the conic's matrix of unit Frobenius norm, minimising
+/// the weighted residuals of the patch (pairs, and whether each is one of
+/// the edge's own): the right singular vector of the smallest singular
+/// value of the `2k × 6` system of [`rows`], mapped by [`from_unknowns`],
 /// `None` when the system is zero or the result is not finite.
 ///
 /// The system is reduced to its `R` (6 × 6, upper triangular) by Givens
@@ -653,7 +682,7 @@ fn conic_coefficients(
             givens_update(&mut r, row);
         }
     }
-    smallest_singular_vector(r)
+    smallest_singular_vector(r).map(from_unknowns)
 }
 
 /// The unit right singular vector of the upper triangular `r`'s smallest
@@ -866,16 +895,10 @@ mod tests {
         let Some(coef) = conic_coefficients(patch.iter().copied(), m, h) else {
             panic!("no fit");
         };
-        let sign = if (0..6).map(|k| coef[k] * v_t[(smallest, k)]).sum::<f64>() < 0.0 {
-            -1.0
-        } else {
-            1.0
-        };
+        let want = from_unknowns(std::array::from_fn(|k| v_t[(smallest, k)]));
+        let sign = if dot(&coef, &want) < 0.0 { -1.0 } else { 1.0 };
         for (k, v) in coef.iter().enumerate() {
-            assert!(
-                (v - sign * v_t[(smallest, k)]).abs() < 1e-9,
-                "{k}: {coef:?}"
-            );
+            assert!((v - sign * want[k]).abs() < 1e-9, "{k}: {coef:?}");
         }
     }
 
@@ -986,7 +1009,57 @@ mod tests {
             a.abs() < 1e-12 && d.abs() < 1e-12 && f.abs() < 1e-12,
             "{coef:?}"
         );
-        let len = coef.iter().map(|v| v * v).sum::<f64>().sqrt();
+        // Unit Frobenius norm of the conic's matrix.
+        let [a, b, c, d, e, f] = coef;
+        let len = (a * a + c * c + f * f + 0.5 * (b * b + d * d + e * e)).sqrt();
         assert!((len - 1.0).abs() < 1e-12, "{len}");
+    }
+
+    /// The scheme commutes with similarities: a closed polygon of pairs off
+    /// every conic (an irregular 7-gon with its normals turned by a few
+    /// degrees, so that every edge is a true least-squares fit), turned by
+    /// 30°, scaled by 7 and moved far from the origin, gives at each edge
+    /// the same map of the original's new pair, to `10⁻¹⁰` of the size.
+    /// With `|(A, …, F)| = 1` in place of the Frobenius norm (the fit
+    /// before) the turned polygon's pairs are off by `10⁻⁴` (edge 0).
+    #[test]
+    fn a_turned_scaled_and_moved_polygon_gives_the_mapped_pairs() {
+        let pairs: Vec<Pnp> = [
+            (0.0, 0.0, -0.7, -0.6, 0.04),
+            (2.0, -0.3, 0.1, -1.0, -0.05),
+            (4.1, 0.4, 0.8, -0.5, 0.03),
+            (4.6, 2.2, 1.0, 0.2, -0.06),
+            (3.4, 3.9, 0.5, 0.9, 0.05),
+            (1.2, 4.2, -0.4, 0.9, -0.04),
+            (-0.6, 2.3, -1.0, 0.1, 0.06),
+        ]
+        .iter()
+        .map(|&(x, y, nx, ny, turn)| Pnp {
+            p: DVec2::new(x, y),
+            n: DVec2::from_angle(turn).rotate(DVec2::new(nx, ny).normalize()),
+        })
+        .collect();
+        let turn = DVec2::from_angle(30f64.to_radians());
+        let (scale, shift) = (7.0, DVec2::new(-250.0, 410.0));
+        let map = |p: DVec2| shift + scale * turn.rotate(p);
+        let moved: Vec<Pnp> = pairs
+            .iter()
+            .map(|q| Pnp {
+                p: map(q.p),
+                n: turn.rotate(q.n),
+            })
+            .collect();
+        for i in 0..pairs.len() {
+            let a = edge_outcome(&pairs, true, i);
+            let b = edge_outcome(&moved, true, i);
+            assert_eq!(a.rule, EdgeRule::Fitted, "edge {i}");
+            assert_eq!(b.rule, a.rule, "edge {i}");
+            let (Some(qa), Some(qb)) = (a.pair, b.pair) else {
+                panic!("edge {i}: no pair");
+            };
+            let off = (map(qa.p) - qb.p).length() / (scale * 4.6);
+            assert!(off < 1e-10, "edge {i}: {off:e}");
+            assert!(turn.rotate(qa.n).perp_dot(qb.n).abs() < 1e-9, "edge {i}");
+        }
     }
 }
