@@ -21,7 +21,9 @@
 //! today's default and ours is 10), and Conis fits each conic in the
 //! canvas's own coordinates (its result moves by up to `6·10⁻²` of the
 //! size when the input is only translated), where ours fits in the edge's
-//! frame (the scheme commutes with similarities). Every edge of level 1
+//! frame (the scheme commutes with similarities: each curve turned by 30°
+//! and moved must give the turned and moved output to `10⁻¹²` of the
+//! size, which this test checks too). Every edge of level 1
 //! uses the same rule and patch in both except example 7's two edges on a
 //! straight stretch (our circle average, Conis's conic). The bounds are
 //! the measured distances rounded up: a guard against a change of the
@@ -147,6 +149,27 @@ fn our_conic_scheme_against_conis_test_curves() {
                 output.display()
             );
         }
+        // Ours commutes with similarities, where Conis's fit moves with
+        // the canvas's origin: the curve turned by 30° and moved by (−3, 2)
+        // sizes gives the turned and moved output.
+        let turn = DVec2::from_angle(30f64.to_radians());
+        let shift = DVec2::new(-3.0 * size, 2.0 * size);
+        let moved: Vec<Pnp> = pairs
+            .iter()
+            .map(|q| Pnp::new(shift + turn.rotate(q.p), turn.rotate(q.n)).unwrap())
+            .collect();
+        let ours = refine(&pairs, true, Scheme::Conic, 6).unwrap();
+        let theirs = refine(&moved, true, Scheme::Conic, 6).unwrap();
+        let moved_off = ours
+            .iter()
+            .zip(&theirs)
+            .map(|(a, b)| (shift + turn.rotate(a.p) - b.p).length())
+            .fold(0.0, f64::max)
+            / size;
+        assert!(
+            moved_off <= 1e-12,
+            "example{k}: turned and moved, {moved_off:.1e} off"
+        );
         if worst > bound {
             failures.push(format!("example{k}: {worst:.2e} > {bound:.0e}"));
         }

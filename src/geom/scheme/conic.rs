@@ -14,7 +14,8 @@
 //!    open towards, or away from, each other along the chord, as on any arc
 //!    of a conic below a half turn), and its sense is `sign(s_c − s_b)`.
 //!    Otherwise (both normals lean the same way: an inflection inside the
-//!    edge; or a normal perpendicular to the chord: a straight stretch) the
+//!    edge; or a normal perpendicular to the chord, `|s| ≤ 10⁻¹²·|e|`
+//!    ([`STRAIGHT_TOLERANCE`]): a straight stretch) the
 //!    edge gets an **inflection point**, below, when the edges before and
 //!    after it are convex with opposite senses; in every other case (a
 //!    straight stretch, an open end, two such edges in a row, or normals
@@ -183,12 +184,20 @@ fn pair_at(src: &[Pnp], closed: bool, i: usize, k: isize) -> Option<&Pnp> {
     }
 }
 
+/// `|s_b|` or `|s_c|` at most this times `|e|` counts as 0 in the convexity
+/// test (the normal within about `10⁻¹²` rad of perpendicular to the chord:
+/// a straight stretch), so that rounding, as when a polygon is turned, does
+/// not decide the rule of an edge whose normal is exactly perpendicular.
+pub const STRAIGHT_TOLERANCE: f64 = 1e-12;
+
 /// `sign(s_c − s_b)` of a convex edge from `b` to `c`, `None` when it is not
-/// convex (see the [module documentation](self)).
+/// convex (see the [module documentation](self)); `|s| ≤`
+/// [`STRAIGHT_TOLERANCE`]`·|e|` counts as 0.
 fn convex_sense(b: &Pnp, c: &Pnp) -> Option<bool> {
     let e = c.p - b.p;
     let (sb, sc) = (b.n.dot(e), c.n.dot(e));
-    (sb * sc < 0.0).then_some(sc > sb)
+    let tol = STRAIGHT_TOLERANCE * e.length();
+    (sb * sc < 0.0 && sb.abs() > tol && sc.abs() > tol).then_some(sc > sb)
 }
 
 /// Why an edge's new pair is the circle average's midpoint `b ⊙_½ c` (see
@@ -1060,6 +1069,61 @@ mod tests {
             let off = (map(qa.p) - qb.p).length() / (scale * 4.6);
             assert!(off < 1e-10, "edge {i}: {off:e}");
             assert!(turn.rotate(qa.n).perp_dot(qb.n).abs() < 1e-9, "edge {i}");
+        }
+    }
+
+    /// A straight stretch stays one when the polygon turns: a closed
+    /// polygon whose left side is three points on a line, the middle
+    /// normal perpendicular to both its chords (`s_b = 0` exactly), turned
+    /// by 30° and moved, where rounding leaves `s_b` at about `10⁻¹⁶` of
+    /// `|e|` instead of 0. Every edge keeps its rule, and its new pair is
+    /// the mapped one to `10⁻¹⁰` of the size. With the exact test `s_b·s_c <
+    /// 0` the turned stretch's edges read as convex and get a fitted conic.
+    #[test]
+    fn a_straight_stretch_keeps_its_rule_when_the_polygon_turns() {
+        let pairs: Vec<Pnp> = [
+            (0.0, 0.0, -0.6, -0.8),
+            (2.0, -0.5, 0.1, -1.0),
+            (3.5, 0.8, 0.9, -0.4),
+            (3.8, 2.5, 1.0, 0.2),
+            (2.5, 4.0, 0.5, 0.9),
+            (0.0, 4.0, -0.6, 0.8),
+            (0.0, 2.0, -1.0, 0.0),
+        ]
+        .iter()
+        .map(|&(x, y, nx, ny)| Pnp {
+            p: DVec2::new(x, y),
+            n: DVec2::new(nx, ny).normalize(),
+        })
+        .collect();
+        let turn = DVec2::from_angle(30f64.to_radians());
+        let shift = DVec2::new(-11.0, 8.0);
+        let map = |p: DVec2| shift + turn.rotate(p);
+        let moved: Vec<Pnp> = pairs
+            .iter()
+            .map(|q| Pnp {
+                p: map(q.p),
+                n: turn.rotate(q.n),
+            })
+            .collect();
+        // The stretch: edges 5 (from (0, 4)) and 6 (to (0, 0)) are straight.
+        for i in [5, 6] {
+            assert_eq!(
+                edge_outcome(&pairs, true, i).rule,
+                EdgeRule::CircleAverage(Fallback::NoInflection),
+                "edge {i}"
+            );
+        }
+        for i in 0..pairs.len() {
+            let a = edge_outcome(&pairs, true, i);
+            let b = edge_outcome(&moved, true, i);
+            assert_eq!(b.rule, a.rule, "edge {i}");
+            assert_eq!(b.patch, a.patch, "edge {i}");
+            let (Some(qa), Some(qb)) = (a.pair, b.pair) else {
+                panic!("edge {i}: no pair");
+            };
+            let off = (map(qa.p) - qb.p).length() / 4.5;
+            assert!(off < 1e-10, "edge {i}: {off:e}");
         }
     }
 }
