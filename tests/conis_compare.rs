@@ -12,9 +12,10 @@
 //!     cargo test --no-default-features --test conis_compare -- --ignored --nocapture
 //! ```
 //!
-//! Without `CONIS_CURVES` (or with it empty) the test says so and passes. With it, every
-//! `exampleN.txt` that has an `exampleN_sub6.txt` of `64·n + 1` points is
-//! compared; the table is printed and each curve's largest distance,
+//! Without `CONIS_CURVES` (or with it empty) the test says so and passes.
+//! With it, each curve of [`BOUNDS`] is compared (its output must have
+//! `64·n + 1` points for `n` pairs and hold the input points); the table
+//! is printed and each curve's largest distance,
 //! over the size of its input's bounding box, must stay within its bound
 //! in [`BOUNDS`]. Why the curves differ at all (docs/conic.md): Conis's
 //! files were made in 2023 with `τ = 100` (the default of that version;
@@ -23,9 +24,10 @@
 //! size when the input is only translated), where ours fits in the edge's
 //! frame (the scheme commutes with similarities: each curve turned by 30°
 //! and moved must give the turned and moved output to `10⁻¹²` of the
-//! size, which this test checks too). Every edge of level 1
-//! uses the same rule and patch in both except example 7's two edges on a
-//! straight stretch (our circle average, Conis's conic). The bounds are
+//! size, which this test checks too). Every edge of level 1 uses the same
+//! rule and patch in both except on example 7's straight stretch (its two
+//! edges: our circle average, Conis's conic; the edges beside it: our
+//! 3-pair patches, Conis's 4). The bounds are
 //! the measured distances rounded up: a guard against a change of the
 //! rules, not a claim of agreement beyond them.
 //!
