@@ -14,7 +14,8 @@
 //!    open towards, or away from, each other along the chord, as on any arc
 //!    of a conic below a half turn), and its sense is `sign(s_c − s_b)`.
 //!    Otherwise (both normals lean the same way: an inflection inside the
-//!    edge; or a normal perpendicular to the chord: a straight stretch) the
+//!    edge; or a normal perpendicular to the chord, `|s| ≤ 10⁻¹²·|e|`
+//!    ([`STRAIGHT_TOLERANCE`]): a straight stretch) the
 //!    edge gets an **inflection point**, below, when the edges before and
 //!    after it are convex with opposite senses; in every other case (a
 //!    straight stretch, an open end, two such edges in a row, or normals
@@ -35,16 +36,22 @@
 //!    w_n · ∇Q(p_k) · t_k = 0               (normal equation)
 //!    ```
 //!
-//!    with `(A, …, F)` of unit length: the right singular vector of the
-//!    smallest singular value of this `2k × 6` system. The normal equation
+//!    with the conic's symmetric matrix `[[A, B/2, D/2], [B/2, C, E/2],
+//!    [D/2, E/2, F]]` of unit Frobenius norm (so that the fit turns with the
+//!    pairs, as it moves and scales with them: the scheme commutes with
+//!    similarities): the right singular vector of the smallest singular
+//!    value of this `2k × 6` system in the unknowns `(A, B/√2, C, D/√2,
+//!    E/√2, F)`. The normal equation
 //!    is the paper's (and Conis's) `w_n·(∇Q(p_k) − λ_k n_k) = 0` with its
 //!    scale `λ_k` eliminated: for a unit `n_k`, `min_λ |g − λ n|² =
 //!    (g·t)²`, so each pair's weighted residual is the same; only the unit
 //!    length no longer includes the `λ_k` (which changes the fit of data off
-//!    a conic slightly, not the reproduction of a conic). The edge's own
+//!    a conic, by as much as Conis's fit changes when its input is
+//!    translated, docs/conic.md; not the reproduction of a conic). The edge's own
 //!    pairs weigh [`MIDDLE_WEIGHT`] in both kinds of equation, the
 //!    outer ones [`OUTER_POINT_WEIGHT`] and [`OUTER_NORMAL_WEIGHT`] (the
-//!    paper's `τ` is their ratio, 10, as in Conis). At least 3 pairs are
+//!    paper's `τ` is their ratio, 10, as Conis's default is today; its test
+//!    curves of 2023 were made with 100, docs/conic.md). At least 3 pairs are
 //!    needed (2 pairs with normals leave a pencil of conics). The vector is
 //!    found by Givens QR and inverse iteration on `R` (see
 //!    `conic_coefficients`): 6 unknowns instead of `6 + k`, and no SVD,
@@ -177,12 +184,20 @@ fn pair_at(src: &[Pnp], closed: bool, i: usize, k: isize) -> Option<&Pnp> {
     }
 }
 
+/// `|s_b|` or `|s_c|` at most this times `|e|` counts as 0 in the convexity
+/// test (the normal within about `10⁻¹²` rad of perpendicular to the chord:
+/// a straight stretch), so that rounding, as when a polygon is turned, does
+/// not decide the rule of an edge whose normal is exactly perpendicular.
+pub const STRAIGHT_TOLERANCE: f64 = 1e-12;
+
 /// `sign(s_c − s_b)` of a convex edge from `b` to `c`, `None` when it is not
-/// convex (see the [module documentation](self)).
+/// convex (see the [module documentation](self)); `|s| ≤`
+/// [`STRAIGHT_TOLERANCE`]`·|e|` counts as 0.
 fn convex_sense(b: &Pnp, c: &Pnp) -> Option<bool> {
     let e = c.p - b.p;
     let (sb, sc) = (b.n.dot(e), c.n.dot(e));
-    (sb * sc < 0.0).then_some(sc > sb)
+    let tol = STRAIGHT_TOLERANCE * e.length();
+    (sb * sc < 0.0 && sb.abs() > tol && sc.abs() > tol).then_some(sc > sb)
 }
 
 /// Why an edge's new pair is the circle average's midpoint `b ⊙_½ c` (see
@@ -555,7 +570,7 @@ fn sample(coef: [f64; 6], b: &Pnp, c: &Pnp) -> Option<Pnp> {
 /// The two weighted rows of a patch pair in local coordinates `x = (p − m)/h`
 /// (see the [module documentation](self)): the point equation `w_p·Q(x)` and
 /// the tangent equation `w_n·∇Q(x)·t`, `t = R(π/2)·n`, as coefficients of
-/// `(A, …, F)`.
+/// the unknowns `u = (A, B/√2, C, D/√2, E/√2, F)` (see [`from_unknowns`]).
 fn rows(q: &Pnp, own: bool, m: DVec2, h: f64) -> [[f64; 6]; 2] {
     let x = (q.p - m) / h;
     let t = q.n.perp();
@@ -564,18 +579,40 @@ fn rows(q: &Pnp, own: bool, m: DVec2, h: f64) -> [[f64; 6]; 2] {
     } else {
         (OUTER_POINT_WEIGHT, OUTER_NORMAL_WEIGHT)
     };
+    let r2 = std::f64::consts::SQRT_2;
     [
-        [x.x * x.x, x.x * x.y, x.y * x.y, x.x, x.y, 1.0].map(|v| wp * v),
+        [
+            x.x * x.x,
+            r2 * x.x * x.y,
+            x.y * x.y,
+            r2 * x.x,
+            r2 * x.y,
+            1.0,
+        ]
+        .map(|v| wp * v),
         [
             2.0 * x.x * t.x,
-            x.y * t.x + x.x * t.y,
+            r2 * (x.y * t.x + x.x * t.y),
             2.0 * x.y * t.y,
-            t.x,
-            t.y,
+            r2 * t.x,
+            r2 * t.y,
             0.0,
         ]
         .map(|v| wn * v),
     ]
+}
+
+/// `(A, …, F)` from the unknowns `u = (A, B/√2, C, D/√2, E/√2, F)` that
+/// [`rows`] solves for: `|u|` is the Frobenius norm of the conic's
+/// symmetric matrix `[[A, B/2, D/2], [B/2, C, E/2], [D/2, E/2, F]]`, which
+/// a rotation of the coordinates keeps (the matrix changes by congruence
+/// with an orthogonal one), so the fit turns with the pairs. With `|(A, …,
+/// F)| = 1` instead, the least-squares optimum of data off a conic depended
+/// on the polygon's direction (a polygon of Conis's examples turned by 30°
+/// gave pairs up to `4·10⁻³` of its size off the turned ones).
+fn from_unknowns(u: [f64; 6]) -> [f64; 6] {
+    let r2 = std::f64::consts::SQRT_2;
+    [u[0], r2 * u[1], u[2], r2 * u[3], r2 * u[4], u[5]]
 }
 
 /// Folds the row `a` into the upper triangular `r` by Givens rotations, so
@@ -613,9 +650,10 @@ const STEP_CONVERGED: f64 = 1e-12;
 /// floor, the steps hover around `10⁻¹²` without settling).
 const STEP_STALLED: f64 = 1e-10;
 
-/// `(A, …, F)` of unit length minimising the weighted residuals of the
-/// patch (pairs, and whether each is one of the edge's own): the right
-/// singular vector of the smallest singular value of the `2k × 6` system,
+/// `(A, …, F)`, with the conic's matrix of unit Frobenius norm, minimising
+/// the weighted residuals of the patch (pairs, and whether each is one of
+/// the edge's own): the right singular vector of the smallest singular
+/// value of the `2k × 6` system of [`rows`], mapped by [`from_unknowns`],
 /// `None` when the system is zero or the result is not finite.
 ///
 /// The system is reduced to its `R` (6 × 6, upper triangular) by Givens
@@ -653,7 +691,7 @@ fn conic_coefficients(
             givens_update(&mut r, row);
         }
     }
-    smallest_singular_vector(r)
+    smallest_singular_vector(r).map(from_unknowns)
 }
 
 /// The unit right singular vector of the upper triangular `r`'s smallest
@@ -866,16 +904,10 @@ mod tests {
         let Some(coef) = conic_coefficients(patch.iter().copied(), m, h) else {
             panic!("no fit");
         };
-        let sign = if (0..6).map(|k| coef[k] * v_t[(smallest, k)]).sum::<f64>() < 0.0 {
-            -1.0
-        } else {
-            1.0
-        };
+        let want = from_unknowns(std::array::from_fn(|k| v_t[(smallest, k)]));
+        let sign = if dot(&coef, &want) < 0.0 { -1.0 } else { 1.0 };
         for (k, v) in coef.iter().enumerate() {
-            assert!(
-                (v - sign * v_t[(smallest, k)]).abs() < 1e-9,
-                "{k}: {coef:?}"
-            );
+            assert!((v - sign * want[k]).abs() < 1e-9, "{k}: {coef:?}");
         }
     }
 
@@ -986,7 +1018,112 @@ mod tests {
             a.abs() < 1e-12 && d.abs() < 1e-12 && f.abs() < 1e-12,
             "{coef:?}"
         );
-        let len = coef.iter().map(|v| v * v).sum::<f64>().sqrt();
+        // Unit Frobenius norm of the conic's matrix.
+        let [a, b, c, d, e, f] = coef;
+        let len = (a * a + c * c + f * f + 0.5 * (b * b + d * d + e * e)).sqrt();
         assert!((len - 1.0).abs() < 1e-12, "{len}");
+    }
+
+    /// The scheme commutes with similarities: a closed polygon of pairs off
+    /// every conic (an irregular 7-gon with its normals turned by a few
+    /// degrees, so that every edge is a true least-squares fit), turned by
+    /// 30°, scaled by 7 and moved far from the origin, gives at each edge
+    /// the same map of the original's new pair, to `10⁻¹⁰` of the size.
+    /// With `|(A, …, F)| = 1` in place of the Frobenius norm (the fit
+    /// before) the turned polygon's pairs are off by `10⁻⁴` (edge 0).
+    #[test]
+    fn a_turned_scaled_and_moved_polygon_gives_the_mapped_pairs() {
+        let pairs: Vec<Pnp> = [
+            (0.0, 0.0, -0.7, -0.6, 0.04),
+            (2.0, -0.3, 0.1, -1.0, -0.05),
+            (4.1, 0.4, 0.8, -0.5, 0.03),
+            (4.6, 2.2, 1.0, 0.2, -0.06),
+            (3.4, 3.9, 0.5, 0.9, 0.05),
+            (1.2, 4.2, -0.4, 0.9, -0.04),
+            (-0.6, 2.3, -1.0, 0.1, 0.06),
+        ]
+        .iter()
+        .map(|&(x, y, nx, ny, turn)| Pnp {
+            p: DVec2::new(x, y),
+            n: DVec2::from_angle(turn).rotate(DVec2::new(nx, ny).normalize()),
+        })
+        .collect();
+        let turn = DVec2::from_angle(30f64.to_radians());
+        let (scale, shift) = (7.0, DVec2::new(-250.0, 410.0));
+        let map = |p: DVec2| shift + scale * turn.rotate(p);
+        let moved: Vec<Pnp> = pairs
+            .iter()
+            .map(|q| Pnp {
+                p: map(q.p),
+                n: turn.rotate(q.n),
+            })
+            .collect();
+        for i in 0..pairs.len() {
+            let a = edge_outcome(&pairs, true, i);
+            let b = edge_outcome(&moved, true, i);
+            assert_eq!(a.rule, EdgeRule::Fitted, "edge {i}");
+            assert_eq!(b.rule, a.rule, "edge {i}");
+            let (Some(qa), Some(qb)) = (a.pair, b.pair) else {
+                panic!("edge {i}: no pair");
+            };
+            let off = (map(qa.p) - qb.p).length() / (scale * 4.6);
+            assert!(off < 1e-10, "edge {i}: {off:e}");
+            assert!(turn.rotate(qa.n).perp_dot(qb.n).abs() < 1e-9, "edge {i}");
+        }
+    }
+
+    /// A straight stretch stays one when the polygon turns: a closed
+    /// polygon whose left side is three points on a line, the middle
+    /// normal perpendicular to both its chords (`s_b = 0` exactly), turned
+    /// by 30° and moved, where rounding leaves `s_b` at about `10⁻¹⁶` of
+    /// `|e|` instead of 0. Every edge keeps its rule, and its new pair is
+    /// the mapped one to `10⁻¹⁰` of the size. With the exact test `s_b·s_c <
+    /// 0` the turned stretch's edges read as convex and get a fitted conic.
+    #[test]
+    fn a_straight_stretch_keeps_its_rule_when_the_polygon_turns() {
+        let pairs: Vec<Pnp> = [
+            (0.0, 0.0, -0.6, -0.8),
+            (2.0, -0.5, 0.1, -1.0),
+            (3.5, 0.8, 0.9, -0.4),
+            (3.8, 2.5, 1.0, 0.2),
+            (2.5, 4.0, 0.5, 0.9),
+            (0.0, 4.0, -0.6, 0.8),
+            (0.0, 2.0, -1.0, 0.0),
+        ]
+        .iter()
+        .map(|&(x, y, nx, ny)| Pnp {
+            p: DVec2::new(x, y),
+            n: DVec2::new(nx, ny).normalize(),
+        })
+        .collect();
+        let turn = DVec2::from_angle(30f64.to_radians());
+        let shift = DVec2::new(-11.0, 8.0);
+        let map = |p: DVec2| shift + turn.rotate(p);
+        let moved: Vec<Pnp> = pairs
+            .iter()
+            .map(|q| Pnp {
+                p: map(q.p),
+                n: turn.rotate(q.n),
+            })
+            .collect();
+        // The stretch: edges 5 (from (0, 4)) and 6 (to (0, 0)) are straight.
+        for i in [5, 6] {
+            assert_eq!(
+                edge_outcome(&pairs, true, i).rule,
+                EdgeRule::CircleAverage(Fallback::NoInflection),
+                "edge {i}"
+            );
+        }
+        for i in 0..pairs.len() {
+            let a = edge_outcome(&pairs, true, i);
+            let b = edge_outcome(&moved, true, i);
+            assert_eq!(b.rule, a.rule, "edge {i}");
+            assert_eq!(b.patch, a.patch, "edge {i}");
+            let (Some(qa), Some(qb)) = (a.pair, b.pair) else {
+                panic!("edge {i}: no pair");
+            };
+            let off = (map(qa.p) - qb.p).length() / 4.5;
+            assert!(off < 1e-10, "edge {i}: {off:e}");
+        }
     }
 }
