@@ -4,119 +4,8 @@
 //! every pair and inserts one new pair per edge, on a conic fitted to the
 //! pairs around the edge.
 //!
-//! # The new pair of an edge
-//!
-//! For the edge from `b = Pᵢ` to `c = Pᵢ₊₁`, with `e = c − b`, `m = (b + c)/2`
-//! and `d = R(π/2)·e/|e|`:
-//!
-//! 1. **Convexity.** With `s_b = n_b · e` and `s_c = n_c · e`, the edge is
-//!    *convex* when `s_b` and `s_c` have strictly opposite signs (the normals
-//!    open towards, or away from, each other along the chord, as on any arc
-//!    of a conic below a half turn), and its sense is `sign(s_c − s_b)`.
-//!    Otherwise (both normals lean the same way: an inflection inside the
-//!    edge; or a normal perpendicular to the chord, `|s| ≤ 10⁻¹²·|e|`
-//!    ([`STRAIGHT_TOLERANCE`]): a straight stretch) the
-//!    edge gets an **inflection point**, below, when the edges before and
-//!    after it are convex with opposite senses; in every other case (a
-//!    straight stretch, an open end, two such edges in a row, or normals
-//!    that disagree with the points) the **circle average's midpoint**
-//!    `b ⊙_½ c`.
-//! 2. **Patch.** The edge's two pairs, and on each side up to `k − 1`
-//!    neighbours, kept only while each edge on the way is convex with the
-//!    same sense (the same side: the convexity test), stopping at an open
-//!    end; `k = 2` ([`PATCH_SIDE`]) to start with, so 4 pairs in the
-//!    interior. A closed polygon never takes one pair twice.
-//! 3. **Fit.** In coordinates centred at `m` and scaled by `|e|/2`, the conic
-//!    `Q(x, y) = A x² + B xy + C y² + D x + E y + F` solves, in the weighted
-//!    least-squares sense, for each patch pair `(p_k, n_k)` with the unit
-//!    tangent `t_k = R(π/2)·n_k`,
-//!
-//!    ```text
-//!    w_p · Q(p_k) = 0                      (point equation)
-//!    w_n · ∇Q(p_k) · t_k = 0               (normal equation)
-//!    ```
-//!
-//!    with the conic's symmetric matrix `[[A, B/2, D/2], [B/2, C, E/2],
-//!    [D/2, E/2, F]]` of unit Frobenius norm (so that the fit turns with the
-//!    pairs, as it moves and scales with them: the scheme commutes with
-//!    similarities): the right singular vector of the smallest singular
-//!    value of this `2k × 6` system in the unknowns `(A, B/√2, C, D/√2,
-//!    E/√2, F)`. The normal equation
-//!    is the paper's (and Conis's) `w_n·(∇Q(p_k) − λ_k n_k) = 0` with its
-//!    scale `λ_k` eliminated: for a unit `n_k`, `min_λ |g − λ n|² =
-//!    (g·t)²`, so each pair's weighted residual is the same; only the unit
-//!    length no longer includes the `λ_k` (which changes the fit of data off
-//!    a conic, by as much as Conis's fit changes when its input is
-//!    translated, docs/conic.md; not the reproduction of a conic). The edge's own
-//!    pairs weigh [`MIDDLE_WEIGHT`] in both kinds of equation, the
-//!    outer ones [`OUTER_POINT_WEIGHT`] and [`OUTER_NORMAL_WEIGHT`] (the
-//!    paper's `τ` is their ratio, 10, as Conis's default is today; its test
-//!    curves of 2023 were made with 100, docs/conic.md). At least 3 pairs are
-//!    needed (2 pairs with normals leave a pencil of conics). The vector is
-//!    found by Givens QR and inverse iteration on `R` (see
-//!    `conic_coefficients`): 6 unknowns instead of `6 + k`, and no SVD,
-//!    which took the scheme from 168 to about 20 times L4Pt's time; the
-//!    iteration starts from the Ritz vector of one block step (see
-//!    `start_vector`) and takes Ritz steps, which took it to about 14 times
-//!    (docs/benchmarks.md, issue 21).
-//! 4. **Sample.** The new point is where `Q` meets the ray `m + t·d`: the
-//!    real root `t` of `Q(m + t d) = α t² + β t + γ = 0` nearest to 0 (roots
-//!    by the cancellation-free formula). It is **valid** when it exists, is
-//!    finite, lies within `|t| ≤ |e|` of the chord (no arc of a patch bulges
-//!    farther) and `∇Q` there is not zero (`|∇Q| > 10⁻¹²·(|A| + … + |E|)`).
-//!    Its normal is `∇Q/|∇Q|`, turned to the side of `n_b + n_c` (of `n_b`
-//!    when that is zero).
-//! 5. **Grow.** When the sample is not valid the patch grows by one pair on
-//!    each side where the convexity test allows it, up to `k = 4`
-//!    ([`PATCH_SIDE_MAX`]); when it cannot grow, or at `k = 4`, the new pair is
-//!    the **circle average's midpoint** `b ⊙_½ c` (so circle data stays on
-//!    its circle even there), which fails only for opposite normals.
-//!
-//! Data sampled from a conic with its normals solves every equation exactly
-//! (the `λ_k` take up the normals' lengths), so the fitted conic is that
-//! conic, to rounding: conics, circles included, are reproduced, and the new
-//! normals are the conic's.
-//!
-//! # Inflection points
-//!
-//! An edge that is not convex gets the middle of the cubic Hermite curve
-//! through `b` and `c` with the tangents `T_b = |e|·t_b`, `T_c = |e|·t_c`
-//! (`t` the unit tangents `R(−π/2)·n`, turned along `e`):
-//!
-//! ```text
-//! p = m + (T_b − T_c)/8,    tangent  1.5·e − (T_b + T_c)/4,    n = R(π/2)·tangent/|·|
-//! ```
-//!
-//! with `n` turned to the side of `n_b + n_c`: for an S-shaped edge, the
-//! middle of the cubic that turns one way at `b` and the other at `c`. The tangent never
-//! vanishes (`|T_b + T_c|/4 ≤ |e|/2`). The next level's edges on each side of
-//! it are usually convex again, each with its own sense, and their patches
-//! stop at it, since the edge beyond bends the other way.
-//!
-//! # Degenerate cases (decided)
-//!
-//! * Coincident `b = c`: the circle average's midpoint.
-//! * An open polygon of 2 pairs (or any patch of 2): the circle average's
-//!   midpoint.
-//! * A zero system, or a non-finite fit: as an invalid
-//!   sample (grow, then the circle average).
-//!
-//! # The report of one edge
-//!
-//! [`edge_conic`] says what a level does at one edge: the [`EdgeRule`]
-//! (with the [`Fallback`]'s reason), the patch's pair indices, the patch's
-//! conic as an [`ImplicitConic`] in the pairs' own coordinates (the local
-//! fit `Q_local((p − m)/h)` times `h²`) and the new pair. The level and the
-//! report run the same function (`edge_outcome`, which allocates nothing),
-//! so the reported pair is the level's, bit for bit.
-//!
-//! # Locality
-//!
-//! The new pair of edge `i` reads the pairs `i − 3 … i + 4` only (the
-//! convexity tests included), and nothing else: so the incremental planner
-//! can follow it (its [`LevelSupport`](crate::geom::LevelSupport): valid
-//! shrinks by 6 and affected grows by 7 per level, as for a 4-point scheme of
-//! reach 3).
+//! The rule, its math and its decided cases are on [`edge_conic`], which
+//! reports what one level does at an edge by the code the level runs.
 
 use glam::DVec2;
 
@@ -358,6 +247,120 @@ pub enum EdgeConicError {
 /// `edge_conic(pnps, closed, i)?.new_pair` is pair `2i + 1` of level 1 of
 /// `refine(pnps, closed, Scheme::Conic, 1)`. The normals are normalised
 /// first, as `refine` does.
+///
+/// # The new pair of an edge
+///
+/// For the edge from `b = Pᵢ` to `c = Pᵢ₊₁`, with `e = c − b`, `m = (b + c)/2`
+/// and `d = R(π/2)·e/|e|`:
+///
+/// 1. **Convexity.** With `s_b = n_b · e` and `s_c = n_c · e`, the edge is
+///    *convex* when `s_b` and `s_c` have strictly opposite signs (the normals
+///    open towards, or away from, each other along the chord, as on any arc
+///    of a conic below a half turn), and its sense is `sign(s_c − s_b)`.
+///    Otherwise (both normals lean the same way: an inflection inside the
+///    edge; or a normal perpendicular to the chord, `|s| ≤ 10⁻¹²·|e|`
+///    (`STRAIGHT_TOLERANCE`, `10⁻¹²`): a straight stretch) the
+///    edge gets an **inflection point**, below, when the edges before and
+///    after it are convex with opposite senses; in every other case (a
+///    straight stretch, an open end, two such edges in a row, or normals
+///    that disagree with the points) the **circle average's midpoint**
+///    `b ⊙_½ c`.
+/// 2. **Patch.** The edge's two pairs, and on each side up to `k − 1`
+///    neighbours, kept only while each edge on the way is convex with the
+///    same sense (the same side: the convexity test), stopping at an open
+///    end; `k = 2` (`PATCH_SIDE`) to start with, so 4 pairs in the
+///    interior. A closed polygon never takes one pair twice.
+/// 3. **Fit.** In coordinates centred at `m` and scaled by `|e|/2`, the conic
+///    `Q(x, y) = A x² + B xy + C y² + D x + E y + F` solves, in the weighted
+///    least-squares sense, for each patch pair `(p_k, n_k)` with the unit
+///    tangent `t_k = R(π/2)·n_k`,
+///
+///    ```text
+///    w_p · Q(p_k) = 0                      (point equation)
+///    w_n · ∇Q(p_k) · t_k = 0               (normal equation)
+///    ```
+///
+///    with the conic's symmetric matrix `[[A, B/2, D/2], [B/2, C, E/2],
+///    [D/2, E/2, F]]` of unit Frobenius norm (so that the fit turns with the
+///    pairs, as it moves and scales with them: the scheme commutes with
+///    similarities): the right singular vector of the smallest singular
+///    value of this `2k × 6` system in the unknowns `(A, B/√2, C, D/√2,
+///    E/√2, F)`. The normal equation
+///    is the paper's (and Conis's) `w_n·(∇Q(p_k) − λ_k n_k) = 0` with its
+///    scale `λ_k` eliminated: for a unit `n_k`, `min_λ |g − λ n|² =
+///    (g·t)²`, so each pair's weighted residual is the same; only the unit
+///    length no longer includes the `λ_k` (which changes the fit of data off
+///    a conic, by as much as Conis's fit changes when its input is
+///    translated, docs/conic.md; not the reproduction of a conic). The edge's own
+///    pairs weigh `MIDDLE_WEIGHT` (`10⁵`) in both kinds of equation, the
+///    outer ones `OUTER_POINT_WEIGHT` (10) and `OUTER_NORMAL_WEIGHT` (1) (the
+///    paper's `τ` is their ratio, 10, as Conis's default is today; its test
+///    curves of 2023 were made with 100, docs/conic.md). At least 3 pairs are
+///    needed (2 pairs with normals leave a pencil of conics). The vector is
+///    found by Givens QR and inverse iteration on `R` (see
+///    `conic_coefficients`): 6 unknowns instead of `6 + k`, and no SVD,
+///    which took the scheme from 168 to about 20 times L4Pt's time; the
+///    iteration starts from the Ritz vector of one block step (see
+///    `start_vector`) and takes Ritz steps, which took it to about 14 times
+///    (docs/benchmarks.md, issue 21).
+/// 4. **Sample.** The new point is where `Q` meets the ray `m + t·d`: the
+///    real root `t` of `Q(m + t d) = α t² + β t + γ = 0` nearest to 0 (roots
+///    by the cancellation-free formula). It is **valid** when it exists, is
+///    finite, lies within `|t| ≤ |e|` of the chord (no arc of a patch bulges
+///    farther) and `∇Q` there is not zero (`|∇Q| > 10⁻¹²·(|A| + … + |E|)`).
+///    Its normal is `∇Q/|∇Q|`, turned to the side of `n_b + n_c` (of `n_b`
+///    when that is zero).
+/// 5. **Grow.** When the sample is not valid the patch grows by one pair on
+///    each side where the convexity test allows it, up to `k = 4`
+///    (`PATCH_SIDE_MAX`); when it cannot grow, or at `k = 4`, the new pair is
+///    the **circle average's midpoint** `b ⊙_½ c` (so circle data stays on
+///    its circle even there), which fails only for opposite normals.
+///
+/// Data sampled from a conic with its normals solves every equation exactly
+/// (the `λ_k` take up the normals' lengths), so the fitted conic is that
+/// conic, to rounding: conics, circles included, are reproduced, and the new
+/// normals are the conic's.
+///
+/// # Inflection points
+///
+/// An edge that is not convex gets the middle of the cubic Hermite curve
+/// through `b` and `c` with the tangents `T_b = |e|·t_b`, `T_c = |e|·t_c`
+/// (`t` the unit tangents `R(−π/2)·n`, turned along `e`):
+///
+/// ```text
+/// p = m + (T_b − T_c)/8,    tangent  1.5·e − (T_b + T_c)/4,    n = R(π/2)·tangent/|·|
+/// ```
+///
+/// with `n` turned to the side of `n_b + n_c`: for an S-shaped edge, the
+/// middle of the cubic that turns one way at `b` and the other at `c`. The tangent never
+/// vanishes (`|T_b + T_c|/4 ≤ |e|/2`). The next level's edges on each side of
+/// it are usually convex again, each with its own sense, and their patches
+/// stop at it, since the edge beyond bends the other way.
+///
+/// # Degenerate cases (decided)
+///
+/// * Coincident `b = c`: the circle average's midpoint.
+/// * An open polygon of 2 pairs (or any patch of 2): the circle average's
+///   midpoint.
+/// * A zero system, or a non-finite fit: as an invalid
+///   sample (grow, then the circle average).
+///
+/// # The report of one edge
+///
+/// [`edge_conic`] says what a level does at one edge: the [`EdgeRule`]
+/// (with the [`Fallback`]'s reason), the patch's pair indices, the patch's
+/// conic as an [`ImplicitConic`] in the pairs' own coordinates (the local
+/// fit `Q_local((p − m)/h)` times `h²`) and the new pair. The level and the
+/// report run the same function (`edge_outcome`, which allocates nothing),
+/// so the reported pair is the level's, bit for bit.
+///
+/// # Locality
+///
+/// The new pair of edge `i` reads the pairs `i − 3 … i + 4` only (the
+/// convexity tests included), and nothing else: so the incremental planner
+/// can follow it (its [`LevelSupport`](crate::geom::LevelSupport): valid
+/// shrinks by 6 and affected grows by 7 per level, as for a 4-point scheme of
+/// reach 3).
 ///
 /// # Errors
 /// [`EdgeConicError::NotAnEdge`] for an index past the last edge (every

@@ -97,8 +97,8 @@ pub const MAX_REFINED_PAIRS: usize = 1 << 26;
 /// circle average's midpoint otherwise), and a fit without a valid
 /// intersection grows its patch, then falls back to the circle average's
 /// midpoint. Every conic
-/// sampled with its normals is reproduced. See `conic.rs` for the rule and
-/// its decided cases.
+/// sampled with its normals is reproduced. See
+/// [`edge_conic`](crate::geom::edge_conic) for the rule and its decided cases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Scheme {
     /// The modified Lane–Riesenfeld algorithm of degree `m ≥ 1` (circle average).
@@ -123,7 +123,7 @@ pub enum Scheme {
     Ds4pt,
     /// The conic-preserving interpolatory scheme of Bugel, Romani and
     /// Kosinka: each new pair on a conic fitted to the pairs around its edge
-    /// (see `conic.rs`).
+    /// (see [`edge_conic`](crate::geom::edge_conic)).
     Conic,
 }
 
