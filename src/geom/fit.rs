@@ -1403,6 +1403,31 @@ mod tests {
         (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
     }
 
+    /// The closed stroke of `benches/fit.rs`: 1,000 samples round a circle
+    /// of radius 150 px, ±0.5 px of jitter.
+    fn bench_circle() -> Vec<DVec2> {
+        (0..1000)
+            .map(|k| {
+                let t = k as f64 / 1000.0 * std::f64::consts::TAU;
+                (150.0 + 0.5 * jitter(k)) * DVec2::from_angle(t)
+            })
+            .collect()
+    }
+
+    /// The open stroke of `benches/fit.rs`: 1,000 samples along one and a
+    /// half waves of amplitude 60 px over 600 px, ±0.5 px of jitter.
+    fn bench_wave() -> Vec<DVec2> {
+        (0..1000)
+            .map(|k| {
+                let x = 600.0 * k as f64 / 999.0;
+                DVec2::new(
+                    x,
+                    60.0 * (x / 600.0 * 3.0 * std::f64::consts::PI).sin() + 0.5 * jitter(k),
+                )
+            })
+            .collect()
+    }
+
     /// The start count reads the turning that stands out of the tolerance,
     /// not the wobble: on 1,000 jittered samples (±0.5 px) a circle of
     /// radius 150 px starts at 3 pairs, and one and a half waves of
@@ -1413,21 +1438,8 @@ mod tests {
     #[test]
     fn the_start_count_follows_the_turning_beyond_the_noise() {
         let tolerance = 1.5;
-        let circle: Vec<DVec2> = (0..1000)
-            .map(|k| {
-                let t = k as f64 / 1000.0 * std::f64::consts::TAU;
-                (150.0 + 0.5 * jitter(k)) * DVec2::from_angle(t)
-            })
-            .collect();
-        let wave: Vec<DVec2> = (0..1000)
-            .map(|k| {
-                let x = 600.0 * k as f64 / 999.0;
-                DVec2::new(
-                    x,
-                    60.0 * (x / 600.0 * 3.0 * std::f64::consts::PI).sin() + 0.5 * jitter(k),
-                )
-            })
-            .collect();
+        let circle = bench_circle();
+        let wave = bench_wave();
         let line: Vec<DVec2> = (0..1000)
             .map(|k| DVec2::new(k as f64 * 0.6, 0.5 * jitter(k)))
             .collect();
@@ -1494,21 +1506,8 @@ mod tests {
     /// the tolerance.
     #[test]
     fn the_bench_strokes_keep_their_counts() {
-        let circle: Vec<DVec2> = (0..1000)
-            .map(|k| {
-                let t = k as f64 / 1000.0 * std::f64::consts::TAU;
-                (150.0 + 0.5 * jitter(k)) * DVec2::from_angle(t)
-            })
-            .collect();
-        let wave: Vec<DVec2> = (0..1000)
-            .map(|k| {
-                let x = 600.0 * k as f64 / 999.0;
-                DVec2::new(
-                    x,
-                    60.0 * (x / 600.0 * 3.0 * std::f64::consts::PI).sin() + 0.5 * jitter(k),
-                )
-            })
-            .collect();
+        let circle = bench_circle();
+        let wave = bench_wave();
         for (samples, closed, pairs) in [(&circle, true, 3), (&wave, false, 8)] {
             let done = fit(samples, FitOptions::new(Scheme::Mlr { m: 3 }, closed, 1.5)).unwrap();
             assert!(done.pnps.len() <= pairs, "{}", done.pnps.len());
