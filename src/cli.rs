@@ -152,12 +152,13 @@ fn forced_scheme(
     }
 }
 
-/// The output formats of `refine`.
+/// The output formats of `refine` and `analyze`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum OutputFormat {
-    /// `curve,index,x,y,nx,ny`, one row per refined pair.
+    /// One row per refined pair (the columns are above).
     Csv,
-    /// A file format v1 document holding the refined polygons.
+    /// `refine`: a file format v1 document holding the refined polygons;
+    /// `analyze`: each curve's summary and level table.
     Json,
 }
 
@@ -182,6 +183,10 @@ pub struct RefineArgs {
     #[arg(long, value_enum, alias = "initial-normals")]
     pub normals: Option<NormalsArg>,
     /// The output format (default: json if OUT ends in .json, csv otherwise).
+    ///
+    /// CSV columns: curve,index,x,y,nx,ny; when a curve has corners, also
+    /// out_nx,out_ny, each corner's outgoing normal on its row (empty
+    /// elsewhere).
     #[arg(long, value_enum)]
     pub format: Option<OutputFormat>,
     /// Write here instead of to standard output (replaced atomically).

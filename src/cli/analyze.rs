@@ -53,6 +53,10 @@ pub struct AnalyzeArgs {
     #[arg(long, value_enum)]
     pub normals: Option<NormalsArg>,
     /// The output format (default: json if OUT ends in .json, csv otherwise).
+    ///
+    /// CSV columns: curve,index,s,x,y,curvature,normal_deviation; when a
+    /// curve has corners, also corner (1 on a corner's row). The JSON lists
+    /// each curve's "corners", their indices among the samples.
     #[arg(long, value_enum)]
     pub format: Option<OutputFormat>,
     /// Write here instead of to standard output (replaced atomically).

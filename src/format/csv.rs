@@ -34,7 +34,7 @@ pub fn to_csv_string(drawing: &Drawing) -> String {
     }
     out.push('\n');
     for (c, curve) in drawing.curves.iter().enumerate() {
-        let mut outgoing = vec![None; curve.pnps.len()];
+        let mut outgoing = vec![None; if with_corners { curve.pnps.len() } else { 0 }];
         for corner in &curve.corners {
             if let Some(slot) = outgoing.get_mut(corner.index) {
                 *slot = Some(corner.out);
