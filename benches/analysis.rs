@@ -53,7 +53,7 @@ fn analyze_vs_refine(c: &mut Criterion) {
     let data = polygon(VERTICES);
     let mut group = c.benchmark_group("analysis");
     group.sample_size(10);
-    for (name, scheme) in [("mlr3", Scheme::Mlr { m: 3 }), ("m4pt", Scheme::M4pt)] {
+    for (name, scheme) in [("mlr3", Scheme::mlr(3)), ("m4pt", Scheme::m4pt())] {
         group.bench_function(BenchmarkId::new("refine", name), |b| {
             b.iter(|| {
                 refine(Polygon::new(black_box(&data), true), scheme, LEVELS)
@@ -83,7 +83,7 @@ fn smoothness_columns(c: &mut Criterion) {
     let data = polygon(VERTICES);
     let mut group = c.benchmark_group("smoothness");
     group.sample_size(10);
-    for (name, scheme) in [("mlr3", Scheme::Mlr { m: 3 }), ("m4pt", Scheme::M4pt)] {
+    for (name, scheme) in [("mlr3", Scheme::mlr(3)), ("m4pt", Scheme::m4pt())] {
         let mut levels = vec![data.clone()];
         let Ok(_) = refine_visiting(Polygon::new(&data, true), scheme, LEVELS, |_, _, after| {
             levels.push(after.to_vec());
@@ -125,7 +125,7 @@ fn commands(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("commands");
     group.sample_size(10);
-    for (name, scheme) in [("mlr3", Scheme::Mlr { m: 3 }), ("m4pt", Scheme::M4pt)] {
+    for (name, scheme) in [("mlr3", Scheme::mlr(3)), ("m4pt", Scheme::m4pt())] {
         let mut curve = Curve::new(true, polygon(VERTICES));
         curve.scheme = scheme;
         curve.levels = Levels::Fixed(LEVELS);

@@ -34,7 +34,7 @@ fn polygon(n: usize) -> Vec<Pnp> {
 }
 
 fn limit_vs_teeth(c: &mut Criterion) {
-    let Ok(q) = refine(Polygon::new(&polygon(10_000), true), Scheme::M4pt, 6).map(|r| r.pnps)
+    let Ok(q) = refine(Polygon::new(&polygon(10_000), true), Scheme::m4pt(), 6).map(|r| r.pnps)
     else {
         return;
     };

@@ -47,7 +47,7 @@ fn fair(c: &mut Criterion) {
     group.measurement_time(Duration::from_secs(4));
     for n in [10, 50, 200] {
         let pnps = polygon(n);
-        let options = FairOptions::new(Scheme::M4pt, 6);
+        let options = FairOptions::new(Scheme::m4pt(), 6);
         if let Ok(done) = fair_normals(Polygon::new(&pnps, true), &options) {
             eprintln!(
                 "{n} points: bending {:.1} -> {:.1}, {} evaluations, working level {}",
@@ -58,7 +58,9 @@ fn fair(c: &mut Criterion) {
             b.iter(|| fair_normals(Polygon::new(black_box(&pnps), true), &options))
         });
         group.bench_function(format!("{n}/refine"), |b| {
-            b.iter(|| refine(Polygon::new(black_box(&pnps), true), Scheme::M4pt, 6).map(|r| r.pnps))
+            b.iter(|| {
+                refine(Polygon::new(black_box(&pnps), true), Scheme::m4pt(), 6).map(|r| r.pnps)
+            })
         });
     }
     group.finish();

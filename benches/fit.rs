@@ -106,7 +106,7 @@ fn fitting(c: &mut Criterion) {
     group.measurement_time(Duration::from_secs(4));
     for (name, stroke, closed) in &strokes {
         // 1.5 px: the Stroke tool's default tolerance.
-        let options = FitOptions::new(Scheme::Mlr { m: 3 }, *closed, 1.5);
+        let options = FitOptions::new(Scheme::mlr(3), *closed, 1.5);
         let start = Instant::now();
         let done = fit(stroke, options).ok();
         let once = start.elapsed();

@@ -101,7 +101,7 @@ fn bench_frames(c: &mut Criterion) {
         (
             "big_100000",
             Drawing {
-                curves: vec![big_polygon(Scheme::Mlr { m: 3 })],
+                curves: vec![big_polygon(Scheme::mlr(3))],
                 ..Drawing::default()
             },
         ),
@@ -319,7 +319,7 @@ fn bench_analysis_overlays(c: &mut Criterion) {
     // (at the editor's screen depth): its summaries and its levels are
     // recomputed in full at every moved frame.
     let big = Drawing {
-        curves: vec![big_polygon(Scheme::Mlr { m: 3 })],
+        curves: vec![big_polygon(Scheme::mlr(3))],
         ..Drawing::default()
     };
     for (name, setup) in [setups[0], setups[2], setups[4]] {
@@ -357,9 +357,9 @@ fn bench_edit_latency(c: &mut Criterion) {
     // fixed 4 levels (1.6 million pairs) to show that the edit does not grow
     // with the refined size.
     let cases = [
-        ("mlr3_screen", Scheme::Mlr { m: 3 }, None),
-        ("m4pt_screen", Scheme::M4pt, None),
-        ("mlr3_fixed4", Scheme::Mlr { m: 3 }, Some(4)),
+        ("mlr3_screen", Scheme::mlr(3), None),
+        ("m4pt_screen", Scheme::m4pt(), None),
+        ("mlr3_fixed4", Scheme::mlr(3), Some(4)),
     ];
     for (name, scheme, fixed) in cases {
         let mut curve = big_polygon(scheme);
@@ -405,7 +405,7 @@ fn bench_edit_latency(c: &mut Criterion) {
     // then the editor's cache update at the screen-depth zoom (400 physical
     // pixels per unit, reached here through the pixels-per-point factor).
     let drawing = Drawing {
-        curves: vec![big_polygon(Scheme::Mlr { m: 3 })],
+        curves: vec![big_polygon(Scheme::mlr(3))],
         ..Drawing::default()
     };
     let mut app = EditorApp::new(drawing, None, AppOptions::default());
@@ -551,7 +551,7 @@ fn keep_fair_polygon() -> Drawing {
         .map(|(&p, &n)| Pnp { p, n })
         .collect();
     let mut curve = Curve::new(true, pnps);
-    curve.scheme = Scheme::M4pt;
+    curve.scheme = Scheme::m4pt();
     curve
         .extra
         .insert(pnp_sketch::app::commands::KEEP_FAIR_KEY.into(), true.into());

@@ -71,11 +71,11 @@ fn averages(c: &mut Criterion) {
 const LEVELS: u32 = 6;
 
 const SCHEMES: [Scheme; 7] = [
-    Scheme::Mlr { m: 1 },
+    Scheme::mlr(1),
     Scheme::Llr { m: 1 },
-    Scheme::Mlr { m: 3 },
+    Scheme::mlr(3),
     Scheme::Llr { m: 3 },
-    Scheme::M4pt,
+    Scheme::m4pt(),
     Scheme::L4pt,
     Scheme::Ds4pt,
 ];
@@ -226,7 +226,7 @@ fn incremental(c: &mut Criterion) {
     let n = 100_000;
     let mut group = c.benchmark_group("incremental_100000");
     group.sample_size(10);
-    for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt] {
+    for scheme in [Scheme::mlr(3), Scheme::m4pt()] {
         let mut data = polygon(n);
         let changed = n / 3;
         group.bench_function(format!("{}_full", id(scheme)), |b| {
@@ -277,9 +277,9 @@ fn interleaved(rounds: usize) {
         // Repeat small problems so each timed run lasts about a millisecond.
         let repeat = (1_000_000 / (n << LEVELS)).max(1);
         for (modified, linear) in [
-            (Scheme::Mlr { m: 1 }, Scheme::Llr { m: 1 }),
-            (Scheme::Mlr { m: 3 }, Scheme::Llr { m: 3 }),
-            (Scheme::M4pt, Scheme::L4pt),
+            (Scheme::mlr(1), Scheme::Llr { m: 1 }),
+            (Scheme::mlr(3), Scheme::Llr { m: 3 }),
+            (Scheme::m4pt(), Scheme::L4pt),
             (Scheme::Ds4pt, Scheme::L4pt),
             (Scheme::Conic, Scheme::L4pt),
         ] {
@@ -334,7 +334,7 @@ fn faults() {
         for (name, scheme) in [
             ("ds4pt", Scheme::Ds4pt),
             ("l4pt", Scheme::L4pt),
-            ("m4pt", Scheme::M4pt),
+            ("m4pt", Scheme::m4pt()),
         ] {
             let mut runs = Vec::new();
             for _ in 0..8 {

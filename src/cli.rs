@@ -21,7 +21,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use pnp_sketch::drawing::{Drawing, Levels};
 use pnp_sketch::format;
-use pnp_sketch::geom::{self, MAX_M, NormalsMethod, Scheme, SchemeKind, SchemeParamError};
+use pnp_sketch::geom::{self, Average, MAX_M, NormalsMethod, Scheme, SchemeKind, SchemeParamError};
 use pnp_sketch::render::{self, Comparison, Layers, RenderOptions, Size};
 
 /// The depth `refine` and `analyze` use for a curve whose file says
@@ -110,6 +110,71 @@ impl ValueEnum for SchemeArg {
     fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
         let info = self.0.info();
         Some(clap::builder::PossibleValue::new(info.name).help(info.summary))
+    }
+}
+
+/// An average named on the command line (`--average`): every
+/// [`Average`], each listed in `--help` with its summary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AverageArg(pub Average);
+
+impl ValueEnum for AverageArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        static ALL: std::sync::LazyLock<Vec<AverageArg>> =
+            std::sync::LazyLock::new(|| Average::ALL.into_iter().map(AverageArg).collect());
+        &ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let info = self.0.info();
+        Some(clap::builder::PossibleValue::new(info.name).help(info.summary))
+    }
+}
+
+/// `--average` on the scheme `--scheme` forces: that scheme with it, an
+/// error for a scheme built from no average; `None` (no `--scheme`) stays.
+fn forced_average(
+    forced: Option<Scheme>,
+    average: Option<AverageArg>,
+) -> Result<Option<Scheme>, String> {
+    match (forced, average) {
+        (Some(scheme), Some(AverageArg(average))) => {
+            if scheme.info().averages {
+                Ok(Some(scheme.with_average(average)))
+            } else {
+                Err(format!(
+                    "--average applies only to --scheme {}, not {}",
+                    Average::schemes_list(),
+                    scheme.name()
+                ))
+            }
+        }
+        _ => Ok(forced),
+    }
+}
+
+/// `--average` without `--scheme`: each curve of `drawing` whose own scheme
+/// is built from an average (MLR, M4Pt) gets `average`; the others keep
+/// theirs. A drawing with no such curve is an error naming `source`.
+fn curves_with_average(
+    drawing: &mut Drawing,
+    average: Average,
+    source: &dyn std::fmt::Display,
+) -> Result<(), String> {
+    let mut any = false;
+    for curve in &mut drawing.curves {
+        if curve.scheme.info().averages {
+            curve.scheme = curve.scheme.with_average(average);
+            any = true;
+        }
+    }
+    if any || drawing.curves.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{source}: --average applies only to {}, and no curve uses them (give --scheme)",
+            Average::schemes_list()
+        ))
     }
 }
 
@@ -203,6 +268,11 @@ pub struct RefineArgs {
     /// The degree of MLR/LLR/Yang-LR (1 to 8), with --scheme mlr, llr or yang-lr.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_M)))]
     pub m: Option<u32>,
+    /// The binary average of MLR and M4Pt: of --scheme mlr or m4pt, else of
+    /// every curve drawn with MLR or M4Pt (default: each curve's own from
+    /// the file, where absent the circle average).
+    #[arg(long, value_enum)]
+    pub average: Option<AverageArg>,
     /// How many levels to refine by (default: each curve's levels from the
     /// file; "auto" there means 6).
     #[arg(long)]
@@ -267,6 +337,15 @@ pub struct RenderArgs {
     /// The degree of --compare mlr, llr or yang-lr (1 to 8).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_M)))]
     pub compare_m: Option<u32>,
+    /// The binary average of every curve drawn with MLR or M4Pt (default:
+    /// each curve's own from the file, where absent the circle average).
+    /// The --compare scheme keeps the circle average unless
+    /// --compare-average is given.
+    #[arg(long, value_enum)]
+    pub average: Option<AverageArg>,
+    /// The binary average of --compare mlr or m4pt.
+    #[arg(long, value_enum, requires = "compare")]
+    pub compare_average: Option<AverageArg>,
     /// The initial normals of the curves whose file gives none (default:
     /// naive; fair: made fair for each curve's scheme and levels); normals
     /// the file gives are kept. (`--normals` here draws the control normals.)
@@ -305,7 +384,14 @@ impl RenderArgs {
     /// # Errors
     /// A `--compare-m` that does not fit `--compare`, or is given without it.
     pub fn options(&self) -> Result<RenderOptions, String> {
-        let compare = forced_scheme(self.compare, self.compare_m, "--compare", "--compare-m")?;
+        let compare = forced_average(
+            forced_scheme(self.compare, self.compare_m, "--compare", "--compare-m")?,
+            self.compare_average,
+        )
+        .map_err(|e| {
+            e.replace("--average", "--compare-average")
+                .replace("--scheme", "--compare")
+        })?;
         Ok(RenderOptions {
             size: match self.scale {
                 Some(s) => Size::Scale(s),
@@ -360,23 +446,29 @@ pub fn run(cli: Cli) -> ExitCode {
 /// A `path` that is a share link (`#d=…`, or a URL holding one, see
 /// [`format::is_link`]) is decoded instead of read.
 fn load(path: &Path, normals: Option<NormalsArg>) -> Result<Drawing, String> {
-    load_for(path, normals, None, None)
+    load_for(path, normals, None, None, None)
 }
 
-/// [`load`], with `--normals fair` made for the scheme `forced` (else each
-/// curve's own) at the levels `levels` (else each curve's own): see
-/// [`NormalsArg`].
+/// [`load`], with `--average` given to each curve's own scheme when no
+/// scheme is `forced` (see [`curves_with_average`]; a forced scheme has it
+/// already, from [`forced_average`]), and `--normals fair` made for the
+/// scheme `forced` (else each curve's own) at the levels `levels` (else
+/// each curve's own): see [`NormalsArg`].
 fn load_for(
     path: &Path,
     normals: Option<NormalsArg>,
     forced: Option<Scheme>,
     levels: Option<u32>,
+    average: Option<AverageArg>,
 ) -> Result<Drawing, String> {
     let missing = match normals {
         Some(NormalsArg::Initial(m)) => m,
         Some(NormalsArg::Fair) | None => NormalsMethod::Naive,
     };
     let mut drawing = load_importing(path, missing.into(), &format::SvgImportOptions::default())?;
+    if let (None, Some(AverageArg(average))) = (forced, average) {
+        curves_with_average(&mut drawing, average, &path.display())?;
+    }
     if normals == Some(NormalsArg::Fair) {
         let source = path.display();
         for (ci, curve) in drawing.curves.iter_mut().enumerate() {
@@ -447,9 +539,12 @@ fn cli_levels(given: Option<u32>, file: Levels) -> u32 {
 }
 
 fn refine(args: &RefineArgs) -> Result<(), String> {
-    let forced = forced_scheme(args.scheme, args.m, "--scheme", "--m")?;
+    let forced = forced_average(
+        forced_scheme(args.scheme, args.m, "--scheme", "--m")?,
+        args.average,
+    )?;
     let source = args.file.display().to_string();
-    let mut drawing = load_for(&args.file, args.normals, forced, args.levels)?;
+    let mut drawing = load_for(&args.file, args.normals, forced, args.levels, args.average)?;
     for (ci, curve) in drawing.curves.iter_mut().enumerate() {
         let scheme = forced.unwrap_or(curve.scheme);
         let levels = cli_levels(args.levels, curve.levels);
@@ -479,6 +574,9 @@ fn refine(args: &RefineArgs) -> Result<(), String> {
         how.insert("scheme".into(), scheme.name().into());
         if let Some(m) = scheme.degree() {
             how.insert("m".into(), m.into());
+        }
+        if let Some(average) = scheme.average() {
+            how.insert("average".into(), average.info().name.into());
         }
         how.insert("levels".into(), levels.into());
         curve.extra.insert("refined_by".into(), how.into());
@@ -529,7 +627,7 @@ fn write_output(path: Option<&Path>, bytes: &[u8]) -> Result<(), String> {
 
 fn render_cmd(args: &RenderArgs) -> Result<(), String> {
     let mut options = args.options()?;
-    let drawing = load(&args.file, args.initial_normals)?;
+    let drawing = load_for(&args.file, args.initial_normals, None, None, args.average)?;
     let out = args.output.display().to_string();
     let ext = args
         .output

@@ -174,7 +174,7 @@ impl Curve {
             closed,
             pnps,
             corners: Vec::new(),
-            scheme: Scheme::Mlr { m: 3 },
+            scheme: Scheme::mlr(3),
             comparison: None,
             levels: Levels::Auto,
             extra: Map::new(),
@@ -189,8 +189,8 @@ impl Curve {
     /// use pnp_sketch::geom::Scheme;
     /// let mut c = Curve::new(false, Vec::new());
     /// assert_eq!(c.comparison_scheme(), Scheme::Llr { m: 3 });
-    /// c.comparison = Some(Scheme::Mlr { m: 5 });
-    /// assert_eq!(c.comparison_scheme(), Scheme::Mlr { m: 5 });
+    /// c.comparison = Some(Scheme::mlr(5));
+    /// assert_eq!(c.comparison_scheme(), Scheme::mlr(5));
     /// ```
     #[must_use]
     pub fn comparison_scheme(&self) -> Scheme {
@@ -452,7 +452,7 @@ mod tests {
                 n: DVec2::Y,
             })
             .collect();
-        let scheme = Scheme::Mlr { m: 3 };
+        let scheme = Scheme::mlr(3);
         // 10 units at 1 px/unit: 10 → 5 → 2.5 → 1.25 → 0.625 → 0.3125: 5 levels.
         assert_eq!(Levels::Auto.resolve(&pnps, false, scheme, 1.0, 1 << 20), 5);
         // Zooming in by 4 needs two more.
@@ -469,12 +469,12 @@ mod tests {
     fn the_budget_rule_takes_the_larger_open_extra_and_the_own_scheme_on_a_tie() {
         // MLR/LLR add m − 1 pairs a level at open ends, the 4-point schemes
         // none: MLR(8) adds 7, LLR(3) 2.
-        let (mlr8, llr3) = (Scheme::Mlr { m: 8 }, Scheme::Llr { m: 3 });
+        let (mlr8, llr3) = (Scheme::mlr(8), Scheme::Llr { m: 3 });
         assert_eq!(budget_scheme(llr3, mlr8), mlr8);
         assert_eq!(budget_scheme(mlr8, llr3), mlr8);
         // A tie (both add nothing) keeps the own scheme.
-        assert_eq!(budget_scheme(Scheme::M4pt, Scheme::L4pt), Scheme::M4pt);
-        assert_eq!(budget_scheme(Scheme::L4pt, Scheme::M4pt), Scheme::L4pt);
+        assert_eq!(budget_scheme(Scheme::m4pt(), Scheme::L4pt), Scheme::m4pt());
+        assert_eq!(budget_scheme(Scheme::L4pt, Scheme::m4pt()), Scheme::L4pt);
     }
 
     #[test]
@@ -486,23 +486,23 @@ mod tests {
             })
             .collect();
         let mut c = Curve::new(false, pnps);
-        c.scheme = Scheme::Mlr { m: 1 };
-        assert_eq!(c.budget_scheme(), Scheme::Mlr { m: 1 });
-        c.comparison = Some(Scheme::Mlr { m: 8 });
-        assert_eq!(c.budget_scheme(), Scheme::Mlr { m: 8 });
+        c.scheme = Scheme::mlr(1);
+        assert_eq!(c.budget_scheme(), Scheme::mlr(1));
+        c.comparison = Some(Scheme::mlr(8));
+        assert_eq!(c.budget_scheme(), Scheme::mlr(8));
         let budget = 300;
         let resolve = |scheme| Levels::Auto.resolve(&c.pnps, false, scheme, 4.0, budget);
         // Budgeting for the own scheme alone lets the comparison overflow …
         let own = resolve(c.scheme);
-        assert!(geom::smooth_len(4, false, Scheme::Mlr { m: 8 }, own) > budget);
+        assert!(geom::smooth_len(4, false, Scheme::mlr(8), own) > budget);
         // … budgeting for the larger keeps both within it.
         let both = resolve(c.budget_scheme());
         assert_eq!(both, 4);
-        assert!(geom::smooth_len(4, false, Scheme::Mlr { m: 8 }, both) <= budget);
+        assert!(geom::smooth_len(4, false, Scheme::mlr(8), both) <= budget);
         // A 4-point comparison makes fewer pairs: the own scheme counts.
-        c.scheme = Scheme::Mlr { m: 3 };
+        c.scheme = Scheme::mlr(3);
         c.comparison = Some(Scheme::L4pt);
-        assert_eq!(c.budget_scheme(), Scheme::Mlr { m: 3 });
+        assert_eq!(c.budget_scheme(), Scheme::mlr(3));
         // Closed: all the same (2n a level); the own scheme.
         c.closed = true;
         c.comparison = Some(Scheme::Llr { m: 8 });

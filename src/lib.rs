@@ -25,7 +25,7 @@
 //!     .iter()
 //!     .map(|&(x, y)| Pnp::new(DVec2::new(x, y), DVec2::new(x - 0.5, y - 0.5)))
 //!     .collect::<Result<_, _>>()?;
-//! let curve = refine(Polygon::new(&square, true), Scheme::Mlr { m: 3 }, 5)?.pnps;
+//! let curve = refine(Polygon::new(&square, true), Scheme::mlr(3), 5)?.pnps;
 //! assert_eq!(curve.len(), 4 * 32);
 //! # Ok::<(), pnp_sketch::geom::GeomError>(())
 //! ```

@@ -75,11 +75,7 @@ fn refine_without_scheme_or_levels_uses_each_curves_own() {
     ]);
     let got = refined_json(&out);
     // Auto levels mean 6 on the command line (the documented default).
-    let want = [
-        (Scheme::Mlr { m: 2 }, 2),
-        (Scheme::M4pt, 1),
-        (Scheme::Ds4pt, 6),
-    ];
+    let want = [(Scheme::mlr(2), 2), (Scheme::m4pt(), 1), (Scheme::Ds4pt, 6)];
     for (ci, (scheme, levels)) in want.into_iter().enumerate() {
         let c = &input.curves[ci];
         assert_eq!(c.scheme, scheme);
@@ -375,10 +371,7 @@ fn render_compare_draws_that_scheme_dashed_and_linear_stays_the_twin() {
     // Without a flag, nothing dashed, whatever the file's comparison.
     let plain = render_svg(dir.path(), &file, &[]);
     assert!(!plain.contains("comparison-curves"));
-    assert_eq!(
-        path_points(&plain, "modified-0"),
-        Some(len(Scheme::Mlr { m: 3 }))
-    );
+    assert_eq!(path_points(&plain, "modified-0"), Some(len(Scheme::mlr(3))));
     // --comparison: the twin LLR m=3, not the file's MLR m=5.
     let linear = render_svg(dir.path(), &file, &["--comparison"]);
     assert!(linear.contains("<g id=\"comparison-curves\""));
@@ -389,15 +382,12 @@ fn render_compare_draws_that_scheme_dashed_and_linear_stays_the_twin() {
     );
     // --compare with each scheme: that scheme's refined curve.
     for (args, scheme) in [
-        (
-            vec!["--compare", "mlr", "--compare-m", "6"],
-            Scheme::Mlr { m: 6 },
-        ),
+        (vec!["--compare", "mlr", "--compare-m", "6"], Scheme::mlr(6)),
         (
             vec!["--compare", "llr", "--compare-m", "1"],
             Scheme::Llr { m: 1 },
         ),
-        (vec!["--compare", "m4pt"], Scheme::M4pt),
+        (vec!["--compare", "m4pt"], Scheme::m4pt()),
         (vec!["--compare", "ds4pt"], Scheme::Ds4pt),
         (vec!["--compare", "l4pt"], Scheme::L4pt),
     ] {
@@ -407,17 +397,14 @@ fn render_compare_draws_that_scheme_dashed_and_linear_stays_the_twin() {
             Some(len(scheme)),
             "{args:?}"
         );
-        assert_eq!(
-            path_points(&svg, "modified-0"),
-            Some(len(Scheme::Mlr { m: 3 }))
-        );
+        assert_eq!(path_points(&svg, "modified-0"), Some(len(Scheme::mlr(3))));
     }
     // --compare llr (m = 3 by default) is the twin: the same picture.
     let twin = render_svg(dir.path(), &file, &["--compare", "llr"]);
     assert_eq!(twin, linear);
     // The embedded document keeps the file's comparison.
     let back = pnp_sketch::format::from_svg_str(&twin, "out.svg").unwrap();
-    assert_eq!(back.curves[0].comparison, Some(Scheme::Mlr { m: 5 }));
+    assert_eq!(back.curves[0].comparison, Some(Scheme::mlr(5)));
 }
 
 #[test]

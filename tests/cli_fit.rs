@@ -101,7 +101,7 @@ fn a_csv_sine_is_fitted_and_its_output_refines_onto_the_sine() {
         let curve = &drawing.curves[0];
         assert_eq!(curve.pnps.len(), pairs);
         assert!(!curve.closed);
-        assert_eq!(curve.scheme, pnp_sketch::geom::Scheme::Mlr { m: 3 });
+        assert_eq!(curve.scheme, pnp_sketch::geom::Scheme::mlr(3));
         let Levels::Fixed(levels) = curve.levels else {
             panic!("{:?}", curve.levels)
         };
@@ -166,7 +166,7 @@ fn names_flags_and_the_default_tolerance() {
     assert_eq!(drawing.curves[0].name, "ring");
     assert_eq!(drawing.curves[1].name, "bow");
     assert!(drawing.curves[0].closed && !drawing.curves[1].closed);
-    assert_eq!(drawing.curves[0].scheme, pnp_sketch::geom::Scheme::M4pt);
+    assert_eq!(drawing.curves[0].scheme, pnp_sketch::geom::Scheme::m4pt());
     // --scheme and --open override the file.
     let o = run(&[
         "fit",
@@ -186,7 +186,7 @@ fn names_flags_and_the_default_tolerance() {
         drawing
             .curves
             .iter()
-            .all(|c| c.scheme == pnp_sketch::geom::Scheme::Mlr { m: 2 })
+            .all(|c| c.scheme == pnp_sketch::geom::Scheme::mlr(2))
     );
 }
 

@@ -162,8 +162,8 @@ fn csv_round_trips_to_the_exact_f64() {
     let file = write(dir.path(), "d.json", text);
     let drawing = pnp_sketch::format::load_path(&file).unwrap();
     for (name, scheme) in [
-        ("mlr", Scheme::Mlr { m: 2 }),
-        ("m4pt", Scheme::M4pt),
+        ("mlr", Scheme::mlr(2)),
+        ("m4pt", Scheme::m4pt()),
         ("llr", Scheme::Llr { m: 2 }),
         ("l4pt", Scheme::L4pt),
     ] {

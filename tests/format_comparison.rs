@@ -49,8 +49,8 @@ fn every_scheme_is_read_as_a_comparison() {
         (r#"{"scheme": "llr"}"#, Scheme::Llr { m: 3 }),
         (r#"{"scheme": "l4pt"}"#, Scheme::L4pt),
         (r#"{"scheme": "ds4pt"}"#, Scheme::Ds4pt),
-        (r#"{"scheme": "m4pt"}"#, Scheme::M4pt),
-        (r#"{"m": 8, "scheme": "mlr"}"#, Scheme::Mlr { m: 8 }),
+        (r#"{"scheme": "m4pt"}"#, Scheme::m4pt()),
+        (r#"{"m": 8, "scheme": "mlr"}"#, Scheme::mlr(8)),
         ("null", Scheme::Llr { m: 3 }),
     ];
     for (value, want) in cases {
@@ -64,8 +64,8 @@ fn every_scheme_is_read_as_a_comparison() {
 #[test]
 fn a_comparison_is_written_on_one_line_after_m_and_reads_back() {
     let mut c = Curve::new(false, three_pairs());
-    c.scheme = Scheme::Mlr { m: 2 };
-    c.comparison = Some(Scheme::Mlr { m: 4 });
+    c.scheme = Scheme::mlr(2);
+    c.comparison = Some(Scheme::mlr(4));
     let mut d = Drawing {
         curves: vec![c.clone(), c],
         ..Drawing::default()
@@ -97,7 +97,7 @@ fn a_file_that_names_the_twin_keeps_it() {
     assert!(written.contains(r#""comparison": {"scheme": "llr", "m": 3}"#));
     // Kept explicit: a change of the own scheme does not move it.
     let mut c = d.curves[0].clone();
-    c.scheme = Scheme::Mlr { m: 5 };
+    c.scheme = Scheme::mlr(5);
     assert_eq!(c.comparison_scheme(), Scheme::Llr { m: 3 });
 }
 
@@ -155,8 +155,8 @@ fn obj_settings_carry_the_comparison() {
                 o b\n# pnp-sketch: comparison=ds4pt\nv 0 0\nv 1 0\nv 2 1\n\
                 o c\nv 0 0\nv 1 0\nv 2 1\n";
     let d = from_obj_str(text, "s.obj").unwrap();
-    assert_eq!(d.curves[0].scheme, Scheme::M4pt);
-    assert_eq!(d.curves[0].comparison, Some(Scheme::Mlr { m: 2 }));
+    assert_eq!(d.curves[0].scheme, Scheme::m4pt());
+    assert_eq!(d.curves[0].comparison, Some(Scheme::mlr(2)));
     assert_eq!(d.curves[1].comparison, Some(Scheme::Ds4pt));
     assert_eq!(d.curves[2].comparison, None);
     let written = to_obj_string(&d);

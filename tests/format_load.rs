@@ -161,7 +161,7 @@ fn defaults_normalisation_and_naive_normals() {
     let [a, b, c] = &d.curves[..] else {
         panic!("three curves")
     };
-    assert_eq!(a.scheme, Scheme::Mlr { m: 3 });
+    assert_eq!(a.scheme, Scheme::mlr(3));
     assert_eq!(a.levels, Levels::Auto);
     assert!(a.closed && !b.closed);
     assert_eq!(a.name, "");
@@ -171,12 +171,12 @@ fn defaults_normalisation_and_naive_normals() {
     for (q, (x, y)) in a.pnps.iter().zip(expected) {
         assert!((q.n - DVec2::new(x, y)).length() < 1e-15, "{:?}", q.n);
     }
-    assert_eq!(b.scheme, Scheme::M4pt);
+    assert_eq!(b.scheme, Scheme::m4pt());
     assert_eq!(b.levels, Levels::Fixed(4));
     assert_eq!(b.name, "b");
     assert!((b.pnps[0].n - DVec2::new(0.6, 0.8)).length() < 1e-15);
     assert_eq!(b.pnps[1].n, DVec2::new(0.0, -1.0));
-    assert_eq!(c.scheme, Scheme::Mlr { m: 5 });
+    assert_eq!(c.scheme, Scheme::mlr(5));
     // A lone point gets the +y normal.
     assert_eq!(c.pnps[0].n, DVec2::Y);
 }
@@ -293,16 +293,16 @@ fn obj_settings_lines_carry_scheme_levels_and_closedness() {
                 o b\n#pnp-sketch: closed=false m=1\nv 0 0\nv 1 0\nv 1 1\nv 0 0\n\
                 o c\n# pnp-sketch made this, an ordinary comment\nv 0 0\nv 1 0\nv 1 1\nv 0 0\n";
     let d = from_obj_str(text, "s.obj").unwrap();
-    assert_eq!(d.curves[0].scheme, Scheme::M4pt);
+    assert_eq!(d.curves[0].scheme, Scheme::m4pt());
     assert_eq!(d.curves[0].levels, Levels::Fixed(5));
     assert!(!d.curves[0].closed);
     // An open curve whose ends coincide stays open, with all its points.
-    assert_eq!(d.curves[1].scheme, Scheme::Mlr { m: 1 });
+    assert_eq!(d.curves[1].scheme, Scheme::mlr(1));
     assert_eq!(d.curves[1].levels, Levels::Auto);
     assert!(!d.curves[1].closed);
     assert_eq!(d.curves[1].pnps.len(), 4);
     // Without settings: the defaults, closed by the repeated point.
-    assert_eq!(d.curves[2].scheme, Scheme::Mlr { m: 3 });
+    assert_eq!(d.curves[2].scheme, Scheme::mlr(3));
     assert!(d.curves[2].closed);
     assert_eq!(d.curves[2].pnps.len(), 3);
     // The writer puts the settings line out, and it reads back.

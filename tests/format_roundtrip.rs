@@ -213,7 +213,7 @@ proptest! {
                     }
                     let mut c = Curve::new(closed, pnps);
                     c.name = name;
-                    c.scheme = if m == 0 { Scheme::M4pt } else { Scheme::Mlr { m } };
+                    c.scheme = if m == 0 { Scheme::m4pt() } else { Scheme::mlr(m) };
                     c.levels = levels.map_or(Levels::Auto, Levels::Fixed);
                     c.comparison = comparison;
                     let n = c.pnps.len();

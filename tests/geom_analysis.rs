@@ -17,11 +17,11 @@ use pnp_sketch::geom::{DVec2, Pnp, Polygon, Scheme, naive_normals, refine};
 use proptest::prelude::*;
 
 const MODIFIED: [Scheme; 5] = [
-    Scheme::Mlr { m: 1 },
-    Scheme::Mlr { m: 2 },
-    Scheme::Mlr { m: 3 },
-    Scheme::Mlr { m: 4 },
-    Scheme::M4pt,
+    Scheme::mlr(1),
+    Scheme::mlr(2),
+    Scheme::mlr(3),
+    Scheme::mlr(4),
+    Scheme::m4pt(),
 ];
 
 /// `k` unevenly spaced samples of the circle of `centre` and `radius`,
@@ -313,7 +313,7 @@ proptest! {
     /// eq. 12 at every level for MLR, and eq. 13's bound on the edge ratio.
     #[test]
     fn mlr_obeys_eq12_and_eq13((q, closed) in pnp_polygon(), m in 1u32..=4) {
-        let a = analyze(Polygon::new(&q, closed), Scheme::Mlr { m }, 5);
+        let a = analyze(Polygon::new(&q, closed), Scheme::mlr(m), 5);
         prop_assume!(a.is_ok());
         let a = a.unwrap();
         for w in a.levels.windows(2) {
@@ -332,7 +332,7 @@ proptest! {
     /// eq. 23's bound on the edge ratio of M4Pt.
     #[test]
     fn m4pt_obeys_eq23((q, closed) in pnp_polygon()) {
-        let a = analyze(Polygon::new(&q, closed), Scheme::M4pt, 5);
+        let a = analyze(Polygon::new(&q, closed), Scheme::m4pt(), 5);
         prop_assume!(a.is_ok());
         let a = a.unwrap();
         for w in a.levels.windows(2) {
@@ -366,11 +366,11 @@ fn figure_eight() -> Vec<Pnp> {
 }
 
 const ALL: [Scheme; 7] = [
-    Scheme::Mlr { m: 1 },
-    Scheme::Mlr { m: 2 },
-    Scheme::Mlr { m: 3 },
-    Scheme::Mlr { m: 4 },
-    Scheme::M4pt,
+    Scheme::mlr(1),
+    Scheme::mlr(2),
+    Scheme::mlr(3),
+    Scheme::mlr(4),
+    Scheme::m4pt(),
     Scheme::Llr { m: 3 },
     Scheme::L4pt,
 ];
@@ -416,7 +416,7 @@ fn figure10_l4pt_loops_and_m4pt_does_not() {
     let drawing = format::load_path(&path).unwrap();
     let curve = &drawing.curves[1];
     let l4pt = analyze(Polygon::new(&curve.pnps, curve.closed), Scheme::L4pt, 6).unwrap();
-    let m4pt = analyze(Polygon::new(&curve.pnps, curve.closed), Scheme::M4pt, 6).unwrap();
+    let m4pt = analyze(Polygon::new(&curve.pnps, curve.closed), Scheme::m4pt(), 6).unwrap();
     assert!(l4pt.summary.self_intersections > 0);
     assert_eq!(m4pt.summary.self_intersections, 0);
     // The loop shows in the curvature: the total curvature ∫κ ds
@@ -447,7 +447,7 @@ fn figure10_l4pt_loops_and_m4pt_does_not() {
 fn summary_of_a_circle() {
     let r = 3.0;
     let control = circle(DVec2::new(1.0, 2.0), r, 8, 0.0, true, true, TAU);
-    let a = analyze(Polygon::new(&control, true), Scheme::M4pt, 6).unwrap();
+    let a = analyze(Polygon::new(&control, true), Scheme::m4pt(), 6).unwrap();
     let n = a.refined.len();
     let s = &a.summary;
     // Every refined point is on the circle; the polygon's length and area
@@ -501,7 +501,7 @@ fn degenerate_polygons_have_finite_summaries() {
         (vec![p(0.0, 0.0), p(0.0, 0.0), p(0.0, 0.0)], true),
     ];
     for (q, closed) in cases {
-        for scheme in [Scheme::Mlr { m: 3 }, Scheme::L4pt] {
+        for scheme in [Scheme::mlr(3), Scheme::L4pt] {
             let a = analyze(Polygon::new(&q, closed), scheme, 3).unwrap();
             let s = a.summary;
             for x in [
@@ -518,7 +518,7 @@ fn degenerate_polygons_have_finite_summaries() {
         }
     }
     let line = vec![p(0.0, 0.0), p(1.0, 0.0)];
-    let a = analyze(Polygon::new(&line, false), Scheme::Mlr { m: 3 }, 2).unwrap();
+    let a = analyze(Polygon::new(&line, false), Scheme::mlr(3), 2).unwrap();
     assert_eq!(a.summary.length, 1.0);
     assert_eq!(a.summary.distance_to_polygon, 0.0);
     assert_eq!(
@@ -528,10 +528,10 @@ fn degenerate_polygons_have_finite_summaries() {
     // The refined pairs are refine's own.
     let q = figure_eight();
     assert_eq!(
-        analyze(Polygon::new(&q, true), Scheme::Mlr { m: 1 }, 4)
+        analyze(Polygon::new(&q, true), Scheme::mlr(1), 4)
             .unwrap()
             .refined,
-        refine(Polygon::new(&q, true), Scheme::Mlr { m: 1 }, 4)
+        refine(Polygon::new(&q, true), Scheme::mlr(1), 4)
             .unwrap()
             .pnps
     );

@@ -20,11 +20,11 @@ use shapes::d_shape;
 fn the_d_keeps_its_straight_side_its_arc_and_its_corners() {
     let (pnps, corners) = d_shape();
     let schemes = [
-        Scheme::Mlr { m: 1 },
-        Scheme::Mlr { m: 2 },
-        Scheme::Mlr { m: 3 },
-        Scheme::Mlr { m: 4 },
-        Scheme::M4pt,
+        Scheme::mlr(1),
+        Scheme::mlr(2),
+        Scheme::mlr(3),
+        Scheme::mlr(4),
+        Scheme::m4pt(),
         Scheme::Ds4pt,
     ];
     for scheme in schemes {
@@ -157,7 +157,7 @@ fn an_open_polygon_with_a_corner_is_two_pieces_sharing_it() {
     }];
     let fine = refine(
         Polygon::new(&pnps, false).with_corners(&corners),
-        Scheme::Mlr { m: 3 },
+        Scheme::mlr(3),
         3,
     )
     .unwrap();
@@ -192,7 +192,7 @@ fn a_closed_polygon_with_one_corner_is_one_piece_round_to_it() {
     }];
     let fine = refine(
         Polygon::new(&pnps, true).with_corners(&corners),
-        Scheme::M4pt,
+        Scheme::m4pt(),
         3,
     )
     .unwrap();
@@ -224,7 +224,7 @@ fn no_corners_is_refine_bit_for_bit() {
             n,
         })
         .collect();
-    for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::Mlr { m: 1 }] {
+    for scheme in [Scheme::mlr(3), Scheme::m4pt(), Scheme::mlr(1)] {
         let fine = refine(Polygon::new(&pnps, true).with_corners(&[]), scheme, 2).unwrap();
         assert_eq!(
             fine.pnps,
@@ -242,7 +242,7 @@ fn bad_corners_are_typed_errors() {
     let run = |closed: bool, corners: &[Corner]| {
         refine(
             Polygon::new(&pnps, closed).with_corners(corners),
-            Scheme::M4pt,
+            Scheme::m4pt(),
             2,
         )
         .unwrap_err()
@@ -267,7 +267,7 @@ fn bad_corners_are_typed_errors() {
     assert!(
         refine(
             Polygon::new(&pnps, true).with_corners(&[c(0, DVec2::X)]),
-            Scheme::M4pt,
+            Scheme::m4pt(),
             2
         )
         .is_ok()
@@ -286,7 +286,7 @@ fn bad_corners_are_typed_errors() {
     folded[5].n = -folded[4].n;
     let err = refine(
         Polygon::new(&folded, true).with_corners(&[c(0, DVec2::NEG_Y), c(3, folded[3].n)]),
-        Scheme::Mlr { m: 1 },
+        Scheme::mlr(1),
         1,
     )
     .unwrap_err();
@@ -316,13 +316,13 @@ fn the_analysis_takes_no_curvature_across_a_corner() {
     let (pnps, corners) = d_shape();
     let a = analyze(
         Polygon::new(&pnps, true).with_corners(&corners),
-        Scheme::M4pt,
+        Scheme::m4pt(),
         6,
     )
     .unwrap();
     let s = sample(
         Polygon::new(&pnps, true).with_corners(&corners),
-        Scheme::M4pt,
+        Scheme::m4pt(),
         6,
     )
     .unwrap();
@@ -330,7 +330,7 @@ fn the_analysis_takes_no_curvature_across_a_corner() {
     assert_eq!(s.samples, a.samples);
     let fine = refine(
         Polygon::new(&pnps, true).with_corners(&corners),
-        Scheme::M4pt,
+        Scheme::m4pt(),
         6,
     )
     .unwrap();
@@ -369,7 +369,7 @@ fn a_cusp_at_a_corner_counts_no_crossing() {
         index: 1,
         out: outs[0],
     }];
-    for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::Ds4pt] {
+    for scheme in [Scheme::mlr(3), Scheme::m4pt(), Scheme::Ds4pt] {
         let a = analyze(Polygon::new(&pnps, false).with_corners(&corners), scheme, 4).unwrap();
         assert_eq!(a.summary.self_intersections, 0, "{scheme}");
         assert_eq!(a.summary.max_abs_curvature, 0.0, "{scheme}");
@@ -385,7 +385,7 @@ fn a_cusp_at_a_corner_counts_no_crossing() {
 fn the_smoothness_verdict_takes_no_jump_across_a_corner() {
     use pnp_sketch::geom::analysis::analyze;
     let (pnps, corners) = d_shape();
-    for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt] {
+    for scheme in [Scheme::mlr(3), Scheme::m4pt()] {
         let a = analyze(Polygon::new(&pnps, true).with_corners(&corners), scheme, 6).unwrap();
         for row in &a.levels[1..] {
             let d = row.max_curvature_jump.expect("each piece is measured");
@@ -407,7 +407,7 @@ fn the_level_table_of_the_d_halves_its_normal_angle() {
     let (pnps, corners) = d_shape();
     let a = analyze(
         Polygon::new(&pnps, true).with_corners(&corners),
-        Scheme::Mlr { m: 3 },
+        Scheme::mlr(3),
         6,
     )
     .unwrap();
@@ -459,7 +459,7 @@ fn the_level_table_of_the_d_under_m4pt_keeps_eq23() {
     let (pnps, corners) = d_shape();
     let a = analyze(
         Polygon::new(&pnps, true).with_corners(&corners),
-        Scheme::M4pt,
+        Scheme::m4pt(),
         5,
     )
     .unwrap();
@@ -480,7 +480,7 @@ fn the_level_table_of_the_d_under_m4pt_keeps_eq23() {
 fn the_level_table_of_a_triangle_with_corners_has_no_normal_angle() {
     use pnp_sketch::geom::analysis::analyze;
     let (pnps, corners, _) = triangle();
-    for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::Ds4pt] {
+    for scheme in [Scheme::mlr(3), Scheme::m4pt(), Scheme::Ds4pt] {
         let a = analyze(Polygon::new(&pnps, true).with_corners(&corners), scheme, 4).unwrap();
         assert_eq!(a.levels.len(), 5);
         for row in &a.levels {
@@ -506,7 +506,7 @@ fn a_curve_without_corners_keeps_its_level_table() {
     use pnp_sketch::geom::analysis::{analyze, level_table};
     let (pnps, _) = d_shape();
     for closed in [true, false] {
-        for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::L4pt] {
+        for scheme in [Scheme::mlr(3), Scheme::m4pt(), Scheme::L4pt] {
             let want = analyze(Polygon::new(&pnps, closed), scheme, 4).unwrap();
             let mut rows = Vec::new();
             let chain = level_table(Polygon::new(&pnps, closed), scheme, 4, |row, _| {
@@ -555,7 +555,7 @@ fn circle_normals_with_corners_make_the_d_exact() {
         .collect();
     let fine = refine(
         Polygon::new(&pnps, true).with_corners(&with),
-        Scheme::Mlr { m: 3 },
+        Scheme::mlr(3),
         5,
     )
     .unwrap();
@@ -602,13 +602,16 @@ fn refined_len_counts_the_chain_of_pieces() {
     // Three open pieces of two pairs; an open level maps n to 2n − 1, so
     // after 3 levels each has 2³ + 1 = 9 pairs, and the three shared
     // corners count once: 27 − 3 = 24.
-    assert_eq!(refined_len(polygon, Scheme::M4pt, 3), 24);
-    assert_eq!(refine(polygon, Scheme::M4pt, 3).unwrap().pnps.len(), 24);
+    assert_eq!(refined_len(polygon, Scheme::m4pt(), 3), 24);
+    assert_eq!(refine(polygon, Scheme::m4pt(), 3).unwrap().pnps.len(), 24);
     // Without the corners, the closed polygon doubles: 3 · 2³ = 24 as well,
     // so check an open one: 3 pairs, one corner at 1, two pieces of two.
     let open = Polygon::new(&pnps, false).with_corners(&corners[1..2]);
-    assert_eq!(refined_len(open, Scheme::M4pt, 2), 5 + 5 - 1);
-    assert_eq!(refined_len(Polygon::new(&pnps, false), Scheme::M4pt, 2), 9);
+    assert_eq!(refined_len(open, Scheme::m4pt(), 2), 5 + 5 - 1);
+    assert_eq!(
+        refined_len(Polygon::new(&pnps, false), Scheme::m4pt(), 2),
+        9
+    );
 }
 
 #[test]
@@ -617,14 +620,14 @@ fn refine_visiting_refuses_corners_before_it_refines() {
     let mut visits = 0;
     let got = refine_visiting(
         Polygon::new(&pnps, true).with_corners(&corners),
-        Scheme::M4pt,
+        Scheme::m4pt(),
         3,
         |_, _, _| visits += 1,
     );
     assert_eq!(got, Err(GeomError::VisitingCorners { count: 3 }));
     assert_eq!(visits, 0);
     // Without corners it visits every level and returns `refine`'s pairs.
-    let got = refine_visiting(Polygon::new(&pnps, true), Scheme::M4pt, 3, |_, _, _| {
+    let got = refine_visiting(Polygon::new(&pnps, true), Scheme::m4pt(), 3, |_, _, _| {
         visits += 1;
     })
     .unwrap();

@@ -79,7 +79,7 @@ fn points_on_a_circle_get_the_circles_normals() {
     // distance guarantee allows (see `fair_normals`).
     for closed in [true] {
         let pnps = with_naive(&pts, closed);
-        for scheme in [Scheme::M4pt, Scheme::Mlr { m: 3 }, Scheme::Conic] {
+        for scheme in [Scheme::m4pt(), Scheme::mlr(3), Scheme::Conic] {
             let fair =
                 fair_normals(Polygon::new(&pnps, closed), &FairOptions::new(scheme, 5)).unwrap();
             for (p, n) in pts.iter().zip(&fair.normals) {
@@ -102,7 +102,7 @@ fn points_on_a_line_keep_the_lines_normal() {
     let pnps = with_naive(&pts, false);
     let fair = fair_normals(
         Polygon::new(&pnps, false),
-        &FairOptions::new(Scheme::M4pt, 5),
+        &FairOptions::new(Scheme::m4pt(), 5),
     )
     .unwrap();
     // (3, 4) turned clockwise and normalised.
@@ -129,7 +129,7 @@ fn cases() -> Vec<(String, Vec<DVec2>, bool)> {
 fn bending_energy_is_below_the_naive_ones_and_the_guarantees_hold() {
     for (name, pts, closed) in cases() {
         let pnps = with_naive(&pts, closed);
-        for scheme in [Scheme::M4pt, Scheme::Mlr { m: 3 }] {
+        for scheme in [Scheme::m4pt(), Scheme::mlr(3)] {
             let levels = 6;
             let fair = fair_normals(
                 Polygon::new(&pnps, closed),
@@ -168,14 +168,14 @@ fn a_polygon_whose_free_optimum_loops_gets_no_new_crossing() {
     for seed in [44, 47, 49] {
         let pts = nine_gon(seed);
         let pnps = with_naive(&pts, true);
-        let naive = summary(&pnps, true, Scheme::M4pt, 6);
+        let naive = summary(&pnps, true, Scheme::m4pt(), 6);
         for energy in [FairEnergy::Spread, FairEnergy::Bending] {
             let options = FairOptions {
                 energy,
-                ..FairOptions::new(Scheme::M4pt, 6)
+                ..FairOptions::new(Scheme::m4pt(), 6)
             };
             let fair = fair_normals(Polygon::new(&pnps, true), &options).unwrap();
-            let ours = summary(&with_normals(&pnps, &fair.normals), true, Scheme::M4pt, 6);
+            let ours = summary(&with_normals(&pnps, &fair.normals), true, Scheme::m4pt(), 6);
             assert!(
                 ours.self_intersections <= naive.self_intersections,
                 "9-gon {seed} {energy:?}: {} crossings against naive {}",
@@ -202,7 +202,7 @@ fn only_the_free_normals_move_and_corners_stay() {
     let polygon = Polygon::new(&pnps, true).with_corners(&corners);
     let options = FairOptions {
         free: Some(vec![1, 2, 5]),
-        ..FairOptions::new(Scheme::M4pt, 5)
+        ..FairOptions::new(Scheme::m4pt(), 5)
     };
     let fair = fair_normals(polygon, &options).unwrap();
     for (i, (q, n)) in pnps.iter().zip(&fair.normals).enumerate() {
@@ -249,20 +249,20 @@ fn table() {
         ] {
             let options = FairOptions {
                 energy,
-                ..FairOptions::new(Scheme::M4pt, 6)
+                ..FairOptions::new(Scheme::m4pt(), 6)
             };
             let fair = fair_normals(Polygon::new(&pnps, *closed), &options).unwrap();
-            let naive = summary(&pnps, *closed, Scheme::M4pt, 6);
+            let naive = summary(&pnps, *closed, Scheme::m4pt(), 6);
             let ours = summary(
                 &with_normals(&pnps, &fair.normals),
                 *closed,
-                Scheme::M4pt,
+                Scheme::m4pt(),
                 6,
             );
             let twin = summary(&pnps, *closed, Scheme::L4pt, 6);
             let mlr_options = FairOptions {
                 energy,
-                ..FairOptions::new(Scheme::Mlr { m: 3 }, 6)
+                ..FairOptions::new(Scheme::mlr(3), 6)
             };
             let mlr = fair_normals(Polygon::new(&pnps, *closed), &mlr_options).unwrap();
             println!(
@@ -304,7 +304,7 @@ fn figure10_fair_normals() {
     let pnps = with_naive(&pts, closed);
     let fair = fair_normals(
         Polygon::new(&pnps, closed),
-        &FairOptions::new(Scheme::M4pt, 6),
+        &FairOptions::new(Scheme::m4pt(), 6),
     )
     .unwrap();
     let list: Vec<[f64; 2]> = fair.normals.iter().map(|n| [n.x, n.y]).collect();

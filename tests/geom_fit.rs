@@ -10,7 +10,7 @@ use pnp_sketch::geom::{DVec2, Fit, FitError, FitOptions, Polygon, Scheme, fit, r
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-const MLR3: Scheme = Scheme::Mlr { m: 3 };
+const MLR3: Scheme = Scheme::mlr(3);
 
 /// `count` samples of the closed curve `at(θ)`, θ = 0 … 2π, each moved away
 /// from the origin by uniform noise in `±noise` (seeded).
@@ -149,7 +149,7 @@ fn one_period_of_a_sine_takes_at_most_twelve_pairs() {
 fn a_straight_stroke_gives_two_pairs_and_a_straight_curve() {
     let (a, b) = (DVec2::new(-2.0, 1.0), DVec2::new(5.0, 4.5));
     let target: Vec<DVec2> = (0..=40).map(|k| a.lerp(b, f64::from(k) / 40.0)).collect();
-    for scheme in [MLR3, Scheme::M4pt, Scheme::Mlr { m: 2 }] {
+    for scheme in [MLR3, Scheme::m4pt(), Scheme::mlr(2)] {
         let done = fit(&target, FitOptions::new(scheme, false, 1e-3)).unwrap();
         assert_eq!(done.pnps.len(), 2, "{scheme}");
         let (n0, n1) = (done.pnps[0].n, done.pnps[1].n);
@@ -193,7 +193,7 @@ fn degenerate_targets_each_get_their_error() {
         );
     }
     let m0 = FitOptions {
-        scheme: Scheme::Mlr { m: 0 },
+        scheme: Scheme::mlr(0),
         ..options
     };
     assert!(matches!(fit(&line, m0), Err(FitError::Scheme(_))));

@@ -37,7 +37,7 @@ fn four_circle_pairs_export_as_at_most_four_arcs_on_the_circle() {
     let tol = 1e-3 * (2.0 * 2f64.sqrt() * radius);
     let out = outline(
         Polygon::new(&pnps, true),
-        Scheme::Mlr { m: 3 },
+        Scheme::mlr(3),
         Primitives::Arcs,
         tol,
         0,

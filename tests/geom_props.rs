@@ -245,11 +245,11 @@ fn polygon() -> impl Strategy<Value = Vec<Pnp>> {
 }
 
 const MODIFIED: [Scheme; 5] = [
-    Scheme::Mlr { m: 1 },
-    Scheme::Mlr { m: 2 },
-    Scheme::Mlr { m: 3 },
-    Scheme::Mlr { m: 4 },
-    Scheme::M4pt,
+    Scheme::mlr(1),
+    Scheme::mlr(2),
+    Scheme::mlr(3),
+    Scheme::mlr(4),
+    Scheme::m4pt(),
 ];
 
 proptest! {
@@ -306,7 +306,7 @@ proptest! {
             });
         }
         let tol = 1e-11 * (1.0 + centre.length() + radius);
-        for scheme in (1..=MAX_M).map(|m| Scheme::Mlr { m }).chain([Scheme::M4pt]) {
+        for scheme in (1..=MAX_M).map(|m| Scheme::mlr(m)).chain([Scheme::m4pt()]) {
             let out = refine(Polygon::new(&data, closed), scheme, levels).unwrap().pnps;
             for q in &out {
                 let r = q.p - centre;
@@ -369,10 +369,10 @@ proptest! {
         levels in 0u32..5,
     ) {
         let schemes = [
-            Scheme::Mlr { m: 1 },
-            Scheme::Mlr { m: 2 },
-            Scheme::Mlr { m: 5 },
-            Scheme::M4pt,
+            Scheme::mlr(1),
+            Scheme::mlr(2),
+            Scheme::mlr(5),
+            Scheme::m4pt(),
             Scheme::Llr { m: 1 },
             Scheme::Llr { m: 4 },
             Scheme::L4pt,

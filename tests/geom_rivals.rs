@@ -330,5 +330,5 @@ fn the_edge_construction_is_the_levels_pair() {
             }
         }
     }
-    assert!(yang_edge_construction(&data, true, Scheme::M4pt, 0).is_none());
+    assert!(yang_edge_construction(&data, true, Scheme::m4pt(), 0).is_none());
 }

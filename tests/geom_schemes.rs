@@ -153,11 +153,11 @@ fn convergence_numerics_on_an_irregular_polygon() {
     let open = with_naive_normals(&points(&BLOB), false);
     for (closed, data) in [(true, &data), (false, &open)] {
         for scheme in [
-            Scheme::Mlr { m: 1 },
-            Scheme::Mlr { m: 2 },
-            Scheme::Mlr { m: 3 },
-            Scheme::Mlr { m: 4 },
-            Scheme::M4pt,
+            Scheme::mlr(1),
+            Scheme::mlr(2),
+            Scheme::mlr(3),
+            Scheme::mlr(4),
+            Scheme::m4pt(),
         ] {
             let stats: Vec<(f64, f64)> = (0..=9)
                 .map(|level| {
@@ -290,7 +290,7 @@ fn figure_10_l4pt_self_intersects_where_m4pt_does_not() {
             "L4Pt, level {level}"
         );
         assert!(
-            !self_intersects(&curve(Scheme::M4pt), closed),
+            !self_intersects(&curve(Scheme::m4pt()), closed),
             "M4Pt, level {level}"
         );
     }

@@ -55,10 +55,10 @@ fn the_known_schemes_get_their_continuity() {
         let control = convex_9gon(seed);
         for (scheme, want, lo, hi) in [
             (Scheme::Llr { m: 3 }, Continuity::G2, 0.9, 1.1),
-            (Scheme::Mlr { m: 3 }, Continuity::G2, 0.9, 1.1),
-            (Scheme::Mlr { m: 2 }, Continuity::G1, -0.1, 0.1),
+            (Scheme::mlr(3), Continuity::G2, 0.9, 1.1),
+            (Scheme::mlr(2), Continuity::G1, -0.1, 0.1),
             (Scheme::Ds4pt, Continuity::G1, -0.1, 0.1),
-            (Scheme::Mlr { m: 1 }, Continuity::G0, -1.02, -0.98),
+            (Scheme::mlr(1), Continuity::G0, -1.02, -0.98),
             (Scheme::Llr { m: 1 }, Continuity::G0, -1.02, -0.98),
         ] {
             let a = table(&control, scheme);
@@ -76,7 +76,7 @@ fn the_known_schemes_get_their_continuity() {
 #[test]
 fn mlr2_rates_settle_from_below() {
     for seed in 0..8 {
-        let (_, r) = jumps_and_rates(&table(&convex_9gon(seed), Scheme::Mlr { m: 2 }));
+        let (_, r) = jumps_and_rates(&table(&convex_9gon(seed), Scheme::mlr(2)));
         assert!(
             r.windows(2).all(|w| w[0] < w[1] && w[1] <= 0.0),
             "seed {seed}: {r:?}"
@@ -91,7 +91,7 @@ fn mlr2_rates_settle_from_below() {
 #[test]
 fn m4pt_growing_jumps_are_visible() {
     let control = convex_9gon(4);
-    let m4pt = table(&control, Scheme::M4pt);
+    let m4pt = table(&control, Scheme::m4pt());
     check_rates(&m4pt);
     let (d, r) = jumps_and_rates(&m4pt);
     assert!(d[5] > 1000.0 * d[0], "{d:?}");
@@ -114,12 +114,12 @@ fn constant_curvature_is_g2_without_rate_and_short_tables_have_none() {
             Pnp::new(3.0 * n + DVec2::new(10.0, -4.0), n).unwrap()
         })
         .collect();
-    let a = analyze(Polygon::new(&circle, true), Scheme::Mlr { m: 3 }, 6).unwrap();
+    let a = analyze(Polygon::new(&circle, true), Scheme::mlr(3), 6).unwrap();
     assert!(a.levels.iter().all(|r| r.max_curvature_jump == Some(0.0)));
     assert!(a.levels.iter().all(|r| r.curvature_jump_rate.is_none()));
     let s = a.smoothness.unwrap();
     assert_eq!((s.verdict, s.mean_rate), (Continuity::G2, None));
-    let a = analyze(Polygon::new(&convex_9gon(0), true), Scheme::Mlr { m: 3 }, 1).unwrap();
+    let a = analyze(Polygon::new(&convex_9gon(0), true), Scheme::mlr(3), 1).unwrap();
     assert_eq!(a.smoothness, None);
     assert!(a.levels[1].curvature_jump_rate.is_some());
 }
@@ -132,10 +132,10 @@ fn the_last_level_from_the_samples_is_the_fresh_measure() {
     let control = convex_9gon(4);
     for closed in [true, false] {
         for scheme in [
-            Scheme::Mlr { m: 3 },
-            Scheme::M4pt,
+            Scheme::mlr(3),
+            Scheme::m4pt(),
             Scheme::Ds4pt,
-            Scheme::Mlr { m: 1 },
+            Scheme::mlr(1),
         ] {
             for levels in [1, 2, 5] {
                 let a = analyze(Polygon::new(&control, closed), scheme, levels).unwrap();

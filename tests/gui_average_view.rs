@@ -352,13 +352,13 @@ fn the_view_names_the_schemes_rule_for_the_edge() {
             "conic: circle average's midpoint: not convex, and no inflection between its neighbours",
         ),
         (
-            ellipse_curve(Scheme::Mlr { m: 3 }),
+            ellipse_curve(Scheme::mlr(3)),
             2,
             "its primitive here is this arc",
         ),
         (ellipse_curve(Scheme::Llr { m: 3 }), 2, "not LLR's rule"),
         (
-            ellipse_curve(Scheme::M4pt),
+            ellipse_curve(Scheme::m4pt()),
             2,
             "M4Pt: the new pair is the circle average at",
         ),

@@ -412,9 +412,9 @@ fn switching_the_scheme_from_the_side_panel() {
     h.get_by_label("M4Pt").click();
     h.run();
     let c = h.state().document().curves[0].clone();
-    assert_eq!(c.scheme, Scheme::M4pt);
+    assert_eq!(c.scheme, Scheme::m4pt());
     let levels = h.state().cache(0).unwrap().modified.levels;
-    let want = geom::refine(geom::Polygon::new(&c.pnps, false), Scheme::M4pt, levels)
+    let want = geom::refine(geom::Polygon::new(&c.pnps, false), Scheme::m4pt(), levels)
         .unwrap()
         .pnps;
     assert_eq!(h.state().refined(0).unwrap(), want.as_slice());
@@ -430,7 +430,7 @@ fn switching_the_scheme_from_the_side_panel() {
     );
     // Undo brings MLR back.
     press_cmd(&mut h, Modifiers::COMMAND, Key::Z);
-    assert_eq!(h.state().document().curves[0].scheme, Scheme::Mlr { m: 3 });
+    assert_eq!(h.state().document().curves[0].scheme, Scheme::mlr(3));
 }
 
 #[test]

@@ -38,7 +38,7 @@ fn figure10() -> Curve {
         .map(|(&p, &n)| Pnp { p, n })
         .collect();
     let mut c = Curve::new(true, pnps);
-    c.scheme = Scheme::M4pt;
+    c.scheme = Scheme::m4pt();
     c.levels = Levels::Fixed(6);
     c
 }
@@ -71,7 +71,7 @@ fn shift_n_makes_the_normals_fair_in_one_undo_step() {
     // so to an ulp), the points unchanged.
     let expected = fair_normals(
         Polygon::new(&before, true),
-        &FairOptions::new(Scheme::M4pt, 6),
+        &FairOptions::new(Scheme::m4pt(), 6),
     )
     .unwrap();
     for ((a, b), n) in after.iter().zip(&before).zip(&expected.normals) {
@@ -107,7 +107,7 @@ fn keep_fair(pins: &[usize]) -> Harness<'static, EditorApp> {
     let mut c = figure10();
     let fair = fair_normals(
         Polygon::new(&c.pnps, true),
-        &FairOptions::new(Scheme::M4pt, 6),
+        &FairOptions::new(Scheme::m4pt(), 6),
     )
     .unwrap();
     for (q, n) in c.pnps.iter_mut().zip(fair.normals) {

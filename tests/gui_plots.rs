@@ -412,7 +412,7 @@ fn level_stepping_shows_level_j() {
     assert_eq!(level_points(&h), 0);
     let c = h.state().document().curves[0].clone();
     let size = |j: u32| {
-        refine(Polygon::new(&c.pnps, true), Scheme::Mlr { m: 3 }, j)
+        refine(Polygon::new(&c.pnps, true), Scheme::mlr(3), j)
             .map(|r| r.pnps)
             .unwrap()
             .len()
@@ -436,13 +436,9 @@ fn level_stepping_shows_level_j() {
     assert_eq!(level_points(&h), size(LEVELS - 2));
     // The polygon drawn is that level's: its first point is where refine
     // puts it.
-    let first = refine(
-        Polygon::new(&c.pnps, true),
-        Scheme::Mlr { m: 3 },
-        LEVELS - 2,
-    )
-    .unwrap()
-    .pnps[0]
+    let first = refine(Polygon::new(&c.pnps, true), Scheme::mlr(3), LEVELS - 2)
+        .unwrap()
+        .pnps[0]
         .p;
     let want = h.state().screen_from_canvas(first);
     let colour = level_colour(palette(&h));

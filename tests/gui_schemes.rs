@@ -222,13 +222,9 @@ fn the_comparison_survives_save_and_load() {
         h.run();
         assert!(!h.state().is_dirty());
         let loaded = pnp_sketch::format::load_path(&file).unwrap();
-        assert_eq!(
-            loaded.curves[0].comparison,
-            Some(Scheme::Mlr { m: 6 }),
-            "{name}"
-        );
+        assert_eq!(loaded.curves[0].comparison, Some(Scheme::mlr(6)), "{name}");
         let h = harness(EditorApp::new(loaded, Some(file), AppOptions::default()));
-        assert_comparison_is(&h, Scheme::Mlr { m: 6 });
+        assert_comparison_is(&h, Scheme::mlr(6));
     }
 }
 

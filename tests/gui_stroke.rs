@@ -124,13 +124,9 @@ fn sine_path(h: &Harness<'_, EditorApp>) -> Vec<Pos2> {
 /// curve gets from the path, and the path from the curve.
 fn distances(h: &Harness<'_, EditorApp>, (fed, screen): &(Vec<Pos2>, Screen)) -> (f64, f64) {
     let curve = h.state().document().curves.last().unwrap();
-    let limit = refine(
-        Polygon::new(&curve.pnps, curve.closed),
-        Scheme::Mlr { m: 3 },
-        7,
-    )
-    .unwrap()
-    .pnps;
+    let limit = refine(Polygon::new(&curve.pnps, curve.closed), Scheme::mlr(3), 7)
+        .unwrap()
+        .pnps;
     let curve_screen: Vec<DVec2> = limit.iter().map(|q| screen.screen_of(q.p)).collect();
     let path: Vec<DVec2> = fed
         .iter()
@@ -158,7 +154,7 @@ fn a_circle_stroke_makes_a_closed_polygon_whose_curve_follows_it() {
     assert_eq!(d.curves.len(), 1);
     let c = &d.curves[0];
     assert!(c.closed, "a stroke ending at its start is closed");
-    assert_eq!(c.scheme, Scheme::Mlr { m: 3 }, "the default scheme");
+    assert_eq!(c.scheme, Scheme::mlr(3), "the default scheme");
     assert!(c.corners.is_empty(), "a circle has no corners");
     let (curve_to_path, path_to_curve) = distances(&h, &drawn);
     println!(
@@ -215,7 +211,7 @@ fn a_sine_stroke_makes_an_open_polygon_whose_curve_follows_it() {
     assert_eq!(d.curves.len(), 1);
     let c = &d.curves[0];
     assert!(!c.closed);
-    assert_eq!(c.scheme, Scheme::Mlr { m: 3 });
+    assert_eq!(c.scheme, Scheme::mlr(3));
     assert!(c.corners.is_empty(), "a sine has no corners");
     let (curve_to_path, path_to_curve) = distances(&h, &drawn);
     println!(

@@ -121,7 +121,11 @@ fn every_scheme_round_trips_through_json_and_obj() {
 fn every_scheme_runs_on_the_command_line_as_in_the_library() {
     let dir = tempfile::tempdir().unwrap();
     let input = dir.path().join("in.json");
-    std::fs::write(&input, format::to_json_string(&drawing_with(Scheme::M4pt))).unwrap();
+    std::fs::write(
+        &input,
+        format::to_json_string(&drawing_with(Scheme::m4pt())),
+    )
+    .unwrap();
     let help = Command::new(BIN)
         .args(["refine", "--help"])
         .output()
@@ -145,6 +149,14 @@ fn every_scheme_runs_on_the_command_line_as_in_the_library() {
         ];
         if let Some(m) = scheme.degree() {
             args.extend(["--m".to_owned(), m.to_string()]);
+        }
+        if let Some(average) = scheme.average() {
+            let info = average.info();
+            assert!(
+                help.contains(info.name) && help.contains(info.summary),
+                "{help}"
+            );
+            args.extend(["--average".to_owned(), info.name.to_owned()]);
         }
         let out = Command::new(BIN).args(&args).output().unwrap();
         assert!(

@@ -850,7 +850,7 @@ mod tests {
                 pnp(0.0, 1.0, -1.0, 0.0),
             ],
         );
-        square.scheme = Scheme::M4pt;
+        square.scheme = Scheme::m4pt();
         square.corners = [DVec2::X, DVec2::Y, DVec2::NEG_X, DVec2::NEG_Y]
             .iter()
             .enumerate()
@@ -1093,12 +1093,12 @@ mod tests {
     #[test]
     fn random_single_pair_edits_equal_a_full_recompute() {
         let schemes = [
-            Scheme::Mlr { m: 1 },
-            Scheme::Mlr { m: 2 },
-            Scheme::Mlr { m: 3 },
-            Scheme::Mlr { m: 5 },
-            Scheme::Mlr { m: 8 },
-            Scheme::M4pt,
+            Scheme::mlr(1),
+            Scheme::mlr(2),
+            Scheme::mlr(3),
+            Scheme::mlr(5),
+            Scheme::mlr(8),
+            Scheme::m4pt(),
         ];
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         for scheme in schemes {
@@ -1171,7 +1171,7 @@ mod tests {
         // Levels (a zoom that changes the resolved Auto level).
         assert_eq!(cache.update(&curve, 5), Update::Full);
         // Scheme.
-        curve.scheme = Scheme::M4pt;
+        curve.scheme = Scheme::m4pt();
         assert_eq!(cache.update(&curve, 5), Update::Full);
         // Closedness.
         curve.closed = false;
@@ -1218,7 +1218,7 @@ mod tests {
         .unwrap()
         .pnps;
         assert_eq!(cache.comparison.pnps, twin);
-        for comparison in [Scheme::Mlr { m: 5 }, Scheme::Ds4pt, Scheme::Llr { m: 1 }] {
+        for comparison in [Scheme::mlr(5), Scheme::Ds4pt, Scheme::Llr { m: 1 }] {
             // A new comparison scheme is a full recompute of both curves …
             curve.comparison = Some(comparison);
             assert_eq!(cache.update(&curve, 3), Update::Full);
@@ -1233,7 +1233,7 @@ mod tests {
         }
         // Back to the twin, which follows the own scheme.
         curve.comparison = None;
-        curve.scheme = Scheme::M4pt;
+        curve.scheme = Scheme::m4pt();
         assert_eq!(cache.update(&curve, 3), Update::Full);
         let want = geom::refine(geom::Polygon::new(&curve.pnps, false), Scheme::L4pt, 3)
             .unwrap()

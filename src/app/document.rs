@@ -408,7 +408,7 @@ mod tests {
             },
             Edit::SetScheme {
                 curve_ix: 0,
-                scheme: Scheme::M4pt,
+                scheme: Scheme::m4pt(),
             },
             Edit::SetLevels {
                 curve_ix: 1,

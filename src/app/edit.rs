@@ -782,7 +782,7 @@ pub(crate) mod tests {
         let before = d.clone();
         for bad in [
             Scheme::Llr { m: 0 },
-            Scheme::Mlr { m: MAX_M + 1 },
+            Scheme::mlr(MAX_M + 1),
             Scheme::Llr { m: MAX_M + 1 },
         ] {
             let edit = Edit::SetComparison {

@@ -81,7 +81,7 @@ pub fn mickey() -> Curve {
     ));
     let mut curve = Curve::new(true, pnps);
     curve.name = "Mickey head".into();
-    curve.scheme = Scheme::Mlr { m: 1 };
+    curve.scheme = Scheme::mlr(1);
     curve
 }
 
@@ -112,7 +112,7 @@ pub fn uneven() -> Curve {
         .collect();
     let mut curve = Curve::new(true, pnps);
     curve.name = "Uneven edges".into();
-    curve.scheme = Scheme::M4pt;
+    curve.scheme = Scheme::m4pt();
     curve
 }
 
@@ -152,9 +152,9 @@ pub fn stress_drawing(polygons: usize, vertices: usize) -> Drawing {
                 .collect();
             let mut c = Curve::new(true, pnps);
             c.scheme = if k % 2 == 0 {
-                Scheme::Mlr { m: 3 }
+                Scheme::mlr(3)
             } else {
-                Scheme::M4pt
+                Scheme::m4pt()
             };
             c
         })

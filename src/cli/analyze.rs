@@ -23,7 +23,10 @@ use pnp_sketch::format::write_f64;
 use pnp_sketch::geom::analysis::{self, Analysis, Sampled};
 use pnp_sketch::geom::{GeomError, Pnp, Scheme};
 
-use super::{NormalsArg, OutputFormat, SchemeArg, cli_levels, format_of, load_for, write_output};
+use super::{
+    AverageArg, NormalsArg, OutputFormat, SchemeArg, cli_levels, forced_average, format_of,
+    load_for, write_output,
+};
 
 /// The CSV header of `analyze`.
 pub const ANALYZE_CSV_HEADER: &str = "curve,index,s,x,y,curvature,normal_deviation";
@@ -44,6 +47,11 @@ pub struct AnalyzeArgs {
     /// The degree of MLR/LLR/Yang-LR (1 to 8), with --scheme mlr, llr or yang-lr.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=8))]
     pub m: Option<u32>,
+    /// The binary average of MLR and M4Pt: of --scheme mlr or m4pt, else of
+    /// every curve drawn with MLR or M4Pt (default: each curve's own from
+    /// the file, where absent the circle average).
+    #[arg(long, value_enum)]
+    pub average: Option<AverageArg>,
     /// How many levels to refine by (default: each curve's levels from the
     /// file, as `refine` takes them; "auto" there means 6).
     #[arg(long)]
@@ -79,9 +87,9 @@ fn scheme_of(args: &AnalyzeArgs) -> Result<Option<Scheme>, String> {
 
 /// Runs `analyze`.
 pub fn analyze(args: &AnalyzeArgs) -> Result<(), String> {
-    let forced = scheme_of(args)?;
+    let forced = forced_average(scheme_of(args)?, args.average)?;
     let source = args.file.display().to_string();
-    let drawing = load_for(&args.file, args.normals, forced, args.levels)?;
+    let drawing = load_for(&args.file, args.normals, forced, args.levels, args.average)?;
     let kind = args
         .format
         .or_else(|| args.output.as_deref().map(format_of))

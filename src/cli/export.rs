@@ -10,7 +10,7 @@ use clap::ValueEnum;
 use pnp_sketch::format;
 use pnp_sketch::geom::Primitives;
 
-use super::{NormalsArg, cli_levels, load_for, write_output};
+use super::{AverageArg, NormalsArg, cli_levels, load_for, write_output};
 
 /// The file formats of `export`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -68,6 +68,10 @@ pub struct ExportArgs {
     /// curve's levels); normals the file gives are kept.
     #[arg(long, value_enum, alias = "initial-normals")]
     pub normals: Option<NormalsArg>,
+    /// The binary average of every curve drawn with MLR or M4Pt (default:
+    /// each curve's own from the file, where absent the circle average).
+    #[arg(long, value_enum)]
+    pub average: Option<AverageArg>,
     /// Write here instead of to standard output (replaced atomically).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -76,7 +80,7 @@ pub struct ExportArgs {
 /// Runs `export`.
 pub fn export(args: &ExportArgs) -> Result<(), String> {
     let source = args.file.display().to_string();
-    let drawing = load_for(&args.file, args.normals, None, args.levels)?;
+    let drawing = load_for(&args.file, args.normals, None, args.levels, args.average)?;
     let tol = match args.tolerance {
         Some(t) if t.is_finite() && t > 0.0 => t,
         Some(t) => return Err(format!("--tolerance must be a positive number, not {t}")),

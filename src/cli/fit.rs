@@ -18,7 +18,10 @@ use pnp_sketch::geom::{
     CorneredStroke, DVec2, FitOptions, MAX_M, StrokeOptions, fit, stroke_target,
 };
 
-use super::{SchemeArg, forced_scheme, load_importing, write_output};
+use super::{
+    AverageArg, SchemeArg, curves_with_average, forced_average, forced_scheme, load_importing,
+    write_output,
+};
 
 /// The default tolerance, as a fraction of the target's bounding-box
 /// diagonal: 0.1 %.
@@ -66,6 +69,11 @@ pub struct FitArgs {
     /// The degree of MLR/LLR/Yang-LR (1 to 8), with --scheme mlr, llr or yang-lr.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_M)))]
     pub m: Option<u32>,
+    /// The binary average of MLR and M4Pt to fit for: of --scheme mlr or
+    /// m4pt, else of each curve's own MLR or M4Pt (default: the file's,
+    /// where absent the circle average).
+    #[arg(long, value_enum)]
+    pub average: Option<AverageArg>,
     /// Fit every curve as closed (default: as the file says; bare text is
     /// open unless its last point repeats its first).
     #[arg(long, conflicts_with = "open")]
@@ -111,7 +119,10 @@ fn significant(x: f64, digits: i32, up: bool) -> String {
 
 /// Runs `fit`.
 pub fn fit_cmd(args: &FitArgs) -> Result<(), String> {
-    let forced = forced_scheme(args.scheme, args.m, "--scheme", "--m")?;
+    let forced = forced_average(
+        forced_scheme(args.scheme, args.m, "--scheme", "--m")?,
+        args.average,
+    )?;
     let source = args.target.display().to_string();
     if let Some(t) = args.tolerance
         && !(t.is_finite() && t > 0.0)
@@ -133,6 +144,9 @@ pub fn fit_cmd(args: &FitArgs) -> Result<(), String> {
         ..format::SvgImportOptions::default()
     };
     let mut drawing = load_importing(&args.target, format::MissingNormals::PointsOnly, &import)?;
+    if let (None, Some(AverageArg(average))) = (forced, args.average) {
+        curves_with_average(&mut drawing, average, &source)?;
+    }
     let tolerance = match args.tolerance {
         Some(t) => t,
         None => {

@@ -12,7 +12,7 @@ use super::json::write_f64;
 use super::pairs::pairs;
 use super::{FileKind, MissingNormals};
 use crate::drawing::{Curve, Drawing, Levels};
-use crate::geom::{DVec2, NormalsMethod, Scheme, SchemeKind, SchemeParamError};
+use crate::geom::{Average, DEFAULT_M, DVec2, NormalsMethod, Scheme, SchemeKind, SchemeParamError};
 
 #[derive(Default)]
 struct Group {
@@ -45,6 +45,15 @@ pub const OBJ_HEADER: &str =
 /// The comment prefix of the settings line.
 const SETTINGS_PREFIX: &str = "pnp-sketch:";
 
+/// The name of `scheme`'s average when it is not the default (which the
+/// settings line leaves out, as older versions wrote it).
+fn chosen_average(scheme: Scheme) -> Option<&'static str> {
+    scheme
+        .average()
+        .filter(|a| *a != Average::default())
+        .map(|a| a.info().name)
+}
+
 /// Parses the words after [`SETTINGS_PREFIX`]: `key=value` pairs, in any
 /// order (unknown keys are errors, so that a typo does not pass silently).
 fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
@@ -54,6 +63,8 @@ fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
     let mut m: Option<u32> = None;
     let mut comparison: Option<&str> = None;
     let mut comparison_m: Option<u32> = None;
+    let mut average: Option<&str> = None;
+    let mut comparison_average: Option<&str> = None;
     let degree = |key: &str, value: &str| {
         value
             .parse()
@@ -70,6 +81,8 @@ fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
             "m" => m = Some(degree(key, value)?),
             "comparison" => comparison = Some(value),
             "comparison_m" => comparison_m = Some(degree(key, value)?),
+            "average" => average = Some(value),
+            "comparison_average" => comparison_average = Some(value),
             "levels" => {
                 out.levels = Some(if value == "auto" {
                     Levels::Auto
@@ -144,7 +157,20 @@ fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
             })?)
         }
     };
+    if let Some(name) = average {
+        let scheme = out
+            .scheme
+            .unwrap_or_else(|| SchemeKind::Mlr.scheme(DEFAULT_M));
+        out.scheme = Some(
+            scheme
+                .with_average_named(name)
+                .map_err(|e| bad(&e.to_string()))?,
+        );
+    }
     out.comparison = match (comparison, comparison_m) {
+        (None, None) if comparison_average.is_some() => {
+            return Err(bad("comparison_average needs comparison=NAME"));
+        }
         (None, None) => None,
         (None, Some(_)) => return Err(bad("comparison_m needs comparison=NAME")),
         (Some(name), m) => {
@@ -162,6 +188,13 @@ fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
             })?)
         }
     };
+    if let (Some(name), Some(scheme)) = (comparison_average, out.comparison) {
+        out.comparison = Some(
+            scheme
+                .with_average_named(name)
+                .map_err(|e| bad(&format!("comparison_average: {e}")))?,
+        );
+    }
     Ok(out)
 }
 
@@ -194,7 +227,9 @@ fn parse_settings(words: &str) -> Result<Settings, LoadProblem> {
 ///   gives the curve's settings (any of the keys, in any order; the writer
 ///   puts one after each `o` line). `comparison=llr comparison_m=2` gives
 ///   its comparison scheme ([`Curve::comparison`]; any scheme, absent: the
-///   twin). `corners=2:-1.0,0.0;5` gives its corners ([`Curve::corners`]):
+///   twin). `average=normal-consistent` and `comparison_average=…` give
+///   the average of MLR and M4Pt ([`Average`]; absent: the circle
+///   average). `corners=2:-1.0,0.0;5` gives its corners ([`Curve::corners`]):
 ///   `INDEX:NX,NY` with the outgoing normal, or `INDEX` alone for the naive
 ///   end normal of the outgoing piece, `;` between them, checked as the JSON
 ///   reader checks them. Other tools skip it as a comment. Without
@@ -433,11 +468,17 @@ pub fn to_obj_string(drawing: &Drawing) -> String {
         if let Some(m) = curve.scheme.degree() {
             out.push_str(&format!(" m={m}"));
         }
+        if let Some(average) = chosen_average(curve.scheme) {
+            out.push_str(&format!(" average={average}"));
+        }
         if let Some(comparison) = curve.comparison {
             out.push_str(" comparison=");
             out.push_str(comparison.name());
             if let Some(m) = comparison.degree() {
                 out.push_str(&format!(" comparison_m={m}"));
+            }
+            if let Some(average) = chosen_average(comparison) {
+                out.push_str(&format!(" comparison_average={average}"));
             }
         }
         match curve.levels {

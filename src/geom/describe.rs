@@ -29,7 +29,7 @@ pub const DEFAULT_M: u32 = 3;
 pub enum SchemeKind {
     /// [`Scheme::Mlr`].
     Mlr,
-    /// [`Scheme::M4pt`].
+    /// [`Scheme::m4pt()`].
     M4pt,
     /// [`Scheme::Llr`].
     Llr,
@@ -69,6 +69,109 @@ pub struct SchemeInfo {
     /// Whether a curve may be drawn with it as its own scheme (the modified
     /// schemes and DS4Pt); the linear twins serve only as comparisons.
     pub own: bool,
+    /// Whether it is built from a binary average that may be chosen
+    /// ([`Average`]): MLR and M4Pt.
+    pub averages: bool,
+}
+
+/// The binary average `⊙` that MLR and M4Pt are built from, as data: one
+/// [`AverageInfo`] per entry, from which the file format, the command line,
+/// its help and the editor's picker take their lists. A third average is one
+/// more variant here, its entry in [`Average::ALL`] and [`Average::info`],
+/// and its kernel in the schemes' dispatch (every `match` over it fails to
+/// compile until it is decided).
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+pub enum Average {
+    /// The paper's circle average ([`circle_average`](super::circle_average)).
+    #[default]
+    Circle,
+    /// Lipovetsky's normal-consistent average
+    /// ([`normal_consistent_average`](super::normal_consistent_average)):
+    /// a point on a cubic Bézier with the curve's own normal.
+    NormalConsistent,
+}
+
+/// What the rest of the program needs to know about one [`Average`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AverageInfo {
+    /// The average described.
+    pub average: Average,
+    /// Its name in files and on the command line (`normal-consistent`).
+    pub name: &'static str,
+    /// Its label in the editor (`normal-consistent`).
+    pub label: &'static str,
+    /// One line saying what it is (the command line's help).
+    pub summary: &'static str,
+}
+
+impl Average {
+    /// Every average, in the order the editor and the help list them; the
+    /// first is the default.
+    pub const ALL: [Self; 2] = [Self::Circle, Self::NormalConsistent];
+
+    /// The description of this average.
+    #[must_use]
+    pub fn info(self) -> AverageInfo {
+        match self {
+            Self::Circle => AverageInfo {
+                average: self,
+                name: "circle",
+                label: "circle",
+                summary: "the paper's circle average (default)",
+            },
+            Self::NormalConsistent => AverageInfo {
+                average: self,
+                name: "normal-consistent",
+                label: "normal-consistent",
+                summary: "Lipovetsky 2022: a cubic Bézier's point with its own normal",
+            },
+        }
+    }
+
+    /// The average named `name` in files and on the command line.
+    ///
+    /// ```
+    /// use pnp_sketch::geom::Average;
+    /// assert_eq!(Average::from_name("normal-consistent"), Some(Average::NormalConsistent));
+    /// assert_eq!(Average::from_name("Circle"), None);
+    /// ```
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|a| a.info().name == name)
+    }
+
+    /// The names of all averages as an English list for messages:
+    /// `"circle" or "normal-consistent"`.
+    #[must_use]
+    pub fn list(quote: bool) -> String {
+        let names: Vec<String> = Self::ALL
+            .into_iter()
+            .map(|a| {
+                let name = a.info().name;
+                if quote {
+                    format!("\"{name}\"")
+                } else {
+                    name.to_owned()
+                }
+            })
+            .collect();
+        match names.split_last() {
+            None => String::new(),
+            Some((last, [])) => last.clone(),
+            Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        }
+    }
+
+    /// The names of the schemes that take an average, as a list.
+    #[must_use]
+    pub fn schemes_list() -> String {
+        SchemeKind::list(
+            SchemeKind::ALL.into_iter().filter(|k| k.info().averages),
+            false,
+        )
+    }
 }
 
 impl SchemeKind {
@@ -99,6 +202,7 @@ impl SchemeKind {
                 reads_normals: true,
                 linear: false,
                 own: true,
+                averages: true,
             },
             Self::M4pt => SchemeInfo {
                 kind: self,
@@ -110,6 +214,7 @@ impl SchemeKind {
                 reads_normals: true,
                 linear: false,
                 own: true,
+                averages: true,
             },
             Self::Llr => SchemeInfo {
                 kind: self,
@@ -121,6 +226,7 @@ impl SchemeKind {
                 reads_normals: false,
                 linear: true,
                 own: false,
+                averages: false,
             },
             Self::L4pt => SchemeInfo {
                 kind: self,
@@ -132,6 +238,7 @@ impl SchemeKind {
                 reads_normals: false,
                 linear: true,
                 own: false,
+                averages: false,
             },
             Self::Ds4pt => SchemeInfo {
                 kind: self,
@@ -145,6 +252,7 @@ impl SchemeKind {
                 reads_normals: false,
                 linear: false,
                 own: true,
+                averages: false,
             },
             Self::Conic => SchemeInfo {
                 kind: self,
@@ -158,6 +266,7 @@ impl SchemeKind {
                 reads_normals: true,
                 linear: false,
                 own: true,
+                averages: false,
             },
             Self::YangLr => SchemeInfo {
                 kind: self,
@@ -169,6 +278,7 @@ impl SchemeKind {
                 reads_normals: true,
                 linear: false,
                 own: true,
+                averages: false,
             },
             Self::Yang4pt => SchemeInfo {
                 kind: self,
@@ -180,6 +290,7 @@ impl SchemeKind {
                 reads_normals: true,
                 linear: false,
                 own: true,
+                averages: false,
             },
         }
     }
@@ -231,8 +342,8 @@ impl SchemeKind {
     #[must_use]
     pub fn scheme(self, m: u32) -> Scheme {
         match self {
-            Self::Mlr => Scheme::Mlr { m },
-            Self::M4pt => Scheme::M4pt,
+            Self::Mlr => Scheme::mlr(m),
+            Self::M4pt => Scheme::m4pt(),
             Self::Llr => Scheme::Llr { m },
             Self::L4pt => Scheme::L4pt,
             Self::Ds4pt => Scheme::Ds4pt,
@@ -276,6 +387,52 @@ impl SchemeKind {
             false,
         )
     }
+}
+
+impl Scheme {
+    /// The same scheme with the average named `name` in files and on the
+    /// command line ([`AverageInfo::name`]).
+    ///
+    /// ```
+    /// use pnp_sketch::geom::{Average, Scheme};
+    /// let nc = Scheme::m4pt().with_average_named("normal-consistent")?;
+    /// assert_eq!(nc.average(), Some(Average::NormalConsistent));
+    /// assert!(Scheme::L4pt.with_average_named("circle").is_err());
+    /// assert!(Scheme::m4pt().with_average_named("bezier").is_err());
+    /// # Ok::<(), pnp_sketch::geom::AverageParamError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`AverageParamError`] for an unknown name or a scheme that takes no
+    /// average ([`SchemeInfo::averages`]).
+    pub fn with_average_named(self, name: &str) -> Result<Self, AverageParamError> {
+        let average = Average::from_name(name).ok_or_else(|| AverageParamError::Unknown {
+            name: name.to_owned(),
+        })?;
+        if !self.info().averages {
+            return Err(AverageParamError::TakesNoAverage {
+                scheme: self.name(),
+            });
+        }
+        Ok(self.with_average(average))
+    }
+}
+
+/// An average that does not fit ([`Scheme::with_average_named`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum AverageParamError {
+    /// No average has this name.
+    #[error("the average must be {}, not \"{name}\"", Average::list(true))]
+    Unknown {
+        /// The name given.
+        name: String,
+    },
+    /// The scheme is built from no average that may be chosen.
+    #[error("an average applies only to {}, not {scheme}", Average::schemes_list())]
+    TakesNoAverage {
+        /// The scheme's name.
+        scheme: &'static str,
+    },
 }
 
 /// A degree `m` that does not fit the scheme ([`SchemeKind::with_m`]).
@@ -339,7 +496,8 @@ pub struct LevelSupport {
 
 impl Scheme {
     /// Every scheme of [`SchemeKind::ALL`], those with a degree at each `m`
-    /// from 1 to `max_m` (within their range): what tests walk.
+    /// from 1 to `max_m` (within their range), those that take an average
+    /// with each of [`Average::ALL`]: what tests walk.
     ///
     /// ```
     /// use pnp_sketch::geom::Scheme;
@@ -356,6 +514,10 @@ impl Scheme {
                     .collect::<Vec<_>>(),
                 None => vec![k.scheme(0)],
             })
+            .flat_map(|s| match s.average() {
+                Some(_) => Average::ALL.map(|a| s.with_average(a)).to_vec(),
+                None => vec![s],
+            })
             .collect()
     }
 
@@ -364,7 +526,7 @@ impl Scheme {
     pub fn kind(self) -> SchemeKind {
         match self {
             Self::Mlr { .. } => SchemeKind::Mlr,
-            Self::M4pt => SchemeKind::M4pt,
+            Self::M4pt { .. } => SchemeKind::M4pt,
             Self::Llr { .. } => SchemeKind::Llr,
             Self::L4pt => SchemeKind::L4pt,
             Self::Ds4pt => SchemeKind::Ds4pt,
@@ -385,7 +547,7 @@ impl Scheme {
     #[must_use]
     pub fn support(self) -> LevelSupport {
         match self {
-            Self::Mlr { m } | Self::Llr { m } | Self::YangLr { m } => {
+            Self::Mlr { m, .. } | Self::Llr { m } | Self::YangLr { m } => {
                 let s = m.saturating_sub(1) as usize;
                 LevelSupport {
                     open_extra: s,
@@ -397,7 +559,7 @@ impl Scheme {
                     final_reach: 0,
                 }
             }
-            Self::M4pt | Self::L4pt | Self::Ds4pt | Self::Yang4pt => LevelSupport {
+            Self::M4pt { .. } | Self::L4pt | Self::Ds4pt | Self::Yang4pt => LevelSupport {
                 open_extra: 0,
                 valid_lo: 2,
                 valid_hi: 2,

@@ -44,6 +44,30 @@ pub enum GeomError {
         /// Index of the first pair of the offending edge in that step's input.
         index: usize,
     },
+    /// The normal-consistent average
+    /// ([`normal_consistent_average`](super::normal_consistent_average)) is
+    /// undefined on an edge during [`refine`](super::refine) with
+    /// [`Average::NormalConsistent`](super::Average::NormalConsistent): the
+    /// normals are opposite or their bisector lies along the chord, the
+    /// points coincide with different normals, or the curve has a cusp
+    /// there. Level, step and index as for
+    /// [`GeomError::RefineOppositeNormals`].
+    #[error(
+        "the normal-consistent average is undefined at level {level}, step {step}, between pairs {index} and {next} (opposite normals, normals whose bisector lies along the chord, or coincident points with different normals)",
+        next = index + 1
+    )]
+    RefineNormalConsistent {
+        /// Refinement level, starting at 1.
+        level: u32,
+        /// Smoothing step within the level (0 for the midpoint/4-point step).
+        step: u32,
+        /// Index of the first pair of the offending edge in that step's input.
+        index: usize,
+    },
+    /// [`normal_consistent_average`](super::normal_consistent_average) of
+    /// two pairs has no value: see [`NormalConsistentFailure`](super::NormalConsistentFailure).
+    #[error("the normal-consistent average is undefined: {0}")]
+    NormalConsistent(super::NormalConsistentFailure),
     /// Yang's point-normal rule ([`yang_average`](super::yang_average)) met
     /// weighted normals that cancel during [`refine`](super::refine) with
     /// [`Scheme::YangLr`](super::Scheme::YangLr) or

@@ -270,7 +270,7 @@ const DIFF_STEP: f64 = 1e-7;
 ///     .iter().map(|&a| 3.0 * DVec2::from_angle(a)).collect();
 /// let (naive, _) = naive_normals(&pts, true, &[])?;
 /// let pnps: Vec<Pnp> = pts.iter().zip(&naive).map(|(&p, &n)| Pnp { p, n }).collect();
-/// let fair = fair_normals(Polygon::new(&pnps, true), &FairOptions::new(Scheme::M4pt, 5))?;
+/// let fair = fair_normals(Polygon::new(&pnps, true), &FairOptions::new(Scheme::m4pt(), 5))?;
 /// for (p, n) in pts.iter().zip(&fair.normals) {
 ///     assert!((*n - *p / 3.0).length() < 1e-9);
 /// }
@@ -1080,7 +1080,7 @@ mod tests {
             .map(|&a| DVec2::new(1.0, 2.0) + 3.0 * DVec2::from_angle(a))
             .collect();
         let pnps = pnps_of(&pts, true);
-        for scheme in [Scheme::M4pt, Scheme::Mlr { m: 3 }] {
+        for scheme in [Scheme::m4pt(), Scheme::mlr(3)] {
             let fair =
                 fair_normals(Polygon::new(&pnps, true), &FairOptions::new(scheme, 5)).unwrap();
             for (p, n) in pts.iter().zip(&fair.normals) {

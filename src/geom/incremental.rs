@@ -201,7 +201,7 @@ fn plan(
 ///         Pnp { p: 50.0 * n, n }
 ///     })
 ///     .collect();
-/// let scheme = Scheme::Mlr { m: 3 };
+/// let scheme = Scheme::mlr(3);
 /// let mut fine = refine(Polygon::new(&pnps, true), scheme, 4)?.pnps;
 /// pnps[10].p += DVec2::new(0.5, 0.0);
 /// let span = refine_update(&pnps, true, scheme, 4, 10, &mut fine)?;
@@ -405,15 +405,15 @@ mod tests {
     #[test]
     fn errors() {
         let data = wobbly(10, 1);
-        let mut fine = refine(Polygon::new(&data, true), Scheme::M4pt, 2)
+        let mut fine = refine(Polygon::new(&data, true), Scheme::m4pt(), 2)
             .unwrap()
             .pnps;
         assert_eq!(
-            refine_update(&data, true, Scheme::M4pt, 2, 10, &mut fine),
+            refine_update(&data, true, Scheme::m4pt(), 2, 10, &mut fine),
             Err(GeomError::ChangedIndexOutOfRange { index: 10, len: 10 })
         );
         assert_eq!(
-            refine_update(&data, true, Scheme::M4pt, 3, 0, &mut fine),
+            refine_update(&data, true, Scheme::m4pt(), 3, 0, &mut fine),
             Err(GeomError::RefinedLenMismatch {
                 expected: 80,
                 actual: 40
@@ -424,30 +424,30 @@ mod tests {
         bad[4].n = -bad[3].n;
         let before = fine.clone();
         assert_eq!(
-            refine_update(&bad, true, Scheme::M4pt, 2, 4, &mut fine),
-            refine(Polygon::new(&bad, true), Scheme::M4pt, 2)
+            refine_update(&bad, true, Scheme::m4pt(), 2, 4, &mut fine),
+            refine(Polygon::new(&bad, true), Scheme::m4pt(), 2)
                 .map(|r| r.pnps)
                 .map(|_| unreachable!())
         );
         assert_eq!(fine, before);
         // At level 0 a bad pair is named as `refine` names it, and nothing
         // is written.
-        let mut level0 = refine(Polygon::new(&data, true), Scheme::M4pt, 0)
+        let mut level0 = refine(Polygon::new(&data, true), Scheme::m4pt(), 0)
             .unwrap()
             .pnps;
         let mut nan = data.clone();
         nan[7].p.x = f64::NAN;
         assert_eq!(
-            refine_update(&nan, true, Scheme::M4pt, 0, 7, &mut level0),
+            refine_update(&nan, true, Scheme::m4pt(), 0, 7, &mut level0),
             Err(GeomError::NonFinite { index: 7 })
         );
         assert_eq!(
-            refine(Polygon::new(&nan, true), Scheme::M4pt, 0).map(|r| r.pnps),
+            refine(Polygon::new(&nan, true), Scheme::m4pt(), 0).map(|r| r.pnps),
             Err(GeomError::NonFinite { index: 7 })
         );
         assert_eq!(
             level0,
-            refine(Polygon::new(&data, true), Scheme::M4pt, 0)
+            refine(Polygon::new(&data, true), Scheme::m4pt(), 0)
                 .unwrap()
                 .pnps
         );

@@ -71,6 +71,7 @@ mod fair;
 mod fit;
 mod incremental;
 mod naive;
+mod normal_consistent;
 mod outline;
 mod pnp;
 mod polygon;
@@ -83,7 +84,10 @@ pub use construction::{
     AverageCase, AverageConstruction, Circle, ConicBranch, average_construction, conic_branch,
 };
 pub use corners::{Corner, Refined, RefinedCorner, checked_corners, corner_pieces};
-pub use describe::{DEFAULT_M, LevelSupport, MAX_M, SchemeInfo, SchemeKind, SchemeParamError};
+pub use describe::{
+    Average, AverageInfo, AverageParamError, DEFAULT_M, LevelSupport, MAX_M, SchemeInfo,
+    SchemeKind, SchemeParamError,
+};
 pub use error::GeomError;
 pub use fair::{
     FAIR_DISTANCE_FACTOR, FAIR_MAX_EDGE_TURN, FAIR_WORKING_LEVEL, FAIR_WORKING_SAMPLES, Fair,
@@ -107,6 +111,7 @@ pub use fit::{REFIT_MAX_LEVELS, RefitError, refit, refit_levels};
 pub use glam::DVec2;
 pub use incremental::{RefinedSpan, refine_update};
 pub use naive::{NormalsMethod, initial_normals, naive_normals};
+pub use normal_consistent::{ConsistentCurve, NormalConsistentFailure, normal_consistent_average};
 pub use outline::bezier_outline_with;
 pub use outline::{ArcSeg, Carrier, FLAT_BULGE};
 pub use outline::{Biarc, arc_spline, biarc, merge_arcs, sample_segments, tangents};

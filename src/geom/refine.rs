@@ -17,9 +17,9 @@ use super::{GeomError, Pnp, Polygon, Refined, Scheme};
 /// ```
 /// use pnp_sketch::geom::{refined_len, DVec2, Pnp, Polygon, Scheme};
 /// let five = [Pnp::new(DVec2::ZERO, DVec2::Y)?; 5];
-/// assert_eq!(refined_len(Polygon::new(&five, true), Scheme::Mlr { m: 3 }, 2), 20);
-/// assert_eq!(refined_len(Polygon::new(&five, false), Scheme::M4pt, 2), 17);
-/// assert_eq!(refined_len(Polygon::new(&five, false), Scheme::Mlr { m: 3 }, 1), 11);
+/// assert_eq!(refined_len(Polygon::new(&five, true), Scheme::mlr(3), 2), 20);
+/// assert_eq!(refined_len(Polygon::new(&five, false), Scheme::m4pt(), 2), 17);
+/// assert_eq!(refined_len(Polygon::new(&five, false), Scheme::mlr(3), 1), 11);
 /// # Ok::<(), pnp_sketch::geom::GeomError>(())
 /// ```
 #[must_use]
@@ -91,7 +91,7 @@ pub fn refined_len(polygon: Polygon<'_>, scheme: Scheme, levels: u32) -> usize {
 ///         Pnp::new(2.0 * n, n)
 ///     })
 ///     .collect::<Result<_, _>>()?;
-/// for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt] {
+/// for scheme in [Scheme::mlr(3), Scheme::m4pt()] {
 ///     let fine = refine(Polygon::new(&circle, true), scheme, 4)?.pnps;
 ///     assert_eq!(fine.len(), 6 * 16);
 ///     // Circles are reproduced.
@@ -176,7 +176,7 @@ pub fn refined_len(polygon: Polygon<'_>, scheme: Scheme, levels: u32) -> usize {
 ///     .collect::<Result<_, _>>()?;
 /// let corners: Vec<Corner> =
 ///     (0..3).map(|i| Corner { index: i, out: edge(p[i], p[(i + 1) % 3]) }).collect();
-/// let fine = refine(Polygon::new(&pnps, true).with_corners(&corners), Scheme::M4pt, 3)?;
+/// let fine = refine(Polygon::new(&pnps, true).with_corners(&corners), Scheme::m4pt(), 3)?;
 /// assert_eq!(fine.pnps.len(), 24);
 /// assert_eq!(fine.corners.iter().map(|c| c.index).collect::<Vec<_>>(), [0, 8, 16]);
 /// assert_eq!(fine.pnps[8].p, DVec2::X);

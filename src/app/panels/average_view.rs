@@ -319,7 +319,7 @@ pub fn primitive_of(curve: &Curve, i: usize, j: usize) -> Primitive {
         ));
     };
     match curve.scheme {
-        Scheme::Mlr { .. } | Scheme::M4pt => Primitive::Arc,
+        Scheme::Mlr { .. } | Scheme::M4pt { .. } => Primitive::Arc,
         Scheme::Conic => conic_primitive(curve, edge),
         Scheme::L4pt | Scheme::Ds4pt => match four_point_window(curve, edge, curve.scheme) {
             Some((window, new)) => Primitive::FourPoint {
@@ -339,10 +339,10 @@ pub fn primitive_of(curve: &Curve, i: usize, j: usize) -> Primitive {
 #[must_use]
 pub fn rule_text(scheme: Scheme) -> String {
     match scheme {
-        Scheme::Mlr { m } => format!(
+        Scheme::Mlr { m, .. } => format!(
             "MLR (m = {m}): every new pair is made of circle averages; its primitive here is this arc"
         ),
-        Scheme::M4pt => "M4Pt: the new pair is the circle average at ω = 1/2 of two circle averages at ω = -1/8 (each end of the edge with the neighbour beyond it); its primitive here is this arc (and its extension)".to_owned(),
+        Scheme::M4pt { .. } => "M4Pt: the new pair is the circle average at ω = 1/2 of two circle averages at ω = -1/8 (each end of the edge with the neighbour beyond it); its primitive here is this arc (and its extension)".to_owned(),
         Scheme::Llr { m } => format!(
             "LLR (m = {m}): linear averages of the pairs, the uniform B-spline of degree {m}; no circle: the arc drawn is the circle average only, not LLR's rule"
         ),

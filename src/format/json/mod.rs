@@ -23,11 +23,12 @@ pub const VERSION: u64 = 1;
 pub use crate::geom::MAX_M;
 
 /// Curve keys this module interprets; all others go to [`Curve::extra`].
-pub(crate) const CURVE_KEYS: [&str; 9] = [
+pub(crate) const CURVE_KEYS: [&str; 10] = [
     "name",
     "closed",
     "scheme",
     "m",
+    "average",
     "comparison",
     "levels",
     "points",

@@ -9,7 +9,9 @@ use crate::format::MissingNormals;
 use crate::format::corners::{CornerCheck, corner_outs};
 use crate::format::error::{LoadError, LoadProblem, Location};
 use crate::format::pairs::{Failure, invalid, naive_failure, pairs, placeholder_normals};
-use crate::geom::{DVec2, NormalsMethod, Scheme, SchemeKind, SchemeParamError, initial_normals};
+use crate::geom::{
+    Average, DVec2, NormalsMethod, Scheme, SchemeKind, SchemeParamError, initial_normals,
+};
 
 /// Parses a v1 JSON document. `source` names the file in error messages.
 ///
@@ -188,6 +190,18 @@ fn curve_from_value(value: Value, ci: usize, missing: MissingNormals) -> Result<
             format!("\"m\" must be an integer from {low} to {high}"),
         ),
     })?;
+    let scheme = match obj.shift_remove("average") {
+        None | Some(Value::Null) => scheme,
+        Some(Value::String(name)) => scheme
+            .with_average_named(&name)
+            .map_err(|e| invalid(here, format!("\"average\": {e}")))?,
+        Some(_) => {
+            return Err(invalid(
+                here,
+                format!("\"average\" must be {}", Average::list(true)),
+            ));
+        }
+    };
     let comparison = match obj.shift_remove(COMPARISON_KEY) {
         None | Some(Value::Null) => None,
         Some(v) => Some(
@@ -330,9 +344,12 @@ fn comparison_from_value(value: &Value) -> Result<Scheme, String> {
     let Value::Object(obj) = value else {
         return Err(shape());
     };
-    if let Some(key) = obj.keys().find(|k| !matches!(k.as_str(), "scheme" | "m")) {
+    if let Some(key) = obj
+        .keys()
+        .find(|k| !matches!(k.as_str(), "scheme" | "m" | "average"))
+    {
         return Err(format!(
-            "unknown key \"{key}\" (it takes \"scheme\" and \"m\")"
+            "unknown key \"{key}\" (it takes \"scheme\", \"m\" and \"average\")"
         ));
     }
     let kind = match obj.get("scheme") {
@@ -349,7 +366,7 @@ fn comparison_from_value(value: &Value) -> Result<Scheme, String> {
                 .ok_or_else(|| format!("\"m\" must be an integer from 1 to {MAX_M}"))?,
         ),
     };
-    kind.with_m(m).map_err(|e| match e {
+    let scheme = kind.with_m(m).map_err(|e| match e {
         SchemeParamError::TakesNoM { scheme } => format!(
             "\"m\" applies only to {}, not \"{scheme}\"",
             SchemeKind::list(
@@ -362,7 +379,14 @@ fn comparison_from_value(value: &Value) -> Result<Scheme, String> {
         SchemeParamError::MOutOfRange { low, high, .. } => {
             format!("\"m\" must be an integer from {low} to {high}")
         }
-    })
+    })?;
+    match obj.get("average") {
+        None | Some(Value::Null) => Ok(scheme),
+        Some(Value::String(name)) => scheme
+            .with_average_named(name)
+            .map_err(|e| format!("\"average\": {e}")),
+        Some(_) => Err(format!("\"average\" must be {}", Average::list(true))),
+    }
 }
 
 fn vec2(value: &Value, at: Location, key: &str) -> Result<DVec2, Failure> {

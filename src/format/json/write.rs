@@ -7,7 +7,7 @@ use serde_json::{Number, Value};
 
 use super::{COMPARISON_KEY, CORNERS_KEY, CURVE_KEYS, TOP_KEYS};
 use crate::drawing::{Curve, Drawing, Levels};
-use crate::geom::{Corner, DVec2, Scheme};
+use crate::geom::{Average, Corner, DVec2, Scheme};
 
 /// Writes `drawing` as a pretty v1 JSON document ending in a newline.
 ///
@@ -62,6 +62,15 @@ fn write_curve(out: &mut String, curve: &Curve) {
     );
     if let Some(m) = curve.scheme.degree() {
         scalar(&mut fields, "m", Value::from(m));
+    }
+    // Only a chosen average is written, so a circle-average file stays as
+    // older versions wrote it.
+    if let Some(average) = curve.scheme.average().filter(|a| *a != Average::default()) {
+        scalar(
+            &mut fields,
+            "average",
+            Value::String(average.info().name.to_owned()),
+        );
     }
     if let Some(comparison) = curve.comparison {
         fields.push((COMPARISON_KEY.into(), comparison_text(comparison)));
@@ -216,8 +225,14 @@ fn corners_text(corners: &[Corner]) -> String {
 /// The comparison scheme as the file writes it, on one line:
 /// `{"scheme": "llr", "m": 2}` or `{"scheme": "l4pt"}`.
 fn comparison_text(scheme: Scheme) -> String {
-    match scheme.degree() {
-        Some(m) => format!("{{\"scheme\": \"{}\", \"m\": {m}}}", scheme.name()),
-        None => format!("{{\"scheme\": \"{}\"}}", scheme.name()),
-    }
+    let m = scheme
+        .degree()
+        .map(|m| format!(", \"m\": {m}"))
+        .unwrap_or_default();
+    let average = scheme
+        .average()
+        .filter(|a| *a != Average::default())
+        .map(|a| format!(", \"average\": \"{}\"", a.info().name))
+        .unwrap_or_default();
+    format!("{{\"scheme\": \"{}\"{m}{average}}}", scheme.name())
 }

@@ -108,6 +108,6 @@ pub(super) fn sampled_curve(pieces: &[Piece], closed: bool, tol: f64) -> Curve {
         pnps.pop();
     }
     let mut curve = Curve::new(closed, pnps);
-    curve.scheme = Scheme::M4pt;
+    curve.scheme = Scheme::m4pt();
     curve
 }

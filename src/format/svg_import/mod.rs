@@ -207,7 +207,7 @@ fn collect(group: &usvg::Group, to_canvas: DAffine2, out: &mut Vec<Subpath>) {
 
 /// The one place the import calls the fit: MLR `m = 3` at `tol`.
 fn fit_samples(samples: &[DVec2], closed: bool, tol: f64) -> Result<Fit, FitError> {
-    fit(samples, FitOptions::new(Scheme::Mlr { m: 3 }, closed, tol))
+    fit(samples, FitOptions::new(Scheme::mlr(3), closed, tol))
 }
 
 /// Imports any SVG (see below), at `tolerance` (default:

@@ -7,7 +7,7 @@ use glam::DVec2;
 use serde::Serialize;
 
 use super::smoothness::{curvature_jump_rate, max_curvature_jump};
-use crate::geom::{Pnp, Scheme};
+use crate::geom::{Average, Pnp, Scheme};
 
 /// One row of the per-level table.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -193,17 +193,30 @@ pub fn bounds_after(prev: &[Pnp], closed: bool, scheme: Scheme) -> Bounds {
 /// [`bounds_after`], given `θ` of `prev`.
 fn bounds_from(prev: &[Pnp], closed: bool, scheme: Scheme, theta: f64) -> Bounds {
     match scheme {
-        Scheme::Mlr { m } => Bounds {
+        Scheme::Mlr {
+            m,
+            average: Average::Circle,
+        } => Bounds {
             eq12_max_normal_angle: Some(theta / 2.0),
             eq13_edge_ratio: Some(0.5 * (1.0 / (theta / 4.0).cos()).powi(m as i32)),
             eq23_edge_ratio: None,
         },
-        Scheme::M4pt => Bounds {
+        Scheme::M4pt {
+            average: Average::Circle,
+        } => Bounds {
             eq23_edge_ratio: Some(eq23(prev, closed, theta)),
             ..Bounds::default()
         },
-        // The paper's bounds are about the circle average; Yang's rule has none.
-        Scheme::Llr { .. }
+        // The paper's bounds are about the circle average; the
+        // normal-consistent average and Yang's rule have none.
+        Scheme::Mlr {
+            average: Average::NormalConsistent,
+            ..
+        }
+        | Scheme::M4pt {
+            average: Average::NormalConsistent,
+        }
+        | Scheme::Llr { .. }
         | Scheme::L4pt
         | Scheme::Ds4pt
         | Scheme::Conic
@@ -448,10 +461,10 @@ mod tests {
                 n: DVec2::Y,
             })
             .collect();
-        let b = bounds_after(&prev, false, Scheme::M4pt);
+        let b = bounds_after(&prev, false, Scheme::m4pt());
         // eq. 24: η* = ½(1 + ⅛ + ⅛) + ⅛ = 3/4.
         assert!((b.eq23_edge_ratio.unwrap() - 0.75).abs() < 1e-15);
-        let b = bounds_after(&prev, false, Scheme::Mlr { m: 3 });
+        let b = bounds_after(&prev, false, Scheme::mlr(3));
         assert_eq!(b.eq13_edge_ratio, Some(0.5));
         assert_eq!(b.eq12_max_normal_angle, Some(0.0));
         assert_eq!(bounds_after(&prev, false, Scheme::L4pt), Bounds::default());

@@ -669,7 +669,7 @@ mod tests {
             })
             .collect();
         for closed in [false, true] {
-            for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::L4pt] {
+            for scheme in [Scheme::mlr(3), Scheme::m4pt(), Scheme::L4pt] {
                 let a = analyze(Polygon::new(&control, closed), scheme, 4).unwrap();
                 let s = sample(Polygon::new(&control, closed), scheme, 4).unwrap();
                 assert_eq!(s.refined, a.refined);
@@ -680,8 +680,8 @@ mod tests {
         let mut bad = control.clone();
         bad[4].n = DVec2::ZERO;
         assert_eq!(
-            sample(Polygon::new(&bad, true), Scheme::M4pt, 3).unwrap_err(),
-            analyze(Polygon::new(&bad, true), Scheme::M4pt, 3).unwrap_err()
+            sample(Polygon::new(&bad, true), Scheme::m4pt(), 3).unwrap_err(),
+            analyze(Polygon::new(&bad, true), Scheme::m4pt(), 3).unwrap_err()
         );
     }
 

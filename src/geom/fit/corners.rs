@@ -221,7 +221,7 @@ mod tests {
     /// corners, and refines to points on its sides.
     fn polygon_fits_to_its_vertices(vertices: &[DVec2]) {
         let (samples, corner_samples) = polygon_samples(vertices, 40);
-        for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::Ds4pt] {
+        for scheme in [Scheme::mlr(3), Scheme::m4pt(), Scheme::Ds4pt] {
             let done = fit(
                 &samples,
                 FitOptions::new(scheme, true, 1e-3).with_corners(&corner_samples),
@@ -286,7 +286,7 @@ mod tests {
                 DVec2::from_angle(a)
             }
         }));
-        let scheme = Scheme::Mlr { m: 3 };
+        let scheme = Scheme::mlr(3);
         let done = fit(
             &samples,
             FitOptions::new(scheme, true, 1e-3).with_corners(&[0, top]),
@@ -325,7 +325,7 @@ mod tests {
         for (k, p) in samples.iter_mut().enumerate().take(60).skip(1) {
             p.y += 0.004 * (k as f64 * 0.7).sin();
         }
-        let scheme = Scheme::Mlr { m: 3 };
+        let scheme = Scheme::mlr(3);
         let done = fit(
             &samples,
             FitOptions::new(scheme, true, 5e-3).with_corners(&corner_samples),
@@ -359,7 +359,7 @@ mod tests {
             .collect();
         let done = fit(
             &samples,
-            FitOptions::new(Scheme::Mlr { m: 3 }, false, 1e-3).with_corners(&[10]),
+            FitOptions::new(Scheme::mlr(3), false, 1e-3).with_corners(&[10]),
         )
         .unwrap();
         let points: Vec<DVec2> = done.pnps.iter().map(|q| q.p).collect();
@@ -378,7 +378,7 @@ mod tests {
     #[test]
     fn bad_corners_are_refused() {
         let samples: Vec<DVec2> = (0..10).map(|k| DVec2::new(f64::from(k), 0.0)).collect();
-        let opts = FitOptions::new(Scheme::Mlr { m: 3 }, false, 1e-3);
+        let opts = FitOptions::new(Scheme::mlr(3), false, 1e-3);
         assert_eq!(
             fit(&samples, opts.with_corners(&[10])),
             Err(FitError::CornerOutOfRange { index: 10, len: 10 })

@@ -546,7 +546,7 @@ pub enum FitError {
 /// let arc: Vec<DVec2> = (0..=50)
 ///     .map(|k| 2.0 * DVec2::from_angle(f64::from(k) / 50.0 * std::f64::consts::FRAC_PI_2))
 ///     .collect();
-/// let done = fit(&arc, FitOptions::new(Scheme::Mlr { m: 3 }, false, 1e-3))?;
+/// let done = fit(&arc, FitOptions::new(Scheme::mlr(3), false, 1e-3))?;
 /// assert_eq!(done.pnps.len(), 2);
 /// assert!(done.meets_tolerance());
 /// # Ok::<(), pnp_sketch::geom::FitError>(())
@@ -559,7 +559,7 @@ pub enum FitError {
 /// let l: Vec<DVec2> = (0..=20)
 ///     .map(|k| if k <= 10 { DVec2::new(0.0, f64::from(10 - k)) } else { DVec2::new(f64::from(k - 10), 0.0) })
 ///     .collect();
-/// let done = fit(&l, FitOptions::new(Scheme::Mlr { m: 3 }, false, 1e-3).with_corners(&[10]))?;
+/// let done = fit(&l, FitOptions::new(Scheme::mlr(3), false, 1e-3).with_corners(&[10]))?;
 /// assert_eq!(done.pnps.len(), 3);
 /// assert_eq!(done.pnps[1].p, DVec2::ZERO);
 /// assert_eq!(done.corners[0].index, 1);
@@ -791,8 +791,8 @@ mod tests {
     fn the_local_jacobian_is_the_difference_quotient_of_the_residuals() {
         for closed in [true, false] {
             let t = wavy(closed);
-            let work = Work::new(&FitOptions::new(Scheme::M4pt, closed, 1.0));
-            for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::Llr { m: 2 }] {
+            let work = Work::new(&FitOptions::new(Scheme::m4pt(), closed, 1.0));
+            for scheme in [Scheme::mlr(3), Scheme::m4pt(), Scheme::Llr { m: 2 }] {
                 let search = Search {
                     target: &t,
                     work: &work,
@@ -929,13 +929,13 @@ mod tests {
     fn deviations_are_read_eight_an_edge_and_the_climb_one_level_coarser() {
         assert_eq!([1, 2, 3, 4, 5, 6].map(deviation_stride), [1, 1, 1, 2, 4, 8]);
         let t = wavy(true);
-        let work = Work::new(&FitOptions::new(Scheme::M4pt, true, 1.0));
+        let work = Work::new(&FitOptions::new(Scheme::m4pt(), true, 1.0));
         let search = Search {
             target: &t,
             work: &work,
             climb: &t,
             polish: &t,
-            options: FitOptions::new(Scheme::Mlr { m: 3 }, true, 0.01),
+            options: FitOptions::new(Scheme::mlr(3), true, 0.01),
             levels: 5,
             start_pairs: 3,
         };
@@ -943,22 +943,15 @@ mod tests {
             [3, 5, 6, 14].map(|count| search.climb_levels(count)),
             [5, 5, 4, 4]
         );
-        let problem = Problem::new(
-            &t,
-            &work,
-            Scheme::Mlr { m: 3 },
-            5,
-            0.01,
-            search.start(14).pnps,
-        )
-        .unwrap();
+        let problem =
+            Problem::new(&t, &work, Scheme::mlr(3), 5, 0.01, search.start(14).pnps).unwrap();
         assert_eq!(problem.refined_count(), 448);
         assert_eq!(problem.deviation_rows(), 112);
         let r = problem.residuals().unwrap();
         assert_eq!(r.len(), 400 + 112 + 42);
         // Row `i` is the deviation of refined pair `4 i`, recomputed here
         // from the refined polygon.
-        let refined = refine(Polygon::new(&problem.pnps, true), Scheme::Mlr { m: 3 }, 5)
+        let refined = refine(Polygon::new(&problem.pnps, true), Scheme::mlr(3), 5)
             .unwrap()
             .pnps;
         for i in [0, 1, 57, 111] {
@@ -982,7 +975,7 @@ mod tests {
         let circle = bench_circle();
         let wave = bench_wave();
         for (samples, closed, pairs) in [(&circle, true, 3), (&wave, false, 8)] {
-            let done = fit(samples, FitOptions::new(Scheme::Mlr { m: 3 }, closed, 1.5)).unwrap();
+            let done = fit(samples, FitOptions::new(Scheme::mlr(3), closed, 1.5)).unwrap();
             assert!(done.pnps.len() <= pairs, "{}", done.pnps.len());
             assert!(done.meets_tolerance(), "{}", done.distance);
         }
@@ -1020,11 +1013,7 @@ mod tests {
             })
             .collect();
         for closed in [true, false] {
-            let done = fit(
-                &samples,
-                FitOptions::new(Scheme::Mlr { m: 3 }, closed, 1e-9),
-            )
-            .unwrap();
+            let done = fit(&samples, FitOptions::new(Scheme::mlr(3), closed, 1e-9)).unwrap();
             assert!(!done.meets_tolerance());
             assert!(done.pnps.len() <= 16);
             assert!(done.distance.is_finite());
@@ -1045,13 +1034,13 @@ mod tests {
             })
             .collect();
         let t = target(&samples, false, 1e-3, Some(0.0)).unwrap();
-        let work = Work::new(&FitOptions::new(Scheme::Mlr { m: 3 }, false, 1e-3));
+        let work = Work::new(&FitOptions::new(Scheme::mlr(3), false, 1e-3));
         let search = Search {
             target: &t,
             work: &work,
             climb: &t,
             polish: &t,
-            options: FitOptions::new(Scheme::Mlr { m: 3 }, false, 1e-3),
+            options: FitOptions::new(Scheme::mlr(3), false, 1e-3),
             levels: 5,
             start_pairs: 2,
         };
@@ -1071,7 +1060,7 @@ mod tests {
         let samples: Vec<DVec2> = (0..200)
             .map(|k| 4.0 * DVec2::from_angle(f64::from(k) / 200.0 * std::f64::consts::TAU))
             .collect();
-        let done = fit(&samples, FitOptions::new(Scheme::Mlr { m: 3 }, true, 1e-3)).unwrap();
+        let done = fit(&samples, FitOptions::new(Scheme::mlr(3), true, 1e-3)).unwrap();
         assert_eq!(done.pnps.len(), 3);
         for q in &done.pnps {
             assert!((q.p.length() - 4.0).abs() < 1e-3, "{q:?}");

@@ -127,7 +127,7 @@ mod tests {
         let tolerance = 1e-3;
         let done = refit(
             Polygon::new(&pnps, true),
-            Scheme::M4pt,
+            Scheme::m4pt(),
             tolerance,
             1500,
             None,
@@ -147,7 +147,7 @@ mod tests {
         // A zero tolerance is the fit's error, with the fit's own message.
         let e = refit(
             Polygon::new(&square(), true),
-            Scheme::M4pt,
+            Scheme::m4pt(),
             0.0,
             200,
             None,
@@ -162,7 +162,7 @@ mod tests {
         }];
         let e = refit(
             Polygon::new(&square(), true).with_corners(&bad),
-            Scheme::M4pt,
+            Scheme::m4pt(),
             0.01,
             200,
             None,
@@ -171,7 +171,7 @@ mod tests {
         .unwrap_err();
         let inner = refine(
             Polygon::new(&square(), true).with_corners(&bad),
-            Scheme::M4pt,
+            Scheme::m4pt(),
             1,
         )
         .unwrap_err();

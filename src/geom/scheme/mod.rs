@@ -16,6 +16,7 @@
 use std::fmt;
 
 pub mod conic;
+mod consistent;
 mod dodgson_sabin;
 mod four_point;
 mod kernels;
@@ -25,8 +26,9 @@ mod tests;
 mod yang;
 
 use super::pnp::validated;
-use super::{GeomError, Pnp};
+use super::{Average, GeomError, Pnp};
 use conic::conic_level;
+use consistent::NormalConsistent;
 use dodgson_sabin::dodgson_sabin;
 use four_point::four_point_level;
 use kernels::{Circle, Linear};
@@ -124,13 +126,23 @@ pub const MAX_REFINED_PAIRS: usize = 1 << 26;
 /// [`GeomError::YangOppositeNormal`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Scheme {
-    /// The modified Lane–Riesenfeld algorithm of degree `m ≥ 1` (circle average).
+    /// The modified Lane–Riesenfeld algorithm of degree `m ≥ 1`, with the
+    /// circle average or another [`Average`](super::Average).
     Mlr {
         /// Degree: 1 inserts arc midpoints, each further step smooths once.
         m: u32,
+        /// The binary average `⊙` its steps use (the circle average by
+        /// default; files without the key get it).
+        #[serde(default)]
+        average: Average,
     },
-    /// The modified 4-point scheme (circle average), interpolating.
-    M4pt,
+    /// The modified 4-point scheme, interpolating, with the circle average
+    /// or another [`Average`](super::Average).
+    M4pt {
+        /// The binary average `⊙` its steps use.
+        #[serde(default)]
+        average: Average,
+    },
     /// The linear Lane–Riesenfeld algorithm of degree `m ≥ 1`: the uniform
     /// B-spline of degree `m`.
     Llr {
@@ -161,13 +173,65 @@ pub enum Scheme {
 }
 
 impl Scheme {
+    /// MLR of degree `m` with the circle average (the paper's scheme).
+    #[must_use]
+    pub const fn mlr(m: u32) -> Self {
+        Self::Mlr {
+            m,
+            average: Average::Circle,
+        }
+    }
+
+    /// M4Pt with the circle average (the paper's scheme).
+    #[must_use]
+    pub const fn m4pt() -> Self {
+        Self::M4pt {
+            average: Average::Circle,
+        }
+    }
+
+    /// The binary average of a scheme that takes one (MLR and M4Pt,
+    /// [`SchemeInfo::averages`](super::SchemeInfo::averages)), `None` for
+    /// the others.
+    ///
+    /// ```
+    /// use pnp_sketch::geom::{Average, Scheme};
+    /// assert_eq!(Scheme::m4pt().average(), Some(Average::Circle));
+    /// assert_eq!(Scheme::L4pt.average(), None);
+    /// ```
+    #[must_use]
+    pub fn average(self) -> Option<Average> {
+        match self {
+            Self::Mlr { average, .. } | Self::M4pt { average } => Some(average),
+            _ => None,
+        }
+    }
+
+    /// The same scheme with `average`; a scheme without an average choice
+    /// comes back unchanged.
+    ///
+    /// ```
+    /// use pnp_sketch::geom::{Average, Scheme};
+    /// let nc = Scheme::mlr(3).with_average(Average::NormalConsistent);
+    /// assert_eq!(nc.average(), Some(Average::NormalConsistent));
+    /// assert_eq!(Scheme::Ds4pt.with_average(Average::NormalConsistent), Scheme::Ds4pt);
+    /// ```
+    #[must_use]
+    pub fn with_average(self, average: Average) -> Self {
+        match self {
+            Self::Mlr { m, .. } => Self::Mlr { m, average },
+            Self::M4pt { .. } => Self::M4pt { average },
+            other => other,
+        }
+    }
+
     /// The scheme it is compared with by default ([`SchemeInfo::twin`](super::SchemeInfo::twin)):
     /// MLR ↔ LLR (same `m`) and M4Pt ↔ L4Pt.
     ///
     /// ```
     /// use pnp_sketch::geom::Scheme;
-    /// assert_eq!(Scheme::Mlr { m: 3 }.twin(), Scheme::Llr { m: 3 });
-    /// assert_eq!(Scheme::L4pt.twin(), Scheme::M4pt);
+    /// assert_eq!(Scheme::mlr(3).twin(), Scheme::Llr { m: 3 });
+    /// assert_eq!(Scheme::L4pt.twin(), Scheme::m4pt());
     /// ```
     #[must_use]
     pub fn twin(self) -> Self {
@@ -194,8 +258,8 @@ impl Scheme {
     #[must_use]
     pub fn degree(self) -> Option<u32> {
         match self {
-            Self::Mlr { m } | Self::Llr { m } | Self::YangLr { m } => Some(m),
-            Self::M4pt | Self::L4pt | Self::Ds4pt | Self::Conic | Self::Yang4pt => None,
+            Self::Mlr { m, .. } | Self::Llr { m } | Self::YangLr { m } => Some(m),
+            Self::M4pt { .. } | Self::L4pt | Self::Ds4pt | Self::Conic | Self::Yang4pt => None,
         }
     }
 }
@@ -203,9 +267,14 @@ impl Scheme {
 impl fmt::Display for Scheme {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.info().label)?;
-        match self.degree() {
-            Some(m) => write!(f, " m={m}"),
-            None => Ok(()),
+        if let Some(m) = self.degree() {
+            write!(f, " m={m}")?;
+        }
+        match self.average() {
+            Some(average) if average != Average::default() => {
+                write!(f, " ({})", average.info().label)
+            }
+            _ => Ok(()),
         }
     }
 }
@@ -248,8 +317,8 @@ pub(crate) fn visiting_smooth(
     mut visit: impl FnMut(u32, &[Pnp], &[Pnp]),
 ) -> Result<Vec<Pnp>, GeomError> {
     let by_levels_scheme = match scheme {
-        Scheme::Mlr { m } | Scheme::Llr { m } => m >= 2,
-        Scheme::M4pt | Scheme::L4pt | Scheme::Conic => true,
+        Scheme::Mlr { m, .. } | Scheme::Llr { m } => m >= 2,
+        Scheme::M4pt { .. } | Scheme::L4pt | Scheme::Conic => true,
         Scheme::YangLr { .. } | Scheme::Yang4pt => true,
         Scheme::Ds4pt => false,
     };
@@ -285,8 +354,8 @@ pub(crate) fn visiting_smooth(
 /// let polygon = Polygon::new(&square, true);
 /// let (mut buffers, mut fine) = (RefineBuffers::default(), Refined::default());
 /// for levels in 1..=4 {
-///     refine_into(polygon, Scheme::M4pt, levels, &mut buffers, &mut fine)?;
-///     assert_eq!(fine, refine(polygon, Scheme::M4pt, levels)?);
+///     refine_into(polygon, Scheme::m4pt(), levels, &mut buffers, &mut fine)?;
+///     assert_eq!(fine, refine(polygon, Scheme::m4pt(), levels)?);
 /// }
 /// # Ok::<(), pnp_sketch::geom::GeomError>(())
 /// ```
@@ -372,8 +441,8 @@ fn refine_into_core(
         return Err(GeomError::InvalidDegree);
     }
     let by_levels_scheme = match scheme {
-        Scheme::Mlr { m } | Scheme::Llr { m } => m >= 2,
-        Scheme::M4pt | Scheme::L4pt | Scheme::Conic => true,
+        Scheme::Mlr { m, .. } | Scheme::Llr { m } => m >= 2,
+        Scheme::M4pt { .. } | Scheme::L4pt | Scheme::Conic => true,
         Scheme::YangLr { .. } | Scheme::Yang4pt => true,
         Scheme::Ds4pt => false,
     };
@@ -397,20 +466,23 @@ fn refine_into_core(
     }
     if !by_levels_scheme {
         let out = next;
-        if matches!(scheme, Scheme::Mlr { m: 1 } | Scheme::Llr { m: 1 }) {
+        if let Scheme::Mlr { m: 1, average, .. } = scheme {
             // m = 1 needs no level-by-level recursion: see `arc_samples`.
             out.clear();
             out.reserve(total);
-            let result = if scheme.is_linear() {
-                sample_edges::<Linear>(cur, closed, levels, out)
-            } else {
-                sample_edges::<Circle>(cur, closed, levels, out)
+            let result = match average {
+                Average::Circle => sample_edges::<Circle>(cur, closed, levels, out),
+                Average::NormalConsistent => {
+                    sample_edges::<NormalConsistent>(cur, closed, levels, out)
+                }
             };
-            return result.map_err(|index| GeomError::RefineOppositeNormals {
-                level: 1,
-                step: 0,
-                index,
-            });
+            return result.map_err(|index| failed_average(scheme, 1, 0, index));
+        }
+        if matches!(scheme, Scheme::Llr { m: 1 }) {
+            out.clear();
+            out.reserve(total);
+            return sample_edges::<Linear>(cur, closed, levels, out)
+                .map_err(|index| failed_average(scheme, 1, 0, index));
         }
         *out = dodgson_sabin(cur, closed, levels, total).map_err(|(level, (index, other))| {
             GeomError::CoincidentPoints {
@@ -432,15 +504,71 @@ fn refine_into_core(
         next.reserve(total);
     }
     match scheme {
-        Scheme::Mlr { m } => by_levels(cur, next, closed, levels, visit, |src, closed, out| {
-            lane_riesenfeld_fused::<Circle>(src, closed, m, out)
-        }),
-        Scheme::Llr { m } => by_levels(cur, next, closed, levels, visit, |src, closed, out| {
-            lane_riesenfeld_fused::<Linear>(src, closed, m, out)
-        }),
-        Scheme::M4pt => by_levels(cur, next, closed, levels, visit, four_point_level::<Circle>),
-        Scheme::L4pt => by_levels(cur, next, closed, levels, visit, four_point_level::<Linear>),
-        Scheme::Conic => by_levels(cur, next, closed, levels, visit, conic_level),
+        Scheme::Mlr {
+            m,
+            average: Average::Circle,
+        } => by_levels(
+            cur,
+            next,
+            closed,
+            levels,
+            visit,
+            scheme,
+            |src, closed, out| lane_riesenfeld_fused::<Circle>(src, closed, m, out),
+        ),
+        Scheme::Mlr {
+            m,
+            average: Average::NormalConsistent,
+        } => by_levels(
+            cur,
+            next,
+            closed,
+            levels,
+            visit,
+            scheme,
+            |src, closed, out| lane_riesenfeld_fused::<NormalConsistent>(src, closed, m, out),
+        ),
+        Scheme::Llr { m } => by_levels(
+            cur,
+            next,
+            closed,
+            levels,
+            visit,
+            scheme,
+            |src, closed, out| lane_riesenfeld_fused::<Linear>(src, closed, m, out),
+        ),
+        Scheme::M4pt {
+            average: Average::Circle,
+        } => by_levels(
+            cur,
+            next,
+            closed,
+            levels,
+            visit,
+            scheme,
+            four_point_level::<Circle>,
+        ),
+        Scheme::M4pt {
+            average: Average::NormalConsistent,
+        } => by_levels(
+            cur,
+            next,
+            closed,
+            levels,
+            visit,
+            scheme,
+            four_point_level::<NormalConsistent>,
+        ),
+        Scheme::L4pt => by_levels(
+            cur,
+            next,
+            closed,
+            levels,
+            visit,
+            scheme,
+            four_point_level::<Linear>,
+        ),
+        Scheme::Conic => by_levels(cur, next, closed, levels, visit, scheme, conic_level),
         Scheme::YangLr { m } => yang::by_levels(cur, next, closed, levels, visit, |s, c, o| {
             yang::yang_lr_level(s, c, m, o)
         }),
@@ -473,24 +601,33 @@ fn validate_into(pnps: &[Pnp], out: &mut Vec<Pnp>) -> Result<(), GeomError> {
 /// 2), alternating between `cur` and `next`: the last level ends in `cur`
 /// for an even count, in `next` for an odd one. Each level goes to `visit`
 /// as it is made.
+#[allow(clippy::too_many_arguments)]
 fn by_levels<'a>(
     mut cur: &'a mut Vec<Pnp>,
     mut next: &'a mut Vec<Pnp>,
     closed: bool,
     levels: u32,
     visit: Visit<'_>,
+    scheme: Scheme,
     level: impl Fn(&[Pnp], bool, &mut Vec<Pnp>) -> Result<(), StepError>,
 ) -> Result<(), GeomError> {
     for level_index in 1..=levels {
-        level(cur, closed, next).map_err(|(step, index)| GeomError::RefineOppositeNormals {
-            level: level_index,
-            step,
-            index,
-        })?;
+        level(cur, closed, next)
+            .map_err(|(step, index)| failed_average(scheme, level_index, step, index))?;
         visit(level_index, cur, next);
         std::mem::swap(&mut cur, &mut next);
     }
     Ok(())
+}
+
+/// The error of a failed average in `scheme`'s level `level`, step `step`,
+/// at `index`: opposite normals for the circle and linear averages,
+/// [`GeomError::RefineNormalConsistent`] for the normal-consistent one.
+fn failed_average(scheme: Scheme, level: u32, step: u32, index: usize) -> GeomError {
+    match scheme.average() {
+        Some(Average::NormalConsistent) => GeomError::RefineNormalConsistent { level, step, index },
+        _ => GeomError::RefineOppositeNormals { level, step, index },
+    }
 }
 
 /// Levels at least this long are built by several threads when rayon has

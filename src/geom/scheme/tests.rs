@@ -1,6 +1,7 @@
 //! Tests of the schemes, kernel by kernel against references built from the
 //! public averages, and of [`refine`] as a whole.
 
+use super::consistent::NormalConsistent;
 use super::four_point::{four_point_level, four_point_pairs};
 use super::kernels::{Average, Circle, LaneAverage, Linear};
 use super::lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_level, sample_edges_on};
@@ -49,9 +50,9 @@ fn refine_refines_once() {
     }
     for (scheme, expected) in [
         (Scheme::Ds4pt, 5),
-        (Scheme::Mlr { m: 1 }, 5),
-        (Scheme::Mlr { m: 3 }, 1),
-        (Scheme::M4pt, 1),
+        (Scheme::mlr(1), 5),
+        (Scheme::mlr(3), 1),
+        (Scheme::m4pt(), 1),
     ] {
         let visited = count(&|| {
             refine_visiting(Polygon::new(&control, true), scheme, 5, |_, _, _| {}).unwrap();
@@ -121,7 +122,7 @@ fn m1_direct_sampling_equals_the_recursion() {
             for levels in 1..=10 {
                 for (direct, reference) in [
                     (
-                        refine(Polygon::new(&data, closed), Scheme::Mlr { m: 1 }, levels)
+                        refine(Polygon::new(&data, closed), Scheme::mlr(1), levels)
                             .unwrap()
                             .pnps,
                         recursive_m1::<Circle>(&data, closed, levels),
@@ -226,7 +227,7 @@ fn threaded_paths_equal_the_serial_kernels() {
         for m in [2, 3] {
             let mut serial = Vec::new();
             lane_riesenfeld_level::<Circle>(&normalised, closed, m, &mut serial).unwrap();
-            let threaded = refine(Polygon::new(&data, closed), Scheme::Mlr { m }, 1)
+            let threaded = refine(Polygon::new(&data, closed), Scheme::mlr(m), 1)
                 .unwrap()
                 .pnps;
             assert_eq!(first_difference(&threaded, &serial), None, "m={m}");
@@ -242,12 +243,12 @@ fn threaded_paths_equal_the_serial_kernels() {
             .pnps;
         let serial = four_point_reference(&normalised, closed, true);
         assert_eq!(first_difference(&threaded, &serial), None, "L4Pt");
-        let threaded = refine(Polygon::new(&data, closed), Scheme::M4pt, 1)
+        let threaded = refine(Polygon::new(&data, closed), Scheme::m4pt(), 1)
             .unwrap()
             .pnps;
         let serial = four_point_reference(&normalised, closed, false);
         assert_eq!(first_difference(&threaded, &serial), None, "M4Pt");
-        let direct = refine(Polygon::new(&data, closed), Scheme::Mlr { m: 1 }, 2)
+        let direct = refine(Polygon::new(&data, closed), Scheme::mlr(1), 2)
             .unwrap()
             .pnps;
         let reference = recursive_m1::<Circle>(&normalised, closed, 2);
@@ -264,7 +265,7 @@ fn threaded_paths_report_the_first_opposite_normals() {
     for i in [30_000, 20_000] {
         data[i + 1].n = -data[i].n;
     }
-    for scheme in [Scheme::Mlr { m: 1 }, Scheme::Mlr { m: 3 }, Scheme::M4pt] {
+    for scheme in [Scheme::mlr(1), Scheme::mlr(3), Scheme::m4pt()] {
         let Err(GeomError::RefineOppositeNormals { level, step, index }) =
             refine(Polygon::new(&data, true), scheme, 1).map(|r| r.pnps)
         else {
@@ -273,7 +274,7 @@ fn threaded_paths_report_the_first_opposite_normals() {
         assert_eq!((level, step), (1, 0), "{scheme}");
         // M4Pt meets edge 20 000 → 20 001 first from the new pair of
         // edge 19 999 (its right −⅛ average).
-        let expected = if scheme == Scheme::M4pt {
+        let expected = if scheme == Scheme::m4pt() {
             19_999
         } else {
             20_000
@@ -287,7 +288,7 @@ fn m1_direct_sampling_reports_opposite_normals_like_the_recursion() {
     let mut data = wobbly(5, 7);
     data[3].n = -data[2].n;
     assert_eq!(
-        refine(Polygon::new(&data, false), Scheme::Mlr { m: 1 }, 3).map(|r| r.pnps),
+        refine(Polygon::new(&data, false), Scheme::mlr(1), 3).map(|r| r.pnps),
         Err(GeomError::RefineOppositeNormals {
             level: 1,
             step: 0,
@@ -353,7 +354,7 @@ fn four_point_kernel_equals_the_public_averages_bit_for_bit() {
         let data = wobbly(2 + seed as usize % 7, seed);
         let normalised = validated(&data).unwrap();
         for closed in [false, true] {
-            for (scheme, linear) in [(Scheme::M4pt, false), (Scheme::L4pt, true)] {
+            for (scheme, linear) in [(Scheme::m4pt(), false), (Scheme::L4pt, true)] {
                 let Ok(fine) = refine(Polygon::new(&data, closed), scheme, 1).map(|r| r.pnps)
                 else {
                     continue;
@@ -369,9 +370,9 @@ fn lengths_match_refined_len() {
     let data = circle(7, 1.0, 0.0, 3.0);
     for closed in [false, true] {
         for scheme in [
-            Scheme::Mlr { m: 1 },
-            Scheme::Mlr { m: 4 },
-            Scheme::M4pt,
+            Scheme::mlr(1),
+            Scheme::mlr(4),
+            Scheme::m4pt(),
             Scheme::Llr { m: 2 },
             Scheme::L4pt,
         ] {
@@ -392,10 +393,10 @@ fn lengths_match_refined_len() {
 fn open_ends_are_kept_and_arcs_reproduced() {
     let data = circle(5, 3.0, 0.2, 2.5);
     for scheme in [
-        Scheme::Mlr { m: 1 },
-        Scheme::Mlr { m: 2 },
-        Scheme::Mlr { m: 5 },
-        Scheme::M4pt,
+        Scheme::mlr(1),
+        Scheme::mlr(2),
+        Scheme::mlr(5),
+        Scheme::m4pt(),
     ] {
         let out = refine(Polygon::new(&data, false), scheme, 5).unwrap().pnps;
         // The ends are the (normalised) end pairs, bit for bit.
@@ -412,14 +413,14 @@ fn closed_circles_reproduced() {
     let data: Vec<Pnp> = circle(9, 2.0, 0.0, TAU)[..8].to_vec();
     for m in 1..=6 {
         assert!(on_circle(
-            &refine(Polygon::new(&data, true), Scheme::Mlr { m }, 4)
+            &refine(Polygon::new(&data, true), Scheme::mlr(m), 4)
                 .unwrap()
                 .pnps,
             2.0
         ));
     }
     assert!(on_circle(
-        &refine(Polygon::new(&data, true), Scheme::M4pt, 4)
+        &refine(Polygon::new(&data, true), Scheme::m4pt(), 4)
             .unwrap()
             .pnps,
         2.0
@@ -430,13 +431,13 @@ fn closed_circles_reproduced() {
 fn two_pair_polygons() {
     let data = circle(2, 1.0, 0.0, 1.0);
     for closed in [false, true] {
-        for scheme in [Scheme::Mlr { m: 3 }, Scheme::M4pt, Scheme::L4pt] {
+        for scheme in [Scheme::mlr(3), Scheme::m4pt(), Scheme::L4pt] {
             let out = refine(Polygon::new(&data, closed), scheme, 3).unwrap().pnps;
             assert!(out.iter().all(Pnp::is_finite));
         }
     }
     assert!(on_circle(
-        &refine(Polygon::new(&data, false), Scheme::M4pt, 3)
+        &refine(Polygon::new(&data, false), Scheme::m4pt(), 3)
             .unwrap()
             .pnps,
         1.0
@@ -447,29 +448,29 @@ fn two_pair_polygons() {
 fn errors() {
     let data = circle(4, 1.0, 0.0, 1.0);
     assert_eq!(
-        refine(Polygon::new(&data, true), Scheme::Mlr { m: 0 }, 1).map(|r| r.pnps),
+        refine(Polygon::new(&data, true), Scheme::mlr(0), 1).map(|r| r.pnps),
         Err(GeomError::InvalidDegree)
     );
     let mut bad = data.clone();
     bad[2].n = DVec2::ZERO;
     assert_eq!(
-        refine(Polygon::new(&bad, true), Scheme::M4pt, 1).map(|r| r.pnps),
+        refine(Polygon::new(&bad, true), Scheme::m4pt(), 1).map(|r| r.pnps),
         Err(GeomError::ZeroNormal { index: 2 })
     );
     bad[2].n = DVec2::new(f64::NAN, 1.0);
     assert_eq!(
-        refine(Polygon::new(&bad, true), Scheme::M4pt, 1).map(|r| r.pnps),
+        refine(Polygon::new(&bad, true), Scheme::m4pt(), 1).map(|r| r.pnps),
         Err(GeomError::NonFinite { index: 2 })
     );
     assert!(matches!(
-        refine(Polygon::new(&data, true), Scheme::Mlr { m: 1 }, 40).map(|r| r.pnps),
+        refine(Polygon::new(&data, true), Scheme::mlr(1), 40).map(|r| r.pnps),
         Err(GeomError::TooManyPairs { .. })
     ));
     // Opposite normals on edge 1 → 2.
     let mut opp = data.clone();
     opp[2].n = -opp[1].n;
     assert_eq!(
-        refine(Polygon::new(&opp, false), Scheme::Mlr { m: 3 }, 2).map(|r| r.pnps),
+        refine(Polygon::new(&opp, false), Scheme::mlr(3), 2).map(|r| r.pnps),
         Err(GeomError::RefineOppositeNormals {
             level: 1,
             step: 0,
@@ -487,7 +488,7 @@ fn errors() {
             .is_ok()
     );
     assert!(matches!(
-        refine(Polygon::new(&opp, false), Scheme::M4pt, 2).map(|r| r.pnps),
+        refine(Polygon::new(&opp, false), Scheme::m4pt(), 2).map(|r| r.pnps),
         Err(GeomError::RefineOppositeNormals { level: 1, .. })
     ));
 }
@@ -745,13 +746,27 @@ fn refine_by_blocks_equals_the_reference_levels_over_six_levels() {
         let mut next = Vec::new();
         for _ in 0..6 {
             match scheme {
-                Scheme::Mlr { m } => {
+                Scheme::Mlr {
+                    m,
+                    average: crate::geom::Average::Circle,
+                } => {
                     lane_riesenfeld_level::<Circle>(&cur, closed, m, &mut next).unwrap();
+                }
+                Scheme::Mlr {
+                    m,
+                    average: crate::geom::Average::NormalConsistent,
+                } => {
+                    lane_riesenfeld_level::<NormalConsistent>(&cur, closed, m, &mut next).unwrap();
                 }
                 Scheme::Llr { m } => {
                     lane_riesenfeld_level::<Linear>(&cur, closed, m, &mut next).unwrap();
                 }
-                Scheme::M4pt => four_point_pairs::<Circle>(&cur, closed, &mut next).unwrap(),
+                Scheme::M4pt {
+                    average: crate::geom::Average::Circle,
+                } => four_point_pairs::<Circle>(&cur, closed, &mut next).unwrap(),
+                Scheme::M4pt {
+                    average: crate::geom::Average::NormalConsistent,
+                } => four_point_pairs::<NormalConsistent>(&cur, closed, &mut next).unwrap(),
                 _ => four_point_pairs::<Linear>(&cur, closed, &mut next).unwrap(),
             }
             std::mem::swap(&mut cur, &mut next);
@@ -765,12 +780,15 @@ fn refine_by_blocks_equals_the_reference_levels_over_six_levels() {
     for data in [wobbly(1100, 3), sharp] {
         for closed in [false, true] {
             for scheme in [
-                Scheme::Mlr { m: 2 },
-                Scheme::Mlr { m: 3 },
+                Scheme::mlr(2),
+                Scheme::mlr(3),
                 Scheme::Llr { m: 3 },
-                Scheme::Mlr { m: 6 },
-                Scheme::M4pt,
+                Scheme::mlr(6),
+                Scheme::m4pt(),
                 Scheme::L4pt,
+                Scheme::mlr(2).with_average(crate::geom::Average::NormalConsistent),
+                Scheme::mlr(3).with_average(crate::geom::Average::NormalConsistent),
+                Scheme::m4pt().with_average(crate::geom::Average::NormalConsistent),
             ] {
                 let Ok(fine) = refine(Polygon::new(&data, closed), scheme, 6).map(|r| r.pnps)
                 else {
@@ -801,14 +819,14 @@ fn refine_into_reuses_its_buffers_and_gives_refines_pairs() {
         wobbly(1, 2),
     ];
     let schemes = [
-        Scheme::Mlr { m: 1 },
-        Scheme::Mlr { m: 3 },
+        Scheme::mlr(1),
+        Scheme::mlr(3),
         Scheme::Llr { m: 2 },
-        Scheme::M4pt,
+        Scheme::m4pt(),
         Scheme::L4pt,
         Scheme::Ds4pt,
         Scheme::Conic,
-        Scheme::Mlr { m: 0 },
+        Scheme::mlr(0),
     ];
     let mut buffers = RefineBuffers::default();
     let mut out = Refined {

@@ -206,7 +206,7 @@ pub fn yang_edge_construction(
         }
         super::Scheme::Yang4pt => (four_point_rows(n, closed), 2 * edge + 1),
         super::Scheme::Mlr { .. }
-        | super::Scheme::M4pt
+        | super::Scheme::M4pt { .. }
         | super::Scheme::Llr { .. }
         | super::Scheme::L4pt
         | super::Scheme::Ds4pt
