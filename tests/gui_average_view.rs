@@ -17,8 +17,8 @@ use pnp_sketch::app::panels::average_view::{
 use pnp_sketch::app::{AppOptions, EditorApp};
 use pnp_sketch::drawing::{Curve, Drawing};
 use pnp_sketch::geom::{
-    AverageCase, DVec2, EdgeRule, Pnp, Polygon, Scheme, average_construction, circle_average,
-    edge_conic, refine,
+    Average, AverageCase, DVec2, EdgeRule, Pnp, Polygon, Scheme, average_construction,
+    circle_average, edge_conic, refine,
 };
 
 fn pnp(x: f64, y: f64, angle_deg: f64) -> Pnp {
@@ -595,4 +595,52 @@ fn a_yang_edge_shows_its_arcs() {
             "arc from {k}"
         );
     }
+}
+
+/// For an edge of an MLR curve with the normal-consistent average (m = 1,
+/// where a level's new pair is the average itself) the view draws the
+/// average's Bézier from the edge's first pair to its second (49 samples)
+/// and marks the pair a level of the whole polygon inserts there, the
+/// Bézier's midpoint.
+#[test]
+fn a_normal_consistent_mlr_edge_shows_its_bezier() {
+    let scheme = Scheme::mlr(1).with_average(Average::NormalConsistent);
+    let curve = ellipse_curve(scheme);
+    let (line, new, ppu) = drawn_primitive(&curve);
+    let want = refine(Polygon::new(&curve.pnps, true), scheme, 1)
+        .unwrap()
+        .pnps[5]
+        .p;
+    assert!((new - want).length() * ppu < 0.05, "{new} against {want}");
+    assert_eq!(line.len(), 49);
+    assert!((line[0] - curve.pnps[2].p).length() * ppu < 0.05);
+    assert!((line[48] - curve.pnps[3].p).length() * ppu < 0.05);
+    assert!((line[24] - want).length() * ppu < 0.05);
+    // Not the circle average's arc: its midpoint is elsewhere.
+    let arc = circle_average(curve.pnps[2], curve.pnps[3], 0.5).unwrap().p;
+    assert!((arc - want).length() > 1e-4, "{arc} {want}");
+}
+
+/// For M4Pt with the normal-consistent average the Bézier joins the edge's
+/// two circle-average extrapolations, `P₂ ⊙_{−⅛} P₁` and `P₃ ⊙_{−⅛} P₄`,
+/// and its midpoint is the pair a level inserts.
+#[test]
+fn a_normal_consistent_m4pt_edge_shows_its_bezier() {
+    let scheme = Scheme::m4pt().with_average(Average::NormalConsistent);
+    let curve = ellipse_curve(scheme);
+    let (line, new, ppu) = drawn_primitive(&curve);
+    let want = refine(Polygon::new(&curve.pnps, true), scheme, 1)
+        .unwrap()
+        .pnps[5]
+        .p;
+    assert!((new - want).length() * ppu < 0.05, "{new} against {want}");
+    let l = circle_average(curve.pnps[2], curve.pnps[1], -0.125)
+        .unwrap()
+        .p;
+    let r = circle_average(curve.pnps[3], curve.pnps[4], -0.125)
+        .unwrap()
+        .p;
+    assert!((line[0] - l).length() * ppu < 0.05);
+    assert!((line[48] - r).length() * ppu < 0.05);
+    assert!((line[24] - want).length() * ppu < 0.05);
 }

@@ -329,3 +329,63 @@ fn n_applies_the_picked_normals_method() {
             .is_some()
     );
 }
+
+/// The Average row: offered for MLR and M4Pt, with every average, and not
+/// for DS4Pt; picking the normal-consistent one is one edit (undone by one
+/// undo) that the drawn curve follows, survives a change of m and of
+/// scheme between MLR and M4Pt, and is saved with the file (JSON and OBJ).
+#[test]
+fn the_average_picker_sets_the_curves_average() {
+    use pnp_sketch::geom::Average;
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["a.json", "a.obj"] {
+        let file = dir.path().join(name);
+        let mut h = harness(EditorApp::new(
+            wavy(),
+            Some(file.clone()),
+            AppOptions::default(),
+        ));
+        h.get_by_role_and_label(Role::ComboBox, "Average").click();
+        h.run();
+        for average in Average::ALL {
+            let label = average.info().label;
+            assert!(
+                h.query_all_by_label(label)
+                    .any(|n| n.accesskit_node().role() != Role::ComboBox),
+                "{label}"
+            );
+        }
+        h.get_by_role_and_label(Role::ComboBox, "Average").click();
+        h.run();
+        pick(&mut h, "Average", "normal-consistent");
+        let nc = Scheme::mlr(3).with_average(Average::NormalConsistent);
+        assert_eq!(curve(&h).scheme, nc);
+        let c = curve(&h);
+        let want = geom::refine(geom::Polygon::new(&c.pnps, c.closed), nc, 3)
+            .unwrap()
+            .pnps;
+        assert_eq!(h.state().refined(0).unwrap(), want.as_slice());
+        undo(&mut h);
+        assert_eq!(curve(&h).scheme, Scheme::mlr(3));
+        pick(&mut h, "Average", "normal-consistent");
+        slide(&mut h, "m", 5, (1, 8));
+        assert_eq!(
+            curve(&h).scheme,
+            nc.kind().scheme(5).with_average(Average::NormalConsistent)
+        );
+        pick(&mut h, "Scheme", "M4Pt");
+        let m4pt_nc = Scheme::m4pt().with_average(Average::NormalConsistent);
+        assert_eq!(curve(&h).scheme, m4pt_nc);
+        pick(&mut h, "Scheme", "DS4Pt");
+        assert!(
+            h.query_by_role_and_label(Role::ComboBox, "Average")
+                .is_none()
+        );
+        undo(&mut h);
+        assert_eq!(curve(&h).scheme, m4pt_nc);
+        h.key_press_modifiers(Modifiers::COMMAND, Key::S);
+        h.run();
+        let loaded = pnp_sketch::format::load_path(&file).unwrap();
+        assert_eq!(loaded.curves[0].scheme, m4pt_nc, "{name}");
+    }
+}

@@ -1,5 +1,6 @@
 //! The side panel's active polygon section: name, closed, scheme (with its
-//! degree m where it has one), the comparison scheme (any scheme, or the
+//! degree m where it has one, and its average for MLR and M4Pt), the
+//! comparison scheme (any scheme, or the
 //! twin), levels, reflections and initial normals (naive, average or
 //! circle).
 
@@ -12,7 +13,7 @@ use crate::app::keymap::keyed;
 use crate::app::tools::Tool;
 use crate::app::{Edit, EditorApp};
 use crate::drawing::Levels;
-use crate::geom::{DEFAULT_M, NormalsMethod, Scheme, SchemeKind};
+use crate::geom::{Average, DEFAULT_M, NormalsMethod, Scheme, SchemeKind};
 
 /// A curve's settings, as the section shows them.
 #[derive(Debug, Clone, Copy)]
@@ -80,6 +81,42 @@ pub const TWIN_LABEL: &str = "Twin";
 /// The label of the comparison row: its picker and its m slider.
 pub const COMPARE_LABEL: &str = "Compare";
 
+/// The label of the row that picks the binary average of the curve's
+/// scheme (MLR, M4Pt), shown for those only.
+pub const AVERAGE_LABEL: &str = "Average";
+
+/// The label of the row that picks the comparison scheme's average.
+pub const COMPARE_AVERAGE_LABEL: &str = "Compare average";
+
+/// `scheme` with degree `m`, keeping its average.
+fn with_degree(scheme: Scheme, m: u32) -> Scheme {
+    let average = scheme.average().unwrap_or_default();
+    scheme.kind().scheme(m).with_average(average)
+}
+
+/// A row picking the binary average of `scheme` (each of [`Average::ALL`],
+/// its summary on hover), for a scheme built from one; the scheme with the
+/// average picked when it changes.
+fn average_row(ui: &mut egui::Ui, label_text: &str, scheme: Scheme) -> Option<Scheme> {
+    let now = scheme.average()?;
+    let mut average = now;
+    ui.horizontal(|ui| {
+        let label = ui.label(label_text);
+        egui::ComboBox::from_id_salt(label_text)
+            .selected_text(now.info().label)
+            .show_ui(ui, |ui| {
+                for a in Average::ALL {
+                    let info = a.info();
+                    ui.selectable_value(&mut average, a, info.label)
+                        .on_hover_text(info.summary);
+                }
+            })
+            .response
+            .labelled_by(label.id);
+    });
+    (average != now).then(|| scheme.with_average(average))
+}
+
 /// The comparison scheme: the twin of the curve's scheme (the default, which
 /// follows the scheme), or any scheme of [`SchemeKind::ALL`] with its degree
 /// m where it has one. A change is one edit.
@@ -107,9 +144,11 @@ fn comparison_row(
                         scheme.twin()
                     ));
                 let m = shown.degree().unwrap_or(DEFAULT_M);
+                let average = shown.average().unwrap_or_default();
                 for kind in SchemeKind::ALL {
                     let info = kind.info();
-                    ui.selectable_value(&mut comparison, Some(kind.scheme(m)), info.label)
+                    let pick = Some(kind.scheme(m).with_average(average));
+                    ui.selectable_value(&mut comparison, pick, info.label)
                         .on_hover_text(info.summary);
                 }
             })
@@ -123,10 +162,13 @@ fn comparison_row(
                 .labelled_by(label.id);
             ui.label("m");
             if slider.changed() {
-                comparison = Some(shown.kind().scheme(m));
+                comparison = Some(with_degree(shown, m));
             }
         }
     });
+    if let Some(picked) = average_row(ui, COMPARE_AVERAGE_LABEL, shown) {
+        comparison = Some(picked);
+    }
     if comparison != now {
         app.try_apply(Edit::SetComparison {
             curve_ix,
@@ -172,9 +214,12 @@ fn scheme_row(app: &mut EditorApp, ui: &mut egui::Ui, curve_ix: usize, now: Sche
             .selected_text(scheme.info().label)
             .show_ui(ui, |ui| {
                 let m = scheme.degree().unwrap_or(DEFAULT_M);
+                // A scheme picked keeps the average chosen, where it takes one.
+                let average = scheme.average().unwrap_or_default();
                 for kind in SchemeKind::own() {
                     let info = kind.info();
-                    ui.selectable_value(&mut scheme, kind.scheme(m), info.label)
+                    let pick = kind.scheme(m).with_average(average);
+                    ui.selectable_value(&mut scheme, pick, info.label)
                         .on_hover_text(info.summary);
                 }
             })
@@ -183,9 +228,12 @@ fn scheme_row(app: &mut EditorApp, ui: &mut egui::Ui, curve_ix: usize, now: Sche
         if let (Some(mut m), Some(range)) = (scheme.degree(), scheme.info().m_range)
             && ui.add(egui::Slider::new(&mut m, range).text("m")).changed()
         {
-            scheme = scheme.kind().scheme(m);
+            scheme = with_degree(scheme, m);
         }
     });
+    if let Some(picked) = average_row(ui, AVERAGE_LABEL, scheme) {
+        scheme = picked;
+    }
     if scheme != now {
         app.try_apply(Edit::SetScheme { curve_ix, scheme });
     }

@@ -25,8 +25,10 @@
 //! inserts (the scheme run on them) and what is exact and cheap: L4Pt's
 //! cubic through the four points ([`l4pt_cubic`]), DS4Pt's circle through
 //! the edge's points and the new one ([`circle_through`]). Two pairs that
-//! are no edge have no primitive, and the view says so. For Yang-LR and
-//! Yang-4Pt ([`Primitive::Yang`]) the rule in words and its construction
+//! are no edge have no primitive, and the view says so. For MLR and M4Pt
+//! with the normal-consistent average ([`Primitive::Bezier`]) the Bézier
+//! whose midpoint and own normal make the new pair, with its control
+//! polygon. For Yang-LR and Yang-4Pt ([`Primitive::Yang`]) the rule in words and its construction
 //! for the edge's new pair: the pairs read (ringed) with their weights, the
 //! arc from each to the new normal's line ([`yang_arc_points`]), the line
 //! through the linear point `Q` and the new pair moved along it. The labels keep to
@@ -41,8 +43,9 @@ use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};
 use crate::app::EditorApp;
 use crate::drawing::Curve;
 use crate::geom::{
-    AverageCase, DVec2, EdgeConic, EdgeRule, Pnp, Scheme, YangConstruction, YangFailure,
-    average_construction, circle_average, conic_branch, edge_conic, yang_edge_construction,
+    Average, AverageCase, ConsistentCurve, DVec2, EdgeConic, EdgeRule, Pnp, Scheme,
+    YangConstruction, YangFailure, average_construction, circle_average, conic_branch, edge_conic,
+    normal_consistent_average, yang_edge_construction,
 };
 
 /// The pairs the view shows, by index in the active polygon.
@@ -194,6 +197,20 @@ pub enum Primitive {
         /// The construction, its arcs in the order of the weights.
         construction: YangConstruction,
     },
+    /// MLR and M4Pt with the normal-consistent average: the cubic Bézier
+    /// whose midpoint, with the curve's own normal there, is the new pair
+    /// ([`crate::geom::ConsistentCurve`]). For MLR it joins the edge's two
+    /// pairs (the midpoint insertion; the smoothing steps average again);
+    /// for M4Pt it joins the edge's two circle-average extrapolations
+    /// `P₀ ⊙_{−⅛} P₋₁` and `P₁ ⊙_{−⅛} P₂` (drawn ringed).
+    Bezier {
+        /// The Bézier.
+        curve: ConsistentCurve,
+        /// The pairs it joins.
+        ends: [Pnp; 2],
+        /// Its midpoint with its normal.
+        new: Pnp,
+    },
     /// A scheme whose rule is no circle average (LLR; L4Pt and DS4Pt at an
     /// open end): only said in words.
     Described,
@@ -319,7 +336,35 @@ pub fn primitive_of(curve: &Curve, i: usize, j: usize) -> Primitive {
         ));
     };
     match curve.scheme {
-        Scheme::Mlr { .. } | Scheme::M4pt { .. } => Primitive::Arc,
+        Scheme::Mlr {
+            average: Average::Circle,
+            ..
+        }
+        | Scheme::M4pt {
+            average: Average::Circle,
+        } => Primitive::Arc,
+        Scheme::Mlr {
+            average: Average::NormalConsistent,
+            ..
+        } => {
+            let (a, b) = (curve.pnps[i], curve.pnps[j]);
+            consistent_primitive(a, b)
+        }
+        Scheme::M4pt {
+            average: Average::NormalConsistent,
+        } => match four_point_window(curve, edge, curve.scheme) {
+            Some((w, _)) => match (
+                circle_average(w[1], w[0], -0.125),
+                circle_average(w[2], w[3], -0.125),
+            ) {
+                (Ok(l), Ok(r)) => consistent_primitive(l, r),
+                _ => Primitive::NotAnEdge(
+                    "no new pair: the circle average's extrapolation meets opposite normals"
+                        .to_owned(),
+                ),
+            },
+            None => Primitive::Described,
+        },
         Scheme::Conic => conic_primitive(curve, edge),
         Scheme::L4pt | Scheme::Ds4pt => match four_point_window(curve, edge, curve.scheme) {
             Some((window, new)) => Primitive::FourPoint {
@@ -334,11 +379,37 @@ pub fn primitive_of(curve: &Curve, i: usize, j: usize) -> Primitive {
     }
 }
 
+/// The normal-consistent average's Bézier from `a` to `b` and its midpoint,
+/// or why there is none.
+fn consistent_primitive(a: Pnp, b: Pnp) -> Primitive {
+    match (
+        ConsistentCurve::of(&a, &b),
+        normal_consistent_average(a, b, 0.5),
+    ) {
+        (Ok(curve), Ok(new)) => Primitive::Bezier {
+            curve,
+            ends: [a, b],
+            new,
+        },
+        (_, Err(e)) => Primitive::NotAnEdge(format!("no new pair: {e}")),
+        (Err(e), Ok(_)) => Primitive::NotAnEdge(format!("no curve: {e}")),
+    }
+}
+
 /// The sentence that names `scheme`'s local rule at the edge, for
 /// [`Primitive::Arc`] and [`Primitive::Described`].
 #[must_use]
 pub fn rule_text(scheme: Scheme) -> String {
     match scheme {
+        Scheme::Mlr {
+            m,
+            average: Average::NormalConsistent,
+        } => format!(
+            "MLR (m = {m}), normal-consistent average: every new pair is the midpoint of the cubic Bezier between two pairs, with the curve's own normal there; its primitive here is that Bezier (magenta, with its control polygon); the blue arc is the circle average's, not this rule"
+        ),
+        Scheme::M4pt {
+            average: Average::NormalConsistent,
+        } => "M4Pt, normal-consistent average: the new pair is the midpoint, with its own normal, of the cubic Bezier between the circle averages at w = -1/8 of each end of the edge with the neighbour beyond it (ringed); drawn: that Bezier (magenta, with its control polygon); the blue arc is the circle average's".to_owned(),
         Scheme::Mlr { m, .. } => format!(
             "MLR (m = {m}): every new pair is made of circle averages; its primitive here is this arc"
         ),
@@ -408,6 +479,13 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
         Primitive::Arc | Primitive::Described | Primitive::FourPoint { .. } => {
             ui.label(rule_text(curve.scheme));
         }
+        Primitive::Bezier { new, .. } => {
+            ui.label(rule_text(curve.scheme));
+            ui.monospace(format!(
+                "new p = ({:.4}, {:.4})  n = ({:.4}, {:.4})",
+                new.p.x, new.p.y, new.n.x, new.n.y
+            ));
+        }
         Primitive::Yang { construction } => {
             ui.label(rule_text(curve.scheme));
             let weights: Vec<String> = construction
@@ -465,6 +543,9 @@ pub fn picture_extent(a: Pnp, b: Pnp, primitive: &Primitive) -> Vec<DVec2> {
     if let Primitive::FourPoint { window, new, .. } = primitive {
         points.extend(window.iter().map(|q| q.p));
         points.push(new.p);
+    }
+    if let Primitive::Bezier { curve, .. } = primitive {
+        points.extend(curve.control);
     }
     if let Primitive::Yang { construction } = primitive {
         points.extend(construction.arcs.iter().flat_map(|a| [a.from.p, a.end]));
@@ -628,6 +709,17 @@ fn draw(
         };
         painter.add(line(&curve, Stroke::new(2.0, CONIC_COLOUR)));
         for q in window {
+            if let Some(p) = to_screen(q.p) {
+                painter.circle_stroke(p, MARKER_RADIUS + 3.0, Stroke::new(1.5, CONIC_COLOUR));
+            }
+        }
+        pair(*new, CONIC_COLOUR);
+    }
+    if let Primitive::Bezier { curve, ends, new } = primitive {
+        painter.add(line(&curve.control, faint));
+        let points: Vec<DVec2> = (0..=48).map(|k| curve.point(f64::from(k) / 48.0)).collect();
+        painter.add(line(&points, Stroke::new(2.0, CONIC_COLOUR)));
+        for q in ends {
             if let Some(p) = to_screen(q.p) {
                 painter.circle_stroke(p, MARKER_RADIUS + 3.0, Stroke::new(1.5, CONIC_COLOUR));
             }
