@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The comparison table of docs/rivals.md (issue 31): `pnp-sketch analyze`
-on Figure 10's polygon and on three random polygons, for every scheme.
+on Figure 10's polygon and on three random polygons, for every scheme and
+average.
 
 Usage: scripts/rivals_table.py PATH/TO/pnp-sketch > table.md
 The random polygons are written to docs/rivals/random-SEED.json (Python's
@@ -8,8 +9,10 @@ seeded `random`: star-shaped 8-gons, radii 0.5-1.5, naive normals)."""
 import json, math, random, subprocess, sys
 
 BIN = sys.argv[1]
-SCHEMES = [("mlr", 3), ("m4pt", None), ("ds4pt", None), ("conic", None),
-           ("yang-lr", 3), ("yang-4pt", None), ("llr", 3), ("l4pt", None)]
+NC = "normal-consistent"
+SCHEMES = [("mlr", 3, None), ("mlr", 3, NC), ("m4pt", None, None), ("m4pt", None, NC),
+           ("ds4pt", None, None), ("conic", None, None), ("yang-lr", 3, None),
+           ("yang-4pt", None, None), ("llr", 3, None), ("l4pt", None, None)]
 
 
 def random_polygon(seed):
@@ -30,12 +33,14 @@ def random_polygon(seed):
     return path
 
 
-def row(path, scheme, m):
+def row(path, scheme, m, average):
     args = [BIN, "analyze", path, "--scheme", scheme, "--levels", "6", "--format", "json"]
     if m is not None:
         args += ["--m", str(m)]
+    if average is not None:
+        args += ["--average", average]
     out = subprocess.run(args, capture_output=True, text=True)
-    name = scheme + (f" m={m}" if m is not None else "")
+    name = scheme + (f" m={m}" if m is not None else "") + (f", {average}" if average else "")
     if out.returncode != 0:
         return f"| {name} | error: {out.stderr.strip()} | | | | |"
     s = json.loads(out.stdout)["curves"][0]["summary"]
@@ -51,5 +56,5 @@ for path, title in [("assets/figure10-m4pt.json", "Figure 10's polygon")] + [
     print(f"\n**{title}** (`{path}`, naive normals, 6 levels)\n")
     print("| scheme | bending energy | max \\|κ\\| | crossings | max \\|δ\\| (rad) | smoothness (rate) |")
     print("|---|---|---|---|---|---|")
-    for scheme, m in SCHEMES:
-        print(row(path, scheme, m))
+    for scheme, m, average in SCHEMES:
+        print(row(path, scheme, m, average))

@@ -306,7 +306,7 @@ proptest! {
             });
         }
         let tol = 1e-11 * (1.0 + centre.length() + radius);
-        for scheme in (1..=MAX_M).map(|m| Scheme::mlr(m)).chain([Scheme::m4pt()]) {
+        for scheme in (1..=MAX_M).map(Scheme::mlr).chain([Scheme::m4pt()]) {
             let out = refine(Polygon::new(&data, closed), scheme, levels).unwrap().pnps;
             for q in &out {
                 let r = q.p - centre;

@@ -20,12 +20,16 @@
 //! * `average.rs`: the circle average `P₀ ⊙_ω P₁` ([`circle_average`]), the
 //!   geodesic average of normals ([`geodesic_average`]), and the linear
 //!   average used by the linear twins ([`linear_average`]);
+//! * `normal_consistent.rs`: Lipovetsky's normal-consistent average
+//!   ([`normal_consistent_average`], [`ConsistentCurve`]), the second
+//!   [`Average`] of MLR and M4Pt;
 //! * `construction.rs`: the circle average as the paper draws it, its
 //!   candidate circles and special cases by name ([`average_construction`]);
 //! * `naive.rs`: initial normals, the paper's naive ones (section 3.3,
 //!   [`naive_normals`]) and two alternatives ([`NormalsMethod`],
 //!   [`initial_normals`]), each piece's own between corners;
-//! * `describe.rs`: schemes as data, [`SchemeKind`] and its [`SchemeInfo`];
+//! * `describe.rs`: schemes as data, [`SchemeKind`] and its [`SchemeInfo`],
+//!   and the averages as data, [`Average`] and its [`AverageInfo`];
 //! * `scheme/`: the subdivision schemes MLR, M4Pt, LLR, L4Pt, DS4Pt, Conic and
 //!   Yang's point-normal LR and 4-point ([`Scheme`], [`yang_average`]), and
 //!   [`refine`];

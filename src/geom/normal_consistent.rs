@@ -47,8 +47,8 @@ impl ConsistentCurve {
     /// The curve for the pairs `a`, `b` (see [`normal_consistent_average`]).
     ///
     /// # Errors
-    /// [`NormalConsistentFailure::Ambiguous`] as described there; equal
-    /// points are not refused here (the curve is then one point).
+    /// [`NormalConsistentFailure::Ambiguous`] as described there, and for
+    /// equal points (whose chord has no direction).
     pub fn of(a: &Pnp, b: &Pnp) -> Result<Self, NormalConsistentFailure> {
         curve(a, b).ok_or(NormalConsistentFailure::Ambiguous)
     }
@@ -93,7 +93,7 @@ fn curve(a: &Pnp, b: &Pnp) -> Option<ConsistentCurve> {
     let sum = a.n + b.n;
     // (n₀ + n₁) × ĉ, for the unit chord ĉ.
     let cross = sum.perp_dot(chord) / length;
-    if !(cross.abs() > OPPOSITE_TOLERANCE) {
+    if cross.is_nan() || cross.abs() <= OPPOSITE_TOLERANCE {
         return None;
     }
     let side = -cross.signum();

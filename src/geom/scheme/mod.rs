@@ -4,7 +4,8 @@
 //! Kosinka.
 //!
 //! The code is split along the schemes' parts: `kernels` holds the two
-//! averages (circle and linear) with their lanes, `lane_riesenfeld` the
+//! averages (circle and linear) with their lanes, `consistent` the
+//! normal-consistent average's kernel, `lane_riesenfeld` the
 //! MLR/LLR levels, `four_point` the 4-point levels, `conic` the conic
 //! scheme's level.
 //!
@@ -44,7 +45,12 @@ pub const MAX_REFINED_PAIRS: usize = 1 << 26;
 ///
 /// Write `⊙` for the circle average (modified schemes) or the linear average
 /// (linear twins, see [`linear_average`](super::linear_average)); the two
-/// families run the very same code with the average swapped.
+/// families run the very same code with the average swapped. MLR and M4Pt
+/// with [`Average::NormalConsistent`](super::Average::NormalConsistent) run
+/// it too, with `⊙_½` the
+/// [`normal_consistent_average`](super::normal_consistent_average) and the
+/// weights outside `[0, 1]` (M4Pt's `−⅛`, its ghosts' `−1`) the circle
+/// average's, as that average's docs decide.
 ///
 /// **MLR / LLR of degree `m ≥ 1`** (the paper's Algorithm 1). From the pairs
 /// `Pᵢ` of one level:
