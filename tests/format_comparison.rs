@@ -136,7 +136,7 @@ fn bad_comparisons_name_the_file_the_curve_and_the_key() {
     );
     assert_eq!(
         load_json_err(r#", "comparison": {"scheme": "llr", "degree": 2}"#),
-        "c.json: curve 0: \"comparison\": unknown key \"degree\" (it takes \"scheme\" and \"m\")"
+        "c.json: curve 0: \"comparison\": unknown key \"degree\" (it takes \"scheme\", \"m\" and \"average\")"
     );
     // The second curve is named as such.
     let text = r#"{"version": 1, "curves": [{"points": [[0, 0]]},
