@@ -644,3 +644,24 @@ fn a_normal_consistent_m4pt_edge_shows_its_bezier() {
     assert!((line[48] - r).length() * ppu < 0.05);
     assert!((line[24] - want).length() * ppu < 0.05);
 }
+
+/// A normal-consistent curve's view also gives its own average at the ω of
+/// the slider, in numbers (here ω = ½, the default).
+#[test]
+fn a_normal_consistent_curve_shows_its_average_at_omega() {
+    let scheme = Scheme::mlr(3).with_average(Average::NormalConsistent);
+    let curve = ellipse_curve(scheme);
+    let q = pnp_sketch::geom::normal_consistent_average(curve.pnps[2], curve.pnps[3], 0.5).unwrap();
+    let drawing = Drawing {
+        curves: vec![curve.clone()],
+        ..Drawing::default()
+    };
+    let mut h = harness(EditorApp::new(drawing, None, AppOptions::default()));
+    let at = h.state().screen_from_canvas(curve.pnps[2].p);
+    click(&mut h, at);
+    let want = format!(
+        "normal-consistent: p_ω = ({:.4}, {:.4})  n_ω = ({:.4}, {:.4})",
+        q.p.x, q.p.y, q.n.x, q.n.y
+    );
+    h.get_by_label(&want);
+}

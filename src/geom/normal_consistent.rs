@@ -90,19 +90,26 @@ fn unit_normal(d: DVec2, side: f64) -> Option<DVec2> {
 fn curve(a: &Pnp, b: &Pnp) -> Option<ConsistentCurve> {
     let chord = b.p - a.p;
     let length = chord.length();
-    let sum = a.n + b.n;
-    // (n₀ + n₁) × ĉ, for the unit chord ĉ.
-    let cross = sum.perp_dot(chord) / length;
-    if cross.is_nan() || cross.abs() <= OPPOSITE_TOLERANCE {
-        return None;
-    }
-    let side = -cross.signum();
+    let side = side_of(a, b, chord, length)?;
     let (t0, t1) = (-side * a.n.perp(), -side * b.n.perp());
     let handle = handle_length(a.n.dot(b.n), length);
     Some(ConsistentCurve {
         control: [a.p, a.p + handle * t0, b.p - handle * t1, b.p],
         side,
     })
+}
+
+/// The side `s` of the normals for the chord `c = b.p − a.p` of length
+/// `length`: `−sign((n₀ + n₁) × c)`, or `None` when
+/// `|(n₀ + n₁) × ĉ| ≤` [`OPPOSITE_TOLERANCE`] (tested as
+/// `|(n₀ + n₁) × c| ≤ tol·|c|`, without a division) or the chord is zero.
+#[inline]
+fn side_of(a: &Pnp, b: &Pnp, chord: DVec2, length: f64) -> Option<f64> {
+    let cross = (a.n + b.n).perp_dot(chord);
+    if cross.is_nan() || cross.abs() <= OPPOSITE_TOLERANCE * length {
+        return None;
+    }
+    Some(-cross.signum())
 }
 
 /// `|c| / (3 cos²(θ/4))` from `cos θ = n₀ · n₁`, without trigonometry:
@@ -121,11 +128,17 @@ pub(crate) fn consistent_half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
     if a.p == b.p {
         return (a.n == b.n).then_some(*a);
     }
-    let c = curve(a, b)?;
-    let [b0, b1, b2, b3] = c.control;
-    // B(½) = (B₀ + 3B₁ + 3B₂ + B₃)/8, B'(½) = ¾ (B₃ − B₀ + B₂ − B₁).
-    let p = 0.125 * (b0 + b3) + 0.375 * (b1 + b2);
-    let n = unit_normal((b3 - b0) + (b2 - b1), c.side)?;
+    let chord = b.p - a.p;
+    let length = chord.length();
+    let side = side_of(a, b, chord, length)?;
+    // With B₁ = p₀ + h t₀, B₂ = p₁ − h t₁ and tᵢ = −s J(nᵢ):
+    // B(½) = (B₀ + 3B₁ + 3B₂ + B₃)/8 = (p₀ + p₁)/2 + ⅜ h (t₀ − t₁),
+    // B'(½) = ¾ (B₃ − B₀ + B₂ − B₁) ∝ 2c − h (t₀ + t₁), and
+    // h (t₀ ± t₁) = k J(n₀ ± n₁) with k = −s h: no absolute coordinates in
+    // the derivative, no control points.
+    let k = -side * handle_length(a.n.dot(b.n), length);
+    let p = 0.5 * (a.p + b.p) + (0.375 * k) * (a.n - b.n).perp();
+    let n = unit_normal(2.0 * chord - k * (a.n + b.n).perp(), side)?;
     Some(Pnp { p, n })
 }
 

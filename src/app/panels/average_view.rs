@@ -469,6 +469,16 @@ pub fn show(app: &mut EditorApp, ui: &mut egui::Ui) {
             q.p.x, q.p.y, q.n.x, q.n.y
         ));
     }
+    if curve.scheme.average() == Some(Average::NormalConsistent) {
+        // The curve's own average at the same weight, in numbers.
+        ui.monospace(match normal_consistent_average(a, b, omega) {
+            Ok(q) => format!(
+                "normal-consistent: p_ω = ({:.4}, {:.4})  n_ω = ({:.4}, {:.4})",
+                q.p.x, q.p.y, q.n.x, q.n.y
+            ),
+            Err(e) => format!("normal-consistent: {e}"),
+        });
+    }
     let primitive = primitive_of(curve, i, j);
     ui.separator();
     ui.strong(format!(
