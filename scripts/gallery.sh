@@ -26,6 +26,7 @@ render figure6-mlr        figure6-mlr-one-normal.json     --width 1000 --compari
 render figure8-m4pt       figure8-m4pt-one-normal.json    --width 1000 --comparison --normals
 render figure10-uneven    figure10-uneven-edges.json      --width 1000 --comparison --normals
 render figure10-refined-normals figure10-uneven-edges.json --width 1000 --refined-normals
+render figure10-normal-consistent figure10-uneven-edges.json --width 1000 --refined-normals --average normal-consistent
 render figure10-combs     figure10-m4pt.json              --width 1000 --comparison --comb --no-polygon
 render figure10-fair-combs figure10-fair.json             --width 1000 --comparison --comb --no-polygon
 render corners           corners.json                    --width 1000 --normals
