@@ -118,6 +118,8 @@ fn analyze_measures_the_chosen_average() {
         let mut all = vec!["analyze", f, "--levels", "6", "--format", "json"];
         all.extend(args);
         let v: serde_json::Value = serde_json::from_str(&ok(&all)).unwrap();
+        let named = if args.is_empty() { "circle" } else { args[1] };
+        assert_eq!(v["curves"][0]["average"], named, "{v}");
         v["curves"][0]["summary"]["max_abs_normal_deviation"]
             .as_f64()
             .unwrap()

@@ -187,6 +187,12 @@ fn to_json(curves: &[(Scheme, u32, bool, Analysis)]) -> String {
                 "m".into(),
                 scheme.degree().map_or(Value::Null, |m| m.into()),
             );
+            o.insert(
+                "average".into(),
+                scheme
+                    .average()
+                    .map_or(Value::Null, |a| a.info().name.into()),
+            );
             o.insert("levels".into(), (*levels).into());
             o.insert("closed".into(), (*closed).into());
             // Where the corners are among the refined samples (none for a
