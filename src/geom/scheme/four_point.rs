@@ -1,7 +1,10 @@
 //! The 4-point levels: M4Pt and its linear twin L4Pt, and the Dodgson–Sabin
 //! circle-preserving rule (DS4Pt).
 
-use super::kernels::{Average, ChainLane, LaneAverage, Lanes, OBTUSE, OPPOSITE, Sink, half_into};
+use super::kernels::{
+    Average, BY_NARROW, BY_SERIES, BY_WIDE, ChainLane, LaneAverage, Lanes, OBTUSE, OPPOSITE,
+    SERIES_MISS, Sink, half_into,
+};
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
 
@@ -106,12 +109,13 @@ fn fp_block<A: LaneAverage>(
         new,
         ..
     } = scratch;
-    let found = chains::<A, false>(src, chain, w + 2);
-    let found = if found & OBTUSE != 0 {
-        chains::<A, true>(src, chain, w + 2)
-    } else {
-        found
-    };
+    let mut found = chains::<A, BY_SERIES>(src, chain, w + 2);
+    if found & SERIES_MISS != 0 {
+        found = chains::<A, BY_NARROW>(src, chain, w + 2);
+    }
+    if found & OBTUSE != 0 {
+        found = chains::<A, BY_WIDE>(src, chain, w + 2);
+    }
     left.resize(w);
     right.resize(w);
     let (x, y, nx, ny) = (
@@ -166,9 +170,9 @@ fn fp_block<A: LaneAverage>(
 }
 
 /// The chains of the edges `src[k] → src[k + 1]`, `k < count`, and their
-/// flags.
+/// flags, by the arithmetic `MODE` names (see [`BY_SERIES`]).
 #[inline(always)]
-fn chains<A: LaneAverage, const WIDE: bool>(
+fn chains<A: LaneAverage, const MODE: u8>(
     src: &Lanes,
     chain: &mut ChainLanes,
     count: usize,
@@ -187,9 +191,13 @@ fn chains<A: LaneAverage, const WIDE: bool>(
     let (nrx, nry, keep) = (&mut nrx[..count], &mut nry[..count], &mut keep[..count]);
     // Two flags apart: an `or` of the bits as one number kept the loop
     // from vectorising (measured).
-    let (mut opposite, mut obtuse) = (false, false);
+    let (mut opposite, mut obtuse, mut miss) = (false, false, false);
     for k in 0..count {
-        let (c, f) = A::chain_lane::<WIDE>(nx[k], ny[k], nx[k + 1], ny[k + 1]);
+        let (c, f) = match MODE {
+            BY_SERIES => A::chain_lane_series(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+            BY_NARROW => A::chain_lane::<false>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+            _ => A::chain_lane::<true>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+        };
         bracket[k] = c.bracket;
         rx[k] = c.rx;
         ry[k] = c.ry;
@@ -198,8 +206,9 @@ fn chains<A: LaneAverage, const WIDE: bool>(
         keep[k] = c.keep;
         opposite |= f & OPPOSITE != 0;
         obtuse |= f & OBTUSE != 0;
+        miss |= f & SERIES_MISS != 0;
     }
-    u64::from(opposite) | (u64::from(obtuse) << 1)
+    u64::from(opposite) | (u64::from(obtuse) << 1) | (u64::from(miss) << 2)
 }
 
 /// The level of [`four_point_level`] by blocks; `None` where some normals

@@ -474,6 +474,108 @@ pub(super) const OPPOSITE: u64 = 1;
 /// second branch (`WIDE`).
 pub(super) const OBTUSE: u64 = 2;
 
+/// A lane average's flag: the series pass met an angle too wide for its
+/// series (or a non-finite one), so the block is redone exactly.
+pub(super) const SERIES_MISS: u64 = 4;
+
+/// How a block pass works out its averages: by the small-angle series
+/// (the first pass of every block), exactly with the half angle's first
+/// branch only, or exactly with both branches (see [`half_angle_lane`]).
+pub(super) const BY_SERIES: u8 = 0;
+/// See [`BY_SERIES`].
+pub(super) const BY_NARROW: u8 = 1;
+/// See [`BY_SERIES`].
+pub(super) const BY_WIDE: u8 = 2;
+
+/// The largest `v = sin²(σ/2) = (1 − n_a · n_b)/2` the series take
+/// (`|σ| ≤ 0.0895`, about 5.1°): their truncation error there is below
+/// `3·10⁻¹⁷` relative (the next term, `O(v⁶)`, checked against 40-digit
+/// values), so they agree with the exact half-angle chains to rounding.
+pub(super) const SERIES_MAX: f64 = 2e-3;
+
+/// `k₀ + k₁v + … + k₅v⁵` by Estrin's scheme, given `v² ` and `v⁴` (shared
+/// by all the series of one average, and a shorter dependency chain than
+/// Horner's).
+#[inline(always)]
+fn series(k: &[f64; 6], v: f64, v2: f64, v4: f64) -> f64 {
+    (k[0] + v * k[1]) + v2 * (k[2] + v * k[3]) + v4 * (k[4] + v * k[5])
+}
+
+/// The series in `v = sin²(σ/2)` (with `c = sin σ`), each to `v⁵`, the
+/// exact rationals of their Taylor coefficients (from `θ = σ/2 =
+/// asin √v`):
+/// `cos(σ/2) = √(1 − v)`.
+const COS_HALF: [f64; 6] = [1.0, -0.5, -0.125, -0.0625, -0.0390625, -0.02734375];
+/// `sin(σ/2) / c = 1 / (2√(1 − v))`.
+const SIN_HALF: [f64; 6] = [0.5, 0.25, 0.1875, 0.15625, 0.13671875, 0.123046875];
+/// `tan(σ/4) / c = 1 / (2 cos(σ/2)(1 + cos(σ/2)))`.
+const TAN_QUARTER: [f64; 6] = [
+    0.25,
+    0.1875,
+    0.15625,
+    0.13671875,
+    0.123046875,
+    0.11279296875,
+];
+/// `−1 / (8 cos(σ/16) cos(σ/8) cos(σ/4)) = −sin(σ/16) / sin(σ/2)`, the
+/// bracket of `⊙_{−⅛}`: `−1/8, −21/1024, −2415/262144, …`.
+const EIGHTH_BRACKET: [f64; 6] = [
+    -0.125,
+    -0.0205078125,
+    -0.009212493896484375,
+    -0.0054802000522613525,
+    -0.003728391311597079,
+    -0.0027449221829556336,
+];
+/// `cos(σ/8)`: `1, −1/32, −21/2048, …`.
+const COS_EIGHTH: [f64; 6] = [
+    1.0,
+    -0.03125,
+    -0.01025390625,
+    -0.0054473876953125,
+    -0.00349581241607666,
+    -0.0024834834039211273,
+];
+/// `sin(σ/8) / c`: `1/8, 21/256, 1071/16384, …`.
+const SIN_EIGHTH: [f64; 6] = [
+    0.125,
+    0.08203125,
+    0.06536865234375,
+    0.05593299865722656,
+    0.049669668078422546,
+    0.045126022305339575,
+];
+/// `cos(9σ/16)`, the chord rotation of `⊙_{−⅛}`: `1, −81/128, …`.
+const COS_CHORD: [f64; 6] = [
+    1.0,
+    -0.6328125,
+    -0.144195556640625,
+    -0.07082104682922363,
+    -0.043927228543907404,
+    -0.03061941364649101,
+];
+/// `−sin(9σ/16) / c`: `−9/16, −525/2048, …`.
+const SIN_CHORD: [f64; 6] = [
+    -0.5625,
+    -0.25634765625,
+    -0.1888561248779297,
+    -0.15618570148944855,
+    -0.13608628287329338,
+    -0.1221490371415257,
+];
+
+/// `(n_a · n_b, n_a × n_b)`, `v = (1 − n_a · n_b)/2` with `v²` and `v⁴`, and
+/// the flag [`SERIES_MISS`] unless `v ≤` [`SERIES_MAX`] (so also for NaN).
+#[inline(always)]
+fn series_lane(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, [f64; 3], u64) {
+    let d = anx * bnx + any * bny;
+    let c = anx * bny - any * bnx;
+    let v = (1.0 - d) * 0.5;
+    let v2 = v * v;
+    let miss = u64::from(!(v <= SERIES_MAX)) * SERIES_MISS;
+    (c, [v, v2, v2 * v2], miss)
+}
+
 /// The flags of `(n_a · n_b, opposite)`, as plain bits so that a loop can
 /// gather them with an `or`.
 #[inline(always)]
@@ -503,9 +605,24 @@ pub(super) trait LaneAverage: Average {
     /// `a ⊙_½ b`, with `WIDE` as in [`half_angle_lane`] for `n_a · n_b`,
     /// and the flags [`OPPOSITE`] (the circle average only) and [`OBTUSE`].
     fn half_lane<const WIDE: bool>(a: Lane4, b: Lane4) -> (Lane4, u64);
+    /// [`LaneAverage::half_lane`] by small-angle series (no square root or
+    /// division), equal to it to rounding (`10⁻¹⁶` relative) where
+    /// `sin²(σ/2) ≤` [`SERIES_MAX`]; elsewhere it flags [`SERIES_MISS`] and
+    /// the block is redone by `half_lane`. The default is `half_lane`'s
+    /// first branch (for averages without series).
+    #[inline(always)]
+    fn half_lane_series(a: Lane4, b: Lane4) -> (Lane4, u64) {
+        Self::half_lane::<false>(a, b)
+    }
     /// [`Average::eighth_chain`] of the edge with normals `a → b`, and its
     /// flags as for [`LaneAverage::half_lane`].
     fn chain_lane<const WIDE: bool>(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64);
+    /// [`LaneAverage::chain_lane`] by small-angle series, as
+    /// [`LaneAverage::half_lane_series`] is to `half_lane`.
+    #[inline(always)]
+    fn chain_lane_series(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64) {
+        Self::chain_lane::<false>(anx, any, bnx, bny)
+    }
     /// [`Average::minus_eighth_forward`].
     fn forward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4;
     /// [`Average::minus_eighth_backward`].
@@ -513,6 +630,43 @@ pub(super) trait LaneAverage: Average {
 }
 
 impl LaneAverage for Circle {
+    /// `cos(σ/2) = √(1 − v)`, `sin(σ/2) = c/(2√(1 − v))` and `tan(σ/4)`
+    /// by their series (`v = sin²(σ/2)`, `c = sin σ`).
+    #[inline(always)]
+    fn half_lane_series(a: Lane4, b: Lane4) -> (Lane4, u64) {
+        let [ax, ay, anx, any] = a;
+        let [bx, by, bnx, bny] = b;
+        let (c, [v, v2, v4], miss) = series_lane(anx, any, bnx, bny);
+        let c1 = series(&COS_HALF, v, v2, v4);
+        let s1 = c * series(&SIN_HALF, v, v2, v4);
+        let k = 0.5 * (c * series(&TAN_QUARTER, v, v2, v4));
+        let (vx, vy) = (bx - ax, by - ay);
+        (
+            [
+                (ax + bx) * 0.5 + k * vy,
+                (ay + by) * 0.5 - k * vx,
+                c1 * anx - s1 * any,
+                s1 * anx + c1 * any,
+            ],
+            miss,
+        )
+    }
+    /// The bracket, `e(−9σ/16)` and `e(−σ/8)` by their series.
+    #[inline(always)]
+    fn chain_lane_series(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64) {
+        let (c, [v, v2, v4], miss) = series_lane(anx, any, bnx, bny);
+        (
+            ChainLane {
+                bracket: series(&EIGHTH_BRACKET, v, v2, v4),
+                rx: series(&COS_CHORD, v, v2, v4),
+                ry: c * series(&SIN_CHORD, v, v2, v4),
+                nrx: series(&COS_EIGHTH, v, v2, v4),
+                nry: -(c * series(&SIN_EIGHTH, v, v2, v4)),
+                keep: false,
+            },
+            miss,
+        )
+    }
     #[inline(always)]
     fn half_lane<const WIDE: bool>(a: Lane4, b: Lane4) -> (Lane4, u64) {
         let [ax, ay, anx, any] = a;
@@ -577,6 +731,39 @@ impl LaneAverage for Circle {
 }
 
 impl LaneAverage for Linear {
+    /// The normal by the series of `e(σ/2)`; never opposite (`v` is small).
+    #[inline(always)]
+    fn half_lane_series(a: Lane4, b: Lane4) -> (Lane4, u64) {
+        let [ax, ay, anx, any] = a;
+        let (c, [v, v2, v4], miss) = series_lane(anx, any, b[2], b[3]);
+        let c1 = series(&COS_HALF, v, v2, v4);
+        let s1 = c * series(&SIN_HALF, v, v2, v4);
+        (
+            [
+                (ax + b[0]) * 0.5,
+                (ay + b[1]) * 0.5,
+                c1 * anx - s1 * any,
+                s1 * anx + c1 * any,
+            ],
+            miss,
+        )
+    }
+    /// `e(−σ/8)` by its series.
+    #[inline(always)]
+    fn chain_lane_series(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64) {
+        let (c, [v, v2, v4], miss) = series_lane(anx, any, bnx, bny);
+        (
+            ChainLane {
+                bracket: 0.0,
+                rx: 0.0,
+                ry: 0.0,
+                nrx: series(&COS_EIGHTH, v, v2, v4),
+                nry: -(c * series(&SIN_EIGHTH, v, v2, v4)),
+                keep: false,
+            },
+            miss,
+        )
+    }
     #[inline(always)]
     fn half_lane<const WIDE: bool>(a: Lane4, b: Lane4) -> (Lane4, u64) {
         let [ax, ay, anx, any] = a;
@@ -665,38 +852,48 @@ impl View<'_> {
 
 /// `out[t] = a[t] ⊙_½ b[t]` for every `t` (`a` and `b` of one length), one
 /// loop over the lanes; returns whether some normals were opposite (only
-/// ever for the circle average). The loop takes the half angle's first
-/// branch only; where some `n_a · n_b < 0` it runs again with both.
+/// ever for the circle average). The loop takes the small-angle series
+/// first; where some angle is too wide for them it runs again exactly with
+/// the half angle's first branch only, and where some `n_a · n_b < 0` once
+/// more with both.
 #[inline(always)]
 pub(super) fn half_into<A: LaneAverage>(a: View<'_>, b: View<'_>, out: &mut Lanes) -> bool {
-    let found = half_into_as::<A, false>(a, b, out);
-    let found = if found & OBTUSE != 0 {
-        half_into_as::<A, true>(a, b, out)
-    } else {
-        found
-    };
+    let mut found = half_into_as::<A, BY_SERIES>(a, b, out);
+    if found & SERIES_MISS != 0 {
+        found = half_into_as::<A, BY_NARROW>(a, b, out);
+    }
+    if found & OBTUSE != 0 {
+        found = half_into_as::<A, BY_WIDE>(a, b, out);
+    }
     found & OPPOSITE != 0
 }
 
-/// [`half_into`] with the half angle's branches as `WIDE` says; returns
-/// the flags of all the averages.
+/// The half average of `a` and `b` by the arithmetic `MODE` names
+/// ([`BY_SERIES`], [`BY_NARROW`] or [`BY_WIDE`]).
 #[inline(always)]
-fn half_into_as<A: LaneAverage, const WIDE: bool>(
-    a: View<'_>,
-    b: View<'_>,
-    out: &mut Lanes,
-) -> u64 {
+pub(super) fn half_lane_as<A: LaneAverage, const MODE: u8>(a: Lane4, b: Lane4) -> (Lane4, u64) {
+    match MODE {
+        BY_SERIES => A::half_lane_series(a, b),
+        BY_NARROW => A::half_lane::<false>(a, b),
+        _ => A::half_lane::<true>(a, b),
+    }
+}
+
+/// [`half_into`] by the arithmetic `MODE` names; returns the flags of all
+/// the averages.
+#[inline(always)]
+fn half_into_as<A: LaneAverage, const MODE: u8>(a: View<'_>, b: View<'_>, out: &mut Lanes) -> u64 {
     let len = a.len();
     out.resize(len);
     let (ax, ay, anx, any) = (&a.x[..len], &a.y[..len], &a.nx[..len], &a.ny[..len]);
     let (bx, by, bnx, bny) = (&b.x[..len], &b.y[..len], &b.nx[..len], &b.ny[..len]);
     let (ox, oy) = (&mut out.x[..len], &mut out.y[..len]);
     let (onx, ony) = (&mut out.nx[..len], &mut out.ny[..len]);
-    // Two flags apart: an `or` of the bits as one number kept the loop
+    // The flags apart: an `or` of the bits as one number kept the loop
     // from vectorising (measured).
-    let (mut opposite, mut obtuse) = (false, false);
+    let (mut opposite, mut obtuse, mut miss) = (false, false, false);
     for t in 0..len {
-        let (q, f) = A::half_lane::<WIDE>(
+        let (q, f) = half_lane_as::<A, MODE>(
             [ax[t], ay[t], anx[t], any[t]],
             [bx[t], by[t], bnx[t], bny[t]],
         );
@@ -706,8 +903,9 @@ fn half_into_as<A: LaneAverage, const WIDE: bool>(
         ony[t] = q[3];
         opposite |= f & OPPOSITE != 0;
         obtuse |= f & OBTUSE != 0;
+        miss |= f & SERIES_MISS != 0;
     }
-    u64::from(opposite) | (u64::from(obtuse) << 1)
+    u64::from(opposite) | (u64::from(obtuse) << 1) | (u64::from(miss) << 2)
 }
 
 /// A placeholder pair for the room a kernel then fills.

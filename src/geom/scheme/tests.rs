@@ -175,7 +175,7 @@ fn m1_sampling_gives_the_same_bits_with_and_without_vector_instructions() {
 }
 
 #[test]
-fn fused_lane_riesenfeld_equals_the_multi_pass_level_bit_for_bit() {
+fn fused_lane_riesenfeld_equals_the_multi_pass_level() {
     for seed in 0..30 {
         let data = validated(&wobbly(2 + seed as usize % 7, seed)).unwrap();
         for closed in [false, true] {
@@ -185,12 +185,18 @@ fn fused_lane_riesenfeld_equals_the_multi_pass_level_bit_for_bit() {
                 let b = lane_riesenfeld_level::<Circle>(&data, closed, m, &mut multi);
                 assert_eq!(a, b);
                 if a.is_ok() {
-                    assert_eq!(fused, multi, "seed {seed} closed {closed} m {m}");
+                    assert!(
+                        close_pairs(&fused, &multi),
+                        "seed {seed} closed {closed} m {m}"
+                    );
                 }
                 let (mut fused, mut multi) = (Vec::new(), Vec::new());
                 lane_riesenfeld_fused::<Linear>(&data, closed, m, &mut fused).unwrap();
                 lane_riesenfeld_level::<Linear>(&data, closed, m, &mut multi).unwrap();
-                assert_eq!(fused, multi, "linear seed {seed} closed {closed} m {m}");
+                assert!(
+                    close_pairs(&fused, &multi),
+                    "linear seed {seed} closed {closed} m {m}"
+                );
             }
         }
     }
@@ -229,24 +235,24 @@ fn threaded_paths_equal_the_serial_kernels() {
             let threaded = refine(Polygon::new(&data, closed), Scheme::Mlr { m }, 1)
                 .unwrap()
                 .pnps;
-            assert_eq!(first_difference(&threaded, &serial), None, "m={m}");
+            assert!(close_pairs(&threaded, &serial), "m={m}");
             let mut serial = Vec::new();
             lane_riesenfeld_level::<Linear>(&normalised, closed, m, &mut serial).unwrap();
             let threaded = refine(Polygon::new(&data, closed), Scheme::Llr { m }, 1)
                 .unwrap()
                 .pnps;
-            assert_eq!(first_difference(&threaded, &serial), None, "LLR m={m}");
+            assert!(close_pairs(&threaded, &serial), "LLR m={m}");
         }
         let threaded = refine(Polygon::new(&data, closed), Scheme::L4pt, 1)
             .unwrap()
             .pnps;
         let serial = four_point_reference(&normalised, closed, true);
-        assert_eq!(first_difference(&threaded, &serial), None, "L4Pt");
+        assert!(close_pairs(&threaded, &serial), "L4Pt");
         let threaded = refine(Polygon::new(&data, closed), Scheme::M4pt, 1)
             .unwrap()
             .pnps;
         let serial = four_point_reference(&normalised, closed, false);
-        assert_eq!(first_difference(&threaded, &serial), None, "M4Pt");
+        assert!(close_pairs(&threaded, &serial), "M4Pt");
         let direct = refine(Polygon::new(&data, closed), Scheme::Mlr { m: 1 }, 2)
             .unwrap()
             .pnps;
@@ -347,7 +353,7 @@ fn four_point_reference(src: &[Pnp], closed: bool, linear: bool) -> Vec<Pnp> {
 }
 
 #[test]
-fn four_point_kernel_equals_the_public_averages_bit_for_bit() {
+fn four_point_kernel_equals_the_public_averages() {
     for seed in 0..40 {
         // refine normalises its input; so does the reference's input.
         let data = wobbly(2 + seed as usize % 7, seed);
@@ -358,7 +364,10 @@ fn four_point_kernel_equals_the_public_averages_bit_for_bit() {
                 else {
                     continue;
                 };
-                assert_eq!(fine, four_point_reference(&normalised, closed, linear));
+                assert!(close_pairs(
+                    &fine,
+                    &four_point_reference(&normalised, closed, linear)
+                ));
             }
         }
     }
@@ -686,13 +695,28 @@ fn same_bits(a: &[Pnp], b: &[Pnp]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| bits(x) == bits(y))
 }
 
+/// Whether two refined polygons agree to `10⁻¹²` relative (issue 29: the
+/// block kernels take small-angle series where the pair-by-pair levels take
+/// half-angle chains): every point within `10⁻¹²` of the reference's
+/// extent (at least 1) per coordinate, every normal within `10⁻¹²`.
+fn close_pairs(a: &[Pnp], b: &[Pnp]) -> bool {
+    let scale = b
+        .iter()
+        .fold(1.0_f64, |m, q| m.max(q.p.abs().max_element()));
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| {
+            (x.p - y.p).abs().max_element() <= 1e-12 * scale
+                && (x.n - y.n).abs().max_element() <= 1e-12
+        })
+}
+
 /// The block kernels (struct of arrays, vector loops) against the pair-by-
 /// pair levels they replace (today's kernels, kept as the reference and the
-/// rare-case path), bit for bit and error for error, for every scheme and
+/// rare-case path), to `10⁻¹²` relative and error for error, for every scheme and
 /// degree, open and closed; and the blocks really run where no normals are
 /// opposite.
 #[test]
-fn block_kernels_equal_the_pair_by_pair_levels_bit_for_bit() {
+fn block_kernels_equal_the_pair_by_pair_levels() {
     fn check<A: LaneAverage>(name: &str, data: &[Pnp], closed: bool, linear: bool) {
         let opposite = name.starts_with("opposite");
         for m in 1..=crate::geom::MAX_M {
@@ -704,7 +728,7 @@ fn block_kernels_equal_the_pair_by_pair_levels_bit_for_bit() {
             let what = format!("{name} closed {closed} linear {linear} m {m}");
             assert_eq!(a, b, "{what}");
             if a.is_ok() {
-                assert!(same_bits(&fast, &reference), "{what}");
+                assert!(close_pairs(&fast, &reference), "{what}");
             }
             let short = !closed && data.len() < m as usize + 4;
             let expected = (opposite && !linear) || short;
@@ -718,9 +742,9 @@ fn block_kernels_equal_the_pair_by_pair_levels_bit_for_bit() {
         let what = format!("{name} closed {closed} linear {linear} 4-point");
         assert_eq!(a, b, "{what}");
         if a.is_ok() {
-            assert!(same_bits(&fast, &reference), "{what}");
+            assert!(close_pairs(&fast, &reference), "{what}");
             assert!(
-                same_bits(&fast, &four_point_reference(data, closed, linear)),
+                close_pairs(&fast, &four_point_reference(data, closed, linear)),
                 "{what}: public averages"
             );
         }
@@ -737,7 +761,7 @@ fn block_kernels_equal_the_pair_by_pair_levels_bit_for_bit() {
 /// Six levels of `refine` (block kernels, several threads on the long
 /// levels) against six levels of the pair-by-pair reference levels, for
 /// every by-level scheme, open and closed, on smooth and sharply turning
-/// polygons: the same bits.
+/// polygons: the same to `10⁻¹²` relative.
 #[test]
 fn refine_by_blocks_equals_the_reference_levels_over_six_levels() {
     let reference = |data: &[Pnp], closed: bool, scheme: Scheme| -> Vec<Pnp> {
@@ -777,7 +801,7 @@ fn refine_by_blocks_equals_the_reference_levels_over_six_levels() {
                     continue;
                 };
                 assert!(
-                    same_bits(&fine, &reference(&data, closed, scheme)),
+                    close_pairs(&fine, &reference(&data, closed, scheme)),
                     "{scheme} closed {closed}"
                 );
             }
