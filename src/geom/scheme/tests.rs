@@ -864,3 +864,93 @@ fn refine_into_reuses_its_buffers_and_gives_refines_pairs() {
         }
     }
 }
+
+/// The block kernels' small-angle series (issue 29) against the public
+/// averages (the half-angle chains of `circle_average`, `linear_average`):
+/// `⊙_½` and `⊙_{−⅛}` to `4·10⁻¹⁶` relative (a few units in the last
+/// place) on angles up to the series'
+/// bound, each way round, at many orientations; and the series decline
+/// (flag [`SERIES_MISS`](super::kernels::SERIES_MISS)) just beyond it, on
+/// obtuse and on non-finite normals.
+#[test]
+fn small_angle_series_equal_the_exact_averages() {
+    use super::kernels::{SERIES_MAX, SERIES_MISS};
+    use crate::geom::{circle_average, linear_average};
+    let lane = |q: &Pnp| [q.p.x, q.p.y, q.n.x, q.n.y];
+    let close = |got: [f64; 4], want: Pnp, scale: f64| {
+        let d = [
+            (got[0] - want.p.x) / scale,
+            (got[1] - want.p.y) / scale,
+            got[2] - want.n.x,
+            got[3] - want.n.y,
+        ];
+        let worst = d.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
+        if worst > 4e-16 {
+            eprintln!("off by {worst:e}: {got:?} {want:?}");
+        }
+        worst <= 4e-16
+    };
+    // σ with sin²(σ/2) = SERIES_MAX, the widest angle the series take.
+    let widest = 2.0 * SERIES_MAX.sqrt().asin();
+    for i in 0..=200 {
+        let sigma = widest * (i as f64 / 100.0 - 1.0) * (1.0 - 1e-9);
+        for k in 0..7 {
+            let alpha = 0.9 * k as f64;
+            let a = Pnp {
+                p: DVec2::new(1.5, -0.5),
+                n: DVec2::from_angle(alpha),
+            };
+            let b = Pnp {
+                p: DVec2::new(-2.0, 3.0),
+                n: DVec2::from_angle(alpha + sigma),
+            };
+            let scale = 4.0;
+            for (a, b) in [(a, b), (b, a)] {
+                let what = format!("σ {sigma} α {alpha}");
+                let (half, flags) = Circle::half_lane_series(lane(&a), lane(&b));
+                assert_eq!(flags, 0, "{what}");
+                assert!(
+                    close(half, circle_average(a, b, 0.5).unwrap(), scale),
+                    "{what}"
+                );
+                let (half, flags) = Linear::half_lane_series(lane(&a), lane(&b));
+                assert_eq!(flags, 0, "{what}");
+                assert!(close(half, linear_average(a, b, 0.5), scale), "{what}");
+                let chain = |c: (super::kernels::ChainLane, u64)| {
+                    assert_eq!(c.1, 0, "{what}");
+                    c.0
+                };
+                let (an, bn) = (a.n, b.n);
+                let c = chain(Circle::chain_lane_series(an.x, an.y, bn.x, bn.y));
+                let forward = Circle::forward_lane(lane(&a), lane(&b), &c);
+                let backward = Circle::backward_lane(lane(&a), lane(&b), &c);
+                assert!(close(forward, circle_average(a, b, -0.125).unwrap(), scale));
+                assert!(close(
+                    backward,
+                    circle_average(b, a, -0.125).unwrap(),
+                    scale
+                ));
+                let c = chain(Linear::chain_lane_series(an.x, an.y, bn.x, bn.y));
+                let forward = Linear::forward_lane(lane(&a), lane(&b), &c);
+                let backward = Linear::backward_lane(lane(&a), lane(&b), &c);
+                assert!(close(forward, linear_average(a, b, -0.125), scale));
+                assert!(close(backward, linear_average(b, a, -0.125), scale));
+            }
+        }
+    }
+    // Beyond the bound, obtuse, opposite or not finite: declined.
+    let a = [0.0, 0.0, 1.0, 0.0];
+    for n in [
+        DVec2::from_angle(widest * (1.0 + 1e-6)),
+        DVec2::from_angle(-widest * (1.0 + 1e-6)),
+        DVec2::from_angle(2.0),
+        DVec2::new(-1.0, 0.0),
+        DVec2::new(f64::NAN, 0.0),
+    ] {
+        let b = [1.0, 1.0, n.x, n.y];
+        assert_eq!(Circle::half_lane_series(a, b).1, SERIES_MISS, "{n}");
+        assert_eq!(Linear::half_lane_series(a, b).1, SERIES_MISS, "{n}");
+        assert_eq!(Circle::chain_lane_series(1.0, 0.0, n.x, n.y).1, SERIES_MISS);
+        assert_eq!(Linear::chain_lane_series(1.0, 0.0, n.x, n.y).1, SERIES_MISS);
+    }
+}
