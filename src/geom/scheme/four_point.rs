@@ -2,8 +2,8 @@
 //! circle-preserving rule (DS4Pt).
 
 use super::kernels::{
-    Average, BY_NARROW, BY_SERIES, BY_WIDE, ChainLane, LaneAverage, Lanes, OBTUSE, OPPOSITE,
-    SERIES_MISS, Sink, half_into,
+    Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, MIXED, OBTUSE, OPPOSITE,
+    SERIES_MISS, Sink, block_terms, half_into, series_terms,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -109,12 +109,24 @@ fn fp_block<A: LaneAverage>(
         new,
         ..
     } = scratch;
-    let mut found = chains::<A, BY_SERIES>(src, chain, w + 2);
+    // Each edge's chain by its own angle (see `block_terms`).
+    let (nx, ny) = (&src.nx[..w + 3], &src.ny[..w + 3]);
+    let mut found = match block_terms(&nx[..w + 2], &ny[..w + 2], &nx[1..], &ny[1..]) {
+        2 => chains::<A, 2>(src, chain, w + 2),
+        3 => chains::<A, 3>(src, chain, w + 2),
+        6 => chains::<A, 6>(src, chain, w + 2),
+        0 => {
+            let found = chains::<A, BY_NARROW>(src, chain, w + 2);
+            if found & OBTUSE != 0 {
+                chains::<A, BY_WIDE>(src, chain, w + 2)
+            } else {
+                found
+            }
+        }
+        _ => SERIES_MISS,
+    };
     if found & SERIES_MISS != 0 {
-        found = chains::<A, BY_NARROW>(src, chain, w + 2);
-    }
-    if found & OBTUSE != 0 {
-        found = chains::<A, BY_WIDE>(src, chain, w + 2);
+        found = chains::<A, MIXED>(src, chain, w + 2);
     }
     left.resize(w);
     right.resize(w);
@@ -170,9 +182,10 @@ fn fp_block<A: LaneAverage>(
 }
 
 /// The chains of the edges `src[k] → src[k + 1]`, `k < count`, and their
-/// flags, by the arithmetic `MODE` names (see [`BY_SERIES`]).
+/// flags, by the arithmetic `MODE` names (a number of series terms,
+/// [`BY_NARROW`], [`BY_WIDE`] or [`MIXED`]).
 #[inline(always)]
-fn chains<A: LaneAverage, const MODE: u8>(
+fn chains<A: LaneAverage, const MODE: usize>(
     src: &Lanes,
     chain: &mut ChainLanes,
     count: usize,
@@ -194,9 +207,18 @@ fn chains<A: LaneAverage, const MODE: u8>(
     let (mut opposite, mut obtuse, mut miss) = (false, false, false);
     for k in 0..count {
         let (c, f) = match MODE {
-            BY_SERIES => A::chain_lane_series(nx[k], ny[k], nx[k + 1], ny[k + 1]),
             BY_NARROW => A::chain_lane::<false>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
-            _ => A::chain_lane::<true>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+            BY_WIDE => A::chain_lane::<true>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+            MIXED => {
+                let v = (1.0 - (nx[k] * nx[k + 1] + ny[k] * ny[k + 1])) * 0.5;
+                match series_terms(v) {
+                    2 => A::chain_lane_series::<2>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+                    3 => A::chain_lane_series::<3>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+                    6 => A::chain_lane_series::<6>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+                    _ => A::chain_lane::<true>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+                }
+            }
+            _ => A::chain_lane_series::<MODE>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
         };
         bracket[k] = c.bracket;
         rx[k] = c.rx;

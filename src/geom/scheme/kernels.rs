@@ -121,10 +121,53 @@ fn dyadic_chain(e: glam::DVec2, levels: u32, lanes: usize) -> DyadicChain {
 /// The circle average.
 pub(super) struct Circle;
 
+/// `v = (1 − n_a · n_b)/2 = sin²(σ/2)`, which chooses a pair's arithmetic
+/// (see [`series_terms`]), with exactly the arithmetic of the block loops.
+#[inline(always)]
+fn v_of(a: glam::DVec2, b: glam::DVec2) -> f64 {
+    (1.0 - (a.x * b.x + a.y * b.y)) * 0.5
+}
+
+/// A pair as plain numbers, and back.
+#[inline(always)]
+fn lane(q: &Pnp) -> Lane4 {
+    [q.p.x, q.p.y, q.n.x, q.n.y]
+}
+
+#[inline(always)]
+fn from_lane(q: Lane4) -> Pnp {
+    Pnp {
+        p: glam::DVec2::new(q[0], q[1]),
+        n: glam::DVec2::new(q[2], q[3]),
+    }
+}
+
+impl EighthChain {
+    /// The chain of [`LaneAverage::chain_lane`]'s numbers.
+    #[inline(always)]
+    fn from_lane(c: ChainLane) -> Self {
+        Self {
+            bracket: c.bracket,
+            rot: glam::DVec2::new(c.rx, c.ry),
+            normal_rot: (!c.keep).then(|| glam::DVec2::new(c.nrx, c.nry)),
+        }
+    }
+}
+
+/// The pair-by-pair averages take the small-angle series exactly where the
+/// block loops do (by the pair's own angle, [`series_terms`]), with the
+/// same arithmetic (the lane functions themselves), so that both kernels
+/// give the same bits and a pair comes out the same in any block or window.
 impl Average for Circle {
     #[inline]
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
-        rotation_between(a.n, b.n).map(|e| circle_half_with(a, b, e))
+        let series = |q: (Lane4, u64)| Some(from_lane(q.0));
+        match series_terms(v_of(a.n, b.n)) {
+            2 => series(Self::half_lane_series::<2>(lane(a), lane(b))),
+            3 => series(Self::half_lane_series::<3>(lane(a), lane(b))),
+            6 => series(Self::half_lane_series::<6>(lane(a), lane(b))),
+            _ => rotation_between(a.n, b.n).map(|e| circle_half_with(a, b, e)),
+        }
     }
     #[inline]
     fn minus_one(a: &Pnp, b: &Pnp) -> Option<Pnp> {
@@ -132,7 +175,14 @@ impl Average for Circle {
     }
     #[inline]
     fn eighth_chain(a: &Pnp, b: &Pnp) -> Option<EighthChain> {
-        rotation_between(a.n, b.n).map(EighthChain::of)
+        let (an, bn) = (a.n, b.n);
+        let series = |c: (ChainLane, u64)| Some(EighthChain::from_lane(c.0));
+        match series_terms(v_of(an, bn)) {
+            2 => series(Self::chain_lane_series::<2>(an.x, an.y, bn.x, bn.y)),
+            3 => series(Self::chain_lane_series::<3>(an.x, an.y, bn.x, bn.y)),
+            6 => series(Self::chain_lane_series::<6>(an.x, an.y, bn.x, bn.y)),
+            _ => rotation_between(an, bn).map(EighthChain::of),
+        }
     }
     #[inline]
     fn minus_eighth_forward(a: &Pnp, b: &Pnp, c: &EighthChain) -> Pnp {
@@ -282,13 +332,20 @@ impl Linear {
     }
 }
 
+/// As for [`Circle`]: the series where the block loops take them.
 impl Average for Linear {
     #[inline]
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
-        Some(Pnp {
-            p: (a.p + b.p) * 0.5,
-            n: Self::normal(a, b, 0.5),
-        })
+        let series = |q: (Lane4, u64)| Some(from_lane(q.0));
+        match series_terms(v_of(a.n, b.n)) {
+            2 => series(Self::half_lane_series::<2>(lane(a), lane(b))),
+            3 => series(Self::half_lane_series::<3>(lane(a), lane(b))),
+            6 => series(Self::half_lane_series::<6>(lane(a), lane(b))),
+            _ => Some(Pnp {
+                p: (a.p + b.p) * 0.5,
+                n: Self::normal(a, b, 0.5),
+            }),
+        }
     }
     #[inline]
     fn minus_one(a: &Pnp, b: &Pnp) -> Option<Pnp> {
@@ -299,6 +356,14 @@ impl Average for Linear {
     }
     #[inline]
     fn eighth_chain(a: &Pnp, b: &Pnp) -> Option<EighthChain> {
+        let (an, bn) = (a.n, b.n);
+        let series = |c: (ChainLane, u64)| Some(EighthChain::from_lane(c.0));
+        match series_terms(v_of(an, bn)) {
+            2 => return series(Self::chain_lane_series::<2>(an.x, an.y, bn.x, bn.y)),
+            3 => return series(Self::chain_lane_series::<3>(an.x, an.y, bn.x, bn.y)),
+            6 => return series(Self::chain_lane_series::<6>(an.x, an.y, bn.x, bn.y)),
+            _ => {}
+        }
         Some(EighthChain {
             bracket: 0.0,
             rot: glam::DVec2::ZERO,
@@ -478,103 +543,177 @@ pub(super) const OBTUSE: u64 = 2;
 /// series (or a non-finite one), so the block is redone exactly.
 pub(super) const SERIES_MISS: u64 = 4;
 
-/// How a block pass works out its averages: by the small-angle series
-/// (the first pass of every block), exactly with the half angle's first
-/// branch only, or exactly with both branches (see [`half_angle_lane`]).
-pub(super) const BY_SERIES: u8 = 0;
-/// See [`BY_SERIES`].
-pub(super) const BY_NARROW: u8 = 1;
-/// See [`BY_SERIES`].
-pub(super) const BY_WIDE: u8 = 2;
+/// How a block pass works out its averages: by the small-angle series with
+/// `2`, `3` or `6` terms (see [`series_terms`]), exactly with the half
+/// angle's first branch only (`BY_NARROW`), or exactly with both branches
+/// (`BY_WIDE`, see [`half_angle_lane`]).
+pub(super) const BY_NARROW: usize = 100;
+/// See [`BY_NARROW`].
+pub(super) const BY_WIDE: usize = 101;
 
-/// The largest `v = sin²(σ/2) = (1 − n_a · n_b)/2` the series take
-/// (`|σ| ≤ 0.0895`, about 5.1°): their truncation error there is below
-/// `3·10⁻¹⁷` relative (the next term, `O(v⁶)`, checked against 40-digit
-/// values), so they agree with the exact half-angle chains to rounding.
-pub(super) const SERIES_MAX: f64 = 2e-3;
-
-/// `k₀ + k₁v + … + k₅v⁵` by Estrin's scheme, given `v² ` and `v⁴` (shared
-/// by all the series of one average, and a shorter dependency chain than
-/// Horner's).
-#[inline(always)]
-fn series(k: &[f64; 6], v: f64, v2: f64, v4: f64) -> f64 {
-    (k[0] + v * k[1]) + v2 * (k[2] + v * k[3]) + v4 * (k[4] + v * k[5])
+/// The largest `v = sin²(σ/2) = (1 − n_a · n_b)/2` at which the series of
+/// `terms` terms are taken: there their truncation error (checked against
+/// 40-digit values of the functions) is below `5·10⁻¹⁷` relative, so they
+/// agree with the exact half-angle chains to rounding. Six terms reach
+/// `|σ| ≤ 0.0566` (about 3.2°), three `|σ| ≤ 2.8·10⁻³`, two
+/// `|σ| ≤ 1.4·10⁻⁴`.
+pub(super) const fn series_max(terms: usize) -> f64 {
+    match terms {
+        2 => 5e-9,
+        3 => 2e-6,
+        _ => 8e-4,
+    }
 }
 
-/// The series in `v = sin²(σ/2)` (with `c = sin σ`), each to `v⁵`, the
-/// exact rationals of their Taylor coefficients (from `θ = σ/2 =
-/// asin √v`):
-/// `cos(σ/2) = √(1 − v)`.
-const COS_HALF: [f64; 6] = [1.0, -0.5, -0.125, -0.0625, -0.0390625, -0.02734375];
-/// `sin(σ/2) / c = 1 / (2√(1 − v))`.
-const SIN_HALF: [f64; 6] = [0.5, 0.25, 0.1875, 0.15625, 0.13671875, 0.123046875];
-/// `tan(σ/4) / c = 1 / (2 cos(σ/2)(1 + cos(σ/2)))`.
+/// The fewest series terms that take every `v ≤ v_max` (see
+/// [`series_max`]), or `0` where none do (the exact chains).
+#[inline(always)]
+pub(super) fn series_terms(v_max: f64) -> usize {
+    if v_max <= series_max(2) {
+        2
+    } else if v_max <= series_max(3) {
+        3
+    } else if v_max <= series_max(6) {
+        6
+    } else {
+        0
+    }
+}
+
+/// `k₀ + k₁u + … + k_{T−1}u^{T−1}` for `T` = 2, 3 or 6 terms (Estrin's
+/// scheme for 6, given `u²` and `u⁴`, which all the series of one average
+/// share: a shorter dependency chain than Horner's).
+#[inline(always)]
+fn series<const T: usize>(k: &[f64; 6], u: f64, u2: f64, u4: f64) -> f64 {
+    match T {
+        2 => k[0] + u * k[1],
+        3 => (k[0] + u * k[1]) + u2 * k[2],
+        _ => (k[0] + u * k[1]) + u2 * (k[2] + u * k[3]) + u4 * (k[4] + u * k[5]),
+    }
+}
+
+/// The series in `u = c² = sin²σ` (with `c = n_a × n_b = sin σ`), each to
+/// `u⁵`, the exact rationals of their Taylor coefficients (from
+/// `σ = asin c`) rounded to `f64`. In `u` rather than in `1 − cos σ`, the
+/// rotations they make stay unit where the normals' lengths are off by
+/// rounding (`(cos, sin)` from `1 − cos σ` would grow a normal's error by
+/// half at each average):
+/// `cos(σ/2)`: `1, −1/8, −5/128, −21/1024, …`.
+const COS_HALF: [f64; 6] = [
+    1.0,
+    -0.125,
+    -0.0390625,
+    -0.0205078125,
+    -0.013092041015625,
+    -0.009273529052734375,
+];
+/// `sin(σ/2) / c`: `1/2, 1/16, 7/256, 33/2048, …`.
+const SIN_HALF: [f64; 6] = [
+    0.5,
+    0.0625,
+    0.02734375,
+    0.01611328125,
+    0.0109100341796875,
+    0.008008956909179688,
+];
+/// `tan(σ/4) / c`: `1/4, 3/64, 11/512, 211/16384, …`.
 const TAN_QUARTER: [f64; 6] = [
     0.25,
-    0.1875,
-    0.15625,
-    0.13671875,
-    0.123046875,
-    0.11279296875,
+    0.046875,
+    0.021484375,
+    0.01287841796875,
+    0.00879669189453125,
+    0.006492137908935547,
 ];
 /// `−1 / (8 cos(σ/16) cos(σ/8) cos(σ/4)) = −sin(σ/16) / sin(σ/2)`, the
-/// bracket of `⊙_{−⅛}`: `−1/8, −21/1024, −2415/262144, …`.
+/// bracket of `⊙_{−⅛}`: `−1/8, −21/4096, −7791/4194304, …`.
 const EIGHTH_BRACKET: [f64; 6] = [
     -0.125,
-    -0.0205078125,
-    -0.009212493896484375,
-    -0.0054802000522613525,
-    -0.003728391311597079,
-    -0.0027449221829556336,
+    -0.005126953125,
+    -0.0018575191497802734,
+    -0.0010143877007067204,
+    -0.0006592598572296993,
+    -0.0004717427514164818,
 ];
-/// `cos(σ/8)`: `1, −1/32, −21/2048, …`.
+/// `cos(σ/8)`: `1, −1/128, −85/32768, …`.
 const COS_EIGHTH: [f64; 6] = [
     1.0,
-    -0.03125,
-    -0.01025390625,
-    -0.0054473876953125,
-    -0.00349581241607666,
-    -0.0024834834039211273,
+    -0.0078125,
+    -0.002593994140625,
+    -0.0013821125030517578,
+    -0.0008881152607500553,
+    -0.0006313944431894924,
 ];
-/// `sin(σ/8) / c`: `1/8, 21/256, 1071/16384, …`.
+/// `sin(σ/8) / c`: `1/8, 21/1024, 2415/262144, …`.
 const SIN_EIGHTH: [f64; 6] = [
     0.125,
-    0.08203125,
-    0.06536865234375,
-    0.05593299865722656,
-    0.049669668078422546,
-    0.045126022305339575,
+    0.0205078125,
+    0.009212493896484375,
+    0.0054802000522613525,
+    0.003728391311597079,
+    0.0027449221829556336,
 ];
-/// `cos(9σ/16)`, the chord rotation of `⊙_{−⅛}`: `1, −81/128, …`.
+/// `cos(9σ/16)`, the chord rotation of `⊙_{−⅛}`: `1, −81/512, …`.
 const COS_CHORD: [f64; 6] = [
     1.0,
-    -0.6328125,
-    -0.144195556640625,
-    -0.07082104682922363,
-    -0.043927228543907404,
-    -0.03061941364649101,
+    -0.158203125,
+    -0.04856300354003906,
+    -0.02538808062672615,
+    -0.01617746348529181,
+    -0.011447100138919808,
 ];
-/// `−sin(9σ/16) / c`: `−9/16, −525/2048, …`.
+/// `−sin(9σ/16) / c`: `−9/16, −525/8192, …`.
 const SIN_CHORD: [f64; 6] = [
     -0.5625,
-    -0.25634765625,
-    -0.1888561248779297,
-    -0.15618570148944855,
-    -0.13608628287329338,
-    -0.1221490371415257,
+    -0.0640869140625,
+    -0.027825236320495605,
+    -0.016353019746020436,
+    -0.011057274581958154,
+    -0.008110369548662844,
 ];
 
-/// `(n_a · n_b, n_a × n_b)`, `v = (1 − n_a · n_b)/2` with `v²` and `v⁴`, and
-/// the flag [`SERIES_MISS`] unless `v ≤` [`SERIES_MAX`] (so also for NaN).
+/// `c = n_a × n_b`, `u = c²` with `u²` and `u⁴`, and the flag
+/// [`SERIES_MISS`] unless `v = (1 − n_a · n_b)/2 ≤` [`series_max`]`(T)`
+/// (so also for NaN).
 #[inline(always)]
-fn series_lane(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, [f64; 3], u64) {
+fn series_lane<const T: usize>(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, [f64; 3], u64) {
     let d = anx * bnx + any * bny;
     let c = anx * bny - any * bnx;
     let v = (1.0 - d) * 0.5;
-    let v2 = v * v;
-    let miss = u64::from(!(v <= SERIES_MAX)) * SERIES_MISS;
-    (c, [v, v2, v2 * v2], miss)
+    let u = c * c;
+    let u2 = u * u;
+    let miss = u64::from(!(v <= series_max(T))) * SERIES_MISS;
+    (c, [u, u2, u2 * u2], miss)
 }
+
+/// The series terms ([`series_terms`]) of the pairs of normals
+/// `(a[t], b[t])` with the smallest and the largest `v = (1 − n_a · n_b)/2`
+/// (NaN ignored: the series passes flag it). Each pair's arithmetic is
+/// chosen by its own `v` alone, never by its block's, so that a pair comes
+/// out the same whatever block it is made in (`refine_update` gives
+/// `refine`'s bits): a block whose pairs all take one series runs that
+/// series' loop, any other block the per-pair choice ([`MIXED`]).
+#[inline(always)]
+pub(super) fn block_terms(anx: &[f64], any: &[f64], bnx: &[f64], bny: &[f64]) -> usize {
+    let len = anx.len();
+    let (any, bnx, bny) = (&any[..len], &bnx[..len], &bny[..len]);
+    let (mut least, mut most) = (1.0_f64, -1.0_f64);
+    for t in 0..len {
+        let d = anx[t] * bnx[t] + any[t] * bny[t];
+        least = if d < least { d } else { least };
+        most = if d > most { d } else { most };
+    }
+    // The widest angle has the least `d`, the narrowest the most.
+    let (hi, lo) = (
+        series_terms((1.0 - least) * 0.5),
+        series_terms((1.0 - most) * 0.5),
+    );
+    if hi == lo { hi } else { MIXED }
+}
+
+/// A block pass that chooses each pair's arithmetic by its own `v`: the
+/// shortest series that takes it, else the exact chain with both branches.
+pub(super) const MIXED: usize = 102;
 
 /// The flags of `(n_a · n_b, opposite)`, as plain bits so that a loop can
 /// gather them with an `or`.
@@ -607,11 +746,12 @@ pub(super) trait LaneAverage: Average {
     fn half_lane<const WIDE: bool>(a: Lane4, b: Lane4) -> (Lane4, u64);
     /// [`LaneAverage::half_lane`] by small-angle series (no square root or
     /// division), equal to it to rounding (`10⁻¹⁶` relative) where
-    /// `sin²(σ/2) ≤` [`SERIES_MAX`]; elsewhere it flags [`SERIES_MISS`] and
-    /// the block is redone by `half_lane`. The default is `half_lane`'s
-    /// first branch (for averages without series).
+    /// `sin²(σ/2) ≤` [`series_max`]`(TERMS)` (`TERMS` = 2, 3 or 6);
+    /// elsewhere it flags [`SERIES_MISS`] and the block is redone by
+    /// `half_lane`. The default is `half_lane`'s first branch (for averages
+    /// without series).
     #[inline(always)]
-    fn half_lane_series(a: Lane4, b: Lane4) -> (Lane4, u64) {
+    fn half_lane_series<const TERMS: usize>(a: Lane4, b: Lane4) -> (Lane4, u64) {
         Self::half_lane::<false>(a, b)
     }
     /// [`Average::eighth_chain`] of the edge with normals `a → b`, and its
@@ -620,7 +760,12 @@ pub(super) trait LaneAverage: Average {
     /// [`LaneAverage::chain_lane`] by small-angle series, as
     /// [`LaneAverage::half_lane_series`] is to `half_lane`.
     #[inline(always)]
-    fn chain_lane_series(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64) {
+    fn chain_lane_series<const TERMS: usize>(
+        anx: f64,
+        any: f64,
+        bnx: f64,
+        bny: f64,
+    ) -> (ChainLane, u64) {
         Self::chain_lane::<false>(anx, any, bnx, bny)
     }
     /// [`Average::minus_eighth_forward`].
@@ -630,16 +775,16 @@ pub(super) trait LaneAverage: Average {
 }
 
 impl LaneAverage for Circle {
-    /// `cos(σ/2) = √(1 − v)`, `sin(σ/2) = c/(2√(1 − v))` and `tan(σ/4)`
-    /// by their series (`v = sin²(σ/2)`, `c = sin σ`).
+    /// `cos(σ/2)`, `sin(σ/2)` and `tan(σ/4)` by their series in
+    /// `u = sin²σ` (`c = sin σ = n_a × n_b`).
     #[inline(always)]
-    fn half_lane_series(a: Lane4, b: Lane4) -> (Lane4, u64) {
+    fn half_lane_series<const T: usize>(a: Lane4, b: Lane4) -> (Lane4, u64) {
         let [ax, ay, anx, any] = a;
         let [bx, by, bnx, bny] = b;
-        let (c, [v, v2, v4], miss) = series_lane(anx, any, bnx, bny);
-        let c1 = series(&COS_HALF, v, v2, v4);
-        let s1 = c * series(&SIN_HALF, v, v2, v4);
-        let k = 0.5 * (c * series(&TAN_QUARTER, v, v2, v4));
+        let (c, [u, u2, u4], miss) = series_lane::<T>(anx, any, bnx, bny);
+        let c1 = series::<T>(&COS_HALF, u, u2, u4);
+        let s1 = c * series::<T>(&SIN_HALF, u, u2, u4);
+        let k = 0.5 * (c * series::<T>(&TAN_QUARTER, u, u2, u4));
         let (vx, vy) = (bx - ax, by - ay);
         (
             [
@@ -653,15 +798,20 @@ impl LaneAverage for Circle {
     }
     /// The bracket, `e(−9σ/16)` and `e(−σ/8)` by their series.
     #[inline(always)]
-    fn chain_lane_series(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64) {
-        let (c, [v, v2, v4], miss) = series_lane(anx, any, bnx, bny);
+    fn chain_lane_series<const T: usize>(
+        anx: f64,
+        any: f64,
+        bnx: f64,
+        bny: f64,
+    ) -> (ChainLane, u64) {
+        let (c, [u, u2, u4], miss) = series_lane::<T>(anx, any, bnx, bny);
         (
             ChainLane {
-                bracket: series(&EIGHTH_BRACKET, v, v2, v4),
-                rx: series(&COS_CHORD, v, v2, v4),
-                ry: c * series(&SIN_CHORD, v, v2, v4),
-                nrx: series(&COS_EIGHTH, v, v2, v4),
-                nry: -(c * series(&SIN_EIGHTH, v, v2, v4)),
+                bracket: series::<T>(&EIGHTH_BRACKET, u, u2, u4),
+                rx: series::<T>(&COS_CHORD, u, u2, u4),
+                ry: c * series::<T>(&SIN_CHORD, u, u2, u4),
+                nrx: series::<T>(&COS_EIGHTH, u, u2, u4),
+                nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, u4)),
                 keep: false,
             },
             miss,
@@ -733,11 +883,11 @@ impl LaneAverage for Circle {
 impl LaneAverage for Linear {
     /// The normal by the series of `e(σ/2)`; never opposite (`v` is small).
     #[inline(always)]
-    fn half_lane_series(a: Lane4, b: Lane4) -> (Lane4, u64) {
+    fn half_lane_series<const T: usize>(a: Lane4, b: Lane4) -> (Lane4, u64) {
         let [ax, ay, anx, any] = a;
-        let (c, [v, v2, v4], miss) = series_lane(anx, any, b[2], b[3]);
-        let c1 = series(&COS_HALF, v, v2, v4);
-        let s1 = c * series(&SIN_HALF, v, v2, v4);
+        let (c, [u, u2, u4], miss) = series_lane::<T>(anx, any, b[2], b[3]);
+        let c1 = series::<T>(&COS_HALF, u, u2, u4);
+        let s1 = c * series::<T>(&SIN_HALF, u, u2, u4);
         (
             [
                 (ax + b[0]) * 0.5,
@@ -750,15 +900,20 @@ impl LaneAverage for Linear {
     }
     /// `e(−σ/8)` by its series.
     #[inline(always)]
-    fn chain_lane_series(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64) {
-        let (c, [v, v2, v4], miss) = series_lane(anx, any, bnx, bny);
+    fn chain_lane_series<const T: usize>(
+        anx: f64,
+        any: f64,
+        bnx: f64,
+        bny: f64,
+    ) -> (ChainLane, u64) {
+        let (c, [u, u2, u4], miss) = series_lane::<T>(anx, any, bnx, bny);
         (
             ChainLane {
                 bracket: 0.0,
                 rx: 0.0,
                 ry: 0.0,
-                nrx: series(&COS_EIGHTH, v, v2, v4),
-                nry: -(c * series(&SIN_EIGHTH, v, v2, v4)),
+                nrx: series::<T>(&COS_EIGHTH, u, u2, u4),
+                nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, u4)),
                 keep: false,
             },
             miss,
@@ -852,37 +1007,63 @@ impl View<'_> {
 
 /// `out[t] = a[t] ⊙_½ b[t]` for every `t` (`a` and `b` of one length), one
 /// loop over the lanes; returns whether some normals were opposite (only
-/// ever for the circle average). The loop takes the small-angle series
-/// first; where some angle is too wide for them it runs again exactly with
-/// the half angle's first branch only, and where some `n_a · n_b < 0` once
-/// more with both.
+/// ever for the circle average). Each pair takes the shortest small-angle
+/// series its angle allows ([`series_terms`]), or the exact half-angle
+/// chain: a block whose pairs all take one series runs that series' loop; a
+/// block whose pairs all need the exact chain runs it with the half angle's
+/// first branch only, and where some `n_a · n_b < 0` once more with both
+/// (which gives the same bits where `n_a · n_b ≥ 0`); any other block (or
+/// NaN) chooses pair by pair (see [`block_terms`]).
 #[inline(always)]
 pub(super) fn half_into<A: LaneAverage>(a: View<'_>, b: View<'_>, out: &mut Lanes) -> bool {
-    let mut found = half_into_as::<A, BY_SERIES>(a, b, out);
+    let mut found = match block_terms(a.nx, a.ny, b.nx, b.ny) {
+        2 => half_into_as::<A, 2>(a, b, out),
+        3 => half_into_as::<A, 3>(a, b, out),
+        6 => half_into_as::<A, 6>(a, b, out),
+        0 => {
+            let found = half_into_as::<A, BY_NARROW>(a, b, out);
+            if found & OBTUSE != 0 {
+                half_into_as::<A, BY_WIDE>(a, b, out)
+            } else {
+                found
+            }
+        }
+        _ => SERIES_MISS,
+    };
     if found & SERIES_MISS != 0 {
-        found = half_into_as::<A, BY_NARROW>(a, b, out);
-    }
-    if found & OBTUSE != 0 {
-        found = half_into_as::<A, BY_WIDE>(a, b, out);
+        found = half_into_as::<A, MIXED>(a, b, out);
     }
     found & OPPOSITE != 0
 }
 
 /// The half average of `a` and `b` by the arithmetic `MODE` names
-/// ([`BY_SERIES`], [`BY_NARROW`] or [`BY_WIDE`]).
+/// (a number of series terms, [`BY_NARROW`], [`BY_WIDE`] or [`MIXED`]).
 #[inline(always)]
-pub(super) fn half_lane_as<A: LaneAverage, const MODE: u8>(a: Lane4, b: Lane4) -> (Lane4, u64) {
+pub(super) fn half_lane_as<A: LaneAverage, const MODE: usize>(a: Lane4, b: Lane4) -> (Lane4, u64) {
     match MODE {
-        BY_SERIES => A::half_lane_series(a, b),
         BY_NARROW => A::half_lane::<false>(a, b),
-        _ => A::half_lane::<true>(a, b),
+        BY_WIDE => A::half_lane::<true>(a, b),
+        MIXED => {
+            let v = (1.0 - (a[2] * b[2] + a[3] * b[3])) * 0.5;
+            match series_terms(v) {
+                2 => A::half_lane_series::<2>(a, b),
+                3 => A::half_lane_series::<3>(a, b),
+                6 => A::half_lane_series::<6>(a, b),
+                _ => A::half_lane::<true>(a, b),
+            }
+        }
+        _ => A::half_lane_series::<MODE>(a, b),
     }
 }
 
 /// [`half_into`] by the arithmetic `MODE` names; returns the flags of all
 /// the averages.
 #[inline(always)]
-fn half_into_as<A: LaneAverage, const MODE: u8>(a: View<'_>, b: View<'_>, out: &mut Lanes) -> u64 {
+fn half_into_as<A: LaneAverage, const MODE: usize>(
+    a: View<'_>,
+    b: View<'_>,
+    out: &mut Lanes,
+) -> u64 {
     let len = a.len();
     out.resize(len);
     let (ax, ay, anx, any) = (&a.x[..len], &a.y[..len], &a.nx[..len], &a.ny[..len]);

@@ -175,7 +175,7 @@ fn m1_sampling_gives_the_same_bits_with_and_without_vector_instructions() {
 }
 
 #[test]
-fn fused_lane_riesenfeld_equals_the_multi_pass_level() {
+fn fused_lane_riesenfeld_equals_the_multi_pass_level_bit_for_bit() {
     for seed in 0..30 {
         let data = validated(&wobbly(2 + seed as usize % 7, seed)).unwrap();
         for closed in [false, true] {
@@ -185,18 +185,12 @@ fn fused_lane_riesenfeld_equals_the_multi_pass_level() {
                 let b = lane_riesenfeld_level::<Circle>(&data, closed, m, &mut multi);
                 assert_eq!(a, b);
                 if a.is_ok() {
-                    assert!(
-                        close_pairs(&fused, &multi),
-                        "seed {seed} closed {closed} m {m}"
-                    );
+                    assert_eq!(fused, multi, "seed {seed} closed {closed} m {m}");
                 }
                 let (mut fused, mut multi) = (Vec::new(), Vec::new());
                 lane_riesenfeld_fused::<Linear>(&data, closed, m, &mut fused).unwrap();
                 lane_riesenfeld_level::<Linear>(&data, closed, m, &mut multi).unwrap();
-                assert!(
-                    close_pairs(&fused, &multi),
-                    "linear seed {seed} closed {closed} m {m}"
-                );
+                assert_eq!(fused, multi, "linear seed {seed} closed {closed} m {m}");
             }
         }
     }
@@ -235,13 +229,13 @@ fn threaded_paths_equal_the_serial_kernels() {
             let threaded = refine(Polygon::new(&data, closed), Scheme::Mlr { m }, 1)
                 .unwrap()
                 .pnps;
-            assert!(close_pairs(&threaded, &serial), "m={m}");
+            assert_eq!(first_difference(&threaded, &serial), None, "m={m}");
             let mut serial = Vec::new();
             lane_riesenfeld_level::<Linear>(&normalised, closed, m, &mut serial).unwrap();
             let threaded = refine(Polygon::new(&data, closed), Scheme::Llr { m }, 1)
                 .unwrap()
                 .pnps;
-            assert!(close_pairs(&threaded, &serial), "LLR m={m}");
+            assert_eq!(first_difference(&threaded, &serial), None, "LLR m={m}");
         }
         let threaded = refine(Polygon::new(&data, closed), Scheme::L4pt, 1)
             .unwrap()
@@ -700,23 +694,28 @@ fn same_bits(a: &[Pnp], b: &[Pnp]) -> bool {
 /// half-angle chains): every point within `10⁻¹²` of the reference's
 /// extent (at least 1) per coordinate, every normal within `10⁻¹²`.
 fn close_pairs(a: &[Pnp], b: &[Pnp]) -> bool {
+    let tol = 1e-12;
     let scale = b
         .iter()
         .fold(1.0_f64, |m, q| m.max(q.p.abs().max_element()));
-    a.len() == b.len()
-        && a.iter().zip(b).all(|(x, y)| {
-            (x.p - y.p).abs().max_element() <= 1e-12 * scale
-                && (x.n - y.n).abs().max_element() <= 1e-12
-        })
+    let worst = a.iter().zip(b).fold(0.0_f64, |m, (x, y)| {
+        let p = (x.p - y.p).abs().max_element() / scale;
+        m.max(p).max((x.n - y.n).abs().max_element())
+    });
+    if worst > tol || a.len() != b.len() {
+        eprintln!("lengths {} {}, off by {worst:e}", a.len(), b.len());
+    }
+    a.len() == b.len() && worst <= tol
 }
 
 /// The block kernels (struct of arrays, vector loops) against the pair-by-
 /// pair levels they replace (today's kernels, kept as the reference and the
-/// rare-case path), to `10⁻¹²` relative and error for error, for every scheme and
+/// rare-case path), bit for bit and error for error (and the 4-point
+/// levels the public averages' to `10⁻¹²` relative), for every scheme and
 /// degree, open and closed; and the blocks really run where no normals are
 /// opposite.
 #[test]
-fn block_kernels_equal_the_pair_by_pair_levels() {
+fn block_kernels_equal_the_pair_by_pair_levels_bit_for_bit() {
     fn check<A: LaneAverage>(name: &str, data: &[Pnp], closed: bool, linear: bool) {
         let opposite = name.starts_with("opposite");
         for m in 1..=crate::geom::MAX_M {
@@ -728,7 +727,7 @@ fn block_kernels_equal_the_pair_by_pair_levels() {
             let what = format!("{name} closed {closed} linear {linear} m {m}");
             assert_eq!(a, b, "{what}");
             if a.is_ok() {
-                assert!(close_pairs(&fast, &reference), "{what}");
+                assert!(same_bits(&fast, &reference), "{what}");
             }
             let short = !closed && data.len() < m as usize + 4;
             let expected = (opposite && !linear) || short;
@@ -742,7 +741,7 @@ fn block_kernels_equal_the_pair_by_pair_levels() {
         let what = format!("{name} closed {closed} linear {linear} 4-point");
         assert_eq!(a, b, "{what}");
         if a.is_ok() {
-            assert!(close_pairs(&fast, &reference), "{what}");
+            assert!(same_bits(&fast, &reference), "{what}");
             assert!(
                 close_pairs(&fast, &four_point_reference(data, closed, linear)),
                 "{what}: public averages"
@@ -761,7 +760,7 @@ fn block_kernels_equal_the_pair_by_pair_levels() {
 /// Six levels of `refine` (block kernels, several threads on the long
 /// levels) against six levels of the pair-by-pair reference levels, for
 /// every by-level scheme, open and closed, on smooth and sharply turning
-/// polygons: the same to `10⁻¹²` relative.
+/// polygons: the same bits.
 #[test]
 fn refine_by_blocks_equals_the_reference_levels_over_six_levels() {
     let reference = |data: &[Pnp], closed: bool, scheme: Scheme| -> Vec<Pnp> {
@@ -801,7 +800,7 @@ fn refine_by_blocks_equals_the_reference_levels_over_six_levels() {
                     continue;
                 };
                 assert!(
-                    close_pairs(&fine, &reference(&data, closed, scheme)),
+                    same_bits(&fine, &reference(&data, closed, scheme)),
                     "{scheme} closed {closed}"
                 );
             }
@@ -865,92 +864,192 @@ fn refine_into_reuses_its_buffers_and_gives_refines_pairs() {
     }
 }
 
-/// The block kernels' small-angle series (issue 29) against the public
-/// averages (the half-angle chains of `circle_average`, `linear_average`):
-/// `⊙_½` and `⊙_{−⅛}` to `4·10⁻¹⁶` relative (a few units in the last
-/// place) on angles up to the series'
-/// bound, each way round, at many orientations; and the series decline
-/// (flag [`SERIES_MISS`](super::kernels::SERIES_MISS)) just beyond it, on
-/// obtuse and on non-finite normals.
+/// The block kernels' small-angle series (issue 29) with 2, 3 and 6 terms
+/// against the public averages (the half-angle chains of `circle_average`,
+/// `linear_average`): `⊙_½` and `⊙_{−⅛}` to `4·10⁻¹⁶` relative (a few
+/// units in the last place) on angles up to each series' bound, each way
+/// round, at many orientations; and the series decline (flag
+/// [`SERIES_MISS`](super::kernels::SERIES_MISS)) just beyond it, on obtuse
+/// and opposite normals and on non-finite ones.
 #[test]
 fn small_angle_series_equal_the_exact_averages() {
-    use super::kernels::{SERIES_MAX, SERIES_MISS};
-    use crate::geom::{circle_average, linear_average};
-    let lane = |q: &Pnp| [q.p.x, q.p.y, q.n.x, q.n.y];
-    let close = |got: [f64; 4], want: Pnp, scale: f64| {
-        let d = [
-            (got[0] - want.p.x) / scale,
-            (got[1] - want.p.y) / scale,
-            got[2] - want.n.x,
-            got[3] - want.n.y,
-        ];
-        let worst = d.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
-        if worst > 4e-16 {
-            eprintln!("off by {worst:e}: {got:?} {want:?}");
-        }
-        worst <= 4e-16
-    };
-    // σ with sin²(σ/2) = SERIES_MAX, the widest angle the series take.
-    let widest = 2.0 * SERIES_MAX.sqrt().asin();
-    for i in 0..=200 {
-        let sigma = widest * (i as f64 / 100.0 - 1.0) * (1.0 - 1e-9);
-        for k in 0..7 {
-            let alpha = 0.9 * k as f64;
-            let a = Pnp {
-                p: DVec2::new(1.5, -0.5),
-                n: DVec2::from_angle(alpha),
-            };
-            let b = Pnp {
-                p: DVec2::new(-2.0, 3.0),
-                n: DVec2::from_angle(alpha + sigma),
-            };
-            let scale = 4.0;
-            for (a, b) in [(a, b), (b, a)] {
-                let what = format!("σ {sigma} α {alpha}");
-                let (half, flags) = Circle::half_lane_series(lane(&a), lane(&b));
-                assert_eq!(flags, 0, "{what}");
-                assert!(
-                    close(half, circle_average(a, b, 0.5).unwrap(), scale),
-                    "{what}"
-                );
-                let (half, flags) = Linear::half_lane_series(lane(&a), lane(&b));
-                assert_eq!(flags, 0, "{what}");
-                assert!(close(half, linear_average(a, b, 0.5), scale), "{what}");
-                let chain = |c: (super::kernels::ChainLane, u64)| {
-                    assert_eq!(c.1, 0, "{what}");
-                    c.0
+    check::<2>();
+    check::<3>();
+    check::<6>();
+    fn check<const T: usize>() {
+        use super::kernels::{SERIES_MISS, series_max};
+        use crate::geom::{circle_average, linear_average};
+        let lane = |q: &Pnp| [q.p.x, q.p.y, q.n.x, q.n.y];
+        let close = |got: [f64; 4], want: Pnp, scale: f64| {
+            let d = [
+                (got[0] - want.p.x) / scale,
+                (got[1] - want.p.y) / scale,
+                got[2] - want.n.x,
+                got[3] - want.n.y,
+            ];
+            let worst = d.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
+            if worst > 4e-16 {
+                eprintln!("{T} terms: off by {worst:e}: {got:?} {want:?}");
+            }
+            worst <= 4e-16
+        };
+        // σ with sin²(σ/2) = series_max(T), the widest angle the series take.
+        let widest = 2.0 * series_max(T).sqrt().asin();
+        for i in 0..=200 {
+            let sigma = widest * (i as f64 / 100.0 - 1.0) * (1.0 - 1e-6);
+            for k in 0..7 {
+                let alpha = 0.9 * k as f64;
+                let a = Pnp {
+                    p: DVec2::new(1.5, -0.5),
+                    n: DVec2::from_angle(alpha),
                 };
-                let (an, bn) = (a.n, b.n);
-                let c = chain(Circle::chain_lane_series(an.x, an.y, bn.x, bn.y));
-                let forward = Circle::forward_lane(lane(&a), lane(&b), &c);
-                let backward = Circle::backward_lane(lane(&a), lane(&b), &c);
-                assert!(close(forward, circle_average(a, b, -0.125).unwrap(), scale));
-                assert!(close(
-                    backward,
-                    circle_average(b, a, -0.125).unwrap(),
-                    scale
-                ));
-                let c = chain(Linear::chain_lane_series(an.x, an.y, bn.x, bn.y));
-                let forward = Linear::forward_lane(lane(&a), lane(&b), &c);
-                let backward = Linear::backward_lane(lane(&a), lane(&b), &c);
-                assert!(close(forward, linear_average(a, b, -0.125), scale));
-                assert!(close(backward, linear_average(b, a, -0.125), scale));
+                let b = Pnp {
+                    p: DVec2::new(-2.0, 3.0),
+                    n: DVec2::from_angle(alpha + sigma),
+                };
+                let scale = 4.0;
+                for (a, b) in [(a, b), (b, a)] {
+                    let what = format!("{T} terms σ {sigma} α {alpha}");
+                    let (half, flags) = Circle::half_lane_series::<T>(lane(&a), lane(&b));
+                    assert_eq!(flags, 0, "{what}");
+                    let want = circle_average(a, b, 0.5).unwrap();
+                    assert!(close(half, want, scale), "{what}");
+                    let (half, flags) = Linear::half_lane_series::<T>(lane(&a), lane(&b));
+                    assert_eq!(flags, 0, "{what}");
+                    assert!(close(half, linear_average(a, b, 0.5), scale), "{what}");
+                    let chain = |c: (super::kernels::ChainLane, u64)| {
+                        assert_eq!(c.1, 0, "{what}");
+                        c.0
+                    };
+                    let (an, bn) = (a.n, b.n);
+                    let c = chain(Circle::chain_lane_series::<T>(an.x, an.y, bn.x, bn.y));
+                    let forward = Circle::forward_lane(lane(&a), lane(&b), &c);
+                    let backward = Circle::backward_lane(lane(&a), lane(&b), &c);
+                    let want = circle_average(a, b, -0.125).unwrap();
+                    assert!(close(forward, want, scale), "{what}");
+                    let want = circle_average(b, a, -0.125).unwrap();
+                    assert!(close(backward, want, scale), "{what}");
+                    let c = chain(Linear::chain_lane_series::<T>(an.x, an.y, bn.x, bn.y));
+                    let forward = Linear::forward_lane(lane(&a), lane(&b), &c);
+                    let backward = Linear::backward_lane(lane(&a), lane(&b), &c);
+                    assert!(close(forward, linear_average(a, b, -0.125), scale));
+                    assert!(close(backward, linear_average(b, a, -0.125), scale));
+                }
             }
         }
+        // Beyond the bound, obtuse, opposite or not finite: declined.
+        let a = [0.0, 0.0, 1.0, 0.0];
+        for n in [
+            DVec2::from_angle(widest * (1.0 + 1e-6)),
+            DVec2::from_angle(-widest * (1.0 + 1e-6)),
+            DVec2::from_angle(2.0),
+            DVec2::new(-1.0, 0.0),
+            DVec2::new(f64::NAN, 0.0),
+        ] {
+            let b = [1.0, 1.0, n.x, n.y];
+            assert_eq!(Circle::half_lane_series::<T>(a, b).1, SERIES_MISS, "{n}");
+            assert_eq!(Linear::half_lane_series::<T>(a, b).1, SERIES_MISS, "{n}");
+            let miss = |f: u64| f == SERIES_MISS;
+            assert!(miss(Circle::chain_lane_series::<T>(1.0, 0.0, n.x, n.y).1));
+            assert!(miss(Linear::chain_lane_series::<T>(1.0, 0.0, n.x, n.y).1));
+        }
     }
-    // Beyond the bound, obtuse, opposite or not finite: declined.
-    let a = [0.0, 0.0, 1.0, 0.0];
-    for n in [
-        DVec2::from_angle(widest * (1.0 + 1e-6)),
-        DVec2::from_angle(-widest * (1.0 + 1e-6)),
-        DVec2::from_angle(2.0),
-        DVec2::new(-1.0, 0.0),
-        DVec2::new(f64::NAN, 0.0),
-    ] {
-        let b = [1.0, 1.0, n.x, n.y];
-        assert_eq!(Circle::half_lane_series(a, b).1, SERIES_MISS, "{n}");
-        assert_eq!(Linear::half_lane_series(a, b).1, SERIES_MISS, "{n}");
-        assert_eq!(Circle::chain_lane_series(1.0, 0.0, n.x, n.y).1, SERIES_MISS);
-        assert_eq!(Linear::chain_lane_series(1.0, 0.0, n.x, n.y).1, SERIES_MISS);
+}
+
+/// One MLR/LLR level from the public averages (`circle_average`,
+/// `linear_average` at `ω = ½`, the exact half-angle chains): today's
+/// arithmetic, the reference for the kernels' small-angle series.
+fn lane_riesenfeld_reference(src: &[Pnp], closed: bool, m: u32, linear: bool) -> Vec<Pnp> {
+    use crate::geom::{circle_average, linear_average};
+    let half = |a: Pnp, b: Pnp| {
+        if linear {
+            linear_average(a, b, 0.5)
+        } else {
+            circle_average(a, b, 0.5).unwrap()
+        }
+    };
+    let n = src.len();
+    let edges = if closed { n } else { n - 1 };
+    let mut out = Vec::new();
+    for i in 0..edges {
+        out.push(src[i]);
+        out.push(half(src[i], src[(i + 1) % n]));
+    }
+    if !closed {
+        out.push(src[n - 1]);
+    }
+    for _ in 1..m {
+        let len = out.len();
+        if closed {
+            out = (0..len).map(|i| half(out[i], out[(i + 1) % len])).collect();
+        } else {
+            let mut next = vec![out[0]];
+            next.extend((1..len).map(|i| half(out[i - 1], out[i])));
+            next.push(out[len - 1]);
+            out = next;
+        }
+    }
+    out
+}
+
+/// Six levels of `refine` (the block kernels with their small-angle series,
+/// several threads on the long levels) against six levels made from the
+/// public averages (today's exact half-angle chains), for MLR/LLR m = 2, 3,
+/// 5 and M4Pt/L4Pt, open and closed, on smooth, wobbly, sharply turning and
+/// degenerate polygons (parallel normals, right angles, nearly opposite
+/// normals, coincident and collinear points): the same to `10⁻¹²`
+/// relative (issue 29), or the same error.
+#[test]
+fn refine_equals_the_public_averages_to_1e_12_over_six_levels() {
+    let mut inputs: Vec<(String, Vec<Pnp>)> = block_inputs()
+        .into_iter()
+        .filter(|(name, q)| q.len() >= 5 && q.len() <= 300 && !name.starts_with("opposite"))
+        .collect();
+    inputs.push(("long".into(), validated(&wobbly(1100, 3)).unwrap()));
+    for (name, data) in &inputs {
+        for closed in [false, true] {
+            for scheme in [
+                Scheme::Mlr { m: 2 },
+                Scheme::Mlr { m: 3 },
+                Scheme::Llr { m: 3 },
+                Scheme::Mlr { m: 5 },
+                Scheme::M4pt,
+                Scheme::L4pt,
+            ] {
+                // m = 5 over four levels: today's normals drift in length
+                // by a factor of about 1.5⁵ per level (each exact average
+                // grows a normal's rounding error by half; the series keep
+                // it), 10⁻¹¹ after six levels, where the series stay closer
+                // to the exact circle (`closed_circles_reproduced`).
+                let levels = if data.len() > 600 || scheme.degree() == Some(5) {
+                    4
+                } else {
+                    6
+                };
+                let got = refine(Polygon::new(data, closed), scheme, levels).map(|r| r.pnps);
+                let mut cur = data.clone();
+                let mut want = Ok(());
+                for _ in 0..levels {
+                    let step = std::panic::catch_unwind(|| match scheme {
+                        Scheme::Mlr { m } => lane_riesenfeld_reference(&cur, closed, m, false),
+                        Scheme::Llr { m } => lane_riesenfeld_reference(&cur, closed, m, true),
+                        Scheme::M4pt => four_point_reference(&cur, closed, false),
+                        _ => four_point_reference(&cur, closed, true),
+                    });
+                    match step {
+                        Ok(next) => cur = next,
+                        Err(_) => {
+                            want = Err(());
+                            break;
+                        }
+                    }
+                }
+                let what = format!("{name} closed {closed} {scheme}");
+                match (got, want) {
+                    (Ok(got), Ok(())) => assert!(close_pairs(&got, &cur), "{what}"),
+                    (got, want) => assert_eq!(got.is_ok(), want.is_ok(), "{what}"),
+                }
+            }
+        }
     }
 }
