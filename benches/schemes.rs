@@ -315,6 +315,75 @@ fn interleaved(rounds: usize) {
     }
 }
 
+/// `PNP_BENCH_FLOORS=ROUNDS` (issue 29): the by-level schemes and the
+/// points-only floors on 10,000 closed vertices × 6 levels, each run once
+/// per round in turn, `ROUNDS` rounds; prints each one's minimum time and
+/// the ratios to its floor and its twin. The minimum of interleaved runs is
+/// the steadiest figure on a shared machine (see [`interleaved`]); set
+/// `RAYON_NUM_THREADS=1` for one core's figures.
+fn floors(rounds: usize) {
+    use std::time::Instant;
+    // `PNP_BENCH_LEVELS=L` for another depth than six levels.
+    let levels: u32 = std::env::var("PNP_BENCH_LEVELS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(LEVELS);
+    let data = polygon(10_000);
+    let points: Vec<DVec2> = data.iter().map(|q| q.p).collect();
+    let mut spare = Vec::new();
+    let names = [
+        "points_4pt",
+        "points_bspline3",
+        "m4pt",
+        "l4pt",
+        "mlr3",
+        "llr3",
+        "mlr1",
+        "llr1",
+    ];
+    let mut best = [f64::INFINITY; 8];
+    for _ in 0..rounds {
+        for (k, name) in names.iter().enumerate() {
+            let start = Instant::now();
+            let len = match *name {
+                "points_4pt" => four_point_points(black_box(&points), levels, &mut spare).len(),
+                "points_bspline3" => bspline3_points(black_box(&points), levels, &mut spare).len(),
+                _ => SCHEMES
+                    .iter()
+                    .find(|&&s| id(s) == *name)
+                    .and_then(|&s| refine(Polygon::new(black_box(&data), true), s, levels).ok())
+                    .map_or(0, |r| r.pnps.len()),
+            };
+            best[k] = best[k].min(start.elapsed().as_secs_f64());
+            black_box(len);
+        }
+    }
+    let ms = |name: &str| {
+        names
+            .iter()
+            .position(|n| *n == name)
+            .map_or(f64::NAN, |k| best[k] * 1e3)
+    };
+    println!("| scheme | min time | reference | min time | ratio |");
+    println!("|---|---|---|---|---|");
+    for (a, b) in [
+        ("m4pt", "points_4pt"),
+        ("l4pt", "points_4pt"),
+        ("mlr3", "points_bspline3"),
+        ("llr3", "points_bspline3"),
+        ("m4pt", "l4pt"),
+        ("mlr3", "llr3"),
+        ("mlr1", "llr1"),
+    ] {
+        println!(
+            "| {a} | {:.3} ms | {b} | {:.3} ms | {:.2}× |",
+            ms(a),
+            ms(b),
+            ms(a) / ms(b)
+        );
+    }
+}
+
 /// The minor page faults of this process so far (`/proc/self/stat`, field
 /// 10); `None` where that cannot be read.
 fn minor_faults() -> Option<u64> {
@@ -395,6 +464,13 @@ fn main() {
         .and_then(|v| v.parse().ok())
     {
         interleaved(rounds);
+        return;
+    }
+    if let Some(rounds) = std::env::var("PNP_BENCH_FLOORS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        floors(rounds);
         return;
     }
     benches();

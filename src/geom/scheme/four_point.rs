@@ -45,7 +45,6 @@ struct ChainLanes {
     ry: Vec<f64>,
     nrx: Vec<f64>,
     nry: Vec<f64>,
-    keep: Vec<bool>,
 }
 
 impl ChainLanes {
@@ -56,7 +55,6 @@ impl ChainLanes {
         self.ry.resize(len, 0.0);
         self.nrx.resize(len, 0.0);
         self.nry.resize(len, 0.0);
-        self.keep.resize(len, false);
     }
 }
 
@@ -141,11 +139,7 @@ fn fp_block<A: LaneAverage>(
         &chain.rx[..w + 2],
         &chain.ry[..w + 2],
     );
-    let (nrx, nry, keep) = (
-        &chain.nrx[..w + 2],
-        &chain.nry[..w + 2],
-        &chain.keep[..w + 2],
-    );
+    let (nrx, nry) = (&chain.nrx[..w + 2], &chain.nry[..w + 2]);
     let (lx, ly, lnx, lny) = (
         &mut left.x[..w],
         &mut left.y[..w],
@@ -166,7 +160,6 @@ fn fp_block<A: LaneAverage>(
             ry: ry[k],
             nrx: nrx[k],
             nry: nry[k],
-            keep: keep[k],
         };
         let l = A::backward_lane(g(t), g(t + 1), &c(t));
         let r = A::forward_lane(g(t + 2), g(t + 3), &c(t + 2));
@@ -198,10 +191,9 @@ fn chains<A: LaneAverage, const MODE: usize>(
         ry,
         nrx,
         nry,
-        keep,
     } = chain;
     let (bracket, rx, ry) = (&mut bracket[..count], &mut rx[..count], &mut ry[..count]);
-    let (nrx, nry, keep) = (&mut nrx[..count], &mut nry[..count], &mut keep[..count]);
+    let (nrx, nry) = (&mut nrx[..count], &mut nry[..count]);
     // Two flags apart: an `or` of the bits as one number kept the loop
     // from vectorising (measured).
     let (mut opposite, mut obtuse, mut miss) = (false, false, false);
@@ -225,7 +217,6 @@ fn chains<A: LaneAverage, const MODE: usize>(
         ry[k] = c.ry;
         nrx[k] = c.nrx;
         nry[k] = c.nry;
-        keep[k] = c.keep;
         opposite |= f & OPPOSITE != 0;
         obtuse |= f & OBTUSE != 0;
         miss |= f & SERIES_MISS != 0;

@@ -39,8 +39,8 @@ pub(super) struct EighthChain {
     bracket: f64,
     /// `e(−σ/2 − σ/16)`, the chord rotation `R(−(1−ω)σ/2)` at `ω = −⅛`.
     rot: glam::DVec2,
-    /// `e(−σ/8)`, the normal's rotation `R(ωσ)`; `None` for the linear
-    /// average of opposite normals (the normal stays `a`'s).
+    /// `e(−σ/8)`, the normal's rotation `R(ωσ)`; `None`: the normal stays
+    /// `a`'s (the linear average of opposite normals now takes the identity).
     normal_rot: Option<glam::DVec2>,
 }
 
@@ -149,7 +149,7 @@ impl EighthChain {
         Self {
             bracket: c.bracket,
             rot: glam::DVec2::new(c.rx, c.ry),
-            normal_rot: (!c.keep).then(|| glam::DVec2::new(c.nrx, c.nry)),
+            normal_rot: Some(glam::DVec2::new(c.nrx, c.nry)),
         }
     }
 }
@@ -367,8 +367,11 @@ impl Average for Linear {
         Some(EighthChain {
             bracket: 0.0,
             rot: glam::DVec2::ZERO,
-            normal_rot: rotation_between(a.n, b.n)
-                .map(|e| conj(half_angle(half_angle(half_angle(e))))),
+            // Opposite normals: the identity rotation (the first pair's
+            // normal), as the block loops make it.
+            normal_rot: Some(rotation_between(a.n, b.n).map_or(glam::DVec2::X, |e| {
+                conj(half_angle(half_angle(half_angle(e))))
+            })),
         })
     }
     #[inline]
@@ -697,12 +700,30 @@ fn series_lane<const T: usize>(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, 
 pub(super) fn block_terms(anx: &[f64], any: &[f64], bnx: &[f64], bny: &[f64]) -> usize {
     let len = anx.len();
     let (any, bnx, bny) = (&any[..len], &bnx[..len], &bny[..len]);
-    let (mut least, mut most) = (1.0_f64, -1.0_f64);
-    for t in 0..len {
-        let d = anx[t] * bnx[t] + any[t] * bny[t];
-        least = if d < least { d } else { least };
-        most = if d > most { d } else { most };
+    // Eight running minima and maxima side by side (one vector register
+    // each): one running value would keep the loop scalar, since the
+    // compiler may not reorder a floating-point reduction.
+    const W: usize = 8;
+    let (mut least, mut most) = ([1.0_f64; W], [-1.0_f64; W]);
+    let whole = len - len % W;
+    for t in (0..whole).step_by(W) {
+        for l in 0..W {
+            let d = anx[t + l] * bnx[t + l] + any[t + l] * bny[t + l];
+            least[l] = if d < least[l] { d } else { least[l] };
+            most[l] = if d > most[l] { d } else { most[l] };
+        }
     }
+    for t in whole..len {
+        let d = anx[t] * bnx[t] + any[t] * bny[t];
+        least[0] = if d < least[0] { d } else { least[0] };
+        most[0] = if d > most[0] { d } else { most[0] };
+    }
+    let least = least
+        .iter()
+        .fold(1.0_f64, |m, &d| if d < m { d } else { m });
+    let most = most
+        .iter()
+        .fold(-1.0_f64, |m, &d| if d > m { d } else { m });
     // The widest angle has the least `d`, the narrowest the most.
     let (hi, lo) = (
         series_terms((1.0 - least) * 0.5),
@@ -731,8 +752,6 @@ pub(super) struct ChainLane {
     pub(super) ry: f64,
     pub(super) nrx: f64,
     pub(super) nry: f64,
-    /// The normal does not turn (the linear average of opposite normals).
-    pub(super) keep: bool,
 }
 
 /// The averages of [`Average`] on plain numbers, for the loops of the block
@@ -812,7 +831,6 @@ impl LaneAverage for Circle {
                 ry: c * series::<T>(&SIN_CHORD, u, u2, u4),
                 nrx: series::<T>(&COS_EIGHTH, u, u2, u4),
                 nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, u4)),
-                keep: false,
             },
             miss,
         )
@@ -851,7 +869,6 @@ impl LaneAverage for Circle {
                 ry: -(s1 * c4 + c1 * s4),
                 nrx: c3,
                 nry: -s3,
-                keep: false,
             },
             flags(d, opposite),
         )
@@ -914,7 +931,6 @@ impl LaneAverage for Linear {
                 ry: 0.0,
                 nrx: series::<T>(&COS_EIGHTH, u, u2, u4),
                 nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, u4)),
-                keep: false,
             },
             miss,
         )
@@ -938,14 +954,16 @@ impl LaneAverage for Linear {
         let (c1, s1) = half_angle_lane::<WIDE>(d, c);
         let (c2, s2) = half_angle_lane::<false>(c1, s1);
         let (c3, s3) = half_angle_lane::<false>(c2, s2);
+        // Opposite normals: the first pair's normal, as the identity
+        // rotation (`1·x − 0·y = x`), so that the loops need no branch.
+        let (nrx, nry) = if opposite { (1.0, 0.0) } else { (c3, -s3) };
         (
             ChainLane {
                 bracket: 0.0,
                 rx: 0.0,
                 ry: 0.0,
-                nrx: c3,
-                nry: -s3,
-                keep: opposite,
+                nrx,
+                nry,
             },
             flags(d, false),
         )
@@ -953,7 +971,6 @@ impl LaneAverage for Linear {
     #[inline(always)]
     fn forward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4 {
         let (nx, ny) = (c.nrx * a[2] - c.nry * a[3], c.nry * a[2] + c.nrx * a[3]);
-        let (nx, ny) = if c.keep { (a[2], a[3]) } else { (nx, ny) };
         [
             1.125 * a[0] - 0.125 * b[0],
             1.125 * a[1] - 0.125 * b[1],
@@ -965,7 +982,6 @@ impl LaneAverage for Linear {
     fn backward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4 {
         let (nrx, nry) = (c.nrx, -c.nry);
         let (nx, ny) = (nrx * b[2] - nry * b[3], nry * b[2] + nrx * b[3]);
-        let (nx, ny) = if c.keep { (b[2], b[3]) } else { (nx, ny) };
         [
             1.125 * b[0] - 0.125 * a[0],
             1.125 * b[1] - 0.125 * a[1],
