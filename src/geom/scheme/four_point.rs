@@ -3,7 +3,7 @@
 
 use super::kernels::{
     Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, MIXED, OBTUSE, OPPOSITE,
-    SERIES_MISS, Sink, block_terms, exact_miss, half_into, series_terms, tiered,
+    SERIES_MISS, Sink, block_terms, half_into, series_terms,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -73,9 +73,6 @@ struct FpScratch {
     new: Lanes,
     /// The same as pairs, on their way to the level (see [`Sink`]).
     pairs: Vec<Pnp>,
-    /// The series tiers the last block's chains and new pairs took (see
-    /// `tiered`).
-    hints: [usize; 2],
 }
 
 thread_local! {
@@ -108,28 +105,27 @@ fn fp_block<A: LaneAverage>(
         left,
         right,
         new,
-        hints,
         ..
     } = scratch;
     // Each edge's chain by its own angle (see `block_terms`).
-    let scan = || {
-        let (nx, ny) = (&src.nx[..w + 3], &src.ny[..w + 3]);
-        block_terms(&nx[..w + 2], &ny[..w + 2], &nx[1..], &ny[1..])
-    };
-    let found = tiered(&mut hints[0], scan, |tier| match tier {
+    let (nx, ny) = (&src.nx[..w + 3], &src.ny[..w + 3]);
+    let mut found = match block_terms(&nx[..w + 2], &ny[..w + 2], &nx[1..], &ny[1..]) {
         2 => chains::<A, 2>(src, chain, w + 2),
         3 => chains::<A, 3>(src, chain, w + 2),
         6 => chains::<A, 6>(src, chain, w + 2),
         0 => {
             let found = chains::<A, BY_NARROW>(src, chain, w + 2);
-            if found & (OBTUSE | SERIES_MISS) == OBTUSE {
+            if found & OBTUSE != 0 {
                 chains::<A, BY_WIDE>(src, chain, w + 2)
             } else {
                 found
             }
         }
-        _ => chains::<A, MIXED>(src, chain, w + 2),
-    });
+        _ => SERIES_MISS,
+    };
+    if found & SERIES_MISS != 0 {
+        found = chains::<A, MIXED>(src, chain, w + 2);
+    }
     left.resize(w);
     right.resize(w);
     let (x, y, nx, ny) = (
@@ -170,7 +166,7 @@ fn fp_block<A: LaneAverage>(
         (lx[t], ly[t], lnx[t], lny[t]) = (l[0], l[1], l[2], l[3]);
         (qx[t], qy[t], qnx[t], qny[t]) = (r[0], r[1], r[2], r[3]);
     }
-    let rare = half_into::<A>(left.view(0, w), right.view(0, w), new, &mut hints[1]);
+    let rare = half_into::<A>(left.view(0, w), right.view(0, w), new);
     if rare || found & OPPOSITE != 0 {
         return None;
     }
@@ -202,7 +198,6 @@ fn chains<A: LaneAverage, const MODE: usize>(
     // from vectorising (measured).
     let (mut opposite, mut obtuse, mut miss) = (false, false, false);
     for k in 0..count {
-        let miss_exact = exact_miss::<MODE>(nx[k], ny[k], nx[k + 1], ny[k + 1]);
         let (c, f) = match MODE {
             BY_NARROW => A::chain_lane::<false>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
             BY_WIDE => A::chain_lane::<true>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
@@ -224,7 +219,7 @@ fn chains<A: LaneAverage, const MODE: usize>(
         nry[k] = c.nry;
         opposite |= f & OPPOSITE != 0;
         obtuse |= f & OBTUSE != 0;
-        miss |= (f | miss_exact) & SERIES_MISS != 0;
+        miss |= f & SERIES_MISS != 0;
     }
     u64::from(opposite) | (u64::from(obtuse) << 1) | (u64::from(miss) << 2)
 }

@@ -568,18 +568,6 @@ pub(super) const fn series_max(terms: usize) -> f64 {
     }
 }
 
-/// The `v` at or below which a pair takes a shorter series than one of
-/// `terms` terms (`terms = 0`: than the exact chain), so that a pass of that
-/// many terms flags it.
-const fn series_min(terms: usize) -> f64 {
-    match terms {
-        2 => f64::NEG_INFINITY,
-        3 => series_max(2),
-        6 => series_max(3),
-        _ => series_max(6),
-    }
-}
-
 /// The fewest series terms that take every `v ≤ v_max` (see
 /// [`series_max`]), or `0` where none do (the exact chains).
 #[inline(always)]
@@ -688,8 +676,8 @@ const SIN_CHORD: [f64; 6] = [
 ];
 
 /// `c = n_a × n_b`, `u = c²` with `u²` and `u⁴`, and the flag
-/// [`SERIES_MISS`] unless the pair takes exactly `T` terms
-/// (`series_terms(v) = T` for `v = (1 − n_a · n_b)/2`; so also for NaN).
+/// [`SERIES_MISS`] unless `v = (1 − n_a · n_b)/2 ≤` [`series_max`]`(T)`
+/// (so also for NaN).
 #[inline(always)]
 fn series_lane<const T: usize>(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, [f64; 3], u64) {
     let d = anx * bnx + any * bny;
@@ -697,7 +685,7 @@ fn series_lane<const T: usize>(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, 
     let v = (1.0 - d) * 0.5;
     let u = c * c;
     let u2 = u * u;
-    let miss = u64::from(!(v <= series_max(T)) | (v <= series_min(T))) * SERIES_MISS;
+    let miss = u64::from(!(v <= series_max(T))) * SERIES_MISS;
     (c, [u, u2, u2 * u2], miss)
 }
 
@@ -742,18 +730,6 @@ pub(super) fn block_terms(anx: &[f64], any: &[f64], bnx: &[f64], bny: &[f64]) ->
         series_terms((1.0 - most) * 0.5),
     );
     if hi == lo { hi } else { MIXED }
-}
-
-/// [`SERIES_MISS`] where a pass of the exact chains (`MODE` [`BY_NARROW`]
-/// or [`BY_WIDE`]) meets a pair that takes a series; `0` for other passes.
-#[inline(always)]
-pub(super) fn exact_miss<const MODE: usize>(anx: f64, any: f64, bnx: f64, bny: f64) -> u64 {
-    if MODE == BY_NARROW || MODE == BY_WIDE {
-        let v = (1.0 - (anx * bnx + any * bny)) * 0.5;
-        u64::from(v <= series_min(0)) * SERIES_MISS
-    } else {
-        0
-    }
 }
 
 /// A block pass that chooses each pair's arithmetic by its own `v`: the
@@ -1055,56 +1031,25 @@ impl View<'_> {
 /// (which gives the same bits where `n_a · n_b ≥ 0`); any other block (or
 /// NaN) chooses pair by pair (see [`block_terms`]).
 #[inline(always)]
-pub(super) fn half_into<A: LaneAverage>(
-    a: View<'_>,
-    b: View<'_>,
-    out: &mut Lanes,
-    hint: &mut usize,
-) -> bool {
-    let scan = || block_terms(a.nx, a.ny, b.nx, b.ny);
-    let found = tiered(hint, scan, |tier| match tier {
+pub(super) fn half_into<A: LaneAverage>(a: View<'_>, b: View<'_>, out: &mut Lanes) -> bool {
+    let mut found = match block_terms(a.nx, a.ny, b.nx, b.ny) {
         2 => half_into_as::<A, 2>(a, b, out),
         3 => half_into_as::<A, 3>(a, b, out),
         6 => half_into_as::<A, 6>(a, b, out),
         0 => {
             let found = half_into_as::<A, BY_NARROW>(a, b, out);
-            if found & (OBTUSE | SERIES_MISS) == OBTUSE {
+            if found & OBTUSE != 0 {
                 half_into_as::<A, BY_WIDE>(a, b, out)
             } else {
                 found
             }
         }
-        _ => half_into_as::<A, MIXED>(a, b, out),
-    });
+        _ => SERIES_MISS,
+    };
+    if found & SERIES_MISS != 0 {
+        found = half_into_as::<A, MIXED>(a, b, out);
+    }
     found & OPPOSITE != 0
-}
-
-/// Runs a block pass by the pairs' arithmetic (their series tier, see
-/// [`block_terms`]): first as the block before went (`hint`: the tier its
-/// pairs took, a number of terms or `0` for the exact chains), and where
-/// some pair here is not of that tier ([`SERIES_MISS`]), by the tier the
-/// block's scan finds, or pair by pair ([`MIXED`]). `pass(tier)` returns the
-/// pass's flags; `hint` becomes the tier taken.
-#[inline(always)]
-pub(super) fn tiered(
-    hint: &mut usize,
-    scan: impl FnOnce() -> usize,
-    mut pass: impl FnMut(usize) -> u64,
-) -> u64 {
-    let found = pass(*hint);
-    if found & SERIES_MISS == 0 {
-        return found;
-    }
-    let tier = scan();
-    if tier != MIXED {
-        *hint = tier;
-    }
-    let found = pass(tier);
-    if found & SERIES_MISS == 0 {
-        found
-    } else {
-        pass(MIXED)
-    }
 }
 
 /// The half average of `a` and `b` by the arithmetic `MODE` names
@@ -1149,8 +1094,6 @@ fn half_into_as<A: LaneAverage, const MODE: usize>(
             [ax[t], ay[t], anx[t], any[t]],
             [bx[t], by[t], bnx[t], bny[t]],
         );
-        // An exact pass flags the pairs that take a series.
-        let f = f | exact_miss::<MODE>(anx[t], any[t], bnx[t], bny[t]);
         ox[t] = q[0];
         oy[t] = q[1];
         onx[t] = q[2];

@@ -122,8 +122,6 @@ pub(super) struct LrScratch {
     ends: Vec<Pnp>,
     /// A block's output pairs, on their way to the level (see [`Sink`]).
     pairs: Vec<Pnp>,
-    /// The series tiers the last block's passes took (see `tiered`).
-    hints: Vec<usize>,
 }
 
 thread_local! {
@@ -157,35 +155,24 @@ fn lr_block<A: LaneAverage>(
     out: &mut Sink<'_>,
     at: usize,
 ) -> Option<()> {
-    let LrScratch {
-        src,
-        even,
-        odd,
-        hints,
-        ..
-    } = scratch;
+    let LrScratch { src, even, odd, .. } = scratch;
     let [e0, e1] = even;
     let [o0, o1] = odd;
     // Q⁰: `w + m − 1` pairs, the even ones the control pairs.
     let q0 = w + m as usize - 1;
     let (mut ne, mut no) = (q0.div_ceil(2), q0 / 2);
-    // One tier hint per pass (see `tiered`): the midpoints, two per step.
-    hints.resize(2 * m as usize, 0);
-    let mut rare = half_into::<A>(src.view(0, no), src.view(1, no), o0, &mut hints[0]);
+    let mut rare = half_into::<A>(src.view(0, no), src.view(1, no), o0);
     let (mut e_to, mut o_to) = ((e0, o0), (e1, o1));
     let mut from_src = true;
-    for step in 1..m as usize {
+    for _ in 1..m {
         let (e, o) = if from_src {
             (src.view(0, ne), e_to.1.view(0, no))
         } else {
             (e_to.0.view(0, ne), e_to.1.view(0, no))
         };
         let (ee, oo) = (&mut *o_to.0, &mut *o_to.1);
-        let [even_hint, odd_hint] = &mut hints[2 * step - 1..2 * step + 1] else {
-            return None;
-        };
-        rare |= half_into::<A>(e.view_to(no), o, ee, even_hint);
-        rare |= half_into::<A>(o.view_to(ne - 1), e.skip(1), oo, odd_hint);
+        rare |= half_into::<A>(e.view_to(no), o, ee);
+        rare |= half_into::<A>(o.view_to(ne - 1), e.skip(1), oo);
         (ne, no) = (no, ne - 1);
         std::mem::swap(&mut e_to, &mut o_to);
         from_src = false;

@@ -869,9 +869,8 @@ fn refine_into_reuses_its_buffers_and_gives_refines_pairs() {
 /// `linear_average`): `⊙_½` and `⊙_{−⅛}` to `4·10⁻¹⁶` relative (a few
 /// units in the last place) on angles up to each series' bound, each way
 /// round, at many orientations; and the series decline (flag
-/// [`SERIES_MISS`](super::kernels::SERIES_MISS)) just beyond their bounds
-/// (the angles that take more terms, or fewer), on obtuse and opposite
-/// normals and on non-finite ones.
+/// [`SERIES_MISS`](super::kernels::SERIES_MISS)) just beyond it, on obtuse
+/// and opposite normals and on non-finite ones.
 #[test]
 fn small_angle_series_equal_the_exact_averages() {
     check::<2>();
@@ -894,19 +893,10 @@ fn small_angle_series_equal_the_exact_averages() {
             }
             worst <= 4e-16
         };
-        // σ with sin²(σ/2) = series_max(T), the widest angle the series take,
-        // and the narrowest (below it, fewer terms are taken).
-        let angle = |v: f64| 2.0 * v.sqrt().asin();
-        let widest = angle(series_max(T));
-        let narrowest = match T {
-            2 => 0.0,
-            3 => angle(series_max(2)),
-            _ => angle(series_max(3)),
-        };
-        let (lo, hi) = (narrowest * (1.0 + 1e-6), widest * (1.0 - 1e-6));
+        // σ with sin²(σ/2) = series_max(T), the widest angle the series take.
+        let widest = 2.0 * series_max(T).sqrt().asin();
         for i in 0..=200 {
-            let frac = i as f64 / 100.0 - 1.0;
-            let sigma = (lo + (hi - lo) * frac.abs()).copysign(frac);
+            let sigma = widest * (i as f64 / 100.0 - 1.0) * (1.0 - 1e-6);
             for k in 0..7 {
                 let alpha = 0.9 * k as f64;
                 let a = Pnp {
@@ -947,17 +937,11 @@ fn small_angle_series_equal_the_exact_averages() {
                 }
             }
         }
-        // Beyond the bounds, obtuse, opposite or not finite: declined.
+        // Beyond the bound, obtuse, opposite or not finite: declined.
         let a = [0.0, 0.0, 1.0, 0.0];
-        let below = if T == 2 {
-            widest * 2.0
-        } else {
-            narrowest * (1.0 - 1e-6)
-        };
         for n in [
             DVec2::from_angle(widest * (1.0 + 1e-6)),
             DVec2::from_angle(-widest * (1.0 + 1e-6)),
-            DVec2::from_angle(below),
             DVec2::from_angle(2.0),
             DVec2::new(-1.0, 0.0),
             DVec2::new(f64::NAN, 0.0),
