@@ -3,7 +3,7 @@
 
 use super::kernels::{
     Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, MIXED, OBTUSE, OPPOSITE,
-    SERIES_MISS, Sink, block_terms, half_into, series_terms,
+    SERIES_MISS, Sink, block_terms, half_into, series_max,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -203,12 +203,9 @@ fn chains<A: LaneAverage, const MODE: usize>(
             BY_WIDE => A::chain_lane::<true>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
             MIXED => {
                 let v = (1.0 - (nx[k] * nx[k + 1] + ny[k] * ny[k + 1])) * 0.5;
-                match series_terms(v) {
-                    2 => A::chain_lane_series::<2>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
-                    3 => A::chain_lane_series::<3>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
-                    6 => A::chain_lane_series::<6>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
-                    _ => A::chain_lane::<true>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
-                }
+                let series = A::chain_lane_series::<6>(nx[k], ny[k], nx[k + 1], ny[k + 1]);
+                let exact = A::chain_lane::<true>(nx[k], ny[k], nx[k + 1], ny[k + 1]);
+                if v <= series_max(6) { series } else { exact }
             }
             _ => A::chain_lane_series::<MODE>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
         };

@@ -583,16 +583,25 @@ pub(super) fn series_terms(v_max: f64) -> usize {
     }
 }
 
-/// `k₀ + k₁u + … + k_{T−1}u^{T−1}` for `T` = 2, 3 or 6 terms (Estrin's
-/// scheme for 6, given `u²` and `u⁴`, which all the series of one average
-/// share: a shorter dependency chain than Horner's).
+/// One series of a pair with `v = sin²(σ/2)`, `u = sin²σ`: `k₀ + k₁u +
+/// … + k_{t−1}u^{t−1}` for the `t = series_terms(v)` terms the pair takes,
+/// in a pass of `T ≥ t` terms (2, 3 or 6). The sums are nested (the three
+/// terms extend the two, the six the three) and each pair picks its own
+/// (a select, no branch), so a pair gets the same bits in a pass of any
+/// `T` that takes it: a block runs the pass of its widest angle's tier.
 #[inline(always)]
-fn series<const T: usize>(k: &[f64; 6], u: f64, u2: f64, u4: f64) -> f64 {
-    match T {
-        2 => k[0] + u * k[1],
-        3 => (k[0] + u * k[1]) + u2 * k[2],
-        _ => (k[0] + u * k[1]) + u2 * (k[2] + u * k[3]) + u4 * (k[4] + u * k[5]),
+fn series<const T: usize>(k: &[f64; 6], u: f64, u2: f64, v: f64) -> f64 {
+    let two = k[0] + u * k[1];
+    if T == 2 {
+        return two;
     }
+    let three = two + u2 * k[2];
+    let three = if v <= series_max(2) { two } else { three };
+    if T == 3 {
+        return three;
+    }
+    let six = (two + u2 * k[2]) + (u2 * u) * ((k[3] + u * k[4]) + u2 * k[5]);
+    if v <= series_max(3) { three } else { six }
 }
 
 /// The series in `u = c² = sin²σ` (with `c = n_a × n_b = sin σ`), each to
@@ -675,7 +684,7 @@ const SIN_CHORD: [f64; 6] = [
     -0.008110369548662844,
 ];
 
-/// `c = n_a × n_b`, `u = c²` with `u²` and `u⁴`, and the flag
+/// `c = n_a × n_b`, `u = c²` with `u²` and `v = (1 − n_a · n_b)/2`, and the flag
 /// [`SERIES_MISS`] unless `v = (1 − n_a · n_b)/2 ≤` [`series_max`]`(T)`
 /// (so also for NaN).
 #[inline(always)]
@@ -686,16 +695,17 @@ fn series_lane<const T: usize>(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, 
     let u = c * c;
     let u2 = u * u;
     let miss = u64::from(!(v <= series_max(T))) * SERIES_MISS;
-    (c, [u, u2, u2 * u2], miss)
+    (c, [u, u2, v], miss)
 }
 
-/// The series terms ([`series_terms`]) of the pairs of normals
-/// `(a[t], b[t])` with the smallest and the largest `v = (1 − n_a · n_b)/2`
-/// (NaN ignored: the series passes flag it). Each pair's arithmetic is
-/// chosen by its own `v` alone, never by its block's, so that a pair comes
-/// out the same whatever block it is made in (`refine_update` gives
-/// `refine`'s bits): a block whose pairs all take one series runs that
-/// series' loop, any other block the per-pair choice ([`MIXED`]).
+/// The pass for the pairs of normals `(a[t], b[t])`: the series tier
+/// ([`series_terms`]) of the widest angle, whose pass also takes the
+/// narrower angles' shorter series ([`series`]); `0` where every pair needs
+/// the exact chains, and [`MIXED`] where some do and some take series. Each
+/// pair's arithmetic is chosen by its own `v` alone, never by its block's,
+/// so that a pair comes out the same whatever block it is made in
+/// (`refine_update` gives `refine`'s bits). NaN is ignored here; the series
+/// passes flag it.
 #[inline(always)]
 pub(super) fn block_terms(anx: &[f64], any: &[f64], bnx: &[f64], bny: &[f64]) -> usize {
     let len = anx.len();
@@ -725,15 +735,20 @@ pub(super) fn block_terms(anx: &[f64], any: &[f64], bnx: &[f64], bny: &[f64]) ->
         .iter()
         .fold(-1.0_f64, |m, &d| if d > m { d } else { m });
     // The widest angle has the least `d`, the narrowest the most.
-    let (hi, lo) = (
+    let (widest, narrowest) = (
         series_terms((1.0 - least) * 0.5),
         series_terms((1.0 - most) * 0.5),
     );
-    if hi == lo { hi } else { MIXED }
+    if widest == 0 && narrowest != 0 {
+        MIXED
+    } else {
+        widest
+    }
 }
 
-/// A block pass that chooses each pair's arithmetic by its own `v`: the
-/// shortest series that takes it, else the exact chain with both branches.
+/// A block pass whose pairs take series or the exact chains, each by its
+/// own `v`: both are worked out and each pair picks its own (a select), so
+/// the loop has no branch.
 pub(super) const MIXED: usize = 102;
 
 /// The flags of `(n_a · n_b, opposite)`, as plain bits so that a loop can
@@ -800,10 +815,10 @@ impl LaneAverage for Circle {
     fn half_lane_series<const T: usize>(a: Lane4, b: Lane4) -> (Lane4, u64) {
         let [ax, ay, anx, any] = a;
         let [bx, by, bnx, bny] = b;
-        let (c, [u, u2, u4], miss) = series_lane::<T>(anx, any, bnx, bny);
-        let c1 = series::<T>(&COS_HALF, u, u2, u4);
-        let s1 = c * series::<T>(&SIN_HALF, u, u2, u4);
-        let k = 0.5 * (c * series::<T>(&TAN_QUARTER, u, u2, u4));
+        let (c, [u, u2, v], miss) = series_lane::<T>(anx, any, bnx, bny);
+        let c1 = series::<T>(&COS_HALF, u, u2, v);
+        let s1 = c * series::<T>(&SIN_HALF, u, u2, v);
+        let k = 0.5 * (c * series::<T>(&TAN_QUARTER, u, u2, v));
         let (vx, vy) = (bx - ax, by - ay);
         (
             [
@@ -823,14 +838,14 @@ impl LaneAverage for Circle {
         bnx: f64,
         bny: f64,
     ) -> (ChainLane, u64) {
-        let (c, [u, u2, u4], miss) = series_lane::<T>(anx, any, bnx, bny);
+        let (c, [u, u2, v], miss) = series_lane::<T>(anx, any, bnx, bny);
         (
             ChainLane {
-                bracket: series::<T>(&EIGHTH_BRACKET, u, u2, u4),
-                rx: series::<T>(&COS_CHORD, u, u2, u4),
-                ry: c * series::<T>(&SIN_CHORD, u, u2, u4),
-                nrx: series::<T>(&COS_EIGHTH, u, u2, u4),
-                nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, u4)),
+                bracket: series::<T>(&EIGHTH_BRACKET, u, u2, v),
+                rx: series::<T>(&COS_CHORD, u, u2, v),
+                ry: c * series::<T>(&SIN_CHORD, u, u2, v),
+                nrx: series::<T>(&COS_EIGHTH, u, u2, v),
+                nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, v)),
             },
             miss,
         )
@@ -902,9 +917,9 @@ impl LaneAverage for Linear {
     #[inline(always)]
     fn half_lane_series<const T: usize>(a: Lane4, b: Lane4) -> (Lane4, u64) {
         let [ax, ay, anx, any] = a;
-        let (c, [u, u2, u4], miss) = series_lane::<T>(anx, any, b[2], b[3]);
-        let c1 = series::<T>(&COS_HALF, u, u2, u4);
-        let s1 = c * series::<T>(&SIN_HALF, u, u2, u4);
+        let (c, [u, u2, v], miss) = series_lane::<T>(anx, any, b[2], b[3]);
+        let c1 = series::<T>(&COS_HALF, u, u2, v);
+        let s1 = c * series::<T>(&SIN_HALF, u, u2, v);
         (
             [
                 (ax + b[0]) * 0.5,
@@ -923,14 +938,14 @@ impl LaneAverage for Linear {
         bnx: f64,
         bny: f64,
     ) -> (ChainLane, u64) {
-        let (c, [u, u2, u4], miss) = series_lane::<T>(anx, any, bnx, bny);
+        let (c, [u, u2, v], miss) = series_lane::<T>(anx, any, bnx, bny);
         (
             ChainLane {
                 bracket: 0.0,
                 rx: 0.0,
                 ry: 0.0,
-                nrx: series::<T>(&COS_EIGHTH, u, u2, u4),
-                nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, u4)),
+                nrx: series::<T>(&COS_EIGHTH, u, u2, v),
+                nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, v)),
             },
             miss,
         )
@@ -1061,12 +1076,9 @@ pub(super) fn half_lane_as<A: LaneAverage, const MODE: usize>(a: Lane4, b: Lane4
         BY_WIDE => A::half_lane::<true>(a, b),
         MIXED => {
             let v = (1.0 - (a[2] * b[2] + a[3] * b[3])) * 0.5;
-            match series_terms(v) {
-                2 => A::half_lane_series::<2>(a, b),
-                3 => A::half_lane_series::<3>(a, b),
-                6 => A::half_lane_series::<6>(a, b),
-                _ => A::half_lane::<true>(a, b),
-            }
+            let series = A::half_lane_series::<6>(a, b);
+            let exact = A::half_lane::<true>(a, b);
+            if v <= series_max(6) { series } else { exact }
         }
         _ => A::half_lane_series::<MODE>(a, b),
     }
