@@ -128,20 +128,6 @@ fn v_of(a: glam::DVec2, b: glam::DVec2) -> f64 {
     (1.0 - (a.x * b.x + a.y * b.y)) * 0.5
 }
 
-/// A pair as plain numbers, and back.
-#[inline(always)]
-fn lane(q: &Pnp) -> Lane4 {
-    [q.p.x, q.p.y, q.n.x, q.n.y]
-}
-
-#[inline(always)]
-fn from_lane(q: Lane4) -> Pnp {
-    Pnp {
-        p: glam::DVec2::new(q[0], q[1]),
-        n: glam::DVec2::new(q[2], q[3]),
-    }
-}
-
 impl EighthChain {
     /// The chain of [`LaneAverage::chain_lane`]'s numbers.
     #[inline(always)]
@@ -154,20 +140,17 @@ impl EighthChain {
     }
 }
 
-/// The pair-by-pair averages take the small-angle series exactly where the
-/// block loops do (by the pair's own angle, [`series_terms`]), with the
-/// same arithmetic (the lane functions themselves), so that both kernels
-/// give the same bits and a pair comes out the same in any block or window.
+/// The pair-by-pair `⊙_{−⅛}` chains take the small-angle series exactly
+/// where the block loops do (by the pair's own angle, [`series_terms`]),
+/// with the same arithmetic (the lane functions themselves), so that both
+/// kernels give the same bits and a pair comes out the same in any block or
+/// window. `⊙_½` keeps the exact half-angle chain (its series measured
+/// slower on this machine: one square root and two divisions are cheap
+/// next to three series and the blocks' tier scan).
 impl Average for Circle {
     #[inline]
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
-        let series = |q: (Lane4, u64)| Some(from_lane(q.0));
-        match series_terms(v_of(a.n, b.n)) {
-            2 => series(Self::half_lane_series::<2>(lane(a), lane(b))),
-            3 => series(Self::half_lane_series::<3>(lane(a), lane(b))),
-            6 => series(Self::half_lane_series::<6>(lane(a), lane(b))),
-            _ => rotation_between(a.n, b.n).map(|e| circle_half_with(a, b, e)),
-        }
+        rotation_between(a.n, b.n).map(|e| circle_half_with(a, b, e))
     }
     #[inline]
     fn minus_one(a: &Pnp, b: &Pnp) -> Option<Pnp> {
@@ -332,20 +315,14 @@ impl Linear {
     }
 }
 
-/// As for [`Circle`]: the series where the block loops take them.
+/// As for [`Circle`]: the chains' series where the block loops take them.
 impl Average for Linear {
     #[inline]
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
-        let series = |q: (Lane4, u64)| Some(from_lane(q.0));
-        match series_terms(v_of(a.n, b.n)) {
-            2 => series(Self::half_lane_series::<2>(lane(a), lane(b))),
-            3 => series(Self::half_lane_series::<3>(lane(a), lane(b))),
-            6 => series(Self::half_lane_series::<6>(lane(a), lane(b))),
-            _ => Some(Pnp {
-                p: (a.p + b.p) * 0.5,
-                n: Self::normal(a, b, 0.5),
-            }),
-        }
+        Some(Pnp {
+            p: (a.p + b.p) * 0.5,
+            n: Self::normal(a, b, 0.5),
+        })
     }
     #[inline]
     fn minus_one(a: &Pnp, b: &Pnp) -> Option<Pnp> {
@@ -604,39 +581,6 @@ fn series<const T: usize>(k: &[f64; 6], u: f64, u2: f64, v: f64) -> f64 {
     if v <= series_max(3) { three } else { six }
 }
 
-/// The series in `u = c² = sin²σ` (with `c = n_a × n_b = sin σ`), each to
-/// `u⁵`, the exact rationals of their Taylor coefficients (from
-/// `σ = asin c`) rounded to `f64`. In `u` rather than in `1 − cos σ`, the
-/// rotations they make stay unit where the normals' lengths are off by
-/// rounding (`(cos, sin)` from `1 − cos σ` would grow a normal's error by
-/// half at each average):
-/// `cos(σ/2)`: `1, −1/8, −5/128, −21/1024, …`.
-const COS_HALF: [f64; 6] = [
-    1.0,
-    -0.125,
-    -0.0390625,
-    -0.0205078125,
-    -0.013092041015625,
-    -0.009273529052734375,
-];
-/// `sin(σ/2) / c`: `1/2, 1/16, 7/256, 33/2048, …`.
-const SIN_HALF: [f64; 6] = [
-    0.5,
-    0.0625,
-    0.02734375,
-    0.01611328125,
-    0.0109100341796875,
-    0.008008956909179688,
-];
-/// `tan(σ/4) / c`: `1/4, 3/64, 11/512, 211/16384, …`.
-const TAN_QUARTER: [f64; 6] = [
-    0.25,
-    0.046875,
-    0.021484375,
-    0.01287841796875,
-    0.00879669189453125,
-    0.006492137908935547,
-];
 /// `−1 / (8 cos(σ/16) cos(σ/8) cos(σ/4)) = −sin(σ/16) / sin(σ/2)`, the
 /// bracket of `⊙_{−⅛}`: `−1/8, −21/4096, −7791/4194304, …`.
 const EIGHTH_BRACKET: [f64; 6] = [
@@ -778,21 +722,16 @@ pub(super) trait LaneAverage: Average {
     /// `a ⊙_½ b`, with `WIDE` as in [`half_angle_lane`] for `n_a · n_b`,
     /// and the flags [`OPPOSITE`] (the circle average only) and [`OBTUSE`].
     fn half_lane<const WIDE: bool>(a: Lane4, b: Lane4) -> (Lane4, u64);
-    /// [`LaneAverage::half_lane`] by small-angle series (no square root or
-    /// division), equal to it to rounding (`10⁻¹⁶` relative) where
-    /// `sin²(σ/2) ≤` [`series_max`]`(TERMS)` (`TERMS` = 2, 3 or 6);
-    /// elsewhere it flags [`SERIES_MISS`] and the block is redone by
-    /// `half_lane`. The default is `half_lane`'s first branch (for averages
-    /// without series).
-    #[inline(always)]
-    fn half_lane_series<const TERMS: usize>(a: Lane4, b: Lane4) -> (Lane4, u64) {
-        Self::half_lane::<false>(a, b)
-    }
     /// [`Average::eighth_chain`] of the edge with normals `a → b`, and its
     /// flags as for [`LaneAverage::half_lane`].
     fn chain_lane<const WIDE: bool>(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64);
-    /// [`LaneAverage::chain_lane`] by small-angle series, as
-    /// [`LaneAverage::half_lane_series`] is to `half_lane`.
+    /// [`LaneAverage::chain_lane`] by small-angle series (no square root or
+    /// division), equal to it to rounding (`10⁻¹⁶` relative) where
+    /// `sin²(σ/2) ≤` [`series_max`]`(TERMS)` (`TERMS` = 2, 3 or 6; the
+    /// narrower angles take their own shorter series, see [`series`]);
+    /// elsewhere it flags [`SERIES_MISS`] and the block is redone by
+    /// `chain_lane`. The default is `chain_lane`'s first branch (for averages
+    /// without series).
     #[inline(always)]
     fn chain_lane_series<const TERMS: usize>(
         anx: f64,
@@ -809,27 +748,6 @@ pub(super) trait LaneAverage: Average {
 }
 
 impl LaneAverage for Circle {
-    /// `cos(σ/2)`, `sin(σ/2)` and `tan(σ/4)` by their series in
-    /// `u = sin²σ` (`c = sin σ = n_a × n_b`).
-    #[inline(always)]
-    fn half_lane_series<const T: usize>(a: Lane4, b: Lane4) -> (Lane4, u64) {
-        let [ax, ay, anx, any] = a;
-        let [bx, by, bnx, bny] = b;
-        let (c, [u, u2, v], miss) = series_lane::<T>(anx, any, bnx, bny);
-        let c1 = series::<T>(&COS_HALF, u, u2, v);
-        let s1 = c * series::<T>(&SIN_HALF, u, u2, v);
-        let k = 0.5 * (c * series::<T>(&TAN_QUARTER, u, u2, v));
-        let (vx, vy) = (bx - ax, by - ay);
-        (
-            [
-                (ax + bx) * 0.5 + k * vy,
-                (ay + by) * 0.5 - k * vx,
-                c1 * anx - s1 * any,
-                s1 * anx + c1 * any,
-            ],
-            miss,
-        )
-    }
     /// The bracket, `e(−9σ/16)` and `e(−σ/8)` by their series.
     #[inline(always)]
     fn chain_lane_series<const T: usize>(
@@ -913,23 +831,6 @@ impl LaneAverage for Circle {
 }
 
 impl LaneAverage for Linear {
-    /// The normal by the series of `e(σ/2)`; never opposite (`v` is small).
-    #[inline(always)]
-    fn half_lane_series<const T: usize>(a: Lane4, b: Lane4) -> (Lane4, u64) {
-        let [ax, ay, anx, any] = a;
-        let (c, [u, u2, v], miss) = series_lane::<T>(anx, any, b[2], b[3]);
-        let c1 = series::<T>(&COS_HALF, u, u2, v);
-        let s1 = c * series::<T>(&SIN_HALF, u, u2, v);
-        (
-            [
-                (ax + b[0]) * 0.5,
-                (ay + b[1]) * 0.5,
-                c1 * anx - s1 * any,
-                s1 * anx + c1 * any,
-            ],
-            miss,
-        )
-    }
     /// `e(−σ/8)` by its series.
     #[inline(always)]
     fn chain_lane_series<const T: usize>(
@@ -1038,56 +939,23 @@ impl View<'_> {
 
 /// `out[t] = a[t] ⊙_½ b[t]` for every `t` (`a` and `b` of one length), one
 /// loop over the lanes; returns whether some normals were opposite (only
-/// ever for the circle average). Each pair takes the shortest small-angle
-/// series its angle allows ([`series_terms`]), or the exact half-angle
-/// chain: a block whose pairs all take one series runs that series' loop; a
-/// block whose pairs all need the exact chain runs it with the half angle's
-/// first branch only, and where some `n_a · n_b < 0` once more with both
-/// (which gives the same bits where `n_a · n_b ≥ 0`); any other block (or
-/// NaN) chooses pair by pair (see [`block_terms`]).
+/// ever for the circle average). The loop takes the half angle's first
+/// branch only; where some `n_a · n_b < 0` it runs again with both.
 #[inline(always)]
 pub(super) fn half_into<A: LaneAverage>(a: View<'_>, b: View<'_>, out: &mut Lanes) -> bool {
-    let mut found = match block_terms(a.nx, a.ny, b.nx, b.ny) {
-        2 => half_into_as::<A, 2>(a, b, out),
-        3 => half_into_as::<A, 3>(a, b, out),
-        6 => half_into_as::<A, 6>(a, b, out),
-        0 => {
-            let found = half_into_as::<A, BY_NARROW>(a, b, out);
-            if found & OBTUSE != 0 {
-                half_into_as::<A, BY_WIDE>(a, b, out)
-            } else {
-                found
-            }
-        }
-        _ => SERIES_MISS,
+    let found = half_into_as::<A, false>(a, b, out);
+    let found = if found & OBTUSE != 0 {
+        half_into_as::<A, true>(a, b, out)
+    } else {
+        found
     };
-    if found & SERIES_MISS != 0 {
-        found = half_into_as::<A, MIXED>(a, b, out);
-    }
     found & OPPOSITE != 0
 }
 
-/// The half average of `a` and `b` by the arithmetic `MODE` names
-/// (a number of series terms, [`BY_NARROW`], [`BY_WIDE`] or [`MIXED`]).
+/// [`half_into`] with the half angle's branches as `WIDE` says; returns
+/// the flags of all the averages.
 #[inline(always)]
-pub(super) fn half_lane_as<A: LaneAverage, const MODE: usize>(a: Lane4, b: Lane4) -> (Lane4, u64) {
-    match MODE {
-        BY_NARROW => A::half_lane::<false>(a, b),
-        BY_WIDE => A::half_lane::<true>(a, b),
-        MIXED => {
-            let v = (1.0 - (a[2] * b[2] + a[3] * b[3])) * 0.5;
-            let series = A::half_lane_series::<6>(a, b);
-            let exact = A::half_lane::<true>(a, b);
-            if v <= series_max(6) { series } else { exact }
-        }
-        _ => A::half_lane_series::<MODE>(a, b),
-    }
-}
-
-/// [`half_into`] by the arithmetic `MODE` names; returns the flags of all
-/// the averages.
-#[inline(always)]
-fn half_into_as<A: LaneAverage, const MODE: usize>(
+fn half_into_as<A: LaneAverage, const WIDE: bool>(
     a: View<'_>,
     b: View<'_>,
     out: &mut Lanes,
@@ -1098,11 +966,11 @@ fn half_into_as<A: LaneAverage, const MODE: usize>(
     let (bx, by, bnx, bny) = (&b.x[..len], &b.y[..len], &b.nx[..len], &b.ny[..len]);
     let (ox, oy) = (&mut out.x[..len], &mut out.y[..len]);
     let (onx, ony) = (&mut out.nx[..len], &mut out.ny[..len]);
-    // The flags apart: an `or` of the bits as one number kept the loop
+    // Two flags apart: an `or` of the bits as one number kept the loop
     // from vectorising (measured).
-    let (mut opposite, mut obtuse, mut miss) = (false, false, false);
+    let (mut opposite, mut obtuse) = (false, false);
     for t in 0..len {
-        let (q, f) = half_lane_as::<A, MODE>(
+        let (q, f) = A::half_lane::<WIDE>(
             [ax[t], ay[t], anx[t], any[t]],
             [bx[t], by[t], bnx[t], bny[t]],
         );
@@ -1112,9 +980,8 @@ fn half_into_as<A: LaneAverage, const MODE: usize>(
         ony[t] = q[3];
         opposite |= f & OPPOSITE != 0;
         obtuse |= f & OBTUSE != 0;
-        miss |= f & SERIES_MISS != 0;
     }
-    u64::from(opposite) | (u64::from(obtuse) << 1) | (u64::from(miss) << 2)
+    u64::from(opposite) | (u64::from(obtuse) << 1)
 }
 
 /// A placeholder pair for the room a kernel then fills.

@@ -866,7 +866,7 @@ fn refine_into_reuses_its_buffers_and_gives_refines_pairs() {
 
 /// The block kernels' small-angle series (issue 29) with 2, 3 and 6 terms
 /// against the public averages (the half-angle chains of `circle_average`,
-/// `linear_average`): `⊙_½` and `⊙_{−⅛}` to `4·10⁻¹⁶` relative (a few
+/// `linear_average`): `⊙_{−⅛}` to `4·10⁻¹⁶` relative (a few
 /// units in the last place) on angles up to each series' bound, each way
 /// round, at many orientations; and the series decline (flag
 /// [`SERIES_MISS`](super::kernels::SERIES_MISS)) just beyond it, on obtuse
@@ -910,13 +910,6 @@ fn small_angle_series_equal_the_exact_averages() {
                 let scale = 4.0;
                 for (a, b) in [(a, b), (b, a)] {
                     let what = format!("{T} terms σ {sigma} α {alpha}");
-                    let (half, flags) = Circle::half_lane_series::<T>(lane(&a), lane(&b));
-                    assert_eq!(flags, 0, "{what}");
-                    let want = circle_average(a, b, 0.5).unwrap();
-                    assert!(close(half, want, scale), "{what}");
-                    let (half, flags) = Linear::half_lane_series::<T>(lane(&a), lane(&b));
-                    assert_eq!(flags, 0, "{what}");
-                    assert!(close(half, linear_average(a, b, 0.5), scale), "{what}");
                     let chain = |c: (super::kernels::ChainLane, u64)| {
                         assert_eq!(c.1, 0, "{what}");
                         c.0
@@ -938,7 +931,6 @@ fn small_angle_series_equal_the_exact_averages() {
             }
         }
         // Beyond the bound, obtuse, opposite or not finite: declined.
-        let a = [0.0, 0.0, 1.0, 0.0];
         for n in [
             DVec2::from_angle(widest * (1.0 + 1e-6)),
             DVec2::from_angle(-widest * (1.0 + 1e-6)),
@@ -946,9 +938,6 @@ fn small_angle_series_equal_the_exact_averages() {
             DVec2::new(-1.0, 0.0),
             DVec2::new(f64::NAN, 0.0),
         ] {
-            let b = [1.0, 1.0, n.x, n.y];
-            assert_eq!(Circle::half_lane_series::<T>(a, b).1, SERIES_MISS, "{n}");
-            assert_eq!(Linear::half_lane_series::<T>(a, b).1, SERIES_MISS, "{n}");
             let miss = |f: u64| f == SERIES_MISS;
             assert!(miss(Circle::chain_lane_series::<T>(1.0, 0.0, n.x, n.y).1));
             assert!(miss(Linear::chain_lane_series::<T>(1.0, 0.0, n.x, n.y).1));
@@ -1016,18 +1005,11 @@ fn refine_equals_the_public_averages_to_1e_12_over_six_levels() {
                 Scheme::M4pt,
                 Scheme::L4pt,
             ] {
-                // m = 5 over four levels: today's normals drift in length
-                // by a factor of about 1.5⁵ per level (each exact average
-                // grows a normal's rounding error by half; the series keep
-                // it), 10⁻¹¹ after six levels, where the series stay closer
-                // to the exact circle (`closed_circles_reproduced`).
-                let levels = if data.len() > 600 || scheme.degree() == Some(5) {
-                    4
-                } else {
-                    6
-                };
+                let levels = if data.len() > 600 { 4 } else { 6 };
                 let got = refine(Polygon::new(data, closed), scheme, levels).map(|r| r.pnps);
-                let mut cur = data.clone();
+                // As refine normalises its input (again: a normal's last bit
+                // can move, which m = 5 grows by about 1.5⁵ per level).
+                let mut cur = validated(data).unwrap();
                 let mut want = Ok(());
                 for _ in 0..levels {
                     let step = std::panic::catch_unwind(|| match scheme {
