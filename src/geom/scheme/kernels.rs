@@ -581,6 +581,12 @@ fn series<const T: usize>(k: &[f64; 6], u: f64, u2: f64, v: f64) -> f64 {
     if v <= series_max(3) { three } else { six }
 }
 
+/// The series of the `⊙_{−⅛}` chain in `u = c² = sin²σ` (with
+/// `c = n_a × n_b = sin σ`), each to `u⁵`: the exact rationals of their
+/// Taylor coefficients (from `σ = asin c`, worked out with sympy) rounded to
+/// `f64`. In `u` rather than in `1 − cos σ`, the rotations they make stay
+/// unit where the normals' lengths are off by rounding.
+///
 /// `−1 / (8 cos(σ/16) cos(σ/8) cos(σ/4)) = −sin(σ/16) / sin(σ/2)`, the
 /// bracket of `⊙_{−⅛}`: `−1/8, −21/4096, −7791/4194304, …`.
 const EIGHTH_BRACKET: [f64; 6] = [
@@ -628,9 +634,8 @@ const SIN_CHORD: [f64; 6] = [
     -0.008110369548662844,
 ];
 
-/// `c = n_a × n_b`, `u = c²` with `u²` and `v = (1 − n_a · n_b)/2`, and the flag
-/// [`SERIES_MISS`] unless `v = (1 − n_a · n_b)/2 ≤` [`series_max`]`(T)`
-/// (so also for NaN).
+/// `c = n_a × n_b`, `u = c²`, `u²` and `v = (1 − n_a · n_b)/2`, and the
+/// flag [`SERIES_MISS`] unless `v ≤` [`series_max`]`(T)` (so also for NaN).
 #[inline(always)]
 fn series_lane<const T: usize>(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, [f64; 3], u64) {
     let d = anx * bnx + any * bny;
@@ -638,7 +643,9 @@ fn series_lane<const T: usize>(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, 
     let v = (1.0 - d) * 0.5;
     let u = c * c;
     let u2 = u * u;
-    let miss = u64::from(!(v <= series_max(T))) * SERIES_MISS;
+    // Taken only where `v ≤ bound` holds, so NaN is declined too.
+    let taken = v <= series_max(T);
+    let miss = u64::from(!taken) * SERIES_MISS;
     (c, [u, u2, v], miss)
 }
 
