@@ -4,7 +4,9 @@
 //! `python3 benches/ratios.py` prints the ratios of each modified scheme to its
 //! linear twin from that run (see `docs/benchmarks.md`). With
 //! `PNP_BENCH_INTERLEAVED=ROUNDS` set, the bench instead prints the minimum
-//! time of `ROUNDS` interleaved runs of each scheme and its twin.
+//! time of `ROUNDS` interleaved runs of each scheme and its twin, and with
+//! `PNP_BENCH_FLOORS=ROUNDS` those of the by-level schemes and the
+//! points-only floors, with their ratios (issue 29).
 
 // `criterion_group!` generates an undocumented `pub fn benches`.
 #![allow(missing_docs)]
