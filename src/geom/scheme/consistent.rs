@@ -2,7 +2,9 @@
 //! midpoint `⊙_½` (the Bézier's point and normal, see
 //! [`normal_consistent_average`](crate::geom::normal_consistent_average)),
 //! and the circle average's extrapolations `⊙_{−⅛}`, `⊙_{−1}` (the
-//! weights outside `[0, 1]`, where this average is the circle average).
+//! weights outside `[0, 1]`, where this average is the circle average; every
+//! one of those is handed to `Circle`'s, the small-angle series included, so
+//! that the block and pair-by-pair kernels agree bit for bit).
 
 use super::super::normal_consistent::consistent_half;
 use super::Pnp;
@@ -78,6 +80,15 @@ impl LaneAverage for NormalConsistent {
     #[inline(always)]
     fn chain_lane<const WIDE: bool>(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64) {
         Circle::chain_lane::<WIDE>(anx, any, bnx, bny)
+    }
+    #[inline(always)]
+    fn chain_lane_series<const TERMS: usize>(
+        anx: f64,
+        any: f64,
+        bnx: f64,
+        bny: f64,
+    ) -> (ChainLane, u64) {
+        Circle::chain_lane_series::<TERMS>(anx, any, bnx, bny)
     }
     #[inline(always)]
     fn forward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4 {

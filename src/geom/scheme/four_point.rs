@@ -1,7 +1,10 @@
 //! The 4-point levels: M4Pt and its linear twin L4Pt, and the Dodgson–Sabin
 //! circle-preserving rule (DS4Pt).
 
-use super::kernels::{Average, ChainLane, LaneAverage, Lanes, OBTUSE, OPPOSITE, Sink, half_into};
+use super::kernels::{
+    Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, MIXED, OBTUSE, OPPOSITE,
+    SERIES_MISS, Sink, block_terms, half_into, series_max,
+};
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
 
@@ -42,7 +45,6 @@ struct ChainLanes {
     ry: Vec<f64>,
     nrx: Vec<f64>,
     nry: Vec<f64>,
-    keep: Vec<bool>,
 }
 
 impl ChainLanes {
@@ -53,7 +55,6 @@ impl ChainLanes {
         self.ry.resize(len, 0.0);
         self.nrx.resize(len, 0.0);
         self.nry.resize(len, 0.0);
-        self.keep.resize(len, false);
     }
 }
 
@@ -106,12 +107,25 @@ fn fp_block<A: LaneAverage>(
         new,
         ..
     } = scratch;
-    let found = chains::<A, false>(src, chain, w + 2);
-    let found = if found & OBTUSE != 0 {
-        chains::<A, true>(src, chain, w + 2)
-    } else {
-        found
+    // Each edge's chain by its own angle (see `block_terms`).
+    let (nx, ny) = (&src.nx[..w + 3], &src.ny[..w + 3]);
+    let mut found = match block_terms(&nx[..w + 2], &ny[..w + 2], &nx[1..], &ny[1..]) {
+        2 => chains::<A, 2>(src, chain, w + 2),
+        3 => chains::<A, 3>(src, chain, w + 2),
+        6 => chains::<A, 6>(src, chain, w + 2),
+        0 => {
+            let found = chains::<A, BY_NARROW>(src, chain, w + 2);
+            if found & OBTUSE != 0 {
+                chains::<A, BY_WIDE>(src, chain, w + 2)
+            } else {
+                found
+            }
+        }
+        _ => SERIES_MISS,
     };
+    if found & SERIES_MISS != 0 {
+        found = chains::<A, MIXED>(src, chain, w + 2);
+    }
     left.resize(w);
     right.resize(w);
     let (x, y, nx, ny) = (
@@ -125,11 +139,7 @@ fn fp_block<A: LaneAverage>(
         &chain.rx[..w + 2],
         &chain.ry[..w + 2],
     );
-    let (nrx, nry, keep) = (
-        &chain.nrx[..w + 2],
-        &chain.nry[..w + 2],
-        &chain.keep[..w + 2],
-    );
+    let (nrx, nry) = (&chain.nrx[..w + 2], &chain.nry[..w + 2]);
     let (lx, ly, lnx, lny) = (
         &mut left.x[..w],
         &mut left.y[..w],
@@ -150,7 +160,6 @@ fn fp_block<A: LaneAverage>(
             ry: ry[k],
             nrx: nrx[k],
             nry: nry[k],
-            keep: keep[k],
         };
         let l = A::backward_lane(g(t), g(t + 1), &c(t));
         let r = A::forward_lane(g(t + 2), g(t + 3), &c(t + 2));
@@ -166,9 +175,10 @@ fn fp_block<A: LaneAverage>(
 }
 
 /// The chains of the edges `src[k] → src[k + 1]`, `k < count`, and their
-/// flags.
+/// flags, by the arithmetic `MODE` names (a number of series terms,
+/// [`BY_NARROW`], [`BY_WIDE`] or [`MIXED`]).
 #[inline(always)]
-fn chains<A: LaneAverage, const WIDE: bool>(
+fn chains<A: LaneAverage, const MODE: usize>(
     src: &Lanes,
     chain: &mut ChainLanes,
     count: usize,
@@ -181,25 +191,34 @@ fn chains<A: LaneAverage, const WIDE: bool>(
         ry,
         nrx,
         nry,
-        keep,
     } = chain;
     let (bracket, rx, ry) = (&mut bracket[..count], &mut rx[..count], &mut ry[..count]);
-    let (nrx, nry, keep) = (&mut nrx[..count], &mut nry[..count], &mut keep[..count]);
+    let (nrx, nry) = (&mut nrx[..count], &mut nry[..count]);
     // Two flags apart: an `or` of the bits as one number kept the loop
     // from vectorising (measured).
-    let (mut opposite, mut obtuse) = (false, false);
+    let (mut opposite, mut obtuse, mut miss) = (false, false, false);
     for k in 0..count {
-        let (c, f) = A::chain_lane::<WIDE>(nx[k], ny[k], nx[k + 1], ny[k + 1]);
+        let (c, f) = match MODE {
+            BY_NARROW => A::chain_lane::<false>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+            BY_WIDE => A::chain_lane::<true>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+            MIXED => {
+                let v = (1.0 - (nx[k] * nx[k + 1] + ny[k] * ny[k + 1])) * 0.5;
+                let series = A::chain_lane_series::<6>(nx[k], ny[k], nx[k + 1], ny[k + 1]);
+                let exact = A::chain_lane::<true>(nx[k], ny[k], nx[k + 1], ny[k + 1]);
+                if v <= series_max(6) { series } else { exact }
+            }
+            _ => A::chain_lane_series::<MODE>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
+        };
         bracket[k] = c.bracket;
         rx[k] = c.rx;
         ry[k] = c.ry;
         nrx[k] = c.nrx;
         nry[k] = c.nry;
-        keep[k] = c.keep;
         opposite |= f & OPPOSITE != 0;
         obtuse |= f & OBTUSE != 0;
+        miss |= f & SERIES_MISS != 0;
     }
-    u64::from(opposite) | (u64::from(obtuse) << 1)
+    u64::from(opposite) | (u64::from(obtuse) << 1) | (u64::from(miss) << 2)
 }
 
 /// The level of [`four_point_level`] by blocks; `None` where some normals

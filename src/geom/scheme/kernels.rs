@@ -39,8 +39,8 @@ pub(super) struct EighthChain {
     bracket: f64,
     /// `e(−σ/2 − σ/16)`, the chord rotation `R(−(1−ω)σ/2)` at `ω = −⅛`.
     rot: glam::DVec2,
-    /// `e(−σ/8)`, the normal's rotation `R(ωσ)`; `None` for the linear
-    /// average of opposite normals (the normal stays `a`'s).
+    /// `e(−σ/8)`, the normal's rotation `R(ωσ)`; `None`: the normal stays
+    /// `a`'s (the linear average of opposite normals now takes the identity).
     normal_rot: Option<glam::DVec2>,
 }
 
@@ -121,6 +121,32 @@ fn dyadic_chain(e: glam::DVec2, levels: u32, lanes: usize) -> DyadicChain {
 /// The circle average.
 pub(super) struct Circle;
 
+/// `v = (1 − n_a · n_b)/2 = sin²(σ/2)`, which chooses a pair's arithmetic
+/// (see [`series_terms`]), with exactly the arithmetic of the block loops.
+#[inline(always)]
+fn v_of(a: glam::DVec2, b: glam::DVec2) -> f64 {
+    (1.0 - (a.x * b.x + a.y * b.y)) * 0.5
+}
+
+impl EighthChain {
+    /// The chain of [`LaneAverage::chain_lane`]'s numbers.
+    #[inline(always)]
+    fn from_lane(c: ChainLane) -> Self {
+        Self {
+            bracket: c.bracket,
+            rot: glam::DVec2::new(c.rx, c.ry),
+            normal_rot: Some(glam::DVec2::new(c.nrx, c.nry)),
+        }
+    }
+}
+
+/// The pair-by-pair `⊙_{−⅛}` chains take the small-angle series exactly
+/// where the block loops do (by the pair's own angle, [`series_terms`]),
+/// with the same arithmetic (the lane functions themselves), so that both
+/// kernels give the same bits and a pair comes out the same in any block or
+/// window. `⊙_½` keeps the exact half-angle chain (its series measured
+/// slower on this machine: one square root and two divisions are cheap
+/// next to three series and the blocks' tier scan).
 impl Average for Circle {
     #[inline]
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
@@ -132,7 +158,14 @@ impl Average for Circle {
     }
     #[inline]
     fn eighth_chain(a: &Pnp, b: &Pnp) -> Option<EighthChain> {
-        rotation_between(a.n, b.n).map(EighthChain::of)
+        let (an, bn) = (a.n, b.n);
+        let series = |c: (ChainLane, u64)| Some(EighthChain::from_lane(c.0));
+        match series_terms(v_of(an, bn)) {
+            2 => series(Self::chain_lane_series::<2>(an.x, an.y, bn.x, bn.y)),
+            3 => series(Self::chain_lane_series::<3>(an.x, an.y, bn.x, bn.y)),
+            6 => series(Self::chain_lane_series::<6>(an.x, an.y, bn.x, bn.y)),
+            _ => rotation_between(an, bn).map(EighthChain::of),
+        }
     }
     #[inline]
     fn minus_eighth_forward(a: &Pnp, b: &Pnp, c: &EighthChain) -> Pnp {
@@ -282,6 +315,7 @@ impl Linear {
     }
 }
 
+/// As for [`Circle`]: the chains' series where the block loops take them.
 impl Average for Linear {
     #[inline]
     fn half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
@@ -299,11 +333,22 @@ impl Average for Linear {
     }
     #[inline]
     fn eighth_chain(a: &Pnp, b: &Pnp) -> Option<EighthChain> {
+        let (an, bn) = (a.n, b.n);
+        let series = |c: (ChainLane, u64)| Some(EighthChain::from_lane(c.0));
+        match series_terms(v_of(an, bn)) {
+            2 => return series(Self::chain_lane_series::<2>(an.x, an.y, bn.x, bn.y)),
+            3 => return series(Self::chain_lane_series::<3>(an.x, an.y, bn.x, bn.y)),
+            6 => return series(Self::chain_lane_series::<6>(an.x, an.y, bn.x, bn.y)),
+            _ => {}
+        }
         Some(EighthChain {
             bracket: 0.0,
             rot: glam::DVec2::ZERO,
-            normal_rot: rotation_between(a.n, b.n)
-                .map(|e| conj(half_angle(half_angle(half_angle(e))))),
+            // Opposite normals: the identity rotation (the first pair's
+            // normal), as the block loops make it.
+            normal_rot: Some(rotation_between(a.n, b.n).map_or(glam::DVec2::X, |e| {
+                conj(half_angle(half_angle(half_angle(e))))
+            })),
         })
     }
     #[inline]
@@ -474,6 +519,189 @@ pub(super) const OPPOSITE: u64 = 1;
 /// second branch (`WIDE`).
 pub(super) const OBTUSE: u64 = 2;
 
+/// A lane average's flag: the series pass met an angle too wide for its
+/// series (or a non-finite one), so the block is redone exactly.
+pub(super) const SERIES_MISS: u64 = 4;
+
+/// How a block pass works out its averages: by the small-angle series with
+/// `2`, `3` or `6` terms (see [`series_terms`]), exactly with the half
+/// angle's first branch only (`BY_NARROW`), or exactly with both branches
+/// (`BY_WIDE`, see [`half_angle_lane`]).
+pub(super) const BY_NARROW: usize = 100;
+/// See [`BY_NARROW`].
+pub(super) const BY_WIDE: usize = 101;
+
+/// The largest `v = sin²(σ/2) = (1 − n_a · n_b)/2` at which the series of
+/// `terms` terms are taken: there their truncation error (checked against
+/// 40-digit values of the functions) is below `5·10⁻¹⁷` relative, so they
+/// agree with the exact half-angle chains to rounding. Six terms reach
+/// `|σ| ≤ 0.0566` (about 3.2°), three `|σ| ≤ 2.8·10⁻³`, two
+/// `|σ| ≤ 1.4·10⁻⁴`.
+pub(super) const fn series_max(terms: usize) -> f64 {
+    match terms {
+        2 => 5e-9,
+        3 => 2e-6,
+        _ => 8e-4,
+    }
+}
+
+/// The fewest series terms that take every `v ≤ v_max` (see
+/// [`series_max`]), or `0` where none do (the exact chains).
+#[inline(always)]
+pub(super) fn series_terms(v_max: f64) -> usize {
+    if v_max <= series_max(2) {
+        2
+    } else if v_max <= series_max(3) {
+        3
+    } else if v_max <= series_max(6) {
+        6
+    } else {
+        0
+    }
+}
+
+/// One series of a pair with `v = sin²(σ/2)`, `u = sin²σ`: `k₀ + k₁u +
+/// … + k_{t−1}u^{t−1}` for the `t = series_terms(v)` terms the pair takes,
+/// in a pass of `T ≥ t` terms (2, 3 or 6). The sums are nested (the three
+/// terms extend the two, the six the three) and each pair picks its own
+/// (a select, no branch), so a pair gets the same bits in a pass of any
+/// `T` that takes it: a block runs the pass of its widest angle's tier.
+#[inline(always)]
+fn series<const T: usize>(k: &[f64; 6], u: f64, u2: f64, v: f64) -> f64 {
+    let two = k[0] + u * k[1];
+    if T == 2 {
+        return two;
+    }
+    let three = two + u2 * k[2];
+    let three = if v <= series_max(2) { two } else { three };
+    if T == 3 {
+        return three;
+    }
+    let six = (two + u2 * k[2]) + (u2 * u) * ((k[3] + u * k[4]) + u2 * k[5]);
+    if v <= series_max(3) { three } else { six }
+}
+
+/// The series of the `⊙_{−⅛}` chain in `u = c² = sin²σ` (with
+/// `c = n_a × n_b = sin σ`), each to `u⁵`: the exact rationals of their
+/// Taylor coefficients (from `σ = asin c`, worked out with sympy) rounded to
+/// `f64`. In `u` rather than in `1 − cos σ`, the rotations they make stay
+/// unit where the normals' lengths are off by rounding.
+///
+/// `−1 / (8 cos(σ/16) cos(σ/8) cos(σ/4)) = −sin(σ/16) / sin(σ/2)`, the
+/// bracket of `⊙_{−⅛}`: `−1/8, −21/4096, −7791/4194304, …`.
+const EIGHTH_BRACKET: [f64; 6] = [
+    -0.125,
+    -0.005126953125,
+    -0.0018575191497802734,
+    -0.0010143877007067204,
+    -0.0006592598572296993,
+    -0.0004717427514164818,
+];
+/// `cos(σ/8)`: `1, −1/128, −85/32768, …`.
+const COS_EIGHTH: [f64; 6] = [
+    1.0,
+    -0.0078125,
+    -0.002593994140625,
+    -0.0013821125030517578,
+    -0.0008881152607500553,
+    -0.0006313944431894924,
+];
+/// `sin(σ/8) / c`: `1/8, 21/1024, 2415/262144, …`.
+const SIN_EIGHTH: [f64; 6] = [
+    0.125,
+    0.0205078125,
+    0.009212493896484375,
+    0.0054802000522613525,
+    0.003728391311597079,
+    0.0027449221829556336,
+];
+/// `cos(9σ/16)`, the chord rotation of `⊙_{−⅛}`: `1, −81/512, …`.
+const COS_CHORD: [f64; 6] = [
+    1.0,
+    -0.158203125,
+    -0.04856300354003906,
+    -0.02538808062672615,
+    -0.01617746348529181,
+    -0.011447100138919808,
+];
+/// `−sin(9σ/16) / c`: `−9/16, −525/8192, …`.
+const SIN_CHORD: [f64; 6] = [
+    -0.5625,
+    -0.0640869140625,
+    -0.027825236320495605,
+    -0.016353019746020436,
+    -0.011057274581958154,
+    -0.008110369548662844,
+];
+
+/// `c = n_a × n_b`, `u = c²`, `u²` and `v = (1 − n_a · n_b)/2`, and the
+/// flag [`SERIES_MISS`] unless `v ≤` [`series_max`]`(T)` (so also for NaN).
+#[inline(always)]
+fn series_lane<const T: usize>(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, [f64; 3], u64) {
+    let d = anx * bnx + any * bny;
+    let c = anx * bny - any * bnx;
+    let v = (1.0 - d) * 0.5;
+    let u = c * c;
+    let u2 = u * u;
+    // Taken only where `v ≤ bound` holds, so NaN is declined too.
+    let taken = v <= series_max(T);
+    let miss = u64::from(!taken) * SERIES_MISS;
+    (c, [u, u2, v], miss)
+}
+
+/// The pass for the pairs of normals `(a[t], b[t])`: the series tier
+/// ([`series_terms`]) of the widest angle, whose pass also takes the
+/// narrower angles' shorter series ([`series`]); `0` where every pair needs
+/// the exact chains, and [`MIXED`] where some do and some take series. Each
+/// pair's arithmetic is chosen by its own `v` alone, never by its block's,
+/// so that a pair comes out the same whatever block it is made in
+/// (`refine_update` gives `refine`'s bits). NaN is ignored here; the series
+/// passes flag it.
+#[inline(always)]
+pub(super) fn block_terms(anx: &[f64], any: &[f64], bnx: &[f64], bny: &[f64]) -> usize {
+    let len = anx.len();
+    let (any, bnx, bny) = (&any[..len], &bnx[..len], &bny[..len]);
+    // Eight running minima and maxima side by side (one vector register
+    // each): one running value would keep the loop scalar, since the
+    // compiler may not reorder a floating-point reduction.
+    const W: usize = 8;
+    let (mut least, mut most) = ([1.0_f64; W], [-1.0_f64; W]);
+    let whole = len - len % W;
+    for t in (0..whole).step_by(W) {
+        for l in 0..W {
+            let d = anx[t + l] * bnx[t + l] + any[t + l] * bny[t + l];
+            least[l] = if d < least[l] { d } else { least[l] };
+            most[l] = if d > most[l] { d } else { most[l] };
+        }
+    }
+    for t in whole..len {
+        let d = anx[t] * bnx[t] + any[t] * bny[t];
+        least[0] = if d < least[0] { d } else { least[0] };
+        most[0] = if d > most[0] { d } else { most[0] };
+    }
+    let least = least
+        .iter()
+        .fold(1.0_f64, |m, &d| if d < m { d } else { m });
+    let most = most
+        .iter()
+        .fold(-1.0_f64, |m, &d| if d > m { d } else { m });
+    // The widest angle has the least `d`, the narrowest the most.
+    let (widest, narrowest) = (
+        series_terms((1.0 - least) * 0.5),
+        series_terms((1.0 - most) * 0.5),
+    );
+    if widest == 0 && narrowest != 0 {
+        MIXED
+    } else {
+        widest
+    }
+}
+
+/// A block pass whose pairs take series or the exact chains, each by its
+/// own `v`: both are worked out and each pair picks its own (a select), so
+/// the loop has no branch.
+pub(super) const MIXED: usize = 102;
+
 /// The flags of `(n_a · n_b, opposite)`, as plain bits so that a loop can
 /// gather them with an `or`.
 #[inline(always)]
@@ -490,8 +718,6 @@ pub(super) struct ChainLane {
     pub(super) ry: f64,
     pub(super) nrx: f64,
     pub(super) nry: f64,
-    /// The normal does not turn (the linear average of opposite normals).
-    pub(super) keep: bool,
 }
 
 /// The averages of [`Average`] on plain numbers, for the loops of the block
@@ -506,6 +732,22 @@ pub(super) trait LaneAverage: Average {
     /// [`Average::eighth_chain`] of the edge with normals `a → b`, and its
     /// flags as for [`LaneAverage::half_lane`].
     fn chain_lane<const WIDE: bool>(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64);
+    /// [`LaneAverage::chain_lane`] by small-angle series (no square root or
+    /// division), equal to it to rounding (`10⁻¹⁶` relative) where
+    /// `sin²(σ/2) ≤` [`series_max`]`(TERMS)` (`TERMS` = 2, 3 or 6; the
+    /// narrower angles take their own shorter series, see [`series`]);
+    /// elsewhere it flags [`SERIES_MISS`] and the block is redone by
+    /// `chain_lane`. The default is `chain_lane`'s first branch (for averages
+    /// without series).
+    #[inline(always)]
+    fn chain_lane_series<const TERMS: usize>(
+        anx: f64,
+        any: f64,
+        bnx: f64,
+        bny: f64,
+    ) -> (ChainLane, u64) {
+        Self::chain_lane::<false>(anx, any, bnx, bny)
+    }
     /// [`Average::minus_eighth_forward`].
     fn forward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4;
     /// [`Average::minus_eighth_backward`].
@@ -513,6 +755,26 @@ pub(super) trait LaneAverage: Average {
 }
 
 impl LaneAverage for Circle {
+    /// The bracket, `e(−9σ/16)` and `e(−σ/8)` by their series.
+    #[inline(always)]
+    fn chain_lane_series<const T: usize>(
+        anx: f64,
+        any: f64,
+        bnx: f64,
+        bny: f64,
+    ) -> (ChainLane, u64) {
+        let (c, [u, u2, v], miss) = series_lane::<T>(anx, any, bnx, bny);
+        (
+            ChainLane {
+                bracket: series::<T>(&EIGHTH_BRACKET, u, u2, v),
+                rx: series::<T>(&COS_CHORD, u, u2, v),
+                ry: c * series::<T>(&SIN_CHORD, u, u2, v),
+                nrx: series::<T>(&COS_EIGHTH, u, u2, v),
+                nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, v)),
+            },
+            miss,
+        )
+    }
     #[inline(always)]
     fn half_lane<const WIDE: bool>(a: Lane4, b: Lane4) -> (Lane4, u64) {
         let [ax, ay, anx, any] = a;
@@ -547,7 +809,6 @@ impl LaneAverage for Circle {
                 ry: -(s1 * c4 + c1 * s4),
                 nrx: c3,
                 nry: -s3,
-                keep: false,
             },
             flags(d, opposite),
         )
@@ -577,6 +838,26 @@ impl LaneAverage for Circle {
 }
 
 impl LaneAverage for Linear {
+    /// `e(−σ/8)` by its series.
+    #[inline(always)]
+    fn chain_lane_series<const T: usize>(
+        anx: f64,
+        any: f64,
+        bnx: f64,
+        bny: f64,
+    ) -> (ChainLane, u64) {
+        let (c, [u, u2, v], miss) = series_lane::<T>(anx, any, bnx, bny);
+        (
+            ChainLane {
+                bracket: 0.0,
+                rx: 0.0,
+                ry: 0.0,
+                nrx: series::<T>(&COS_EIGHTH, u, u2, v),
+                nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, v)),
+            },
+            miss,
+        )
+    }
     #[inline(always)]
     fn half_lane<const WIDE: bool>(a: Lane4, b: Lane4) -> (Lane4, u64) {
         let [ax, ay, anx, any] = a;
@@ -596,14 +877,16 @@ impl LaneAverage for Linear {
         let (c1, s1) = half_angle_lane::<WIDE>(d, c);
         let (c2, s2) = half_angle_lane::<false>(c1, s1);
         let (c3, s3) = half_angle_lane::<false>(c2, s2);
+        // Opposite normals: the first pair's normal, as the identity
+        // rotation (`1·x − 0·y = x`), so that the loops need no branch.
+        let (nrx, nry) = if opposite { (1.0, 0.0) } else { (c3, -s3) };
         (
             ChainLane {
                 bracket: 0.0,
                 rx: 0.0,
                 ry: 0.0,
-                nrx: c3,
-                nry: -s3,
-                keep: opposite,
+                nrx,
+                nry,
             },
             flags(d, false),
         )
@@ -611,7 +894,6 @@ impl LaneAverage for Linear {
     #[inline(always)]
     fn forward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4 {
         let (nx, ny) = (c.nrx * a[2] - c.nry * a[3], c.nry * a[2] + c.nrx * a[3]);
-        let (nx, ny) = if c.keep { (a[2], a[3]) } else { (nx, ny) };
         [
             1.125 * a[0] - 0.125 * b[0],
             1.125 * a[1] - 0.125 * b[1],
@@ -623,7 +905,6 @@ impl LaneAverage for Linear {
     fn backward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4 {
         let (nrx, nry) = (c.nrx, -c.nry);
         let (nx, ny) = (nrx * b[2] - nry * b[3], nry * b[2] + nrx * b[3]);
-        let (nx, ny) = if c.keep { (b[2], b[3]) } else { (nx, ny) };
         [
             1.125 * b[0] - 0.125 * a[0],
             1.125 * b[1] - 0.125 * a[1],

@@ -242,12 +242,12 @@ fn threaded_paths_equal_the_serial_kernels() {
             .unwrap()
             .pnps;
         let serial = four_point_reference(&normalised, closed, true);
-        assert_eq!(first_difference(&threaded, &serial), None, "L4Pt");
+        assert!(close_pairs(&threaded, &serial), "L4Pt");
         let threaded = refine(Polygon::new(&data, closed), Scheme::m4pt(), 1)
             .unwrap()
             .pnps;
         let serial = four_point_reference(&normalised, closed, false);
-        assert_eq!(first_difference(&threaded, &serial), None, "M4Pt");
+        assert!(close_pairs(&threaded, &serial), "M4Pt");
         let direct = refine(Polygon::new(&data, closed), Scheme::mlr(1), 2)
             .unwrap()
             .pnps;
@@ -348,7 +348,7 @@ fn four_point_reference(src: &[Pnp], closed: bool, linear: bool) -> Vec<Pnp> {
 }
 
 #[test]
-fn four_point_kernel_equals_the_public_averages_bit_for_bit() {
+fn four_point_kernel_equals_the_public_averages() {
     for seed in 0..40 {
         // refine normalises its input; so does the reference's input.
         let data = wobbly(2 + seed as usize % 7, seed);
@@ -359,7 +359,10 @@ fn four_point_kernel_equals_the_public_averages_bit_for_bit() {
                 else {
                     continue;
                 };
-                assert_eq!(fine, four_point_reference(&normalised, closed, linear));
+                assert!(close_pairs(
+                    &fine,
+                    &four_point_reference(&normalised, closed, linear)
+                ));
             }
         }
     }
@@ -687,9 +690,29 @@ fn same_bits(a: &[Pnp], b: &[Pnp]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| bits(x) == bits(y))
 }
 
+/// Whether two refined polygons agree to `10⁻¹²` relative (issue 29: the
+/// block kernels take small-angle series where the pair-by-pair levels take
+/// half-angle chains): every point within `10⁻¹²` of the reference's
+/// extent (at least 1) per coordinate, every normal within `10⁻¹²`.
+fn close_pairs(a: &[Pnp], b: &[Pnp]) -> bool {
+    let tol = 1e-12;
+    let scale = b
+        .iter()
+        .fold(1.0_f64, |m, q| m.max(q.p.abs().max_element()));
+    let worst = a.iter().zip(b).fold(0.0_f64, |m, (x, y)| {
+        let p = (x.p - y.p).abs().max_element() / scale;
+        m.max(p).max((x.n - y.n).abs().max_element())
+    });
+    if worst > tol || a.len() != b.len() {
+        eprintln!("lengths {} {}, off by {worst:e}", a.len(), b.len());
+    }
+    a.len() == b.len() && worst <= tol
+}
+
 /// The block kernels (struct of arrays, vector loops) against the pair-by-
 /// pair levels they replace (today's kernels, kept as the reference and the
-/// rare-case path), bit for bit and error for error, for every scheme and
+/// rare-case path), bit for bit and error for error (and the 4-point
+/// levels the public averages' to `10⁻¹²` relative), for every scheme and
 /// degree, open and closed; and the blocks really run where no normals are
 /// opposite.
 #[test]
@@ -721,7 +744,7 @@ fn block_kernels_equal_the_pair_by_pair_levels_bit_for_bit() {
         if a.is_ok() {
             assert!(same_bits(&fast, &reference), "{what}");
             assert!(
-                same_bits(&fast, &four_point_reference(data, closed, linear)),
+                close_pairs(&fast, &four_point_reference(data, closed, linear)),
                 "{what}: public averages"
             );
         }
@@ -853,6 +876,178 @@ fn refine_into_reuses_its_buffers_and_gives_refines_pairs() {
                             assert!(out.pnps.is_empty(), "{what}");
                         }
                     }
+                }
+            }
+        }
+    }
+}
+
+/// The block kernels' small-angle series (issue 29) with 2, 3 and 6 terms
+/// against the public averages (the half-angle chains of `circle_average`,
+/// `linear_average`): `⊙_{−⅛}` to `4·10⁻¹⁶` relative (a few
+/// units in the last place) on angles up to each series' bound, each way
+/// round, at many orientations; and the series decline (flag
+/// [`SERIES_MISS`](super::kernels::SERIES_MISS)) just beyond it, on obtuse
+/// and opposite normals and on non-finite ones.
+#[test]
+fn small_angle_series_equal_the_exact_averages() {
+    check::<2>();
+    check::<3>();
+    check::<6>();
+    fn check<const T: usize>() {
+        use super::kernels::{SERIES_MISS, series_max};
+        use crate::geom::{circle_average, linear_average};
+        let lane = |q: &Pnp| [q.p.x, q.p.y, q.n.x, q.n.y];
+        let close = |got: [f64; 4], want: Pnp, scale: f64| {
+            let d = [
+                (got[0] - want.p.x) / scale,
+                (got[1] - want.p.y) / scale,
+                got[2] - want.n.x,
+                got[3] - want.n.y,
+            ];
+            let worst = d.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
+            if worst > 4e-16 {
+                eprintln!("{T} terms: off by {worst:e}: {got:?} {want:?}");
+            }
+            worst <= 4e-16
+        };
+        // σ with sin²(σ/2) = series_max(T), the widest angle the series take.
+        let widest = 2.0 * series_max(T).sqrt().asin();
+        for i in 0..=200 {
+            let sigma = widest * (i as f64 / 100.0 - 1.0) * (1.0 - 1e-6);
+            for k in 0..7 {
+                let alpha = 0.9 * k as f64;
+                let a = Pnp {
+                    p: DVec2::new(1.5, -0.5),
+                    n: DVec2::from_angle(alpha),
+                };
+                let b = Pnp {
+                    p: DVec2::new(-2.0, 3.0),
+                    n: DVec2::from_angle(alpha + sigma),
+                };
+                let scale = 4.0;
+                for (a, b) in [(a, b), (b, a)] {
+                    let what = format!("{T} terms σ {sigma} α {alpha}");
+                    let chain = |c: (super::kernels::ChainLane, u64)| {
+                        assert_eq!(c.1, 0, "{what}");
+                        c.0
+                    };
+                    let (an, bn) = (a.n, b.n);
+                    let c = chain(Circle::chain_lane_series::<T>(an.x, an.y, bn.x, bn.y));
+                    let forward = Circle::forward_lane(lane(&a), lane(&b), &c);
+                    let backward = Circle::backward_lane(lane(&a), lane(&b), &c);
+                    let want = circle_average(a, b, -0.125).unwrap();
+                    assert!(close(forward, want, scale), "{what}");
+                    let want = circle_average(b, a, -0.125).unwrap();
+                    assert!(close(backward, want, scale), "{what}");
+                    let c = chain(Linear::chain_lane_series::<T>(an.x, an.y, bn.x, bn.y));
+                    let forward = Linear::forward_lane(lane(&a), lane(&b), &c);
+                    let backward = Linear::backward_lane(lane(&a), lane(&b), &c);
+                    assert!(close(forward, linear_average(a, b, -0.125), scale));
+                    assert!(close(backward, linear_average(b, a, -0.125), scale));
+                }
+            }
+        }
+        // Beyond the bound, obtuse, opposite or not finite: declined.
+        for n in [
+            DVec2::from_angle(widest * (1.0 + 1e-6)),
+            DVec2::from_angle(-widest * (1.0 + 1e-6)),
+            DVec2::from_angle(2.0),
+            DVec2::new(-1.0, 0.0),
+            DVec2::new(f64::NAN, 0.0),
+        ] {
+            let miss = |f: u64| f == SERIES_MISS;
+            assert!(miss(Circle::chain_lane_series::<T>(1.0, 0.0, n.x, n.y).1));
+            assert!(miss(Linear::chain_lane_series::<T>(1.0, 0.0, n.x, n.y).1));
+        }
+    }
+}
+
+/// One MLR/LLR level from the public averages (`circle_average`,
+/// `linear_average` at `ω = ½`, the exact half-angle chains): today's
+/// arithmetic, the reference for the kernels' small-angle series.
+fn lane_riesenfeld_reference(src: &[Pnp], closed: bool, m: u32, linear: bool) -> Vec<Pnp> {
+    use crate::geom::{circle_average, linear_average};
+    let half = |a: Pnp, b: Pnp| {
+        if linear {
+            linear_average(a, b, 0.5)
+        } else {
+            circle_average(a, b, 0.5).unwrap()
+        }
+    };
+    let n = src.len();
+    let edges = if closed { n } else { n - 1 };
+    let mut out = Vec::new();
+    for i in 0..edges {
+        out.push(src[i]);
+        out.push(half(src[i], src[(i + 1) % n]));
+    }
+    if !closed {
+        out.push(src[n - 1]);
+    }
+    for _ in 1..m {
+        let len = out.len();
+        if closed {
+            out = (0..len).map(|i| half(out[i], out[(i + 1) % len])).collect();
+        } else {
+            let mut next = vec![out[0]];
+            next.extend((1..len).map(|i| half(out[i - 1], out[i])));
+            next.push(out[len - 1]);
+            out = next;
+        }
+    }
+    out
+}
+
+/// Six levels of `refine` (the block kernels with their small-angle series,
+/// several threads on the long levels) against six levels made from the
+/// public averages (today's exact half-angle chains), for MLR/LLR m = 2, 3,
+/// 5 and M4Pt/L4Pt, open and closed, on smooth, wobbly, sharply turning and
+/// degenerate polygons (parallel normals, right angles, nearly opposite
+/// normals, coincident and collinear points): the same to `10⁻¹²`
+/// relative (issue 29), or the same error.
+#[test]
+fn refine_equals_the_public_averages_to_1e_12_over_six_levels() {
+    let mut inputs: Vec<(String, Vec<Pnp>)> = block_inputs()
+        .into_iter()
+        .filter(|(name, q)| q.len() >= 5 && q.len() <= 300 && !name.starts_with("opposite"))
+        .collect();
+    inputs.push(("long".into(), validated(&wobbly(1100, 3)).unwrap()));
+    for (name, data) in &inputs {
+        for closed in [false, true] {
+            for scheme in [
+                Scheme::mlr(2),
+                Scheme::mlr(3),
+                Scheme::Llr { m: 3 },
+                Scheme::mlr(5),
+                Scheme::m4pt(),
+                Scheme::L4pt,
+            ] {
+                let levels = if data.len() > 600 { 4 } else { 6 };
+                let got = refine(Polygon::new(data, closed), scheme, levels).map(|r| r.pnps);
+                // As refine normalises its input (again: a normal's last bit
+                // can move, which m = 5 grows by about 1.5⁵ per level).
+                let mut cur = validated(data).unwrap();
+                let mut want = Ok(());
+                for _ in 0..levels {
+                    let step = std::panic::catch_unwind(|| match scheme {
+                        Scheme::Mlr { m, .. } => lane_riesenfeld_reference(&cur, closed, m, false),
+                        Scheme::Llr { m } => lane_riesenfeld_reference(&cur, closed, m, true),
+                        Scheme::M4pt { .. } => four_point_reference(&cur, closed, false),
+                        _ => four_point_reference(&cur, closed, true),
+                    });
+                    match step {
+                        Ok(next) => cur = next,
+                        Err(_) => {
+                            want = Err(());
+                            break;
+                        }
+                    }
+                }
+                let what = format!("{name} closed {closed} {scheme}");
+                match (got, want) {
+                    (Ok(got), Ok(())) => assert!(close_pairs(&got, &cur), "{what}"),
+                    (got, want) => assert_eq!(got.is_ok(), want.is_ok(), "{what}"),
                 }
             }
         }
