@@ -16,7 +16,7 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group};
 use pnp_sketch::geom::{
-    DVec2, Pnp, Polygon, Scheme, circle_average, linear_average, refine, refine_update,
+    Average, DVec2, Pnp, Polygon, Scheme, circle_average, linear_average, refine, refine_update,
 };
 
 /// A closed, irregular star-ish polygon of `n` pairs with smooth-ish normals:
@@ -72,7 +72,20 @@ fn averages(c: &mut Criterion) {
 
 const LEVELS: u32 = 6;
 
-const SCHEMES: [Scheme; 7] = [
+/// MLR of degree `m` with the normal-consistent average (issue 31).
+const fn mlr_nc(m: u32) -> Scheme {
+    Scheme::Mlr {
+        m,
+        average: Average::NormalConsistent,
+    }
+}
+
+/// M4Pt with the normal-consistent average (issue 31).
+const M4PT_NC: Scheme = Scheme::M4pt {
+    average: Average::NormalConsistent,
+};
+
+const SCHEMES: [Scheme; 10] = [
     Scheme::mlr(1),
     Scheme::Llr { m: 1 },
     Scheme::mlr(3),
@@ -80,13 +93,21 @@ const SCHEMES: [Scheme; 7] = [
     Scheme::m4pt(),
     Scheme::L4pt,
     Scheme::Ds4pt,
+    mlr_nc(1),
+    mlr_nc(3),
+    M4PT_NC,
 ];
 
-/// The id of a scheme in bench names: `mlr1`, `llr3`, `m4pt`, `ds4pt`, …
+/// The id of a scheme in bench names: `mlr1`, `llr3`, `m4pt`, `ds4pt`, …,
+/// and `mlr3nc`, `m4ptnc` for the normal-consistent average.
 fn id(scheme: Scheme) -> String {
-    match scheme.degree() {
+    let base = match scheme.degree() {
         Some(m) => format!("{}{m}", scheme.name()),
         None => scheme.name().to_owned(),
+    };
+    match scheme.average() {
+        Some(Average::NormalConsistent) => format!("{base}nc"),
+        _ => base,
     }
 }
 
@@ -284,6 +305,9 @@ fn interleaved(rounds: usize) {
             (Scheme::m4pt(), Scheme::L4pt),
             (Scheme::Ds4pt, Scheme::L4pt),
             (Scheme::Conic, Scheme::L4pt),
+            (mlr_nc(1), Scheme::Llr { m: 1 }),
+            (mlr_nc(3), Scheme::Llr { m: 3 }),
+            (M4PT_NC, Scheme::L4pt),
         ] {
             // The conic scheme on normals that agree with the points (see
             // `conic`).
@@ -342,8 +366,11 @@ fn floors(rounds: usize) {
         "llr3",
         "mlr1",
         "llr1",
+        "mlr3nc",
+        "m4ptnc",
+        "mlr1nc",
     ];
-    let mut best = [f64::INFINITY; 8];
+    let mut best = [f64::INFINITY; 11];
     for _ in 0..rounds {
         for (k, name) in names.iter().enumerate() {
             let start = Instant::now();
@@ -376,6 +403,11 @@ fn floors(rounds: usize) {
         ("m4pt", "l4pt"),
         ("mlr3", "llr3"),
         ("mlr1", "llr1"),
+        ("mlr3nc", "llr3"),
+        ("m4ptnc", "l4pt"),
+        ("mlr1nc", "llr1"),
+        ("mlr3nc", "mlr3"),
+        ("m4ptnc", "m4pt"),
     ] {
         println!(
             "| {a} | {:.3} ms | {b} | {:.3} ms | {:.2}× |",

@@ -128,18 +128,57 @@ pub(crate) fn consistent_half(a: &Pnp, b: &Pnp) -> Option<Pnp> {
     if a.p == b.p {
         return (a.n == b.n).then_some(*a);
     }
-    let chord = b.p - a.p;
-    let length = chord.length();
-    let side = side_of(a, b, chord, length)?;
-    // With B₁ = p₀ + h t₀, B₂ = p₁ − h t₁ and tᵢ = −s J(nᵢ):
-    // B(½) = (B₀ + 3B₁ + 3B₂ + B₃)/8 = (p₀ + p₁)/2 + ⅜ h (t₀ − t₁),
-    // B'(½) = ¾ (B₃ − B₀ + B₂ − B₁) ∝ 2c − h (t₀ + t₁), and
-    // h (t₀ ± t₁) = k J(n₀ ± n₁) with k = −s h: no absolute coordinates in
-    // the derivative, no control points.
-    let k = -side * handle_length(a.n.dot(b.n), length);
-    let p = 0.5 * (a.p + b.p) + (0.375 * k) * (a.n - b.n).perp();
-    let n = unit_normal(2.0 * chord - k * (a.n + b.n).perp(), side)?;
-    Some(Pnp { p, n })
+    let ([px, py, nx, ny], defined) =
+        consistent_half_lane([a.p.x, a.p.y, a.n.x, a.n.y], [b.p.x, b.p.y, b.n.x, b.n.y]);
+    defined.then(|| Pnp {
+        p: DVec2::new(px, py),
+        n: DVec2::new(nx, ny),
+    })
+}
+
+/// [`consistent_half`] on plain numbers `[x, y, nx, ny]`, without a branch
+/// (so that the schemes' block loops vectorise it), and whether it is
+/// defined there; coincident points count as undefined (the caller decides
+/// them).
+///
+/// With `B₁ = p₀ + h t₀`, `B₂ = p₁ − h t₁`, `tᵢ = −s J(nᵢ)` and
+/// `c_h = cos(θ/2)`, so that `h = 2|c| / (3(1 + c_h))`:
+///
+/// ```text
+/// B(½)  = (B₀ + 3B₁ + 3B₂ + B₃)/8 = (p₀ + p₁)/2 − s·(|c|/(4(1 + c_h)))·J(n₀ − n₁)
+/// B'(½) ∝ 2c − h (t₀ + t₁)  ∝  3(1 + c_h)·c + s·|c|·J(n₀ + n₁)     (a positive factor)
+/// ```
+///
+/// so one reciprocal, of `(1 + c_h)·|u|` for that last vector `u`, gives
+/// both the point's factor and the normal's length: three square roots and
+/// one division, and no absolute coordinates in the normal.
+#[inline(always)]
+pub(crate) fn consistent_half_lane(a: [f64; 4], b: [f64; 4]) -> ([f64; 4], bool) {
+    let [ax, ay, anx, any] = a;
+    let [bx, by, bnx, bny] = b;
+    let (cx, cy) = (bx - ax, by - ay);
+    let length = (cx * cx + cy * cy).sqrt();
+    let (sx, sy) = (anx + bnx, any + bny);
+    // (n₀ + n₁) × c and the side s = −sign of it.
+    let cross = sx * cy - sy * cx;
+    let side = 1f64.copysign(-cross);
+    let cos_theta = (anx * bnx + any * bny).clamp(-1.0, 1.0);
+    let one_plus = 1.0 + ((1.0 + cos_theta) * 0.5).sqrt();
+    // u = 3(1 + c_h)·c + s·|c|·J(n₀ + n₁), with J(x, y) = (−y, x).
+    let (w, sl) = (3.0 * one_plus, side * length);
+    let (ux, uy) = (w * cx - sl * sy, w * cy + sl * sx);
+    let u_length = (ux * ux + uy * uy).sqrt();
+    let r = 1.0 / (one_plus * u_length);
+    // The point: (p₀ + p₁)/2 − s·(|c|/(4(1 + c_h)))·J(n₀ − n₁).
+    let f = 0.25 * sl * (r * u_length);
+    let (dx, dy) = (anx - bnx, any - bny);
+    let px = 0.5 * (ax + bx) + f * dy;
+    let py = 0.5 * (ay + by) - f * dx;
+    // The normal s·J(u)/|u|.
+    let g = side * (r * one_plus);
+    // `&`, not `&&`: no branch in a vector loop.
+    let defined = (cross.abs() > OPPOSITE_TOLERANCE * length) & (u_length > 0.0) & r.is_finite();
+    ([px, py, -g * uy, g * ux], defined)
 }
 
 /// The normal-consistent average `P₀ ⊙_ω P₁` of Lipovetsky ("Subdivision of

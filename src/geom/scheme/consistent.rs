@@ -6,7 +6,7 @@
 //! one of those is handed to `Circle`'s, the small-angle series included, so
 //! that the block and pair-by-pair kernels agree bit for bit).
 
-use super::super::normal_consistent::consistent_half;
+use super::super::normal_consistent::{consistent_half, consistent_half_lane};
 use super::Pnp;
 use super::kernels::{Average, ChainLane, Circle, EighthChain, Lane4, LaneAverage, OPPOSITE};
 
@@ -58,24 +58,15 @@ impl Average for NormalConsistent {
 }
 
 impl LaneAverage for NormalConsistent {
-    /// [`consistent_half`] on plain numbers (the same bits); an undefined
-    /// average is flagged [`OPPOSITE`], so that the block is redone pair by
-    /// pair, which names the error. It needs no second branch, so it never
-    /// flags `OBTUSE`.
+    /// [`consistent_half_lane`] (the same bits as [`consistent_half`]); an
+    /// undefined average, coincident points included, is flagged
+    /// [`OPPOSITE`], so that the block is redone pair by pair, which decides
+    /// coincident points and names the error. It needs no second branch, so
+    /// it never flags `OBTUSE`.
     #[inline(always)]
     fn half_lane<const WIDE: bool>(a: Lane4, b: Lane4) -> (Lane4, u64) {
-        let pa = Pnp {
-            p: glam::DVec2::new(a[0], a[1]),
-            n: glam::DVec2::new(a[2], a[3]),
-        };
-        let pb = Pnp {
-            p: glam::DVec2::new(b[0], b[1]),
-            n: glam::DVec2::new(b[2], b[3]),
-        };
-        match consistent_half(&pa, &pb) {
-            Some(q) => ([q.p.x, q.p.y, q.n.x, q.n.y], 0),
-            None => (a, OPPOSITE),
-        }
+        let (q, defined) = consistent_half_lane(a, b);
+        (q, u64::from(!defined) * OPPOSITE)
     }
     #[inline(always)]
     fn chain_lane<const WIDE: bool>(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64) {

@@ -323,6 +323,13 @@ pub(crate) fn visiting_smooth(
     mut visit: impl FnMut(u32, &[Pnp], &[Pnp]),
 ) -> Result<Vec<Pnp>, GeomError> {
     let by_levels_scheme = match scheme {
+        // m = 1 samples the circle average's arcs in closed form; the
+        // normal-consistent average has none (each new pair brings its own
+        // curve), so it goes level by level through the block kernels.
+        Scheme::Mlr {
+            average: Average::NormalConsistent,
+            ..
+        } => true,
         Scheme::Mlr { m, .. } | Scheme::Llr { m } => m >= 2,
         Scheme::M4pt { .. } | Scheme::L4pt | Scheme::Conic => true,
         Scheme::YangLr { .. } | Scheme::Yang4pt => true,
@@ -447,6 +454,13 @@ fn refine_into_core(
         return Err(GeomError::InvalidDegree);
     }
     let by_levels_scheme = match scheme {
+        // m = 1 samples the circle average's arcs in closed form; the
+        // normal-consistent average has none (each new pair brings its own
+        // curve), so it goes level by level through the block kernels.
+        Scheme::Mlr {
+            average: Average::NormalConsistent,
+            ..
+        } => true,
         Scheme::Mlr { m, .. } | Scheme::Llr { m } => m >= 2,
         Scheme::M4pt { .. } | Scheme::L4pt | Scheme::Conic => true,
         Scheme::YangLr { .. } | Scheme::Yang4pt => true,
@@ -472,23 +486,22 @@ fn refine_into_core(
     }
     if !by_levels_scheme {
         let out = next;
-        if let Scheme::Mlr { m: 1, average, .. } = scheme {
+        if matches!(
+            scheme,
+            Scheme::Mlr {
+                m: 1,
+                average: Average::Circle
+            } | Scheme::Llr { m: 1 }
+        ) {
             // m = 1 needs no level-by-level recursion: see `arc_samples`.
             out.clear();
             out.reserve(total);
-            let result = match average {
-                Average::Circle => sample_edges::<Circle>(cur, closed, levels, out),
-                Average::NormalConsistent => {
-                    sample_edges::<NormalConsistent>(cur, closed, levels, out)
-                }
+            let result = if scheme.is_linear() {
+                sample_edges::<Linear>(cur, closed, levels, out)
+            } else {
+                sample_edges::<Circle>(cur, closed, levels, out)
             };
             return result.map_err(|index| failed_average(scheme, 1, 0, index));
-        }
-        if matches!(scheme, Scheme::Llr { m: 1 }) {
-            out.clear();
-            out.reserve(total);
-            return sample_edges::<Linear>(cur, closed, levels, out)
-                .map_err(|index| failed_average(scheme, 1, 0, index));
         }
         *out = dodgson_sabin(cur, closed, levels, total).map_err(|(level, (index, other))| {
             GeomError::CoincidentPoints {

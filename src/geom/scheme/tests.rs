@@ -809,6 +809,7 @@ fn refine_by_blocks_equals_the_reference_levels_over_six_levels() {
                 Scheme::mlr(6),
                 Scheme::m4pt(),
                 Scheme::L4pt,
+                Scheme::mlr(1).with_average(crate::geom::Average::NormalConsistent),
                 Scheme::mlr(2).with_average(crate::geom::Average::NormalConsistent),
                 Scheme::mlr(3).with_average(crate::geom::Average::NormalConsistent),
                 Scheme::m4pt().with_average(crate::geom::Average::NormalConsistent),
