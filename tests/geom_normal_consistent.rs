@@ -6,14 +6,12 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::f64::consts::TAU;
-
 use pnp_sketch::geom::analysis::analyze;
 use pnp_sketch::geom::{Average, DVec2, GeomError, MAX_M, Pnp, Polygon, Scheme, refine};
 
 #[path = "common/polygons.rs"]
 mod polygons;
-use polygons::convex_9gon;
+use polygons::{CENTRE, RADIUS, circle_pairs, convex_9gon, wobbly};
 
 /// MLR at each `m` of its range and M4Pt, with the normal-consistent average.
 fn consistent_schemes() -> Vec<Scheme> {
@@ -21,20 +19,6 @@ fn consistent_schemes() -> Vec<Scheme> {
         .map(Scheme::mlr)
         .chain([Scheme::m4pt()])
         .map(|s| s.with_average(Average::NormalConsistent))
-        .collect()
-}
-
-/// Seven pairs on the circle of centre `C = (10, −4)` and radius 3 at
-/// uneven angles, with their outward normals.
-const CENTRE: DVec2 = DVec2::new(10.0, -4.0);
-const RADIUS: f64 = 3.0;
-fn circle_pairs() -> Vec<Pnp> {
-    [0.0, 0.7, 1.1, 2.3, 3.0, 4.1, 5.2]
-        .iter()
-        .map(|&t| {
-            let n = DVec2::from_angle(t);
-            Pnp::new(CENTRE + RADIUS * n, n).unwrap()
-        })
         .collect()
 }
 
@@ -95,19 +79,6 @@ fn consistent_schemes_reproduce_circles_at_every_level() {
             }
         }
     }
-}
-
-fn wobbly() -> Vec<Pnp> {
-    (0..9)
-        .map(|i| {
-            let t = f64::from(i) / 9.0 * TAU;
-            Pnp::new(
-                (4.0 + 0.7 * (3.0 * t).sin()) * DVec2::from_angle(t),
-                DVec2::from_angle(t + 0.2 * (2.0 * t).cos()),
-            )
-            .unwrap()
-        })
-        .collect()
 }
 
 /// Turning the input by 0.83 rad, scaling it by 2.5 and moving it by

@@ -5,7 +5,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::f64::consts::{FRAC_1_SQRT_2, TAU};
+use std::f64::consts::FRAC_1_SQRT_2;
 
 use pnp_sketch::geom::analysis::{Continuity, analyze};
 use pnp_sketch::geom::{
@@ -14,7 +14,7 @@ use pnp_sketch::geom::{
 
 #[path = "common/polygons.rs"]
 mod polygons;
-use polygons::convex_9gon;
+use polygons::{CENTRE, RADIUS, circle_pairs, convex_9gon, wobbly};
 
 /// Every Yang scheme: Yang-LR at each `m` of its range and Yang-4Pt.
 fn yang_schemes() -> Vec<Scheme> {
@@ -25,20 +25,6 @@ fn yang_schemes() -> Vec<Scheme> {
 
 fn pair(x: f64, y: f64, nx: f64, ny: f64) -> Pnp {
     Pnp::new(DVec2::new(x, y), DVec2::new(nx, ny)).unwrap()
-}
-
-/// Seven pairs on the circle of centre `C = (10, −4)` and radius 3 at
-/// uneven angles, with their outward normals.
-const CENTRE: DVec2 = DVec2::new(10.0, -4.0);
-const RADIUS: f64 = 3.0;
-fn circle_pairs() -> Vec<Pnp> {
-    [0.0, 0.7, 1.1, 2.3, 3.0, 4.1, 5.2]
-        .iter()
-        .map(|&t| {
-            let n = DVec2::from_angle(t);
-            Pnp::new(CENTRE + RADIUS * n, n).unwrap()
-        })
-        .collect()
 }
 
 /// Pairs sampled from a circle with its normals stay on it with its normals
@@ -68,20 +54,6 @@ fn yang_schemes_reproduce_circles_at_every_level() {
             }
         }
     }
-}
-
-/// A wobbly closed polygon of 9 pairs with normals near the radial ones.
-fn wobbly() -> Vec<Pnp> {
-    (0..9)
-        .map(|i| {
-            let t = f64::from(i) / 9.0 * TAU;
-            Pnp::new(
-                (4.0 + 0.7 * (3.0 * t).sin()) * DVec2::from_angle(t),
-                DVec2::from_angle(t + 0.2 * (2.0 * t).cos()),
-            )
-            .unwrap()
-        })
-        .collect()
 }
 
 /// Turning the input by 0.83 rad and moving it by (3, −2) turns and moves

@@ -327,6 +327,20 @@ mod tests {
         assert!((f.n + m.n).length() < 1e-15);
     }
 
+    /// The pairs of the hand-worked values: ((0,0), (0,1)) and ((1,0), (1,0)).
+    fn hand_pairs() -> (Pnp, Pnp) {
+        (
+            Pnp {
+                p: DVec2::ZERO,
+                n: DVec2::Y,
+            },
+            Pnp {
+                p: DVec2::X,
+                n: DVec2::X,
+            },
+        )
+    }
+
     /// A hand-worked value (independent of the code): p₀ = (0,0), n₀ = (0,1),
     /// p₁ = (1,0), n₁ = (1,0). Then s = +1, t₀ = (1,0), t₁ = (0,−1),
     /// θ = 90°, h = 2/(3(1 + √2/2)) = 2(2 − √2)/3, control points (0,0),
@@ -334,14 +348,7 @@ mod tests {
     /// and B'(½) ∝ (2 − h, h), so n = (−h, 2 − h)/|·|.
     #[test]
     fn hand_worked_midpoint() {
-        let a = Pnp {
-            p: DVec2::ZERO,
-            n: DVec2::Y,
-        };
-        let b = Pnp {
-            p: DVec2::X,
-            n: DVec2::X,
-        };
+        let (a, b) = hand_pairs();
         let m = normal_consistent_average(a, b, 0.5).unwrap();
         let r2 = 2f64.sqrt();
         let p = DVec2::new((4.0 - r2) / 4.0, (2.0 - r2) / 4.0);
@@ -359,14 +366,7 @@ mod tests {
     /// = ((27h + 9 + 1)/64, 9h/64).
     #[test]
     fn hand_worked_quarter() {
-        let a = Pnp {
-            p: DVec2::ZERO,
-            n: DVec2::Y,
-        };
-        let b = Pnp {
-            p: DVec2::X,
-            n: DVec2::X,
-        };
+        let (a, b) = hand_pairs();
         let q = normal_consistent_average(a, b, 0.25).unwrap();
         let h = 2.0 * (2.0 - 2f64.sqrt()) / 3.0;
         let p = DVec2::new((27.0 * h + 10.0) / 64.0, 9.0 * h / 64.0);

@@ -1,8 +1,11 @@
-//! Random test polygons the geometry tests share: convex 9-gons with their
+//! Test polygons the geometry tests share: random convex 9-gons with their
 //! naive normals, as the smoothness verdict and the rival schemes are
-//! measured on.
+//! measured on; pairs sampled unevenly from a circle; a wobbly 9-gon with
+//! leaning normals.
 
 #![allow(dead_code, clippy::unwrap_used)]
+
+use std::f64::consts::TAU;
 
 use pnp_sketch::geom::{DVec2, Pnp, naive_normals};
 use rand::{Rng, SeedableRng};
@@ -52,4 +55,36 @@ pub fn convex_9gon(seed: u64) -> Vec<Pnp> {
                 .collect();
         }
     }
+}
+
+/// The centre of [`circle_pairs`]' circle.
+pub const CENTRE: DVec2 = DVec2::new(10.0, -4.0);
+/// The radius of [`circle_pairs`]' circle.
+pub const RADIUS: f64 = 3.0;
+
+/// Seven pairs on the circle of centre [`CENTRE`] and radius [`RADIUS`] at
+/// uneven angles, with their outward normals.
+pub fn circle_pairs() -> Vec<Pnp> {
+    [0.0, 0.7, 1.1, 2.3, 3.0, 4.1, 5.2]
+        .iter()
+        .map(|&t| {
+            let n = DVec2::from_angle(t);
+            Pnp::new(CENTRE + RADIUS * n, n).unwrap()
+        })
+        .collect()
+}
+
+/// A closed 9-gon of radius 4 ± 0.7 with normals leaning up to 0.2 rad off
+/// the radial direction.
+pub fn wobbly() -> Vec<Pnp> {
+    (0..9)
+        .map(|i| {
+            let t = f64::from(i) / 9.0 * TAU;
+            Pnp::new(
+                (4.0 + 0.7 * (3.0 * t).sin()) * DVec2::from_angle(t),
+                DVec2::from_angle(t + 0.2 * (2.0 * t).cos()),
+            )
+            .unwrap()
+        })
+        .collect()
 }

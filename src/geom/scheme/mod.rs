@@ -522,72 +522,34 @@ fn refine_into_core(
         cur.reserve(before_last.saturating_sub(cur.len()));
         next.reserve(total);
     }
+    // The by-level schemes' levels, each through `by_levels`.
+    macro_rules! run {
+        ($level:expr) => {
+            by_levels(cur, next, closed, levels, visit, scheme, $level)
+        };
+    }
     match scheme {
         Scheme::Mlr {
             m,
             average: Average::Circle,
-        } => by_levels(
-            cur,
-            next,
-            closed,
-            levels,
-            visit,
-            scheme,
-            |src, closed, out| lane_riesenfeld_fused::<Circle>(src, closed, m, out),
-        ),
+        } => run!(|src, closed, out| lane_riesenfeld_fused::<Circle>(src, closed, m, out)),
         Scheme::Mlr {
             m,
             average: Average::NormalConsistent,
-        } => by_levels(
-            cur,
-            next,
-            closed,
-            levels,
-            visit,
-            scheme,
-            |src, closed, out| lane_riesenfeld_fused::<NormalConsistent>(src, closed, m, out),
-        ),
-        Scheme::Llr { m } => by_levels(
-            cur,
-            next,
-            closed,
-            levels,
-            visit,
-            scheme,
-            |src, closed, out| lane_riesenfeld_fused::<Linear>(src, closed, m, out),
-        ),
+        } => run!(|src, closed, out| {
+            lane_riesenfeld_fused::<NormalConsistent>(src, closed, m, out)
+        }),
+        Scheme::Llr { m } => {
+            run!(|src, closed, out| lane_riesenfeld_fused::<Linear>(src, closed, m, out))
+        }
         Scheme::M4pt {
             average: Average::Circle,
-        } => by_levels(
-            cur,
-            next,
-            closed,
-            levels,
-            visit,
-            scheme,
-            four_point_level::<Circle>,
-        ),
+        } => run!(four_point_level::<Circle>),
         Scheme::M4pt {
             average: Average::NormalConsistent,
-        } => by_levels(
-            cur,
-            next,
-            closed,
-            levels,
-            visit,
-            scheme,
-            four_point_level::<NormalConsistent>,
-        ),
-        Scheme::L4pt => by_levels(
-            cur,
-            next,
-            closed,
-            levels,
-            visit,
-            scheme,
-            four_point_level::<Linear>,
-        ),
-        Scheme::Conic => by_levels(cur, next, closed, levels, visit, scheme, conic_level),
+        } => run!(four_point_level::<NormalConsistent>),
+        Scheme::L4pt => run!(four_point_level::<Linear>),
+        Scheme::Conic => run!(conic_level),
         Scheme::YangLr { m } => yang::by_levels(cur, next, closed, levels, visit, |s, c, o| {
             yang::yang_lr_level(s, c, m, o)
         }),
