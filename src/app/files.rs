@@ -28,18 +28,9 @@ pub enum Pending {
     Recover,
 }
 
-/// The in-app path dialogs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DialogKind {
-    /// Open a drawing.
-    Open,
-    /// Save the drawing under a new name.
-    SaveAs,
-    /// Export a PNG, SVG or CSV.
-    Export,
-    /// Choose a background image.
-    Background,
-}
+/// The in-app path dialogs (defined with the platform seam, which opens
+/// them, so that the seam imports nothing of this file).
+pub use super::platform::DialogKind;
 
 /// An open path dialog.
 #[derive(Debug, Clone, PartialEq)]

@@ -29,13 +29,26 @@ pub use web::*;
 use super::EditorApp;
 use crate::format;
 
+/// The in-app path dialogs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DialogKind {
+    /// Open a drawing.
+    Open,
+    /// Save the drawing under a new name.
+    SaveAs,
+    /// Export a PNG, SVG or CSV.
+    Export,
+    /// Choose a background image.
+    Background,
+}
+
 /// A file that arrived while the editor ran, its bytes already where
 /// [`load_drawing`] and [`read_image`] find them by `path`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Arrived {
     /// Which dialog asked for it; `None` for a file dropped on the window
     /// (a drawing, or a PNG/JPEG as the background, by its extension).
-    pub kind: Option<super::files::DialogKind>,
+    pub kind: Option<DialogKind>,
     /// The path (native) or the name (web) to open it by.
     pub path: std::path::PathBuf,
 }

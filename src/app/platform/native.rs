@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::Arrived;
-use crate::app::files::DialogKind;
+use super::DialogKind;
 use crate::drawing::Drawing;
 use crate::format::{self, LoadError, SaveError};
 

@@ -12,7 +12,7 @@ use wasm_bindgen::JsCast as _;
 use wasm_bindgen::prelude::Closure;
 
 use super::Arrived;
-use crate::app::files::DialogKind;
+use super::DialogKind;
 use crate::app::{AppOptions, EditorApp, Settings, settings};
 use crate::drawing::Drawing;
 use crate::format::{self, LoadError, LoadProblem, Location, SaveError, SaveProblem};
