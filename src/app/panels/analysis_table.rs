@@ -13,8 +13,8 @@ use egui::RichText;
 
 use crate::app::EditorApp;
 use crate::app::analysis::{LevelData, SummaryData};
-use crate::geom::analysis::{LevelRow, Summary, smoothness};
-use crate::geom::{Average, Scheme};
+use crate::geom::Scheme;
+use crate::geom::analysis::{LevelRow, PaperBounds, Summary, smoothness};
 
 /// One value of the summary: a measure, or a count, which the table and the
 /// CSV write as an integer (`3`, never `3.000000`).
@@ -118,28 +118,10 @@ pub fn verdict_text(rows: &[LevelRow]) -> String {
 
 /// The bound columns the paper gives for `scheme`.
 fn bounds_of(scheme: Scheme) -> Vec<BoundColumn> {
-    match scheme {
-        Scheme::Mlr {
-            average: Average::Circle,
-            ..
-        } => vec![BOUNDS[0], BOUNDS[1]],
-        Scheme::M4pt {
-            average: Average::Circle,
-        } => vec![BOUNDS[2]],
-        // The paper's bounds are about the circle average.
-        Scheme::Mlr {
-            average: Average::NormalConsistent,
-            ..
-        }
-        | Scheme::M4pt {
-            average: Average::NormalConsistent,
-        }
-        | Scheme::Llr { .. }
-        | Scheme::L4pt
-        | Scheme::Ds4pt
-        | Scheme::Conic
-        | Scheme::YangLr { .. }
-        | Scheme::Yang4pt => Vec::new(),
+    match PaperBounds::of(scheme) {
+        Some(PaperBounds::Mlr { .. }) => vec![BOUNDS[0], BOUNDS[1]],
+        Some(PaperBounds::M4pt) => vec![BOUNDS[2]],
+        None => Vec::new(),
     }
 }
 

@@ -192,36 +192,62 @@ pub fn bounds_after(prev: &[Pnp], closed: bool, scheme: Scheme) -> Bounds {
 
 /// [`bounds_after`], given `θ` of `prev`.
 fn bounds_from(prev: &[Pnp], closed: bool, scheme: Scheme, theta: f64) -> Bounds {
-    match scheme {
-        Scheme::Mlr {
-            m,
-            average: Average::Circle,
-        } => Bounds {
+    match PaperBounds::of(scheme) {
+        Some(PaperBounds::Mlr { m }) => Bounds {
             eq12_max_normal_angle: Some(theta / 2.0),
             eq13_edge_ratio: Some(0.5 * (1.0 / (theta / 4.0).cos()).powi(m as i32)),
             eq23_edge_ratio: None,
         },
-        Scheme::M4pt {
-            average: Average::Circle,
-        } => Bounds {
+        Some(PaperBounds::M4pt) => Bounds {
             eq23_edge_ratio: Some(eq23(prev, closed, theta)),
             ..Bounds::default()
         },
-        // The paper's bounds are about the circle average; the
-        // normal-consistent average and Yang's rule have none.
-        Scheme::Mlr {
-            average: Average::NormalConsistent,
-            ..
+        None => Bounds::default(),
+    }
+}
+
+/// The schemes the paper bounds: MLR (eq. 12 and 13) and M4Pt (eq. 23),
+/// with the circle average only. The one place that decides it, for the
+/// level table's values and the editor's bound columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PaperBounds {
+    /// MLR of degree `m` with the circle average: eq. 12 and 13.
+    Mlr {
+        /// The degree.
+        m: u32,
+    },
+    /// M4Pt with the circle average: eq. 23.
+    M4pt,
+}
+
+impl PaperBounds {
+    /// The paper's bounds of `scheme`, `None` for a scheme they are not
+    /// about (the linear twins, DS4Pt, Conic, Yang's, and MLR and M4Pt with
+    /// the normal-consistent average).
+    #[must_use]
+    pub fn of(scheme: Scheme) -> Option<Self> {
+        match scheme {
+            Scheme::Mlr {
+                m,
+                average: Average::Circle,
+            } => Some(Self::Mlr { m }),
+            Scheme::M4pt {
+                average: Average::Circle,
+            } => Some(Self::M4pt),
+            Scheme::Mlr {
+                average: Average::NormalConsistent,
+                ..
+            }
+            | Scheme::M4pt {
+                average: Average::NormalConsistent,
+            }
+            | Scheme::Llr { .. }
+            | Scheme::L4pt
+            | Scheme::Ds4pt
+            | Scheme::Conic
+            | Scheme::YangLr { .. }
+            | Scheme::Yang4pt => None,
         }
-        | Scheme::M4pt {
-            average: Average::NormalConsistent,
-        }
-        | Scheme::Llr { .. }
-        | Scheme::L4pt
-        | Scheme::Ds4pt
-        | Scheme::Conic
-        | Scheme::YangLr { .. }
-        | Scheme::Yang4pt => Bounds::default(),
     }
 }
 

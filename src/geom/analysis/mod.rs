@@ -269,7 +269,8 @@ use serde::Serialize;
 
 pub use chain::{ChainTree, point_segment_distance, segments_cross};
 pub use levels::{
-    Bounds, LevelRow, Pieces, bounds_after, level_row, level_row_after, normal_angle, pieces_row,
+    Bounds, LevelRow, PaperBounds, Pieces, bounds_after, level_row, level_row_after, normal_angle,
+    pieces_row,
 };
 pub use samples::{
     CombTooth, STRAIGHT_TURN, Samples, circle_tangent, menger_curvature, thin_teeth,
