@@ -146,22 +146,7 @@ impl Average {
     /// `"circle" or "normal-consistent"`.
     #[must_use]
     pub fn list(quote: bool) -> String {
-        let names: Vec<String> = Self::ALL
-            .into_iter()
-            .map(|a| {
-                let name = a.info().name;
-                if quote {
-                    format!("\"{name}\"")
-                } else {
-                    name.to_owned()
-                }
-            })
-            .collect();
-        match names.split_last() {
-            None => String::new(),
-            Some((last, [])) => last.clone(),
-            Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
-        }
+        english_list(Self::ALL.into_iter().map(|a| a.info().name), quote)
     }
 
     /// The names of the schemes that take an average, as a list.
@@ -357,21 +342,7 @@ impl SchemeKind {
     /// `"mlr or m4pt"`, `"mlr, m4pt or llr"`.
     #[must_use]
     pub fn list(kinds: impl IntoIterator<Item = Self>, quote: bool) -> String {
-        let names: Vec<String> = kinds
-            .into_iter()
-            .map(|k| {
-                if quote {
-                    format!("\"{}\"", k.info().name)
-                } else {
-                    k.info().name.to_owned()
-                }
-            })
-            .collect();
-        match names.split_last() {
-            None => String::new(),
-            Some((last, [])) => last.clone(),
-            Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
-        }
+        english_list(kinds.into_iter().map(|k| k.info().name), quote)
     }
 
     /// The schemes a curve may have as its own ([`SchemeInfo::own`]).
@@ -433,6 +404,26 @@ pub enum AverageParamError {
         /// The scheme's name.
         scheme: &'static str,
     },
+}
+
+/// `names` as an English list for messages, each in quotes when `quote`:
+/// `a`, `a or b`, `a, b or c`.
+fn english_list<'a>(names: impl IntoIterator<Item = &'a str>, quote: bool) -> String {
+    let names: Vec<String> = names
+        .into_iter()
+        .map(|name| {
+            if quote {
+                format!("\"{name}\"")
+            } else {
+                name.to_owned()
+            }
+        })
+        .collect();
+    match names.split_last() {
+        None => String::new(),
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+    }
 }
 
 /// A degree `m` that does not fit the scheme ([`SchemeKind::with_m`]).
