@@ -3,7 +3,7 @@
 
 use super::kernels::{
     Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, MIXED, OBTUSE, OPPOSITE,
-    SERIES_MISS, Sink, block_terms, half_into, series_max,
+    SERIES_MISS, Sink, View, block_terms, half_into, series_max,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -107,25 +107,7 @@ fn fp_block<A: LaneAverage>(
         new,
         ..
     } = scratch;
-    // Each edge's chain by its own angle (see `block_terms`).
-    let (nx, ny) = (&src.nx[..w + 3], &src.ny[..w + 3]);
-    let mut found = match block_terms(&nx[..w + 2], &ny[..w + 2], &nx[1..], &ny[1..]) {
-        2 => chains::<A, 2>(src, chain, w + 2),
-        3 => chains::<A, 3>(src, chain, w + 2),
-        6 => chains::<A, 6>(src, chain, w + 2),
-        0 => {
-            let found = chains::<A, BY_NARROW>(src, chain, w + 2);
-            if found & OBTUSE != 0 {
-                chains::<A, BY_WIDE>(src, chain, w + 2)
-            } else {
-                found
-            }
-        }
-        _ => SERIES_MISS,
-    };
-    if found & SERIES_MISS != 0 {
-        found = chains::<A, MIXED>(src, chain, w + 2);
-    }
+    let found = block_chains::<A>(&src.nx[..w + 3], &src.ny[..w + 3], chain, w + 2);
     left.resize(w);
     right.resize(w);
     let (x, y, nx, ny) = (
@@ -174,17 +156,50 @@ fn fp_block<A: LaneAverage>(
     Some(())
 }
 
-/// The chains of the edges `src[k] → src[k + 1]`, `k < count`, and their
-/// flags, by the arithmetic `MODE` names (a number of series terms,
-/// [`BY_NARROW`], [`BY_WIDE`] or [`MIXED`]).
+/// The chains of the edges with normals `(nx[k], ny[k]) → (nx[k + 1],
+/// ny[k + 1])`, `k < count`, and their flags, each edge by its own angle:
+/// the block takes the series tier of its widest angle (see
+/// [`block_terms`]), the exact chains where some angle is too wide, both
+/// where the block has both kinds.
+#[inline(always)]
+fn block_chains<A: LaneAverage>(
+    nx: &[f64],
+    ny: &[f64],
+    chain: &mut ChainLanes,
+    count: usize,
+) -> u64 {
+    let (nx, ny) = (&nx[..count + 1], &ny[..count + 1]);
+    let mut found = match block_terms(&nx[..count], &ny[..count], &nx[1..], &ny[1..]) {
+        2 => chains::<A, 2>(nx, ny, chain, count),
+        3 => chains::<A, 3>(nx, ny, chain, count),
+        6 => chains::<A, 6>(nx, ny, chain, count),
+        0 => {
+            let found = chains::<A, BY_NARROW>(nx, ny, chain, count);
+            if found & OBTUSE != 0 {
+                chains::<A, BY_WIDE>(nx, ny, chain, count)
+            } else {
+                found
+            }
+        }
+        _ => SERIES_MISS,
+    };
+    if found & SERIES_MISS != 0 {
+        found = chains::<A, MIXED>(nx, ny, chain, count);
+    }
+    found
+}
+
+/// The chains of [`block_chains`] by the arithmetic `MODE` names (a number
+/// of series terms, [`BY_NARROW`], [`BY_WIDE`] or [`MIXED`]).
 #[inline(always)]
 fn chains<A: LaneAverage, const MODE: usize>(
-    src: &Lanes,
+    nx: &[f64],
+    ny: &[f64],
     chain: &mut ChainLanes,
     count: usize,
 ) -> u64 {
     chain.resize(count);
-    let (nx, ny) = (&src.nx[..count + 1], &src.ny[..count + 1]);
+    let (nx, ny) = (&nx[..count + 1], &ny[..count + 1]);
     let ChainLanes {
         bracket,
         rx,
@@ -418,4 +433,411 @@ pub(super) fn four_point_pairs<A: Average>(
         out.push(src[n - 1]);
     }
     Ok(())
+}
+
+/// `levels ≥ 1` levels of M4Pt/L4Pt from the validated pairs in `cur` (at
+/// least 2), ending in `cur` for an even count and in `next` for an odd one
+/// (as `by_levels` does): the same pairs, bit for bit, as `levels` calls of
+/// [`four_point_level`], and the same errors (`(level, (step, index))`).
+///
+/// The levels in between stay coordinates apart, in this thread's
+/// [`LEVEL_LANES`], with room for the pairs beyond the ends: pair `k` of a
+/// level of `n` is at `k + 1`, `P_{−1}` at 0 and `P_n, P_{n+1}` at
+/// `n + 1, n + 2` (the polygon's own pairs, wrapped round, when closed; the
+/// ghosts `P_0 ⊙_{−1} P_1` and `P_{n−1} ⊙_{−1} P_{n−2}` when open). So every
+/// block reads the pairs it needs where they are (no gather), writes the
+/// next level's coordinates where they go in one pass with the averages (no
+/// block of pairs, no copy), and only the last level is written as pairs.
+pub(super) fn four_point_levels<A: LaneAverage>(
+    cur: &mut Vec<Pnp>,
+    next: &mut Vec<Pnp>,
+    closed: bool,
+    levels: u32,
+) -> Result<(), (u32, StepError)> {
+    let [mut a, mut b] = LEVEL_LANES.with(std::cell::Cell::take);
+    let result = levels_in_lanes::<A>(cur, next, closed, levels, &mut a, &mut b);
+    if a.x.capacity().max(b.x.capacity()) <= LEVEL_LANES_MAX {
+        LEVEL_LANES.with(|cell| cell.set([a, b]));
+    }
+    result
+}
+
+/// The most pairs a lane buffer of [`LEVEL_LANES`] keeps between calls
+/// (16 MiB each, so a refinement to 2²¹ pairs keeps both).
+const LEVEL_LANES_MAX: usize = 1 << 19;
+
+thread_local! {
+    /// Each thread's two level buffers for [`four_point_levels`], kept from
+    /// call to call so that they are neither allocated nor faulted in again
+    /// (taken out for a call: a refinement inside one finds them empty).
+    static LEVEL_LANES: std::cell::Cell<[Lanes; 2]> = std::cell::Cell::default();
+}
+
+/// [`four_point_levels`] with the level buffers `a` and `b`.
+fn levels_in_lanes<A: LaneAverage>(
+    cur: &mut Vec<Pnp>,
+    next: &mut Vec<Pnp>,
+    closed: bool,
+    levels: u32,
+    a: &mut Lanes,
+    b: &mut Lanes,
+) -> Result<(), (u32, StepError)> {
+    let mut n = cur.len();
+    // Each buffer's room for the largest level it holds, made at once: the
+    // levels alternate, `a` holding the even ones (from the polygon on),
+    // `b` the odd ones, up to the level before the last.
+    let mut len = n;
+    for level in 0..levels {
+        let lanes = if level % 2 == 0 { &mut *a } else { &mut *b };
+        lanes.room(len + 3);
+        len = if closed { 2 * len } else { 2 * len - 1 };
+    }
+    a.load(1, cur);
+    for level in 1..=levels {
+        let len = if closed { 2 * n } else { 2 * n - 1 };
+        if level == levels {
+            let out = if levels.is_multiple_of(2) {
+                &mut *cur
+            } else {
+                &mut *next
+            };
+            if lanes_level::<A>(a, n, closed, LevelOut::Pairs(out)).is_none() {
+                fallback::<A>(a, n, closed, out).map_err(|e| (level, e))?;
+            }
+        } else {
+            if lanes_level::<A>(a, n, closed, LevelOut::Lanes(b)).is_none() {
+                let mut made = Vec::new();
+                fallback::<A>(a, n, closed, &mut made).map_err(|e| (level, e))?;
+                b.load(1, &made);
+            }
+            std::mem::swap(a, b);
+        }
+        n = len;
+    }
+    Ok(())
+}
+
+/// The level of the `n` pairs in `a` (from 1 on) by [`four_point_pairs`],
+/// the exact path (which names the edge of an error), where the lanes met
+/// opposite normals.
+fn fallback<A: LaneAverage>(
+    a: &Lanes,
+    n: usize,
+    closed: bool,
+    out: &mut Vec<Pnp>,
+) -> Result<(), StepError> {
+    #[cfg(test)]
+    super::tests::FALLBACKS.with(|c| c.set(c.get() + 1));
+    let src: Vec<Pnp> = (1..=n).map(|k| a.pair(k)).collect();
+    four_point_pairs::<A>(&src, closed, out)
+}
+
+/// Where [`lanes_level`] writes: the next level's lanes (from 1 on, their
+/// ends left to the level after), or the last level's pairs.
+enum LevelOut<'a> {
+    Lanes(&'a mut Lanes),
+    Pairs(&'a mut Vec<Pnp>),
+}
+
+/// The level of the `n` pairs in `a` (from 1 on) into `out`; first puts the
+/// pairs beyond the ends in `a` (see [`four_point_levels`]). `None` where
+/// some normals were opposite (a ghost, a chain or a `⊙_½`).
+fn lanes_level<A: LaneAverage>(
+    a: &mut Lanes,
+    n: usize,
+    closed: bool,
+    out: LevelOut<'_>,
+) -> Option<()> {
+    if closed {
+        for (to, from) in [(0, n), (n + 1, 1), (n + 2, 2)] {
+            let q = a.pair(from);
+            a.set(to, &q);
+        }
+    } else {
+        let before = A::minus_one(&a.pair(1), &a.pair(2))?;
+        let after = A::minus_one(&a.pair(n), &a.pair(n - 1))?;
+        a.set(0, &before);
+        a.set(n + 1, &after);
+    }
+    let a = &*a;
+    let edges = if closed { n } else { n - 1 };
+    let parallel = 2 * edges >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1;
+    // Stretches of edges for the threads, each worked out whole by one
+    // thread with exactly the serial arithmetic, so the result does not
+    // depend on threads.
+    const STRETCH: usize = 32 * BLOCK;
+    let stretch = |first: usize, out: StretchOut<'_>| {
+        with_scratch(|scratch| {
+            pulp::Arch::new().dispatch(LaneEdges::<A> {
+                src: a,
+                first,
+                end: (first + STRETCH).min(edges),
+                out,
+                scratch,
+                average: std::marker::PhantomData,
+            })
+        })
+    };
+    match out {
+        LevelOut::Lanes(b) => {
+            let span = 1..1 + 2 * edges;
+            if parallel {
+                use rayon::prelude::*;
+                let Lanes { x, y, nx, ny } = b;
+                let (x, y) = (&mut x[span.clone()], &mut y[span.clone()]);
+                let (nx, ny) = (&mut nx[span.clone()], &mut ny[span.clone()]);
+                (
+                    x.par_chunks_mut(2 * STRETCH),
+                    y.par_chunks_mut(2 * STRETCH),
+                    nx.par_chunks_mut(2 * STRETCH),
+                    ny.par_chunks_mut(2 * STRETCH),
+                )
+                    .into_par_iter()
+                    .enumerate()
+                    .try_for_each(|(k, (x, y, nx, ny))| {
+                        stretch(k * STRETCH, StretchOut::Lanes([x, y, nx, ny]))
+                    })?;
+            } else {
+                let Lanes { x, y, nx, ny } = b;
+                let (x, y) = (&mut x[span.clone()], &mut y[span.clone()]);
+                let (nx, ny) = (&mut nx[span.clone()], &mut ny[span]);
+                // One stretch of all the edges.
+                with_scratch(|scratch| {
+                    pulp::Arch::new().dispatch(LaneEdges::<A> {
+                        src: a,
+                        first: 0,
+                        end: edges,
+                        out: StretchOut::Lanes([x, y, nx, ny]),
+                        scratch,
+                        average: std::marker::PhantomData,
+                    })
+                })?;
+            }
+            if !closed {
+                let last = a.pair(n);
+                b.set(2 * edges + 1, &last);
+            }
+        }
+        LevelOut::Pairs(out) => {
+            out.clear();
+            if parallel {
+                use rayon::prelude::*;
+                out.resize(2 * edges, a.pair(1));
+                out.par_chunks_mut(2 * STRETCH)
+                    .enumerate()
+                    .try_for_each(|(k, chunk)| {
+                        stretch(k * STRETCH, StretchOut::Pairs(Sink::Slice(chunk)))
+                    })?;
+            } else {
+                out.reserve(2 * edges + usize::from(!closed));
+                with_scratch(|scratch| {
+                    let mut pairs = std::mem::take(&mut scratch.pairs);
+                    let done = pulp::Arch::new().dispatch(LaneEdges::<A> {
+                        src: a,
+                        first: 0,
+                        end: edges,
+                        out: StretchOut::Pairs(Sink::Vec(out, &mut pairs)),
+                        scratch,
+                        average: std::marker::PhantomData,
+                    });
+                    scratch.pairs = pairs;
+                    done
+                })?;
+            }
+            if !closed {
+                out.push(a.pair(n));
+            }
+        }
+    }
+    Some(())
+}
+
+/// Where one stretch of edges writes: the next level's coordinates (`P_i`
+/// and edge `i`'s new pair, from the stretch's first edge on), or pairs.
+enum StretchOut<'a> {
+    Lanes([&'a mut [f64]; 4]),
+    Pairs(Sink<'a>),
+}
+
+/// The edges `first … end − 1` of a 4-point level whose pairs are in the
+/// lanes `src` (as [`four_point_levels`] keeps them) into `out`, block by
+/// block, as a [`pulp::WithSimd`] operation (see [`FpEdges`]).
+struct LaneEdges<'a, A> {
+    src: &'a Lanes,
+    first: usize,
+    end: usize,
+    out: StretchOut<'a>,
+    scratch: &'a mut FpScratch,
+    average: std::marker::PhantomData<A>,
+}
+
+impl<A: LaneAverage> pulp::WithSimd for LaneEdges<'_, A> {
+    type Output = Option<()>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let Self {
+            src,
+            first,
+            end,
+            mut out,
+            scratch,
+            ..
+        } = self;
+        let mut s = first;
+        while s < end {
+            let w = BLOCK.min(end - s);
+            // P_{s−1} … P_{s+w+1}, where they are.
+            let pairs = src.view(s, w + 3);
+            let found = block_chains::<A>(pairs.nx, pairs.ny, &mut scratch.chain, w + 2);
+            if found & OPPOSITE != 0 {
+                return None;
+            }
+            let at = 2 * (s - first);
+            let found = match &mut out {
+                StretchOut::Lanes(lanes) => {
+                    let [x, y, nx, ny] = lanes;
+                    let span = at..at + 2 * w;
+                    let mut to = [
+                        &mut x[span.clone()],
+                        &mut y[span.clone()],
+                        &mut nx[span.clone()],
+                        &mut ny[span],
+                    ];
+                    let found = edges_into_lanes::<A, false>(pairs, &scratch.chain, w, &mut to);
+                    if found & OBTUSE != 0 {
+                        edges_into_lanes::<A, true>(pairs, &scratch.chain, w, &mut to)
+                    } else {
+                        found
+                    }
+                }
+                StretchOut::Pairs(sink) => {
+                    let new = &mut scratch.new;
+                    let found = edges_into_new::<A, false>(pairs, &scratch.chain, w, new);
+                    let found = if found & OBTUSE != 0 {
+                        edges_into_new::<A, true>(pairs, &scratch.chain, w, new)
+                    } else {
+                        found
+                    };
+                    sink.put(pairs.skip(1), new.view(0, w), at, 2 * w);
+                    found
+                }
+            };
+            if found & OPPOSITE != 0 {
+                return None;
+            }
+            s += w;
+        }
+        Some(())
+    }
+}
+
+/// Edge `t`'s new pair in a block: `(P_{t−1} ⊙_{−⅛} P_t) ⊙_½ (P_{t+2}
+/// ⊙_{−⅛} P_{t+1})` from the block's pairs (`P_{t−1}` at `t`) and chains
+/// (edge `P_{t−1} → P_t` at `t`), and its flags.
+#[inline(always)]
+fn new_pair<A: LaneAverage, const WIDE: bool>(
+    g: impl Fn(usize) -> [f64; 4],
+    c: impl Fn(usize) -> ChainLane,
+    t: usize,
+) -> ([f64; 4], u64) {
+    let l = A::backward_lane(g(t), g(t + 1), &c(t));
+    let r = A::forward_lane(g(t + 2), g(t + 3), &c(t + 2));
+    A::half_lane::<WIDE>(l, r)
+}
+
+/// The `w` edges of a block whose `w + 3` pairs are `src` and whose chains
+/// are `chain`: `P_t` and edge `t`'s new pair to `to` (`x, y, nx, ny`, at
+/// `2t` and `2t + 1`), in one loop; returns their flags.
+#[inline(always)]
+fn edges_into_lanes<A: LaneAverage, const WIDE: bool>(
+    src: View<'_>,
+    chain: &ChainLanes,
+    w: usize,
+    to: &mut [&mut [f64]; 4],
+) -> u64 {
+    let (x, y, nx, ny) = (
+        &src.x[..w + 3],
+        &src.y[..w + 3],
+        &src.nx[..w + 3],
+        &src.ny[..w + 3],
+    );
+    let (bracket, rx, ry) = (
+        &chain.bracket[..w + 2],
+        &chain.rx[..w + 2],
+        &chain.ry[..w + 2],
+    );
+    let (nrx, nry) = (&chain.nrx[..w + 2], &chain.nry[..w + 2]);
+    let [ox, oy, onx, ony] = to;
+    let (ox, oy) = (&mut two(ox)[..w], &mut two(oy)[..w]);
+    let (onx, ony) = (&mut two(onx)[..w], &mut two(ony)[..w]);
+    // Two flags apart: an `or` of the bits as one number kept such loops
+    // from vectorising (measured).
+    let (mut opposite, mut obtuse) = (false, false);
+    for t in 0..w {
+        let g = |k: usize| [x[k], y[k], nx[k], ny[k]];
+        let c = |k: usize| ChainLane {
+            bracket: bracket[k],
+            rx: rx[k],
+            ry: ry[k],
+            nrx: nrx[k],
+            nry: nry[k],
+        };
+        let (q, f) = new_pair::<A, WIDE>(g, c, t);
+        ox[t] = [x[t + 1], q[0]];
+        oy[t] = [y[t + 1], q[1]];
+        onx[t] = [nx[t + 1], q[2]];
+        ony[t] = [ny[t + 1], q[3]];
+        opposite |= f & OPPOSITE != 0;
+        obtuse |= f & OBTUSE != 0;
+    }
+    u64::from(opposite) | (u64::from(obtuse) << 1)
+}
+
+/// `v` as pairs of numbers (an odd last number left out).
+#[inline(always)]
+fn two(v: &mut [f64]) -> &mut [[f64; 2]] {
+    v.as_chunks_mut::<2>().0
+}
+
+/// [`edges_into_lanes`] with the new pairs alone, into the lanes `new`
+/// (`P_t` is then read from `src`).
+#[inline(always)]
+fn edges_into_new<A: LaneAverage, const WIDE: bool>(
+    src: View<'_>,
+    chain: &ChainLanes,
+    w: usize,
+    new: &mut Lanes,
+) -> u64 {
+    new.resize(w);
+    let (x, y, nx, ny) = (
+        &src.x[..w + 3],
+        &src.y[..w + 3],
+        &src.nx[..w + 3],
+        &src.ny[..w + 3],
+    );
+    let (bracket, rx, ry) = (
+        &chain.bracket[..w + 2],
+        &chain.rx[..w + 2],
+        &chain.ry[..w + 2],
+    );
+    let (nrx, nry) = (&chain.nrx[..w + 2], &chain.nry[..w + 2]);
+    let (ox, oy) = (&mut new.x[..w], &mut new.y[..w]);
+    let (onx, ony) = (&mut new.nx[..w], &mut new.ny[..w]);
+    let (mut opposite, mut obtuse) = (false, false);
+    for t in 0..w {
+        let g = |k: usize| [x[k], y[k], nx[k], ny[k]];
+        let c = |k: usize| ChainLane {
+            bracket: bracket[k],
+            rx: rx[k],
+            ry: ry[k],
+            nrx: nrx[k],
+            nry: nry[k],
+        };
+        let (q, f) = new_pair::<A, WIDE>(g, c, t);
+        (ox[t], oy[t], onx[t], ony[t]) = (q[0], q[1], q[2], q[3]);
+        opposite |= f & OPPOSITE != 0;
+        obtuse |= f & OBTUSE != 0;
+    }
+    u64::from(opposite) | (u64::from(obtuse) << 1)
 }

@@ -443,7 +443,7 @@ impl Lanes {
 
     /// Overwrites pairs `at, at + 1, …` with those of `src`.
     #[inline(always)]
-    fn load(&mut self, at: usize, src: &[Pnp]) {
+    pub(super) fn load(&mut self, at: usize, src: &[Pnp]) {
         let count = src.len();
         let (x, y) = (&mut self.x[at..at + count], &mut self.y[at..at + count]);
         let (nx, ny) = (&mut self.nx[at..at + count], &mut self.ny[at..at + count]);
@@ -468,6 +468,34 @@ impl Lanes {
             self.load(at, &src[from..from + take]);
             at += take;
             from = 0;
+        }
+    }
+
+    /// Pair `k`.
+    #[inline(always)]
+    pub(super) fn pair(&self, k: usize) -> Pnp {
+        Pnp {
+            p: glam::DVec2::new(self.x[k], self.y[k]),
+            n: glam::DVec2::new(self.nx[k], self.ny[k]),
+        }
+    }
+
+    /// Overwrites pair `k` with `q`.
+    #[inline(always)]
+    pub(super) fn set(&mut self, k: usize, q: &Pnp) {
+        (self.x[k], self.y[k], self.nx[k], self.ny[k]) = (q.p.x, q.p.y, q.n.x, q.n.y);
+    }
+
+    /// Makes room for at least `len` pairs: grows the lanes (new entries
+    /// 0) where they are shorter, and keeps them where they are longer, so
+    /// that buffers reused from call to call are not written twice.
+    #[inline(always)]
+    pub(super) fn room(&mut self, len: usize) {
+        if self.len() < len {
+            for lane in [&mut self.x, &mut self.y, &mut self.nx, &mut self.ny] {
+                lane.reserve_exact(len - lane.len());
+                lane.resize(len, 0.0);
+            }
         }
     }
 

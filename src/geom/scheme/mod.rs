@@ -31,7 +31,7 @@ use super::{Average, GeomError, Pnp};
 use conic::conic_level;
 use consistent::NormalConsistent;
 use dodgson_sabin::dodgson_sabin;
-use four_point::four_point_level;
+use four_point::{four_point_level, four_point_levels};
 use kernels::{Circle, Linear};
 use lane_riesenfeld::{lane_riesenfeld_fused, sample_edges};
 pub use yang::{YangArc, YangConstruction, YangFailure, yang_average, yang_edge_construction};
@@ -311,7 +311,7 @@ pub(crate) fn refine_smooth(
     // Not `refine_visiting` with a visitor that does nothing: for the
     // schemes that compute the result otherwise than level by level, that
     // refines every level but the last once more to hand it over.
-    refine_core(pnps, closed, scheme, levels, &mut |_, _, _| {})
+    refine_core(pnps, closed, scheme, levels, None)
 }
 
 /// [`refine_visiting`] of the pairs `pnps` without corners.
@@ -336,13 +336,13 @@ pub(crate) fn visiting_smooth(
         Scheme::Ds4pt => false,
     };
     if by_levels_scheme {
-        return refine_core(pnps, closed, scheme, levels, &mut visit);
+        return refine_core(pnps, closed, scheme, levels, Some(&mut visit));
     }
-    let result = refine_core(pnps, closed, scheme, levels, &mut |_, _, _| {})?;
+    let result = refine_core(pnps, closed, scheme, levels, None)?;
     if levels > 0 && result.len() >= 2 {
         let mut cur = validated(pnps)?;
         for level in 1..levels {
-            let next = refine_core(&cur, closed, scheme, 1, &mut |_, _, _| {})?;
+            let next = refine_core(&cur, closed, scheme, 1, None)?;
             visit(level, &cur, &next);
             cur = next;
         }
@@ -389,15 +389,7 @@ pub(crate) fn refine_smooth_into(
     buffers: &mut RefineBuffers,
     out: &mut Vec<Pnp>,
 ) -> Result<(), GeomError> {
-    let result = refine_into_core(
-        pnps,
-        closed,
-        scheme,
-        levels,
-        &mut |_, _, _| {},
-        out,
-        &mut buffers.spare,
-    );
+    let result = refine_into_core(pnps, closed, scheme, levels, None, out, &mut buffers.spare);
     if result.is_err() {
         out.clear();
     }
@@ -412,7 +404,7 @@ fn refine_core(
     closed: bool,
     scheme: Scheme,
     levels: u32,
-    visit: Visit<'_>,
+    visit: Option<Visit<'_>>,
 ) -> Result<Vec<Pnp>, GeomError> {
     // Taken out for the call, so that a refinement inside `visit` finds the
     // cell empty and works with a fresh buffer.
@@ -444,7 +436,7 @@ fn refine_into_core(
     closed: bool,
     scheme: Scheme,
     levels: u32,
-    visit: Visit<'_>,
+    visit: Option<Visit<'_>>,
     out: &mut Vec<Pnp>,
     spare: &mut Vec<Pnp>,
 ) -> Result<(), GeomError> {
@@ -528,6 +520,18 @@ fn refine_into_core(
             by_levels(cur, next, closed, levels, visit, scheme, $level)
         };
     }
+    // The 4-point schemes' levels: kept coordinates apart from level to
+    // level where no one looks at them, else each through `by_levels`.
+    macro_rules! four_point {
+        ($average:ty) => {
+            if visit.is_none() {
+                four_point_levels::<$average>(cur, next, closed, levels)
+                    .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
+            } else {
+                run!(four_point_level::<$average>)
+            }
+        };
+    }
     match scheme {
         Scheme::Mlr {
             m,
@@ -544,11 +548,11 @@ fn refine_into_core(
         }
         Scheme::M4pt {
             average: Average::Circle,
-        } => run!(four_point_level::<Circle>),
+        } => four_point!(Circle),
         Scheme::M4pt {
             average: Average::NormalConsistent,
-        } => run!(four_point_level::<NormalConsistent>),
-        Scheme::L4pt => run!(four_point_level::<Linear>),
+        } => four_point!(NormalConsistent),
+        Scheme::L4pt => four_point!(Linear),
         Scheme::Conic => run!(conic_level),
         Scheme::YangLr { m } => yang::by_levels(cur, next, closed, levels, visit, |s, c, o| {
             yang::yang_lr_level(s, c, m, o)
@@ -588,14 +592,16 @@ fn by_levels<'a>(
     mut next: &'a mut Vec<Pnp>,
     closed: bool,
     levels: u32,
-    visit: Visit<'_>,
+    mut visit: Option<Visit<'_>>,
     scheme: Scheme,
     level: impl Fn(&[Pnp], bool, &mut Vec<Pnp>) -> Result<(), StepError>,
 ) -> Result<(), GeomError> {
     for level_index in 1..=levels {
         level(cur, closed, next)
             .map_err(|(step, index)| failed_average(scheme, level_index, step, index))?;
-        visit(level_index, cur, next);
+        if let Some(visit) = &mut visit {
+            visit(level_index, cur, next);
+        }
         std::mem::swap(&mut cur, &mut next);
     }
     Ok(())

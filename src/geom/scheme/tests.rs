@@ -265,9 +265,16 @@ fn threaded_paths_report_the_first_opposite_normals() {
     for i in [30_000, 20_000] {
         data[i + 1].n = -data[i].n;
     }
-    for scheme in [Scheme::mlr(1), Scheme::mlr(3), Scheme::m4pt()] {
+    // One level, and three (where the 4-point levels stay in lanes and the
+    // error comes from the first of them).
+    for (scheme, levels) in [
+        (Scheme::mlr(1), 1),
+        (Scheme::mlr(3), 1),
+        (Scheme::m4pt(), 1),
+        (Scheme::m4pt(), 3),
+    ] {
         let Err(GeomError::RefineOppositeNormals { level, step, index }) =
-            refine(Polygon::new(&data, true), scheme, 1).map(|r| r.pnps)
+            refine(Polygon::new(&data, true), scheme, levels).map(|r| r.pnps)
         else {
             panic!("{scheme}: no error");
         };

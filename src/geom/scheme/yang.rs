@@ -518,12 +518,14 @@ pub(super) fn by_levels<'a>(
     mut next: &'a mut Vec<Pnp>,
     closed: bool,
     levels: u32,
-    visit: super::Visit<'_>,
+    mut visit: Option<super::Visit<'_>>,
     level: impl Fn(&[Pnp], bool, &mut Vec<Pnp>) -> Result<(), (usize, YangFailure)>,
 ) -> Result<(), GeomError> {
     for level_index in 1..=levels {
         level(cur, closed, next).map_err(|e| level_error(level_index, e))?;
-        visit(level_index, cur, next);
+        if let Some(visit) = &mut visit {
+            visit(level_index, cur, next);
+        }
         std::mem::swap(&mut cur, &mut next);
     }
     Ok(())
