@@ -2,8 +2,9 @@
 //! circle-preserving rule (DS4Pt).
 
 use super::kernels::{
-    Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, MIXED, OBTUSE, OPPOSITE,
-    SERIES_MISS, Sink, View, block_terms, half_into, series_max,
+    Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, LanesShape, LevelOut, MIXED,
+    OBTUSE, OPPOSITE, SERIES_MISS, Sink, StretchOut, View, block_terms, half_into, levels_in_lanes,
+    series_max, two,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -440,103 +441,35 @@ pub(super) fn four_point_pairs<A: Average>(
 /// (as `by_levels` does): the same pairs, bit for bit, as `levels` calls of
 /// [`four_point_level`], and the same errors (`(level, (step, index))`).
 ///
-/// The levels in between stay coordinates apart, in this thread's
-/// [`LEVEL_LANES`], with room for the pairs beyond the ends: pair `k` of a
-/// level of `n` is at `k + 1`, `P_{−1}` at 0 and `P_n, P_{n+1}` at
-/// `n + 1, n + 2` (the polygon's own pairs, wrapped round, when closed; the
-/// ghosts `P_0 ⊙_{−1} P_1` and `P_{n−1} ⊙_{−1} P_{n−2}` when open). So every
-/// block reads the pairs it needs where they are (no gather), writes the
-/// next level's coordinates where they go in one pass with the averages (no
+/// The levels in between stay coordinates apart ([`levels_in_lanes`]) with
+/// room for the pairs beyond the ends: pair `k` of a level of `n` is at
+/// `k + 1`, `P_{−1}` at 0 and `P_n, P_{n+1}` at `n + 1, n + 2` (the
+/// polygon's own pairs, wrapped round, when closed; the ghosts
+/// `P_0 ⊙_{−1} P_1` and `P_{n−1} ⊙_{−1} P_{n−2}` when open). So every block
+/// reads the pairs it needs where they are (no gather), writes the next
+/// level's coordinates where they go in one pass with the averages (no
 /// block of pairs, no copy), and only the last level is written as pairs.
+/// Where the lanes meet opposite normals, that level is made by
+/// [`four_point_pairs`], the exact path, which names the edge of an error.
 pub(super) fn four_point_levels<A: LaneAverage>(
     cur: &mut Vec<Pnp>,
     next: &mut Vec<Pnp>,
     closed: bool,
     levels: u32,
 ) -> Result<(), (u32, StepError)> {
-    let [mut a, mut b] = LEVEL_LANES.with(std::cell::Cell::take);
-    let result = levels_in_lanes::<A>(cur, next, closed, levels, &mut a, &mut b);
-    if a.x.capacity().max(b.x.capacity()) <= LEVEL_LANES_MAX {
-        LEVEL_LANES.with(|cell| cell.set([a, b]));
-    }
-    result
-}
-
-/// The most pairs a lane buffer of [`LEVEL_LANES`] keeps between calls
-/// (16 MiB each, so a refinement to 2²¹ pairs keeps both).
-const LEVEL_LANES_MAX: usize = 1 << 19;
-
-thread_local! {
-    /// Each thread's two level buffers for [`four_point_levels`], kept from
-    /// call to call so that they are neither allocated nor faulted in again
-    /// (taken out for a call: a refinement inside one finds them empty).
-    static LEVEL_LANES: std::cell::Cell<[Lanes; 2]> = std::cell::Cell::default();
-}
-
-/// [`four_point_levels`] with the level buffers `a` and `b`.
-fn levels_in_lanes<A: LaneAverage>(
-    cur: &mut Vec<Pnp>,
-    next: &mut Vec<Pnp>,
-    closed: bool,
-    levels: u32,
-    a: &mut Lanes,
-    b: &mut Lanes,
-) -> Result<(), (u32, StepError)> {
-    let mut n = cur.len();
-    // Each buffer's room for the largest level it holds, made at once: the
-    // levels alternate, `a` holding the even ones (from the polygon on),
-    // `b` the odd ones, up to the level before the last.
-    let mut len = n;
-    for level in 0..levels {
-        let lanes = if level % 2 == 0 { &mut *a } else { &mut *b };
-        lanes.room(len + 3);
-        len = if closed { 2 * len } else { 2 * len - 1 };
-    }
-    a.load(1, cur);
-    for level in 1..=levels {
-        let len = if closed { 2 * n } else { 2 * n - 1 };
-        if level == levels {
-            let out = if levels.is_multiple_of(2) {
-                &mut *cur
-            } else {
-                &mut *next
-            };
-            if lanes_level::<A>(a, n, closed, LevelOut::Pairs(out)).is_none() {
-                fallback::<A>(a, n, closed, out).map_err(|e| (level, e))?;
-            }
-        } else {
-            if lanes_level::<A>(a, n, closed, LevelOut::Lanes(b)).is_none() {
-                let mut made = Vec::new();
-                fallback::<A>(a, n, closed, &mut made).map_err(|e| (level, e))?;
-                b.load(1, &made);
-            }
-            std::mem::swap(a, b);
-        }
-        n = len;
-    }
-    Ok(())
-}
-
-/// The level of the `n` pairs in `a` (from 1 on) by [`four_point_pairs`],
-/// the exact path (which names the edge of an error), where the lanes met
-/// opposite normals.
-fn fallback<A: LaneAverage>(
-    a: &Lanes,
-    n: usize,
-    closed: bool,
-    out: &mut Vec<Pnp>,
-) -> Result<(), StepError> {
-    #[cfg(test)]
-    super::tests::FALLBACKS.with(|c| c.set(c.get() + 1));
-    let src: Vec<Pnp> = (1..=n).map(|k| a.pair(k)).collect();
-    four_point_pairs::<A>(&src, closed, out)
-}
-
-/// Where [`lanes_level`] writes: the next level's lanes (from 1 on, their
-/// ends left to the level after), or the last level's pairs.
-enum LevelOut<'a> {
-    Lanes(&'a mut Lanes),
-    Pairs(&'a mut Vec<Pnp>),
+    let shape = LanesShape {
+        front: 1,
+        room: |n| n + 3,
+        next_len: |n| if closed { 2 * n } else { 2 * n - 1 },
+    };
+    levels_in_lanes(
+        cur,
+        next,
+        levels,
+        &shape,
+        |a, n, out| lanes_level::<A>(a, n, closed, out),
+        |src, out| four_point_pairs::<A>(src, closed, out),
+    )
 }
 
 /// The level of the `n` pairs in `a` (from 1 on) into `out`; first puts the
@@ -650,13 +583,6 @@ fn lanes_level<A: LaneAverage>(
         }
     }
     Some(())
-}
-
-/// Where one stretch of edges writes: the next level's coordinates (`P_i`
-/// and edge `i`'s new pair, from the stretch's first edge on), or pairs.
-enum StretchOut<'a> {
-    Lanes([&'a mut [f64]; 4]),
-    Pairs(Sink<'a>),
 }
 
 /// The edges `first … end − 1` of a 4-point level whose pairs are in the
@@ -792,12 +718,6 @@ fn edges_into_lanes<A: LaneAverage, const WIDE: bool>(
         obtuse |= f & OBTUSE != 0;
     }
     u64::from(opposite) | (u64::from(obtuse) << 1)
-}
-
-/// `v` as pairs of numbers (an odd last number left out).
-#[inline(always)]
-fn two(v: &mut [f64]) -> &mut [[f64; 2]] {
-    v.as_chunks_mut::<2>().0
 }
 
 /// [`edges_into_lanes`] with the new pairs alone, into the lanes `new`

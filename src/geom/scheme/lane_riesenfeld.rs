@@ -1,7 +1,10 @@
 //! The Lane–Riesenfeld levels (MLR and LLR): the direct edge sampling for
 //! `m = 1`, the fused single-pass level and the multi-pass reference level.
 
-use super::kernels::{Average, LaneAverage, Lanes, Sink, half_into};
+use super::kernels::{
+    Average, LaneAverage, Lanes, LanesShape, LevelOut, Sink, StretchOut, View, half_into,
+    interleave_lanes, levels_in_lanes,
+};
 use super::{PARALLEL_MIN_PAIRS, Pnp, StepError};
 
 /// MLR/LLR with `m = 1` at `levels ≥ 1` in one pass: each edge sampled at
@@ -137,36 +140,36 @@ fn with_scratch<R>(f: impl FnOnce(&mut LrScratch) -> R) -> R {
     })
 }
 
-/// One block of an MLR/LLR level of degree `m`: from the control pairs in
-/// `scratch.src` (`P_s, P_{s+1}, …`), the `w` pairs of `Qᵐ⁻¹` whose windows
-/// start at `Q⁰_{2s}, …, Q⁰_{2s+w−1}` (each is `m − 1` smoothings of `m`
-/// consecutive `Q⁰`), written to `out` at `at`. Returns `None` where some
-/// normals were opposite.
+/// One block of an MLR/LLR level of degree `m`: from the control pairs
+/// `src` (`P_s, P_{s+1}, …`, at least [`block_sources`]`(w, m)` of them),
+/// the `w` pairs of `Qᵐ⁻¹` whose windows start at `Q⁰_{2s}, …,
+/// Q⁰_{2s+w−1}` (each is `m − 1` smoothings of `m` consecutive `Q⁰`), as
+/// their even and odd pairs, in `even` and `odd` (or `src`). Returns `None`
+/// where some normals were opposite.
 ///
 /// Each step is kept as its even and odd pairs, `Eₜ = Q₂ₜ` and
 /// `Oₜ = Q₂ₜ₊₁`, so that a step is two loops over contiguous lanes:
 /// `E'ₜ = Eₜ ⊙_½ Oₜ` and `O'ₜ = Oₜ ⊙_½ Eₜ₊₁`. For `Q⁰`, `E` is the control
 /// pairs and `O` their midpoints `Pₜ ⊙_½ Pₜ₊₁`.
 #[inline(always)]
-fn lr_block<A: LaneAverage>(
-    scratch: &mut LrScratch,
+fn lr_block<'a, A: LaneAverage>(
+    src: View<'a>,
+    even: &'a mut [Lanes; 2],
+    odd: &'a mut [Lanes; 2],
     m: u32,
     w: usize,
-    out: &mut Sink<'_>,
-    at: usize,
-) -> Option<()> {
-    let LrScratch { src, even, odd, .. } = scratch;
+) -> Option<(View<'a>, View<'a>)> {
     let [e0, e1] = even;
     let [o0, o1] = odd;
     // Q⁰: `w + m − 1` pairs, the even ones the control pairs.
     let q0 = w + m as usize - 1;
     let (mut ne, mut no) = (q0.div_ceil(2), q0 / 2);
-    let mut rare = half_into::<A>(src.view(0, no), src.view(1, no), o0);
+    let mut rare = half_into::<A>(src.view_to(no), src.skip(1).view_to(no), o0);
     let (mut e_to, mut o_to) = ((e0, o0), (e1, o1));
     let mut from_src = true;
     for _ in 1..m {
         let (e, o) = if from_src {
-            (src.view(0, ne), e_to.1.view(0, no))
+            (src.view_to(ne), e_to.1.view(0, no))
         } else {
             (e_to.0.view(0, ne), e_to.1.view(0, no))
         };
@@ -180,11 +183,26 @@ fn lr_block<A: LaneAverage>(
     if rare {
         return None;
     }
-    let (e, o) = if from_src {
-        (src.view(0, ne), e_to.1.view(0, no))
+    let (e, o) = (e_to.0, e_to.1);
+    Some(if from_src {
+        (src.view_to(ne), o.view(0, no))
     } else {
-        (e_to.0.view(0, ne), e_to.1.view(0, no))
-    };
+        (e.view(0, ne), o.view(0, no))
+    })
+}
+
+/// [`lr_block`] of the control pairs in `scratch.src`, written to `out` at
+/// `at`.
+#[inline(always)]
+fn lr_block_put<A: LaneAverage>(
+    scratch: &mut LrScratch,
+    m: u32,
+    w: usize,
+    out: &mut Sink<'_>,
+    at: usize,
+) -> Option<()> {
+    let LrScratch { src, even, odd, .. } = scratch;
+    let (e, o) = lr_block::<A>(src.view(0, src.len()), even, odd, m, w)?;
     out.put(e, o, at, w);
     Some(())
 }
@@ -291,7 +309,189 @@ impl<A: LaneAverage> pulp::WithSimd for LrClosed<'_, A> {
         while 2 * s < end {
             let w = (2 * BLOCK).min(end - 2 * s);
             scratch.src.gather_cyclic(src, s, block_sources(w, m));
-            lr_block::<A>(scratch, m, w, &mut out, 2 * (s - first))?;
+            lr_block_put::<A>(scratch, m, w, &mut out, 2 * (s - first))?;
+            s += BLOCK;
+        }
+        Some(())
+    }
+}
+
+/// `levels ≥ 1` closed levels of MLR/LLR of degree `m ≥ 2` from the
+/// validated pairs in `cur` (at least 2), ending in `cur` for an even count
+/// and in `next` for an odd one (as `by_levels` does): the same pairs, bit
+/// for bit, as `levels` calls of [`lane_riesenfeld_fused`], and the same
+/// errors (`(level, (step, index))`).
+///
+/// The levels in between stay coordinates apart ([`levels_in_lanes`]):
+/// pair `k` of a level of `n` at `k`, followed by its first `m/2 + 1` pairs
+/// again, so that every block reads its control pairs where they are (no
+/// gather) and writes the next level's coordinates where they go (no block
+/// of pairs, no copy); only the last level is written as pairs. Where the
+/// lanes meet opposite normals, that level is made by
+/// [`lane_riesenfeld_level`], which names the step and index exactly.
+pub(super) fn lane_riesenfeld_levels<A: LaneAverage>(
+    cur: &mut Vec<Pnp>,
+    next: &mut Vec<Pnp>,
+    m: u32,
+    levels: u32,
+) -> Result<(), (u32, StepError)> {
+    let wrap = m as usize / 2 + 1;
+    let shape = LanesShape {
+        front: 0,
+        room: |n| n + wrap,
+        next_len: |n| 2 * n,
+    };
+    levels_in_lanes(
+        cur,
+        next,
+        levels,
+        &shape,
+        |a, n, out| lr_lanes_level::<A>(a, n, m, wrap, out),
+        |src, out| lane_riesenfeld_level::<A>(src, true, m, out),
+    )
+}
+
+/// The closed level of the `n` pairs in `a` into `out`; first puts the
+/// first `wrap` pairs again after the last. `None` where some normals were
+/// opposite.
+fn lr_lanes_level<A: LaneAverage>(
+    a: &mut Lanes,
+    n: usize,
+    m: u32,
+    wrap: usize,
+    out: LevelOut<'_>,
+) -> Option<()> {
+    for k in 0..wrap {
+        let q = a.pair(k % n);
+        a.set(n + k, &q);
+    }
+    let a = &*a;
+    let len = 2 * n;
+    let parallel = len >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1;
+    // Stretches of control pairs for the threads, each worked out whole by
+    // one thread with exactly the serial arithmetic, so the result does not
+    // depend on threads.
+    const STRETCH: usize = 32 * BLOCK;
+    let stretch = |first: usize, end: usize, out: StretchOut<'_>| {
+        with_scratch(|scratch| {
+            pulp::Arch::new().dispatch(LrLanes::<A> {
+                src: a,
+                m,
+                first,
+                end,
+                out,
+                scratch,
+                average: std::marker::PhantomData,
+            })
+        })
+    };
+    match out {
+        LevelOut::Lanes(b) => {
+            let Lanes { x, y, nx, ny } = b;
+            let (x, y) = (&mut x[..len], &mut y[..len]);
+            let (nx, ny) = (&mut nx[..len], &mut ny[..len]);
+            if parallel {
+                use rayon::prelude::*;
+                (
+                    x.par_chunks_mut(2 * STRETCH),
+                    y.par_chunks_mut(2 * STRETCH),
+                    nx.par_chunks_mut(2 * STRETCH),
+                    ny.par_chunks_mut(2 * STRETCH),
+                )
+                    .into_par_iter()
+                    .enumerate()
+                    .try_for_each(|(k, (x, y, nx, ny))| {
+                        let first = k * STRETCH;
+                        stretch(
+                            first,
+                            2 * first + x.len(),
+                            StretchOut::Lanes([x, y, nx, ny]),
+                        )
+                    })
+            } else {
+                stretch(0, len, StretchOut::Lanes([x, y, nx, ny]))
+            }
+        }
+        LevelOut::Pairs(out) => {
+            out.clear();
+            if parallel {
+                use rayon::prelude::*;
+                out.resize(len, a.pair(0));
+                out.par_chunks_mut(2 * STRETCH)
+                    .enumerate()
+                    .try_for_each(|(k, chunk)| {
+                        let first = k * STRETCH;
+                        let end = 2 * first + chunk.len();
+                        stretch(first, end, StretchOut::Pairs(Sink::Slice(chunk)))
+                    })
+            } else {
+                out.reserve(len);
+                with_scratch(|scratch| {
+                    let mut pairs = std::mem::take(&mut scratch.pairs);
+                    let done = pulp::Arch::new().dispatch(LrLanes::<A> {
+                        src: a,
+                        m,
+                        first: 0,
+                        end: len,
+                        out: StretchOut::Pairs(Sink::Vec(out, &mut pairs)),
+                        scratch,
+                        average: std::marker::PhantomData,
+                    });
+                    scratch.pairs = pairs;
+                    done
+                })
+            }
+        }
+    }
+}
+
+/// The blocks of a closed MLR/LLR level from control pair `first` on, for
+/// the output pairs `2·first … end − 1`, from the lanes `src` (as
+/// [`lane_riesenfeld_levels`] keeps them) into `out`, as a
+/// [`pulp::WithSimd`] operation (see [`LrClosed`]).
+struct LrLanes<'a, A> {
+    src: &'a Lanes,
+    m: u32,
+    first: usize,
+    end: usize,
+    out: StretchOut<'a>,
+    scratch: &'a mut LrScratch,
+    average: std::marker::PhantomData<A>,
+}
+
+impl<A: LaneAverage> pulp::WithSimd for LrLanes<'_, A> {
+    type Output = Option<()>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let Self {
+            src,
+            m,
+            first,
+            end,
+            mut out,
+            scratch,
+            ..
+        } = self;
+        let LrScratch { even, odd, .. } = scratch;
+        let mut s = first;
+        while 2 * s < end {
+            let w = (2 * BLOCK).min(end - 2 * s);
+            let at = 2 * (s - first);
+            let (e, o) = lr_block::<A>(src.view(s, block_sources(w, m)), even, odd, m, w)?;
+            match &mut out {
+                StretchOut::Lanes([x, y, nx, ny]) => {
+                    let span = at..at + w;
+                    let mut to = [
+                        &mut x[span.clone()],
+                        &mut y[span.clone()],
+                        &mut nx[span.clone()],
+                        &mut ny[span],
+                    ];
+                    interleave_lanes(e, o, &mut to);
+                }
+                StretchOut::Pairs(sink) => sink.put(e, o, at, w),
+            }
             s += BLOCK;
         }
         Some(())
@@ -344,7 +544,7 @@ impl<A: LaneAverage> pulp::WithSimd for LrOpen<'_, A> {
             scratch
                 .src
                 .extend_from(&src[s..(s + block_sources(w, m)).min(n)]);
-            lr_block::<A>(scratch, m, w, &mut sink, 0)?;
+            lr_block_put::<A>(scratch, m, w, &mut sink, 0)?;
             s += BLOCK;
         }
         scratch.pairs = pairs;

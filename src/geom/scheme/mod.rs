@@ -33,7 +33,7 @@ use consistent::NormalConsistent;
 use dodgson_sabin::dodgson_sabin;
 use four_point::{four_point_level, four_point_levels};
 use kernels::{Circle, Linear};
-use lane_riesenfeld::{lane_riesenfeld_fused, sample_edges};
+use lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_levels, sample_edges};
 pub use yang::{YangArc, YangConstruction, YangFailure, yang_average, yang_edge_construction};
 
 /// The largest refined polygon [`refine`](crate::geom::refine) will build: 2²⁶ pairs (2 GiB).
@@ -532,20 +532,28 @@ fn refine_into_core(
             }
         };
     }
+    // The closed Lane–Riesenfeld levels likewise (an open level's ends are
+    // made apart from its blocks, so it goes through `by_levels`).
+    macro_rules! lane_riesenfeld {
+        ($average:ty, $m:expr) => {
+            if visit.is_none() && closed {
+                lane_riesenfeld_levels::<$average>(cur, next, $m, levels)
+                    .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
+            } else {
+                run!(|src, closed, out| lane_riesenfeld_fused::<$average>(src, closed, $m, out))
+            }
+        };
+    }
     match scheme {
         Scheme::Mlr {
             m,
             average: Average::Circle,
-        } => run!(|src, closed, out| lane_riesenfeld_fused::<Circle>(src, closed, m, out)),
+        } => lane_riesenfeld!(Circle, m),
         Scheme::Mlr {
             m,
             average: Average::NormalConsistent,
-        } => run!(|src, closed, out| {
-            lane_riesenfeld_fused::<NormalConsistent>(src, closed, m, out)
-        }),
-        Scheme::Llr { m } => {
-            run!(|src, closed, out| lane_riesenfeld_fused::<Linear>(src, closed, m, out))
-        }
+        } => lane_riesenfeld!(NormalConsistent, m),
+        Scheme::Llr { m } => lane_riesenfeld!(Linear, m),
         Scheme::M4pt {
             average: Average::Circle,
         } => four_point!(Circle),
