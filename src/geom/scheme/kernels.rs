@@ -1180,8 +1180,17 @@ pub(super) fn levels_in_lanes<R: Fn(usize) -> usize, L: Fn(usize) -> usize>(
 }
 
 /// The most pairs a lane buffer of [`LEVEL_LANES`] keeps between calls
-/// (16 MiB each, so a refinement to 2²¹ pairs keeps both).
-const LEVEL_LANES_MAX: usize = 1 << 19;
+/// (32 MiB, so a refinement to 2²¹ pairs keeps both buffers, 48 MiB in
+/// all). Longer levels go pair by pair through `by_levels` (see
+/// [`fits_lanes`]): lanes made for one call only would be written twice,
+/// zeros first.
+const LEVEL_LANES_MAX: usize = 1 << 20;
+
+/// Whether [`levels_in_lanes`] keeps its buffers for a refinement whose
+/// level before the last has `before_last` pairs (and room for its ends).
+pub(super) fn fits_lanes(before_last: usize) -> bool {
+    before_last + 8 <= LEVEL_LANES_MAX
+}
 
 thread_local! {
     /// Each thread's two level buffers for [`levels_in_lanes`], kept from

@@ -32,7 +32,7 @@ use conic::conic_level;
 use consistent::NormalConsistent;
 use dodgson_sabin::dodgson_sabin;
 use four_point::{four_point_level, four_point_levels};
-use kernels::{Circle, Linear};
+use kernels::{Circle, Linear, fits_lanes};
 use lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_levels, sample_edges};
 pub use yang::{YangArc, YangConstruction, YangFailure, yang_average, yang_edge_construction};
 
@@ -504,14 +504,31 @@ fn refine_into_core(
         })?;
         return Ok(());
     }
-    // Room for the last level in `out` and the one before in `spare`.
+    // The 4-point and the closed Lane–Riesenfeld levels stay coordinates
+    // apart from level to level (`levels_in_lanes`) where no one looks at
+    // them and the lanes are kept for the next call; the other by-level
+    // schemes, and those where a visitor looks, go through `by_levels`. (An
+    // open Lane–Riesenfeld level's ends are made apart from its blocks.)
     let before_last = smooth_len(n, closed, scheme, levels - 1);
+    let in_lanes = visit.is_none()
+        && fits_lanes(before_last)
+        && match scheme {
+            Scheme::M4pt { .. } | Scheme::L4pt => true,
+            Scheme::Mlr { .. } | Scheme::Llr { .. } => closed,
+            _ => false,
+        };
+    // Room for the last level in `out`, and the one before in `spare`
+    // where the levels are made as pairs.
     next.clear();
     if in_out {
         cur.reserve(total.saturating_sub(cur.len()));
-        next.reserve(before_last);
+        if !in_lanes {
+            next.reserve(before_last);
+        }
     } else {
-        cur.reserve(before_last.saturating_sub(cur.len()));
+        if !in_lanes {
+            cur.reserve(before_last.saturating_sub(cur.len()));
+        }
         next.reserve(total);
     }
     // The by-level schemes' levels, each through `by_levels`.
@@ -520,11 +537,9 @@ fn refine_into_core(
             by_levels(cur, next, closed, levels, visit, scheme, $level)
         };
     }
-    // The 4-point schemes' levels: kept coordinates apart from level to
-    // level where no one looks at them, else each through `by_levels`.
     macro_rules! four_point {
         ($average:ty) => {
-            if visit.is_none() {
+            if in_lanes {
                 four_point_levels::<$average>(cur, next, closed, levels)
                     .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
             } else {
@@ -532,11 +547,9 @@ fn refine_into_core(
             }
         };
     }
-    // The closed Lane–Riesenfeld levels likewise (an open level's ends are
-    // made apart from its blocks, so it goes through `by_levels`).
     macro_rules! lane_riesenfeld {
         ($average:ty, $m:expr) => {
-            if visit.is_none() && closed {
+            if in_lanes {
                 lane_riesenfeld_levels::<$average>(cur, next, $m, levels)
                     .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
             } else {
