@@ -94,7 +94,8 @@ fn with_scratch<R>(f: impl FnOnce(&mut FpScratch) -> R) -> R {
 /// them), then the `2w` output pairs (`P_i` and edge `i`'s new pair) into
 /// `out` at `at`. Returns `None` where some normals were opposite.
 #[inline(always)]
-fn fp_block<A: LaneAverage>(
+fn fp_block<S: pulp::Simd, A: LaneAverage>(
+    simd: S,
     scratch: &mut FpScratch,
     w: usize,
     out: &mut Sink<'_>,
@@ -149,7 +150,7 @@ fn fp_block<A: LaneAverage>(
         (lx[t], ly[t], lnx[t], lny[t]) = (l[0], l[1], l[2], l[3]);
         (qx[t], qy[t], qnx[t], qny[t]) = (r[0], r[1], r[2], r[3]);
     }
-    let rare = half_into::<A>(left.view(0, w), right.view(0, w), new);
+    let rare = half_into::<S, A>(simd, left.view(0, w), right.view(0, w), new);
     if rare || found & OPPOSITE != 0 {
         return None;
     }
@@ -313,7 +314,7 @@ impl<A: LaneAverage> pulp::WithSimd for FpEdges<'_, A> {
     type Output = Option<()>;
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
         let Self {
             src,
             ghosts,
@@ -343,7 +344,7 @@ impl<A: LaneAverage> pulp::WithSimd for FpEdges<'_, A> {
                     }
                 }
             }
-            fp_block::<A>(scratch, w, &mut out, 2 * (s - first))?;
+            fp_block::<S, A>(simd, scratch, w, &mut out, 2 * (s - first))?;
             s += w;
         }
         Some(())

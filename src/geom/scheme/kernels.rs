@@ -538,6 +538,59 @@ fn rotation_lane(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, f64, bool) {
     )
 }
 
+/// `x` as `S`'s vectors (of a length that is a multiple of theirs).
+#[inline(always)]
+fn vectors<S: pulp::Simd>(x: &[f64]) -> &[S::f64s] {
+    S::as_simd_f64s(x).0
+}
+
+/// [`rotation_lane`] in `simd`'s vectors: `(d, c, opposite)`.
+#[inline(always)]
+fn rotation_simd<S: pulp::Simd>(
+    simd: S,
+    anx: S::f64s,
+    any: S::f64s,
+    bnx: S::f64s,
+    bny: S::f64s,
+) -> (S::f64s, S::f64s, S::m64s) {
+    let d = simd.add_f64s(simd.mul_f64s(anx, bnx), simd.mul_f64s(any, bny));
+    let c = simd.sub_f64s(simd.mul_f64s(anx, bny), simd.mul_f64s(any, bnx));
+    let tolerance = simd.splat_f64s(super::super::average::OPPOSITE_TOLERANCE);
+    let opposite = simd.and_m64s(
+        simd.less_than_f64s(d, simd.splat_f64s(0.0)),
+        simd.less_than_or_equal_f64s(simd.abs_f64s(c), tolerance),
+    );
+    (d, c, opposite)
+}
+
+/// [`half_angle_lane`] in `simd`'s vectors.
+#[inline(always)]
+fn half_angle_simd<S: pulp::Simd, const WIDE: bool>(
+    simd: S,
+    x: S::f64s,
+    y: S::f64s,
+) -> (S::f64s, S::f64s) {
+    let (zero, half, one) = (
+        simd.splat_f64s(0.0),
+        simd.splat_f64s(0.5),
+        simd.splat_f64s(1.0),
+    );
+    let root = |v| simd.sqrt_f64s(simd.max_f64s(simd.mul_f64s(v, half), zero));
+    let c = root(simd.add_f64s(one, x));
+    let s_pos = simd.div_f64s(y, simd.mul_f64s(simd.splat_f64s(2.0), c));
+    if WIDE {
+        // `copysign` of a number ≥ 0: its sign bit is clear.
+        let sign = simd.and_f64s(y, simd.splat_f64s(-0.0));
+        let s_neg = simd.or_f64s(root(simd.sub_f64s(one, x)), sign);
+        (
+            c,
+            simd.select_f64s(simd.greater_than_or_equal_f64s(x, zero), s_pos, s_neg),
+        )
+    } else {
+        (c, s_pos)
+    }
+}
+
 /// A pair on plain numbers: point `x, y`, normal `nx, ny`.
 pub(super) type Lane4 = [f64; 4];
 
@@ -776,6 +829,24 @@ pub(super) trait LaneAverage: Average {
     ) -> (ChainLane, u64) {
         Self::chain_lane::<false>(anx, any, bnx, bny)
     }
+    /// Whether [`LaneAverage::half_simd`] is this average's (else the loops
+    /// of [`half_into`] leave vectors to the compiler).
+    const HALF_SIMD: bool = false;
+    /// [`LaneAverage::half_lane`] on `S::F64_LANES` pairs at once in
+    /// `simd`'s explicit vectors (coordinates apart), with the same
+    /// operations in the same order, so with the same bits; and the masks of
+    /// the pairs whose normals were opposite and obtuse. Only called where
+    /// [`LaneAverage::HALF_SIMD`] says so.
+    #[inline(always)]
+    fn half_simd<S: pulp::Simd, const WIDE: bool>(
+        simd: S,
+        a: [S::f64s; 4],
+        b: [S::f64s; 4],
+    ) -> ([S::f64s; 4], S::m64s, S::m64s) {
+        let no = simd.less_than_f64s(a[0], a[0]);
+        let _ = b;
+        (a, no, no)
+    }
     /// [`Average::minus_eighth_forward`].
     fn forward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4;
     /// [`Average::minus_eighth_backward`].
@@ -783,6 +854,34 @@ pub(super) trait LaneAverage: Average {
 }
 
 impl LaneAverage for Circle {
+    const HALF_SIMD: bool = true;
+    #[inline(always)]
+    fn half_simd<S: pulp::Simd, const WIDE: bool>(
+        simd: S,
+        a: [S::f64s; 4],
+        b: [S::f64s; 4],
+    ) -> ([S::f64s; 4], S::m64s, S::m64s) {
+        let [ax, ay, anx, any] = a;
+        let [bx, by, bnx, bny] = b;
+        let (d, c, opposite) = rotation_simd(simd, anx, any, bnx, bny);
+        let (c1, s1) = half_angle_simd::<S, WIDE>(simd, d, c);
+        let (half, one) = (simd.splat_f64s(0.5), simd.splat_f64s(1.0));
+        let tan_quarter = simd.div_f64s(s1, simd.add_f64s(one, c1));
+        let (vx, vy) = (simd.sub_f64s(bx, ax), simd.sub_f64s(by, ay));
+        let k = simd.mul_f64s(half, tan_quarter);
+        let minus_vy = simd.xor_f64s(vy, simd.splat_f64s(-0.0));
+        let mid = |p, q| simd.mul_f64s(simd.add_f64s(p, q), half);
+        (
+            [
+                simd.sub_f64s(mid(ax, bx), simd.mul_f64s(k, minus_vy)),
+                simd.sub_f64s(mid(ay, by), simd.mul_f64s(k, vx)),
+                simd.sub_f64s(simd.mul_f64s(c1, anx), simd.mul_f64s(s1, any)),
+                simd.add_f64s(simd.mul_f64s(s1, anx), simd.mul_f64s(c1, any)),
+            ],
+            opposite,
+            simd.less_than_f64s(d, simd.splat_f64s(0.0)),
+        )
+    }
     /// The bracket, `e(−9σ/16)` and `e(−σ/8)` by their series.
     #[inline(always)]
     fn chain_lane_series<const T: usize>(
@@ -866,6 +965,33 @@ impl LaneAverage for Circle {
 }
 
 impl LaneAverage for Linear {
+    const HALF_SIMD: bool = true;
+    #[inline(always)]
+    fn half_simd<S: pulp::Simd, const WIDE: bool>(
+        simd: S,
+        a: [S::f64s; 4],
+        b: [S::f64s; 4],
+    ) -> ([S::f64s; 4], S::m64s, S::m64s) {
+        let [ax, ay, anx, any] = a;
+        let [bx, by, bnx, bny] = b;
+        let (d, c, opposite) = rotation_simd(simd, anx, any, bnx, bny);
+        let (c1, s1) = half_angle_simd::<S, WIDE>(simd, d, c);
+        let nx = simd.sub_f64s(simd.mul_f64s(c1, anx), simd.mul_f64s(s1, any));
+        let ny = simd.add_f64s(simd.mul_f64s(s1, anx), simd.mul_f64s(c1, any));
+        let half = simd.splat_f64s(0.5);
+        let zero = simd.splat_f64s(0.0);
+        (
+            [
+                simd.mul_f64s(simd.add_f64s(ax, bx), half),
+                simd.mul_f64s(simd.add_f64s(ay, by), half),
+                // Opposite normals: the first pair's normal.
+                simd.select_f64s(opposite, anx, nx),
+                simd.select_f64s(opposite, any, ny),
+            ],
+            simd.less_than_f64s(zero, zero),
+            simd.less_than_f64s(d, zero),
+        )
+    }
     /// `e(−σ/8)` by its series.
     #[inline(always)]
     fn chain_lane_series<const T: usize>(
@@ -976,11 +1102,21 @@ impl View<'_> {
 /// loop over the lanes; returns whether some normals were opposite (only
 /// ever for the circle average). The loop takes the half angle's first
 /// branch only; where some `n_a · n_b < 0` it runs again with both.
+///
+/// Where the average has them ([`LaneAverage::HALF_SIMD`]), the loop works
+/// in `simd`'s explicit vectors ([`LaneAverage::half_simd`], eight pairs
+/// at once with AVX-512) and the last few pairs one by one, with the same
+/// operations in the same order, so with the same bits.
 #[inline(always)]
-pub(super) fn half_into<A: LaneAverage>(a: View<'_>, b: View<'_>, out: &mut Lanes) -> bool {
-    let found = half_into_as::<A, false>(a, b, out);
+pub(super) fn half_into<S: pulp::Simd, A: LaneAverage>(
+    simd: S,
+    a: View<'_>,
+    b: View<'_>,
+    out: &mut Lanes,
+) -> bool {
+    let found = half_into_as::<S, A, false>(simd, a, b, out);
     let found = if found & OBTUSE != 0 {
-        half_into_as::<A, true>(a, b, out)
+        half_into_as::<S, A, true>(simd, a, b, out)
     } else {
         found
     };
@@ -990,7 +1126,8 @@ pub(super) fn half_into<A: LaneAverage>(a: View<'_>, b: View<'_>, out: &mut Lane
 /// [`half_into`] with the half angle's branches as `WIDE` says; returns
 /// the flags of all the averages.
 #[inline(always)]
-fn half_into_as<A: LaneAverage, const WIDE: bool>(
+fn half_into_as<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
+    simd: S,
     a: View<'_>,
     b: View<'_>,
     out: &mut Lanes,
@@ -1004,7 +1141,52 @@ fn half_into_as<A: LaneAverage, const WIDE: bool>(
     // Two flags apart: an `or` of the bits as one number kept the loop
     // from vectorising (measured).
     let (mut opposite, mut obtuse) = (false, false);
-    for t in 0..len {
+    let mut first = 0;
+    if A::HALF_SIMD {
+        let whole = len - len % S::F64_LANES;
+        let (vax, vay, vanx, vany) = (
+            vectors::<S>(&ax[..whole]),
+            vectors::<S>(&ay[..whole]),
+            vectors::<S>(&anx[..whole]),
+            vectors::<S>(&any[..whole]),
+        );
+        let (vbx, vby, vbnx, vbny) = (
+            vectors::<S>(&bx[..whole]),
+            vectors::<S>(&by[..whole]),
+            vectors::<S>(&bnx[..whole]),
+            vectors::<S>(&bny[..whole]),
+        );
+        let vecs = vax.len();
+        let (vax, vay, vanx, vany) = (&vax[..vecs], &vay[..vecs], &vanx[..vecs], &vany[..vecs]);
+        let (vbx, vby, vbnx, vbny) = (&vbx[..vecs], &vby[..vecs], &vbnx[..vecs], &vbny[..vecs]);
+        let (vox, voy) = (
+            &mut S::as_mut_simd_f64s(&mut ox[..whole]).0[..vecs],
+            &mut S::as_mut_simd_f64s(&mut oy[..whole]).0[..vecs],
+        );
+        let (vonx, vony) = (
+            &mut S::as_mut_simd_f64s(&mut onx[..whole]).0[..vecs],
+            &mut S::as_mut_simd_f64s(&mut ony[..whole]).0[..vecs],
+        );
+        let zero = simd.splat_f64s(0.0);
+        let (mut opp, mut obt) = (
+            simd.less_than_f64s(zero, zero),
+            simd.less_than_f64s(zero, zero),
+        );
+        for t in 0..vecs {
+            let (q, o, w) = A::half_simd::<S, WIDE>(
+                simd,
+                [vax[t], vay[t], vanx[t], vany[t]],
+                [vbx[t], vby[t], vbnx[t], vbny[t]],
+            );
+            (vox[t], voy[t], vonx[t], vony[t]) = (q[0], q[1], q[2], q[3]);
+            opp = simd.or_m64s(opp, o);
+            obt = simd.or_m64s(obt, w);
+        }
+        opposite = simd.first_true_m64s(opp) < S::F64_LANES;
+        obtuse = simd.first_true_m64s(obt) < S::F64_LANES;
+        first = whole;
+    }
+    for t in first..len {
         let (q, f) = A::half_lane::<WIDE>(
             [ax[t], ay[t], anx[t], any[t]],
             [bx[t], by[t], bnx[t], bny[t]],

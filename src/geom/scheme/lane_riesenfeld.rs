@@ -16,7 +16,18 @@ pub(super) fn sample_edges<A: Average>(
     levels: u32,
     out: &mut Vec<Pnp>,
 ) -> Result<(), usize> {
-    sample_edges_on::<A>(pulp::Arch::new(), src, closed, levels, out)
+    sample_edges_on::<A>(arcs_arch(), src, closed, levels, out)
+}
+
+/// The instruction set the edge sampling is compiled for: AVX2 at most.
+/// Its lanes (`arc_lanes`, `line_lanes`) are left to the compiler, which
+/// on an AVX-512 processor took 1.3× the time of the AVX2 build (measured).
+fn arcs_arch() -> pulp::Arch {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(v3) = pulp::x86::V3::try_new() {
+        return pulp::Arch::V3(v3);
+    }
+    pulp::Arch::new()
 }
 
 /// [`sample_edges`] compiled for the instruction set of `arch`.
@@ -152,7 +163,8 @@ fn with_scratch<R>(f: impl FnOnce(&mut LrScratch) -> R) -> R {
 /// `E'ₜ = Eₜ ⊙_½ Oₜ` and `O'ₜ = Oₜ ⊙_½ Eₜ₊₁`. For `Q⁰`, `E` is the control
 /// pairs and `O` their midpoints `Pₜ ⊙_½ Pₜ₊₁`.
 #[inline(always)]
-fn lr_block<'a, A: LaneAverage>(
+fn lr_block<'a, S: pulp::Simd, A: LaneAverage>(
+    simd: S,
     src: View<'a>,
     even: &'a mut [Lanes; 2],
     odd: &'a mut [Lanes; 2],
@@ -164,7 +176,7 @@ fn lr_block<'a, A: LaneAverage>(
     // Q⁰: `w + m − 1` pairs, the even ones the control pairs.
     let q0 = w + m as usize - 1;
     let (mut ne, mut no) = (q0.div_ceil(2), q0 / 2);
-    let mut rare = half_into::<A>(src.view_to(no), src.skip(1).view_to(no), o0);
+    let mut rare = half_into::<S, A>(simd, src.view_to(no), src.skip(1).view_to(no), o0);
     let (mut e_to, mut o_to) = ((e0, o0), (e1, o1));
     let mut from_src = true;
     for _ in 1..m {
@@ -174,8 +186,8 @@ fn lr_block<'a, A: LaneAverage>(
             (e_to.0.view(0, ne), e_to.1.view(0, no))
         };
         let (ee, oo) = (&mut *o_to.0, &mut *o_to.1);
-        rare |= half_into::<A>(e.view_to(no), o, ee);
-        rare |= half_into::<A>(o.view_to(ne - 1), e.skip(1), oo);
+        rare |= half_into::<S, A>(simd, e.view_to(no), o, ee);
+        rare |= half_into::<S, A>(simd, o.view_to(ne - 1), e.skip(1), oo);
         (ne, no) = (no, ne - 1);
         std::mem::swap(&mut e_to, &mut o_to);
         from_src = false;
@@ -194,7 +206,8 @@ fn lr_block<'a, A: LaneAverage>(
 /// [`lr_block`] of the control pairs in `scratch.src`, written to `out` at
 /// `at`.
 #[inline(always)]
-fn lr_block_put<A: LaneAverage>(
+fn lr_block_put<S: pulp::Simd, A: LaneAverage>(
+    simd: S,
     scratch: &mut LrScratch,
     m: u32,
     w: usize,
@@ -202,7 +215,7 @@ fn lr_block_put<A: LaneAverage>(
     at: usize,
 ) -> Option<()> {
     let LrScratch { src, even, odd, .. } = scratch;
-    let (e, o) = lr_block::<A>(src.view(0, src.len()), even, odd, m, w)?;
+    let (e, o) = lr_block::<S, A>(simd, src.view(0, src.len()), even, odd, m, w)?;
     out.put(e, o, at, w);
     Some(())
 }
@@ -291,7 +304,7 @@ impl<A: LaneAverage> pulp::WithSimd for LrClosed<'_, A> {
     type Output = Option<()>;
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
         let Self {
             src,
             m,
@@ -309,7 +322,7 @@ impl<A: LaneAverage> pulp::WithSimd for LrClosed<'_, A> {
         while 2 * s < end {
             let w = (2 * BLOCK).min(end - 2 * s);
             scratch.src.gather_cyclic(src, s, block_sources(w, m));
-            lr_block_put::<A>(scratch, m, w, &mut out, 2 * (s - first))?;
+            lr_block_put::<S, A>(simd, scratch, m, w, &mut out, 2 * (s - first))?;
             s += BLOCK;
         }
         Some(())
@@ -463,7 +476,7 @@ impl<A: LaneAverage> pulp::WithSimd for LrLanes<'_, A> {
     type Output = Option<()>;
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
         let Self {
             src,
             m,
@@ -478,7 +491,7 @@ impl<A: LaneAverage> pulp::WithSimd for LrLanes<'_, A> {
         while 2 * s < end {
             let w = (2 * BLOCK).min(end - 2 * s);
             let at = 2 * (s - first);
-            let (e, o) = lr_block::<A>(src.view(s, block_sources(w, m)), even, odd, m, w)?;
+            let (e, o) = lr_block::<S, A>(simd, src.view(s, block_sources(w, m)), even, odd, m, w)?;
             match &mut out {
                 StretchOut::Lanes([x, y, nx, ny]) => {
                     let span = at..at + w;
@@ -519,7 +532,7 @@ impl<A: LaneAverage> pulp::WithSimd for LrOpen<'_, A> {
     type Output = Option<()>;
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
         let Self {
             src,
             m,
@@ -544,7 +557,7 @@ impl<A: LaneAverage> pulp::WithSimd for LrOpen<'_, A> {
             scratch
                 .src
                 .extend_from(&src[s..(s + block_sources(w, m)).min(n)]);
-            lr_block_put::<A>(scratch, m, w, &mut sink, 0)?;
+            lr_block_put::<S, A>(simd, scratch, m, w, &mut sink, 0)?;
             s += BLOCK;
         }
         scratch.pairs = pairs;

@@ -1061,3 +1061,80 @@ fn refine_equals_the_public_averages_to_1e_12_over_six_levels() {
         }
     }
 }
+
+/// `⊙_½` by blocks in explicit vectors (eight pairs at once with AVX-512,
+/// four with AVX2) gives the bits of the pair-by-pair average
+/// (`Average::half`), for every instruction set this processor has, on
+/// lengths that leave every remainder, with narrow, obtuse and nearly
+/// opposite normals, and flags the opposite ones.
+#[test]
+fn explicit_vector_halves_equal_the_pair_by_pair_half_bit_for_bit() {
+    use super::kernels::{Lanes, half_into};
+    struct Halves<'a, A> {
+        a: &'a Lanes,
+        b: &'a Lanes,
+        out: &'a mut Lanes,
+        average: std::marker::PhantomData<A>,
+    }
+    impl<A: LaneAverage> pulp::WithSimd for Halves<'_, A> {
+        type Output = bool;
+        fn with_simd<S: pulp::Simd>(self, simd: S) -> bool {
+            let len = self.a.len();
+            half_into::<S, A>(simd, self.a.view(0, len), self.b.view(0, len), self.out)
+        }
+    }
+    fn check<A: LaneAverage>(name: &str) {
+        let mut archs = vec![("scalar", pulp::Arch::Scalar)];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if let Some(v3) = pulp::x86::V3::try_new() {
+                archs.push(("AVX2", pulp::Arch::V3(v3)));
+            }
+            if let Some(v4) = pulp::x86::V4::try_new() {
+                archs.push(("AVX-512", pulp::Arch::V4(v4)));
+            }
+        }
+        let data = wobbly(40, 17);
+        for len in 0..=21 {
+            for spread in [0.01, 1.0, 2.9, std::f64::consts::PI - 1e-5] {
+                let (mut a, mut b) = (Lanes::default(), Lanes::default());
+                for i in 0..len {
+                    let p = data[i];
+                    let mut q = data[i + 1];
+                    // Normals up to `spread` apart, some nearly opposite.
+                    q.n = DVec2::from_angle(spread * ((i as f64) * 0.7).sin()).rotate(p.n);
+                    if spread > 3.0 && i % 7 == 3 {
+                        q.n = -p.n;
+                    }
+                    a.push(&p);
+                    b.push(&q);
+                }
+                for (arch_name, arch) in &archs {
+                    let mut out = Lanes::default();
+                    let opposite = arch.dispatch(Halves::<A> {
+                        a: &a,
+                        b: &b,
+                        out: &mut out,
+                        average: std::marker::PhantomData,
+                    });
+                    let what = format!("{name} {arch_name} len {len} spread {spread}");
+                    let mut expected_opposite = false;
+                    for i in 0..len {
+                        match A::half(&a.pair(i), &b.pair(i)) {
+                            Some(q) => assert!(
+                                same_bits(&[out.pair(i)], &[q]),
+                                "{what} pair {i}: {:?} vs {q:?}",
+                                out.pair(i)
+                            ),
+                            None => expected_opposite = true,
+                        }
+                    }
+                    assert_eq!(opposite, expected_opposite, "{what}");
+                }
+            }
+        }
+    }
+    check::<Circle>("circle");
+    check::<Linear>("linear");
+    check::<NormalConsistent>("normal-consistent");
+}
