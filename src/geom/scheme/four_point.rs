@@ -4,7 +4,7 @@
 use super::kernels::{
     Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, LanesShape, LevelOut, MIXED,
     OBTUSE, OPPOSITE, SERIES_MISS, Sink, StretchOut, View, block_terms, half_into, levels_in_lanes,
-    series_max, two,
+    series_max, two, vectors,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -602,7 +602,7 @@ impl<A: LaneAverage> pulp::WithSimd for LaneEdges<'_, A> {
     type Output = Option<()>;
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
         let Self {
             src,
             first,
@@ -621,6 +621,13 @@ impl<A: LaneAverage> pulp::WithSimd for LaneEdges<'_, A> {
                 return None;
             }
             let at = 2 * (s - first);
+            // A level between: the old and new pairs' coordinates at once,
+            // in one loop the compiler vectorises. The last level: the new
+            // pairs into `scratch.new` (in explicit vectors where the
+            // average has them), then interleaved with the old ones as
+            // pairs. (The explicit vectors with the interleaving as a pass
+            // of its own took M4Pt 1.25× the time at the levels between;
+            // at the last, where that pass is needed anyway, 0.8×: measured.)
             let found = match &mut out {
                 StretchOut::Lanes(lanes) => {
                     let [x, y, nx, ny] = lanes;
@@ -639,14 +646,8 @@ impl<A: LaneAverage> pulp::WithSimd for LaneEdges<'_, A> {
                     }
                 }
                 StretchOut::Pairs(sink) => {
-                    let new = &mut scratch.new;
-                    let found = edges_into_new::<A, false>(pairs, &scratch.chain, w, new);
-                    let found = if found & OBTUSE != 0 {
-                        edges_into_new::<A, true>(pairs, &scratch.chain, w, new)
-                    } else {
-                        found
-                    };
-                    sink.put(pairs.skip(1), new.view(0, w), at, 2 * w);
+                    let found = new_pairs::<S, A>(simd, pairs, scratch, w);
+                    sink.put(pairs.skip(1), scratch.new.view(0, w), at, 2 * w);
                     found
                 }
             };
@@ -656,6 +657,26 @@ impl<A: LaneAverage> pulp::WithSimd for LaneEdges<'_, A> {
             s += w;
         }
         Some(())
+    }
+}
+
+/// The new pairs of a block's `w` edges into `scratch.new` by
+/// [`edges_into_new`], with the half angle's second branch only where
+/// some normals are obtuse. (A function, not a closure: a closure would not
+/// be compiled for `simd`'s instruction set.)
+#[inline(always)]
+fn new_pairs<S: pulp::Simd, A: LaneAverage>(
+    simd: S,
+    pairs: View<'_>,
+    scratch: &mut FpScratch,
+    w: usize,
+) -> u64 {
+    let (chain, new) = (&scratch.chain, &mut scratch.new);
+    let found = edges_into_new::<S, A, false>(simd, pairs, chain, w, new);
+    if found & OBTUSE != 0 {
+        edges_into_new::<S, A, true>(simd, pairs, chain, w, new)
+    } else {
+        found
     }
 }
 
@@ -724,7 +745,8 @@ fn edges_into_lanes<A: LaneAverage, const WIDE: bool>(
 /// [`edges_into_lanes`] with the new pairs alone, into the lanes `new`
 /// (`P_t` is then read from `src`).
 #[inline(always)]
-fn edges_into_new<A: LaneAverage, const WIDE: bool>(
+fn edges_into_new<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
+    simd: S,
     src: View<'_>,
     chain: &ChainLanes,
     w: usize,
@@ -746,7 +768,59 @@ fn edges_into_new<A: LaneAverage, const WIDE: bool>(
     let (ox, oy) = (&mut new.x[..w], &mut new.y[..w]);
     let (onx, ony) = (&mut new.nx[..w], &mut new.ny[..w]);
     let (mut opposite, mut obtuse) = (false, false);
-    for t in 0..w {
+    let mut first = 0;
+    if A::HALF_SIMD {
+        // Whole vectors of edges in explicit vectors, the rest below.
+        let whole = w - w % S::F64_LANES;
+        // The pairs `P_{t+k}` and chains `t + k` of the vectors' edges `t`.
+        let pairs = |k: usize| {
+            [
+                vectors::<S>(&x[k..k + whole]),
+                vectors::<S>(&y[k..k + whole]),
+                vectors::<S>(&nx[k..k + whole]),
+                vectors::<S>(&ny[k..k + whole]),
+            ]
+        };
+        let chains = |k: usize| {
+            [
+                vectors::<S>(&bracket[k..k + whole]),
+                vectors::<S>(&rx[k..k + whole]),
+                vectors::<S>(&ry[k..k + whole]),
+                vectors::<S>(&nrx[k..k + whole]),
+                vectors::<S>(&nry[k..k + whole]),
+            ]
+        };
+        let (p0, p1, p2, p3) = (pairs(0), pairs(1), pairs(2), pairs(3));
+        let (c0, c2) = (chains(0), chains(2));
+        let vecs = whole / S::F64_LANES;
+        let (vox, voy) = (
+            &mut S::as_mut_simd_f64s(&mut ox[..whole]).0[..vecs],
+            &mut S::as_mut_simd_f64s(&mut oy[..whole]).0[..vecs],
+        );
+        let (vonx, vony) = (
+            &mut S::as_mut_simd_f64s(&mut onx[..whole]).0[..vecs],
+            &mut S::as_mut_simd_f64s(&mut ony[..whole]).0[..vecs],
+        );
+        let zero = simd.splat_f64s(0.0);
+        let (mut opp, mut obt) = (
+            simd.less_than_f64s(zero, zero),
+            simd.less_than_f64s(zero, zero),
+        );
+        for t in 0..vecs {
+            let g = |p: &[&[S::f64s]; 4]| [p[0][t], p[1][t], p[2][t], p[3][t]];
+            let c = |c: &[&[S::f64s]; 5]| [c[0][t], c[1][t], c[2][t], c[3][t], c[4][t]];
+            let (left, right) =
+                A::eighths_simd(simd, (g(&p0), g(&p1), c(&c0)), (g(&p2), g(&p3), c(&c2)));
+            let (q, o, b) = A::half_simd::<S, WIDE>(simd, left, right);
+            (vox[t], voy[t], vonx[t], vony[t]) = (q[0], q[1], q[2], q[3]);
+            opp = simd.or_m64s(opp, o);
+            obt = simd.or_m64s(obt, b);
+        }
+        opposite = simd.first_true_m64s(opp) < S::F64_LANES;
+        obtuse = simd.first_true_m64s(obt) < S::F64_LANES;
+        first = whole;
+    }
+    for t in first..w {
         let g = |k: usize| [x[k], y[k], nx[k], ny[k]];
         let c = |k: usize| ChainLane {
             bracket: bracket[k],

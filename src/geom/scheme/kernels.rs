@@ -540,8 +540,28 @@ fn rotation_lane(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, f64, bool) {
 
 /// `x` as `S`'s vectors (of a length that is a multiple of theirs).
 #[inline(always)]
-fn vectors<S: pulp::Simd>(x: &[f64]) -> &[S::f64s] {
+pub(super) fn vectors<S: pulp::Simd>(x: &[f64]) -> &[S::f64s] {
     S::as_simd_f64s(x).0
+}
+
+/// `(rx·x − ry·y, ry·x + rx·y)` in `simd`'s vectors (the rotation of the
+/// lane functions, same order).
+#[inline(always)]
+fn rotate_simd<S: pulp::Simd>(
+    simd: S,
+    (rx, ry): (S::f64s, S::f64s),
+    (x, y): (S::f64s, S::f64s),
+) -> (S::f64s, S::f64s) {
+    (
+        simd.sub_f64s(simd.mul_f64s(rx, x), simd.mul_f64s(ry, y)),
+        simd.add_f64s(simd.mul_f64s(ry, x), simd.mul_f64s(rx, y)),
+    )
+}
+
+/// `−v` in `simd`'s vectors.
+#[inline(always)]
+fn neg_simd<S: pulp::Simd>(simd: S, v: S::f64s) -> S::f64s {
+    simd.xor_f64s(v, simd.splat_f64s(-0.0))
 }
 
 /// [`rotation_lane`] in `simd`'s vectors: `(d, c, opposite)`.
@@ -590,6 +610,15 @@ fn half_angle_simd<S: pulp::Simd, const WIDE: bool>(
         (c, s_pos)
     }
 }
+
+/// The two pairs of one `⊙_{−⅛}` average and their edge's chain (`[bracket,
+/// rx, ry, nrx, nry]`), in `S`'s vectors (see
+/// [`LaneAverage::eighths_simd`]).
+pub(super) type EighthLanes<S> = (
+    [<S as pulp::Simd>::f64s; 4],
+    [<S as pulp::Simd>::f64s; 4],
+    [<S as pulp::Simd>::f64s; 5],
+);
 
 /// A pair on plain numbers: point `x, y`, normal `nx, ny`.
 pub(super) type Lane4 = [f64; 4];
@@ -847,6 +876,19 @@ pub(super) trait LaneAverage: Average {
         let _ = b;
         (a, no, no)
     }
+    /// [`LaneAverage::forward_lane`] and [`LaneAverage::backward_lane`] on
+    /// `S::F64_LANES` pairs at once in `simd`'s explicit vectors, with the
+    /// same operations in the same order; the chains as `[bracket, rx, ry,
+    /// nrx, nry]`. Only called where [`LaneAverage::HALF_SIMD`] says so.
+    #[inline(always)]
+    fn eighths_simd<S: pulp::Simd>(
+        simd: S,
+        backward: EighthLanes<S>,
+        forward: EighthLanes<S>,
+    ) -> ([S::f64s; 4], [S::f64s; 4]) {
+        let _ = (simd, forward);
+        (backward.0, backward.1)
+    }
     /// [`Average::minus_eighth_forward`].
     fn forward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4;
     /// [`Average::minus_eighth_backward`].
@@ -855,6 +897,34 @@ pub(super) trait LaneAverage: Average {
 
 impl LaneAverage for Circle {
     const HALF_SIMD: bool = true;
+    #[inline(always)]
+    fn eighths_simd<S: pulp::Simd>(
+        simd: S,
+        (a, b, [bracket, rx, ry, nrx, nry]): EighthLanes<S>,
+        (fa, fb, [fbracket, frx, fry, fnrx, fnry]): EighthLanes<S>,
+    ) -> ([S::f64s; 4], [S::f64s; 4]) {
+        // `backward_lane`: the chain conjugated, from `b` back past it.
+        let (vx, vy) = (simd.sub_f64s(a[0], b[0]), simd.sub_f64s(a[1], b[1]));
+        let (px, py) = rotate_simd(simd, (rx, neg_simd(simd, ry)), (vx, vy));
+        let (lnx, lny) = rotate_simd(simd, (nrx, neg_simd(simd, nry)), (b[2], b[3]));
+        let left = [
+            simd.add_f64s(b[0], simd.mul_f64s(bracket, px)),
+            simd.add_f64s(b[1], simd.mul_f64s(bracket, py)),
+            lnx,
+            lny,
+        ];
+        // `forward_lane`.
+        let (vx, vy) = (simd.sub_f64s(fb[0], fa[0]), simd.sub_f64s(fb[1], fa[1]));
+        let (px, py) = rotate_simd(simd, (frx, fry), (vx, vy));
+        let (rnx, rny) = rotate_simd(simd, (fnrx, fnry), (fa[2], fa[3]));
+        let right = [
+            simd.add_f64s(fa[0], simd.mul_f64s(fbracket, px)),
+            simd.add_f64s(fa[1], simd.mul_f64s(fbracket, py)),
+            rnx,
+            rny,
+        ];
+        (left, right)
+    }
     #[inline(always)]
     fn half_simd<S: pulp::Simd, const WIDE: bool>(
         simd: S,
@@ -966,6 +1036,21 @@ impl LaneAverage for Circle {
 
 impl LaneAverage for Linear {
     const HALF_SIMD: bool = true;
+    #[inline(always)]
+    fn eighths_simd<S: pulp::Simd>(
+        simd: S,
+        (a, b, [_, _, _, nrx, nry]): EighthLanes<S>,
+        (fa, fb, [_, _, _, fnrx, fnry]): EighthLanes<S>,
+    ) -> ([S::f64s; 4], [S::f64s; 4]) {
+        let (nine, one) = (simd.splat_f64s(1.125), simd.splat_f64s(0.125));
+        let line = |p, q| simd.sub_f64s(simd.mul_f64s(nine, p), simd.mul_f64s(one, q));
+        // `backward_lane`: the chain conjugated.
+        let (lnx, lny) = rotate_simd(simd, (nrx, neg_simd(simd, nry)), (b[2], b[3]));
+        let left = [line(b[0], a[0]), line(b[1], a[1]), lnx, lny];
+        let (rnx, rny) = rotate_simd(simd, (fnrx, fnry), (fa[2], fa[3]));
+        let right = [line(fa[0], fb[0]), line(fa[1], fb[1]), rnx, rny];
+        (left, right)
+    }
     #[inline(always)]
     fn half_simd<S: pulp::Simd, const WIDE: bool>(
         simd: S,
@@ -1232,9 +1317,33 @@ impl Sink<'_> {
     }
 }
 
-/// `out = even[0], odd[0], even[1], odd[1], …` as pairs.
+/// `out = even[0], odd[0], even[1], odd[1], …` as pairs, compiled for
+/// AVX2 at most: for AVX-512 the compiler makes it of scatter
+/// instructions, which took M4Pt from 3.6 to 4.6 ms (measured).
 #[inline(always)]
 fn interleave(even: View<'_>, odd: View<'_>, out: &mut [Pnp]) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(v3) = pulp::x86::V3::try_new() {
+        struct Interleave<'a, 'b> {
+            even: View<'a>,
+            odd: View<'a>,
+            out: &'b mut [Pnp],
+        }
+        impl pulp::WithSimd for Interleave<'_, '_> {
+            type Output = ();
+            #[inline(always)]
+            fn with_simd<S: pulp::Simd>(self, _simd: S) {
+                interleave_pairs(self.even, self.odd, self.out);
+            }
+        }
+        return pulp::Simd::vectorize(v3, Interleave { even, odd, out });
+    }
+    interleave_pairs(even, odd, out);
+}
+
+/// [`interleave`] for the instruction set of its caller.
+#[inline(always)]
+fn interleave_pairs(even: View<'_>, odd: View<'_>, out: &mut [Pnp]) {
     let half = out.len() / 2;
     let pair = |v: &View<'_>, t: usize| Pnp {
         p: glam::DVec2::new(v.x[t], v.y[t]),
