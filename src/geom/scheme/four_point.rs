@@ -3,8 +3,8 @@
 
 use super::kernels::{
     Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, LanesShape, LevelOut, MIXED,
-    OBTUSE, OPPOSITE, SERIES_MISS, Sink, StretchOut, View, block_terms, half_into, levels_in_lanes,
-    series_max, two, vectors,
+    OBTUSE, OPPOSITE, SERIES_MISS, Sink, StretchOut, View, block_terms, fill_in_parallel,
+    half_into, levels_in_lanes, series_max, two, vectors,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -258,7 +258,7 @@ fn fp_blocks<A: LaneAverage>(src: &[Pnp], closed: bool, out: &mut Vec<Pnp>) -> O
         // exactly the serial arithmetic, so the result does not depend on
         // threads.
         const STRETCH: usize = 32 * BLOCK;
-        out.resize(2 * edges, src[0]);
+        fill_in_parallel(out, 2 * edges, src[0]);
         out.par_chunks_mut(2 * STRETCH)
             .enumerate()
             .try_for_each(|(k, chunk)| {
@@ -410,7 +410,7 @@ pub(super) fn four_point_pairs<A: Average>(
         // Blocks of edges, each worked out whole by one thread with exactly
         // the serial arithmetic, so the result does not depend on threads.
         const BLOCK: usize = 4096;
-        out.resize(2 * edges, src[0]);
+        fill_in_parallel(out, 2 * edges, src[0]);
         let first_error = out
             .par_chunks_mut(2 * BLOCK)
             .enumerate()
@@ -556,7 +556,7 @@ fn lanes_level<A: LaneAverage>(
             out.clear();
             if parallel {
                 use rayon::prelude::*;
-                out.resize(2 * edges, a.pair(1));
+                fill_in_parallel(out, 2 * edges, a.pair(1));
                 out.par_chunks_mut(2 * STRETCH)
                     .enumerate()
                     .try_for_each(|(k, chunk)| {

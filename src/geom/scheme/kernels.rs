@@ -1526,3 +1526,13 @@ pub(super) fn interleave_lanes(even: View<'_>, odd: View<'_>, to: &mut [&mut [f6
         }
     }
 }
+
+/// `out` made `len` copies of `q` (it is empty), both threads writing: the
+/// room a level made in parallel then fills (`resize` is one thread
+/// writing the whole level, which cost M4Pt's last level more than the
+/// level's own arithmetic on two threads).
+pub(super) fn fill_in_parallel(out: &mut Vec<Pnp>, len: usize, q: Pnp) {
+    use rayon::prelude::*;
+    out.clear();
+    out.par_extend(rayon::iter::repeat_n(q, len));
+}

@@ -2,8 +2,8 @@
 //! `m = 1`, the fused single-pass level and the multi-pass reference level.
 
 use super::kernels::{
-    Average, LaneAverage, Lanes, LanesShape, LevelOut, Sink, StretchOut, View, half_into,
-    interleave_lanes, levels_in_lanes,
+    Average, LaneAverage, Lanes, LanesShape, LevelOut, Sink, StretchOut, View, fill_in_parallel,
+    half_into, interleave_lanes, levels_in_lanes,
 };
 use super::{PARALLEL_MIN_PAIRS, Pnp, StepError};
 
@@ -238,7 +238,7 @@ fn lr_blocks<A: LaneAverage>(src: &[Pnp], closed: bool, m: u32, out: &mut Vec<Pn
             // Stretches of output, each from its own blocks with exactly the
             // serial arithmetic, so the result does not depend on threads.
             const STRETCH: usize = 32 * BLOCK;
-            out.resize(len, src[0]);
+            fill_in_parallel(out, len, src[0]);
             return out
                 .par_chunks_mut(2 * STRETCH)
                 .enumerate()
@@ -429,7 +429,7 @@ fn lr_lanes_level<A: LaneAverage>(
             out.clear();
             if parallel {
                 use rayon::prelude::*;
-                out.resize(len, a.pair(0));
+                fill_in_parallel(out, len, a.pair(0));
                 out.par_chunks_mut(2 * STRETCH)
                     .enumerate()
                     .try_for_each(|(k, chunk)| {
