@@ -626,8 +626,8 @@ impl<A: LaneAverage> pulp::WithSimd for LaneEdges<'_, A> {
             // pairs into `scratch.new` (in explicit vectors where the
             // average has them), then interleaved with the old ones as
             // pairs. (The explicit vectors with the interleaving as a pass
-            // of its own took M4Pt 1.25× the time at the levels between;
-            // at the last, where that pass is needed anyway, 0.8×: measured.)
+            // of its own took M4Pt 1.4× the time at the levels between;
+            // at the last, where that pass is needed anyway, they pay.)
             let found = match &mut out {
                 StretchOut::Lanes(lanes) => {
                     let [x, y, nx, ny] = lanes;

@@ -1319,7 +1319,7 @@ impl Sink<'_> {
 
 /// `out = even[0], odd[0], even[1], odd[1], …` as pairs, compiled for
 /// AVX2 at most: for AVX-512 the compiler makes it of scatter
-/// instructions, which took M4Pt from 3.6 to 4.6 ms (measured).
+/// instructions, with which M4Pt took 1.15× the time (measured).
 #[inline(always)]
 fn interleave(even: View<'_>, odd: View<'_>, out: &mut [Pnp]) {
     #[cfg(target_arch = "x86_64")]
