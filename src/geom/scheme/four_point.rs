@@ -627,7 +627,8 @@ impl<A: LaneAverage> pulp::WithSimd for LaneEdges<'_, A> {
             // average has them), then interleaved with the old ones as
             // pairs. (The explicit vectors with the interleaving as a pass
             // of its own took M4Pt 1.4× the time at the levels between;
-            // at the last, where that pass is needed anyway, they pay.)
+            // at the last, where that pass is needed anyway, they save
+            // about 3 %: measured.)
             let found = match &mut out {
                 StretchOut::Lanes(lanes) => {
                     let [x, y, nx, ny] = lanes;
