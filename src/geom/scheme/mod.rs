@@ -356,7 +356,9 @@ pub(crate) fn visiting_smooth(
 /// caller's output and this buffer (the level before the last, at most half
 /// the output, is made here), so that a caller that refines again and again
 /// (a fit, an editor's cache) allocates nothing once both have grown to the
-/// size of its refinements.
+/// size of its refinements. (The 4-point and the closed Lane–Riesenfeld
+/// schemes keep their levels between in lanes each thread keeps instead,
+/// up to 2²⁰ pairs a level, and write only the last into the output.)
 ///
 /// ```
 /// use pnp_sketch::geom::{refine, refine_into, DVec2, Pnp, Polygon, RefineBuffers, Refined, Scheme};
