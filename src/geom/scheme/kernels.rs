@@ -538,6 +538,12 @@ fn rotation_lane(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, f64, bool) {
     )
 }
 
+/// The numbers of some of `S`'s vectors, vector after vector.
+#[inline(always)]
+fn numbers<S: pulp::Simd>(v: &[S::f64s]) -> &[f64] {
+    pulp::bytemuck::cast_slice::<S::f64s, f64>(v)
+}
+
 /// `x` as `S`'s vectors (of a length that is a multiple of theirs).
 #[inline(always)]
 pub(super) fn vectors<S: pulp::Simd>(x: &[f64]) -> &[S::f64s] {
@@ -864,30 +870,79 @@ pub(super) trait LaneAverage: Average {
     /// [`LaneAverage::half_lane`] on `S::F64_LANES` pairs at once in
     /// `simd`'s explicit vectors (coordinates apart), with the same
     /// operations in the same order, so with the same bits; and the masks of
-    /// the pairs whose normals were opposite and obtuse. Only called where
-    /// [`LaneAverage::HALF_SIMD`] says so.
+    /// the pairs whose normals were opposite and obtuse. The default goes
+    /// lane by lane through `half_lane` (right, but no faster than the
+    /// compiler's own loops, which the kernels then use: see
+    /// [`LaneAverage::HALF_SIMD`]).
     #[inline(always)]
     fn half_simd<S: pulp::Simd, const WIDE: bool>(
         simd: S,
         a: [S::f64s; 4],
         b: [S::f64s; 4],
     ) -> ([S::f64s; 4], S::m64s, S::m64s) {
-        let no = simd.less_than_f64s(a[0], a[0]);
-        let _ = b;
-        (a, no, no)
+        let zero = simd.splat_f64s(0.0);
+        let (mut q, mut flagged) = ([zero; 4], [zero; 2]);
+        {
+            let (a, b) = (numbers::<S>(&a), numbers::<S>(&b));
+            let lanes = S::F64_LANES;
+            let q = pulp::bytemuck::cast_slice_mut::<S::f64s, f64>(&mut q);
+            let flagged = pulp::bytemuck::cast_slice_mut::<S::f64s, f64>(&mut flagged);
+            let pair =
+                |v: &[f64], l: usize| [v[l], v[lanes + l], v[2 * lanes + l], v[3 * lanes + l]];
+            for l in 0..lanes {
+                let (r, f) = Self::half_lane::<WIDE>(pair(a, l), pair(b, l));
+                for (k, r) in r.into_iter().enumerate() {
+                    q[k * lanes + l] = r;
+                }
+                flagged[l] = f64::from(u8::from(f & OPPOSITE != 0));
+                flagged[lanes + l] = f64::from(u8::from(f & OBTUSE != 0));
+            }
+        }
+        let half = simd.splat_f64s(0.5);
+        (
+            q,
+            simd.greater_than_f64s(flagged[0], half),
+            simd.greater_than_f64s(flagged[1], half),
+        )
     }
     /// [`LaneAverage::forward_lane`] and [`LaneAverage::backward_lane`] on
     /// `S::F64_LANES` pairs at once in `simd`'s explicit vectors, with the
     /// same operations in the same order; the chains as `[bracket, rx, ry,
-    /// nrx, nry]`. Only called where [`LaneAverage::HALF_SIMD`] says so.
+    /// nrx, nry]`. The default goes lane by lane, as for
+    /// [`LaneAverage::half_simd`].
     #[inline(always)]
     fn eighths_simd<S: pulp::Simd>(
         simd: S,
-        backward: EighthLanes<S>,
-        forward: EighthLanes<S>,
+        (a, b, c): EighthLanes<S>,
+        (fa, fb, fc): EighthLanes<S>,
     ) -> ([S::f64s; 4], [S::f64s; 4]) {
-        let _ = (simd, forward);
-        (backward.0, backward.1)
+        let zero = simd.splat_f64s(0.0);
+        let (mut left, mut right) = ([zero; 4], [zero; 4]);
+        {
+            let lanes = S::F64_LANES;
+            let (a, b, c) = (numbers::<S>(&a), numbers::<S>(&b), numbers::<S>(&c));
+            let (fa, fb, fc) = (numbers::<S>(&fa), numbers::<S>(&fb), numbers::<S>(&fc));
+            let left = pulp::bytemuck::cast_slice_mut::<S::f64s, f64>(&mut left);
+            let right = pulp::bytemuck::cast_slice_mut::<S::f64s, f64>(&mut right);
+            let pair =
+                |v: &[f64], l: usize| [v[l], v[lanes + l], v[2 * lanes + l], v[3 * lanes + l]];
+            let chain = |v: &[f64], l: usize| ChainLane {
+                bracket: v[l],
+                rx: v[lanes + l],
+                ry: v[2 * lanes + l],
+                nrx: v[3 * lanes + l],
+                nry: v[4 * lanes + l],
+            };
+            for l in 0..lanes {
+                let q = Self::backward_lane(pair(a, l), pair(b, l), &chain(c, l));
+                let r = Self::forward_lane(pair(fa, l), pair(fb, l), &chain(fc, l));
+                for k in 0..4 {
+                    left[k * lanes + l] = q[k];
+                    right[k * lanes + l] = r[k];
+                }
+            }
+        }
+        (left, right)
     }
     /// [`Average::minus_eighth_forward`].
     fn forward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4;

@@ -1138,3 +1138,89 @@ fn explicit_vector_halves_equal_the_pair_by_pair_half_bit_for_bit() {
     check::<Linear>("linear");
     check::<NormalConsistent>("normal-consistent");
 }
+
+/// `LaneAverage::half_simd` and `eighths_simd`, vector by vector, against
+/// the lane functions they stand for (`half_lane`, `backward_lane`,
+/// `forward_lane`), bit for bit, for every instruction set this processor
+/// has: the circle and linear averages' own vector forms, and the default,
+/// lane by lane, that the normal-consistent average has.
+#[test]
+fn vector_averages_equal_their_lane_functions_bit_for_bit() {
+    use super::kernels::ChainLane;
+    struct Check<A>(std::marker::PhantomData<A>);
+    impl<A: LaneAverage> pulp::WithSimd for Check<A> {
+        type Output = ();
+        fn with_simd<S: pulp::Simd>(self, simd: S) {
+            let lanes = S::F64_LANES;
+            let data = wobbly(4 * lanes + 4, 29);
+            // Coordinate `k` of the pairs `from … from + lanes − 1`.
+            let vector = |k: usize, from: usize, spin: f64| {
+                let v: Vec<f64> = (from..from + lanes)
+                    .map(|i| {
+                        let q = data[i];
+                        let n = DVec2::from_angle(spin * (i as f64)).rotate(q.n);
+                        [q.p.x, q.p.y, n.x, n.y][k]
+                    })
+                    .collect();
+                S::as_simd_f64s(&v).0[0]
+            };
+            let pairs = |from: usize, spin: f64| [0, 1, 2, 3].map(|k| vector(k, from, spin));
+            let lane = |v: &[S::f64s; 4], l: usize| {
+                v.map(|x| pulp::bytemuck::cast_slice::<S::f64s, f64>(&[x])[l])
+            };
+            for spin in [0.0, 0.3, 1.7] {
+                let (a, b) = (pairs(0, spin), pairs(lanes, -spin));
+                let (q, _, _) = A::half_simd::<S, true>(simd, a, b);
+                for l in 0..lanes {
+                    let (want, _) = A::half_lane::<true>(lane(&a, l), lane(&b, l));
+                    let got = lane(&q, l);
+                    assert_eq!(
+                        got.map(f64::to_bits),
+                        want.map(f64::to_bits),
+                        "half lane {l}"
+                    );
+                }
+                // Chains of made-up but finite values: the averages'
+                // arithmetic is checked, not the chains'.
+                let chain = |from: usize| {
+                    let c = pairs(from, spin);
+                    [c[0], c[1], c[2], c[3], c[0]]
+                };
+                let (c, fc) = (chain(2 * lanes), chain(3 * lanes));
+                let (fa, fb) = (pairs(lanes, spin), pairs(0, spin));
+                let (left, right) = A::eighths_simd(simd, (a, b, c), (fa, fb, fc));
+                let chain_lane = |c: &[S::f64s; 5], l: usize| {
+                    let v = c.map(|x| pulp::bytemuck::cast_slice::<S::f64s, f64>(&[x])[l]);
+                    ChainLane {
+                        bracket: v[0],
+                        rx: v[1],
+                        ry: v[2],
+                        nrx: v[3],
+                        nry: v[4],
+                    }
+                };
+                for l in 0..lanes {
+                    let want = A::backward_lane(lane(&a, l), lane(&b, l), &chain_lane(&c, l));
+                    assert_eq!(lane(&left, l).map(f64::to_bits), want.map(f64::to_bits));
+                    let want = A::forward_lane(lane(&fa, l), lane(&fb, l), &chain_lane(&fc, l));
+                    assert_eq!(lane(&right, l).map(f64::to_bits), want.map(f64::to_bits));
+                }
+            }
+        }
+    }
+    fn check<A: LaneAverage>() {
+        pulp::Arch::Scalar.dispatch(Check::<A>(std::marker::PhantomData));
+        #[cfg(target_arch = "x86_64")]
+        {
+            if let Some(v3) = pulp::x86::V3::try_new() {
+                pulp::Arch::V3(v3).dispatch(Check::<A>(std::marker::PhantomData));
+            }
+            if let Some(v4) = pulp::x86::V4::try_new() {
+                pulp::Arch::V4(v4).dispatch(Check::<A>(std::marker::PhantomData));
+            }
+        }
+    }
+    check::<Circle>();
+    check::<Linear>();
+    check::<NormalConsistent>();
+}
