@@ -3,8 +3,9 @@
 
 use super::kernels::{
     Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, LanesShape, LevelOut, MIXED,
-    OBTUSE, OPPOSITE, SERIES_MISS, Sink, StretchOut, View, block_terms, fill_in_parallel,
-    half_into, levels_in_lanes, series_max, two, vectors,
+    OBTUSE, OPPOSITE, SERIES_MISS, Sink, StretchOut, VectorFlags, View, block_terms,
+    fill_in_parallel, half_into, lanes_by_stretches, levels_in_lanes, series_max, two, vectors,
+    vectors_mut,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -500,12 +501,17 @@ fn lanes_level<A: LaneAverage>(
     // thread with exactly the serial arithmetic, so the result does not
     // depend on threads.
     const STRETCH: usize = 32 * BLOCK;
+    // The edges `first …` (up to `STRETCH` of them where `parallel`).
     let stretch = |first: usize, out: StretchOut<'_>| {
         with_scratch(|scratch| {
             pulp::Arch::new().dispatch(LaneEdges::<A> {
                 src: a,
                 first,
-                end: (first + STRETCH).min(edges),
+                end: if parallel {
+                    (first + STRETCH).min(edges)
+                } else {
+                    edges
+                },
                 out,
                 scratch,
                 average: std::marker::PhantomData,
@@ -514,39 +520,9 @@ fn lanes_level<A: LaneAverage>(
     };
     match out {
         LevelOut::Lanes(b) => {
-            let span = 1..1 + 2 * edges;
-            if parallel {
-                use rayon::prelude::*;
-                let Lanes { x, y, nx, ny } = b;
-                let (x, y) = (&mut x[span.clone()], &mut y[span.clone()]);
-                let (nx, ny) = (&mut nx[span.clone()], &mut ny[span.clone()]);
-                (
-                    x.par_chunks_mut(2 * STRETCH),
-                    y.par_chunks_mut(2 * STRETCH),
-                    nx.par_chunks_mut(2 * STRETCH),
-                    ny.par_chunks_mut(2 * STRETCH),
-                )
-                    .into_par_iter()
-                    .enumerate()
-                    .try_for_each(|(k, (x, y, nx, ny))| {
-                        stretch(k * STRETCH, StretchOut::Lanes([x, y, nx, ny]))
-                    })?;
-            } else {
-                let Lanes { x, y, nx, ny } = b;
-                let (x, y) = (&mut x[span.clone()], &mut y[span.clone()]);
-                let (nx, ny) = (&mut nx[span.clone()], &mut ny[span]);
-                // One stretch of all the edges.
-                with_scratch(|scratch| {
-                    pulp::Arch::new().dispatch(LaneEdges::<A> {
-                        src: a,
-                        first: 0,
-                        end: edges,
-                        out: StretchOut::Lanes([x, y, nx, ny]),
-                        scratch,
-                        average: std::marker::PhantomData,
-                    })
-                })?;
-            }
+            lanes_by_stretches(b, 1..1 + 2 * edges, 2 * STRETCH, parallel, |k, lanes| {
+                stretch(k * STRETCH, StretchOut::Lanes(lanes))
+            })?;
             if !closed {
                 let last = a.pair(n);
                 b.set(2 * edges + 1, &last);
@@ -770,7 +746,7 @@ fn edges_into_new<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
     let (onx, ony) = (&mut new.nx[..w], &mut new.ny[..w]);
     let (mut opposite, mut obtuse) = (false, false);
     let mut first = 0;
-    if A::HALF_SIMD {
+    if A::VECTOR_FORMS {
         // Whole vectors of edges in explicit vectors, the rest below.
         let whole = w - w % S::F64_LANES;
         // The pairs `P_{t+k}` and chains `t + k` of the vectors' edges `t`.
@@ -795,18 +771,14 @@ fn edges_into_new<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
         let (c0, c2) = (chains(0), chains(2));
         let vecs = whole / S::F64_LANES;
         let (vox, voy) = (
-            &mut S::as_mut_simd_f64s(&mut ox[..whole]).0[..vecs],
-            &mut S::as_mut_simd_f64s(&mut oy[..whole]).0[..vecs],
+            &mut vectors_mut::<S>(&mut ox[..whole])[..vecs],
+            &mut vectors_mut::<S>(&mut oy[..whole])[..vecs],
         );
         let (vonx, vony) = (
-            &mut S::as_mut_simd_f64s(&mut onx[..whole]).0[..vecs],
-            &mut S::as_mut_simd_f64s(&mut ony[..whole]).0[..vecs],
+            &mut vectors_mut::<S>(&mut onx[..whole])[..vecs],
+            &mut vectors_mut::<S>(&mut ony[..whole])[..vecs],
         );
-        let zero = simd.splat_f64s(0.0);
-        let (mut opp, mut obt) = (
-            simd.less_than_f64s(zero, zero),
-            simd.less_than_f64s(zero, zero),
-        );
+        let mut flags = VectorFlags::new(simd);
         for t in 0..vecs {
             let g = |p: &[&[S::f64s]; 4]| [p[0][t], p[1][t], p[2][t], p[3][t]];
             let c = |c: &[&[S::f64s]; 5]| [c[0][t], c[1][t], c[2][t], c[3][t], c[4][t]];
@@ -814,11 +786,9 @@ fn edges_into_new<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
                 A::eighths_simd(simd, (g(&p0), g(&p1), c(&c0)), (g(&p2), g(&p3), c(&c2)));
             let (q, o, b) = A::half_simd::<S, WIDE>(simd, left, right);
             (vox[t], voy[t], vonx[t], vony[t]) = (q[0], q[1], q[2], q[3]);
-            opp = simd.or_m64s(opp, o);
-            obt = simd.or_m64s(obt, b);
+            flags.add(simd, o, b);
         }
-        opposite = simd.first_true_m64s(opp) < S::F64_LANES;
-        obtuse = simd.first_true_m64s(obt) < S::F64_LANES;
+        (opposite, obtuse) = flags.any(simd);
         first = whole;
     }
     for t in first..w {

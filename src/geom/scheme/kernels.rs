@@ -538,6 +538,49 @@ fn rotation_lane(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, f64, bool) {
     )
 }
 
+/// `x` as `S`'s vectors, to write (of a length that is a multiple of
+/// theirs).
+#[inline(always)]
+pub(super) fn vectors_mut<S: pulp::Simd>(x: &mut [f64]) -> &mut [S::f64s] {
+    S::as_mut_simd_f64s(x).0
+}
+
+/// Whether some pairs of a loop in explicit vectors had opposite and obtuse
+/// normals, gathered vector by vector as masks.
+pub(super) struct VectorFlags<S: pulp::Simd> {
+    opposite: S::m64s,
+    obtuse: S::m64s,
+}
+
+impl<S: pulp::Simd> VectorFlags<S> {
+    /// None yet.
+    #[inline(always)]
+    pub(super) fn new(simd: S) -> Self {
+        let zero = simd.splat_f64s(0.0);
+        let none = simd.less_than_f64s(zero, zero);
+        Self {
+            opposite: none,
+            obtuse: none,
+        }
+    }
+
+    /// Adds one vector's masks.
+    #[inline(always)]
+    pub(super) fn add(&mut self, simd: S, opposite: S::m64s, obtuse: S::m64s) {
+        self.opposite = simd.or_m64s(self.opposite, opposite);
+        self.obtuse = simd.or_m64s(self.obtuse, obtuse);
+    }
+
+    /// `(some opposite, some obtuse)`.
+    #[inline(always)]
+    pub(super) fn any(&self, simd: S) -> (bool, bool) {
+        (
+            simd.first_true_m64s(self.opposite) < S::F64_LANES,
+            simd.first_true_m64s(self.obtuse) < S::F64_LANES,
+        )
+    }
+}
+
 /// The numbers of some of `S`'s vectors, vector after vector.
 #[inline(always)]
 fn numbers<S: pulp::Simd>(v: &[S::f64s]) -> &[f64] {
@@ -864,16 +907,17 @@ pub(super) trait LaneAverage: Average {
     ) -> (ChainLane, u64) {
         Self::chain_lane::<false>(anx, any, bnx, bny)
     }
-    /// Whether [`LaneAverage::half_simd`] is this average's (else the loops
-    /// of [`half_into`] leave vectors to the compiler).
-    const HALF_SIMD: bool = false;
+    /// Whether [`LaneAverage::half_simd`] and [`LaneAverage::eighths_simd`]
+    /// are this average's own (else the kernels' loops leave vectors to the
+    /// compiler).
+    const VECTOR_FORMS: bool = false;
     /// [`LaneAverage::half_lane`] on `S::F64_LANES` pairs at once in
     /// `simd`'s explicit vectors (coordinates apart), with the same
     /// operations in the same order, so with the same bits; and the masks of
     /// the pairs whose normals were opposite and obtuse. The default goes
     /// lane by lane through `half_lane` (right, but no faster than the
     /// compiler's own loops, which the kernels then use: see
-    /// [`LaneAverage::HALF_SIMD`]).
+    /// [`LaneAverage::VECTOR_FORMS`]).
     #[inline(always)]
     fn half_simd<S: pulp::Simd, const WIDE: bool>(
         simd: S,
@@ -951,7 +995,7 @@ pub(super) trait LaneAverage: Average {
 }
 
 impl LaneAverage for Circle {
-    const HALF_SIMD: bool = true;
+    const VECTOR_FORMS: bool = true;
     #[inline(always)]
     fn eighths_simd<S: pulp::Simd>(
         simd: S,
@@ -1090,7 +1134,7 @@ impl LaneAverage for Circle {
 }
 
 impl LaneAverage for Linear {
-    const HALF_SIMD: bool = true;
+    const VECTOR_FORMS: bool = true;
     #[inline(always)]
     fn eighths_simd<S: pulp::Simd>(
         simd: S,
@@ -1243,7 +1287,7 @@ impl View<'_> {
 /// ever for the circle average). The loop takes the half angle's first
 /// branch only; where some `n_a · n_b < 0` it runs again with both.
 ///
-/// Where the average has them ([`LaneAverage::HALF_SIMD`]), the loop works
+/// Where the average has them ([`LaneAverage::VECTOR_FORMS`]), the loop works
 /// in `simd`'s explicit vectors ([`LaneAverage::half_simd`], eight pairs
 /// at once with AVX-512) and the last few pairs one by one, with the same
 /// operations in the same order, so with the same bits.
@@ -1282,7 +1326,7 @@ fn half_into_as<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
     // from vectorising (measured).
     let (mut opposite, mut obtuse) = (false, false);
     let mut first = 0;
-    if A::HALF_SIMD {
+    if A::VECTOR_FORMS {
         let whole = len - len % S::F64_LANES;
         let (vax, vay, vanx, vany) = (
             vectors::<S>(&ax[..whole]),
@@ -1300,18 +1344,14 @@ fn half_into_as<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
         let (vax, vay, vanx, vany) = (&vax[..vecs], &vay[..vecs], &vanx[..vecs], &vany[..vecs]);
         let (vbx, vby, vbnx, vbny) = (&vbx[..vecs], &vby[..vecs], &vbnx[..vecs], &vbny[..vecs]);
         let (vox, voy) = (
-            &mut S::as_mut_simd_f64s(&mut ox[..whole]).0[..vecs],
-            &mut S::as_mut_simd_f64s(&mut oy[..whole]).0[..vecs],
+            &mut vectors_mut::<S>(&mut ox[..whole])[..vecs],
+            &mut vectors_mut::<S>(&mut oy[..whole])[..vecs],
         );
         let (vonx, vony) = (
-            &mut S::as_mut_simd_f64s(&mut onx[..whole]).0[..vecs],
-            &mut S::as_mut_simd_f64s(&mut ony[..whole]).0[..vecs],
+            &mut vectors_mut::<S>(&mut onx[..whole])[..vecs],
+            &mut vectors_mut::<S>(&mut ony[..whole])[..vecs],
         );
-        let zero = simd.splat_f64s(0.0);
-        let (mut opp, mut obt) = (
-            simd.less_than_f64s(zero, zero),
-            simd.less_than_f64s(zero, zero),
-        );
+        let mut flags = VectorFlags::new(simd);
         for t in 0..vecs {
             let (q, o, w) = A::half_simd::<S, WIDE>(
                 simd,
@@ -1319,11 +1359,9 @@ fn half_into_as<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
                 [vbx[t], vby[t], vbnx[t], vbny[t]],
             );
             (vox[t], voy[t], vonx[t], vony[t]) = (q[0], q[1], q[2], q[3]);
-            opp = simd.or_m64s(opp, o);
-            obt = simd.or_m64s(obt, w);
+            flags.add(simd, o, w);
         }
-        opposite = simd.first_true_m64s(opp) < S::F64_LANES;
-        obtuse = simd.first_true_m64s(obt) < S::F64_LANES;
+        (opposite, obtuse) = flags.any(simd);
         first = whole;
     }
     for t in first..len {
@@ -1590,4 +1628,33 @@ pub(super) fn fill_in_parallel(out: &mut Vec<Pnp>, len: usize, q: Pnp) {
     use rayon::prelude::*;
     out.clear();
     out.par_extend(rayon::iter::repeat_n(q, len));
+}
+
+/// The coordinates `span` of `lanes` cut into stretches of `len` numbers,
+/// each handed to `stretch(k, [x, y, nx, ny])` (`k` its index): on rayon's
+/// threads where `parallel`, else as one stretch of them all (`k = 0`).
+/// `None` where a stretch said so.
+pub(super) fn lanes_by_stretches(
+    lanes: &mut Lanes,
+    span: std::ops::Range<usize>,
+    len: usize,
+    parallel: bool,
+    stretch: impl Fn(usize, [&mut [f64]; 4]) -> Option<()> + Sync,
+) -> Option<()> {
+    let Lanes { x, y, nx, ny } = lanes;
+    let (x, y) = (&mut x[span.clone()], &mut y[span.clone()]);
+    let (nx, ny) = (&mut nx[span.clone()], &mut ny[span]);
+    if !parallel {
+        return stretch(0, [x, y, nx, ny]);
+    }
+    use rayon::prelude::*;
+    (
+        x.par_chunks_mut(len),
+        y.par_chunks_mut(len),
+        nx.par_chunks_mut(len),
+        ny.par_chunks_mut(len),
+    )
+        .into_par_iter()
+        .enumerate()
+        .try_for_each(|(k, (x, y, nx, ny))| stretch(k, [x, y, nx, ny]))
 }

@@ -3,7 +3,7 @@
 
 use super::kernels::{
     Average, LaneAverage, Lanes, LanesShape, LevelOut, Sink, StretchOut, View, fill_in_parallel,
-    half_into, interleave_lanes, levels_in_lanes,
+    half_into, interleave_lanes, lanes_by_stretches, levels_in_lanes,
 };
 use super::{PARALLEL_MIN_PAIRS, Pnp, StepError};
 
@@ -399,32 +399,11 @@ fn lr_lanes_level<A: LaneAverage>(
         })
     };
     match out {
-        LevelOut::Lanes(b) => {
-            let Lanes { x, y, nx, ny } = b;
-            let (x, y) = (&mut x[..len], &mut y[..len]);
-            let (nx, ny) = (&mut nx[..len], &mut ny[..len]);
-            if parallel {
-                use rayon::prelude::*;
-                (
-                    x.par_chunks_mut(2 * STRETCH),
-                    y.par_chunks_mut(2 * STRETCH),
-                    nx.par_chunks_mut(2 * STRETCH),
-                    ny.par_chunks_mut(2 * STRETCH),
-                )
-                    .into_par_iter()
-                    .enumerate()
-                    .try_for_each(|(k, (x, y, nx, ny))| {
-                        let first = k * STRETCH;
-                        stretch(
-                            first,
-                            2 * first + x.len(),
-                            StretchOut::Lanes([x, y, nx, ny]),
-                        )
-                    })
-            } else {
-                stretch(0, len, StretchOut::Lanes([x, y, nx, ny]))
-            }
-        }
+        LevelOut::Lanes(b) => lanes_by_stretches(b, 0..len, 2 * STRETCH, parallel, |k, lanes| {
+            let first = k * STRETCH;
+            let end = 2 * first + lanes[0].len();
+            stretch(first, end, StretchOut::Lanes(lanes))
+        }),
         LevelOut::Pairs(out) => {
             out.clear();
             if parallel {

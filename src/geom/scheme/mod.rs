@@ -322,19 +322,7 @@ pub(crate) fn visiting_smooth(
     levels: u32,
     mut visit: impl FnMut(u32, &[Pnp], &[Pnp]),
 ) -> Result<Vec<Pnp>, GeomError> {
-    let by_levels_scheme = match scheme {
-        // m = 1 samples the circle average's arcs in closed form; the
-        // normal-consistent average has none (each new pair brings its own
-        // curve), so it goes level by level through the block kernels.
-        Scheme::Mlr {
-            average: Average::NormalConsistent,
-            ..
-        } => true,
-        Scheme::Mlr { m, .. } | Scheme::Llr { m } => m >= 2,
-        Scheme::M4pt { .. } | Scheme::L4pt | Scheme::Conic => true,
-        Scheme::YangLr { .. } | Scheme::Yang4pt => true,
-        Scheme::Ds4pt => false,
-    };
+    let by_levels_scheme = by_levels_scheme(scheme);
     if by_levels_scheme {
         return refine_core(pnps, closed, scheme, levels, Some(&mut visit));
     }
@@ -349,6 +337,25 @@ pub(crate) fn visiting_smooth(
         visit(levels, &cur, &result);
     }
     Ok(result)
+}
+
+/// Whether `scheme` is made level by level (through `by_levels` or
+/// `levels_in_lanes`), rather than in closed form (MLR/LLR m = 1 with the
+/// circle or linear average, Dodgson–Sabin).
+fn by_levels_scheme(scheme: Scheme) -> bool {
+    match scheme {
+        // m = 1 samples the circle average's arcs in closed form; the
+        // normal-consistent average has none (each new pair brings its own
+        // curve), so it goes level by level through the block kernels.
+        Scheme::Mlr {
+            average: Average::NormalConsistent,
+            ..
+        } => true,
+        Scheme::Mlr { m, .. } | Scheme::Llr { m } => m >= 2,
+        Scheme::M4pt { .. } | Scheme::L4pt | Scheme::Conic => true,
+        Scheme::YangLr { .. } | Scheme::Yang4pt => true,
+        Scheme::Ds4pt => false,
+    }
 }
 
 /// Working memory that [`refine_into`](crate::geom::refine_into) keeps
@@ -447,19 +454,7 @@ fn refine_into_core(
     if scheme.degree() == Some(0) {
         return Err(GeomError::InvalidDegree);
     }
-    let by_levels_scheme = match scheme {
-        // m = 1 samples the circle average's arcs in closed form; the
-        // normal-consistent average has none (each new pair brings its own
-        // curve), so it goes level by level through the block kernels.
-        Scheme::Mlr {
-            average: Average::NormalConsistent,
-            ..
-        } => true,
-        Scheme::Mlr { m, .. } | Scheme::Llr { m } => m >= 2,
-        Scheme::M4pt { .. } | Scheme::L4pt | Scheme::Conic => true,
-        Scheme::YangLr { .. } | Scheme::Yang4pt => true,
-        Scheme::Ds4pt => false,
-    };
+    let by_levels_scheme = by_levels_scheme(scheme);
     // The control polygon goes where its first use needs it: the levels of
     // a by-level scheme alternate between the two buffers so that the last
     // ends in `out`, so it starts there for an even count; the others read
