@@ -12,8 +12,14 @@ use super::{PARALLEL_MIN_PAIRS, Pnp};
 pub(super) type Coincident = (usize, usize);
 
 /// `levels ≥ 1` levels of the Dodgson–Sabin circle-preserving 4-point rule
-/// on the points of `src` (at least 2 pairs), then the output normals; see
-/// [`Scheme`](super::Scheme) for the rule.
+/// on the points of `src` (at least 2 pairs), then the output normals, into
+/// `out` (its room kept); see [`Scheme`](super::Scheme) for the rule.
+///
+/// The levels of points go back and forth between the thread's two kept
+/// buffers ([`DS_POINTS`]), so that a call allocates nothing but what `out`
+/// still lacks: with a fresh pair of point buffers each call, a refinement
+/// of 10,000 points × 6 levels met 5,000 page faults (its buffers' 20 MB,
+/// handed back to the system at each return) and took 8× its time.
 ///
 /// `Err((level, (i, j)))` names the first coincident points `i` and `j`, in
 /// the points of `level` (0: the control points).
@@ -22,15 +28,36 @@ pub(super) fn dodgson_sabin(
     closed: bool,
     levels: u32,
     total: usize,
-) -> Result<Vec<Pnp>, (u32, Coincident)> {
-    let mut cur: Vec<DVec2> = Vec::with_capacity(total);
+    out: &mut Vec<Pnp>,
+) -> Result<(), (u32, Coincident)> {
+    let [mut cur, mut next] = DS_POINTS.with(std::cell::Cell::take);
+    cur.clear();
+    cur.reserve(total);
     cur.extend(src.iter().map(|q| q.p));
-    let mut next = Vec::with_capacity(total);
-    for level in 0..levels {
-        dodgson_sabin_level(&cur, closed, &mut next).map_err(|e| (level, e))?;
-        std::mem::swap(&mut cur, &mut next);
+    next.reserve(total);
+    let mut run = || {
+        for level in 0..levels {
+            dodgson_sabin_level(&cur, closed, &mut next).map_err(|e| (level, e))?;
+            std::mem::swap(&mut cur, &mut next);
+        }
+        circle_normals(&cur, closed, src, levels, out).map_err(|e| (levels, e))
+    };
+    let result = run();
+    if cur.capacity().max(next.capacity()) <= DS_POINTS_MAX {
+        DS_POINTS.with(|cell| cell.set([cur, next]));
     }
-    circle_normals(&cur, closed, src, levels).map_err(|e| (levels, e))
+    result
+}
+
+/// The most points a buffer of [`DS_POINTS`] keeps between calls (32 MiB;
+/// longer refinements allocate their own, as the kept lanes of the
+/// by-level schemes do).
+const DS_POINTS_MAX: usize = 1 << 21;
+
+thread_local! {
+    /// Each thread's two buffers of point levels for [`dodgson_sabin`], kept
+    /// from call to call (taken out for a call).
+    static DS_POINTS: std::cell::Cell<[Vec<DVec2>; 2]> = std::cell::Cell::default();
 }
 
 /// What the end edges and the error walk need at a vertex `q` between `p`
@@ -399,7 +426,9 @@ fn circle_normals(
     closed: bool,
     control: &[Pnp],
     levels: u32,
-) -> Result<Vec<Pnp>, Coincident> {
+    out: &mut Vec<Pnp>,
+) -> Result<(), Coincident> {
+    out.clear();
     let n = pts.len();
     let nc = control.len();
     let half = (1usize << levels) >> 1;
@@ -420,7 +449,8 @@ fn circle_normals(
             return Err((0, 1));
         }
         let rho = DVec2::new(d.y, -d.x) / len;
-        return Ok((0..n).map(|j| side(j, rho)).collect());
+        out.extend((0..n).map(|j| side(j, rho)));
+        return Ok(());
     }
     let wrap = |k: usize| if k >= n { k - n } else { k };
     let normal_at = |j: usize| {
@@ -448,49 +478,54 @@ fn circle_normals(
         }
         Ok(side(j, DVec2::new(t.y, -t.x) / len))
     };
-    if n >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
-        use rayon::prelude::*;
-        // Blocks written in place (a collect into a `Result` would gather
-        // the blocks in a list and copy them once more), the inner pairs by
-        // [`InnerNormals`]; on a failure the serial pass below names it.
-        const BLOCK: usize = 1 << 12;
-        let mut out = vec![
-            Pnp {
-                p: DVec2::ZERO,
-                n: DVec2::ZERO
-            };
-            n
-        ];
-        let failed = out
-            .par_chunks_mut(BLOCK)
-            .enumerate()
-            .map(|(b, chunk)| {
-                let start = b * BLOCK;
-                let end = start + chunk.len();
-                // The ends (`j = 0`, `n − 1`) wrap or take the end circle.
-                let (lo, hi) = (start.max(1), end.min(n - 1));
-                let mut failed = false;
-                for j in (start..lo).chain(hi.max(lo)..end) {
-                    match normal_at(j) {
-                        Ok(q) => chunk[j - start] = q,
-                        Err(_) => failed = true,
-                    }
-                }
-                if lo < hi {
-                    failed |= pulp::Arch::new().dispatch(InnerNormals {
-                        pts,
-                        control,
-                        levels,
-                        range: lo..hi,
-                        out: &mut chunk[lo - start..hi - start],
-                    });
-                }
-                failed
-            })
-            .reduce(|| false, |a, b| a || b);
-        if !failed {
-            return Ok(out);
+    // Blocks written in place (a collect into a `Result` would gather the
+    // blocks in a list and copy them once more), the inner pairs by
+    // [`InnerNormals`] (one thread: 1.7× faster than pair by pair,
+    // measured); on a failure the serial pass below names it.
+    const BLOCK: usize = 1 << 12;
+    let block = |b: usize, chunk: &mut [Pnp]| {
+        let start = b * BLOCK;
+        let end = start + chunk.len();
+        // The ends (`j = 0`, `n − 1`) wrap or take the end circle.
+        let (lo, hi) = (start.max(1), end.min(n - 1));
+        let mut failed = false;
+        for j in (start..lo).chain(hi.max(lo)..end) {
+            match normal_at(j) {
+                Ok(q) => chunk[j - start] = q,
+                Err(_) => failed = true,
+            }
         }
+        if lo < hi {
+            failed |= pulp::Arch::new().dispatch(InnerNormals {
+                pts,
+                control,
+                levels,
+                range: lo..hi,
+                out: &mut chunk[lo - start..hi - start],
+            });
+        }
+        failed
+    };
+    let failed = if n >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        super::kernels::fill_in_parallel(out, n, control[0]);
+        out.par_chunks_mut(BLOCK)
+            .enumerate()
+            .map(|(b, chunk)| block(b, chunk))
+            .reduce(|| false, |a, b| a || b)
+    } else {
+        out.resize(n, control[0]);
+        out.chunks_mut(BLOCK)
+            .enumerate()
+            .fold(false, |failed, (b, chunk)| block(b, chunk) || failed)
+    };
+    if !failed {
+        return Ok(());
     }
-    (0..n).map(normal_at).collect()
+    out.clear();
+    out.reserve(n);
+    for j in 0..n {
+        out.push(normal_at(j)?);
+    }
+    Ok(())
 }

@@ -492,14 +492,13 @@ fn refine_into_core(
             };
             return result.map_err(|index| failed_average(scheme, 1, 0, index));
         }
-        *out = dodgson_sabin(cur, closed, levels, total).map_err(|(level, (index, other))| {
-            GeomError::CoincidentPoints {
+        return dodgson_sabin(cur, closed, levels, total, out).map_err(
+            |(level, (index, other))| GeomError::CoincidentPoints {
                 level,
                 index,
                 other,
-            }
-        })?;
-        return Ok(());
+            },
+        );
     }
     // The 4-point and the closed Lane–Riesenfeld levels stay coordinates
     // apart from level to level (`levels_in_lanes`) where no one looks at

@@ -591,6 +591,51 @@ fn refine_visiting_hands_over_the_levels_of_refine() {
 /// Dodgson–Sabin on two threads (blocks of the level, the output normals)
 /// gives the one-thread pairs bit for bit, and reports the first coincident
 /// points, as the one-thread path does.
+/// DS4Pt keeps its levels of points in the thread's buffers from call to
+/// call: a refinement after a longer one on the same thread is the one a
+/// fresh thread makes, and its normals are those of the circles through
+/// each point's neighbours (see `circle_normals`), block by block as pair
+/// by pair.
+#[test]
+fn ds4pt_kept_buffers_leave_no_trace() {
+    let data = long_polygon();
+    let small: Vec<Pnp> = data.iter().step_by(997).copied().collect();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    for closed in [false, true] {
+        let small = &small;
+        let fresh = std::thread::scope(|scope| {
+            scope
+                .spawn(move || {
+                    refine(Polygon::new(small, closed), Scheme::Ds4pt, 4).map(|r| r.pnps)
+                })
+                .join()
+        });
+        let after_long = one.install(|| {
+            refine(Polygon::new(&data, closed), Scheme::Ds4pt, 2).unwrap();
+            refine(Polygon::new(small, closed), Scheme::Ds4pt, 4).map(|r| r.pnps)
+        });
+        let (fresh, after_long) = (fresh.unwrap().unwrap(), after_long.unwrap());
+        assert_eq!(
+            first_difference(&after_long, &fresh),
+            None,
+            "closed={closed}"
+        );
+        let n = fresh.len();
+        let inner = if closed { 0..n } else { 1..n - 1 };
+        for j in inner {
+            let (y, x, z) = (fresh[(j + n - 1) % n].p, fresh[j].p, fresh[(j + 1) % n].p);
+            let (a, b) = (x - y, z - x);
+            let t = a * b.length_squared() + b * a.length_squared();
+            let rho = DVec2::new(t.y, -t.x) / t.length();
+            let err = (fresh[j].n - rho).length().min((fresh[j].n + rho).length());
+            assert!(err < 1e-15, "closed={closed} j={j}: {err:e}");
+        }
+    }
+}
+
 #[test]
 fn ds4pt_threaded_equals_one_thread() {
     let data = long_polygon();
