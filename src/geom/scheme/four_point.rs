@@ -50,8 +50,14 @@ struct ChainLanes {
 }
 
 impl ChainLanes {
+    /// Room for `len` chains (longer lanes keep their length: the users
+    /// slice what they use, and a block shorter than the last would
+    /// otherwise write zeros to grow them back).
     #[inline(always)]
     fn resize(&mut self, len: usize) {
+        if self.bracket.len() >= len {
+            return;
+        }
         self.bracket.resize(len, 0.0);
         self.rx.resize(len, 0.0);
         self.ry.resize(len, 0.0);
@@ -75,6 +81,8 @@ struct FpScratch {
     new: Lanes,
     /// The same as pairs, on their way to the level (see [`Sink`]).
     pairs: Vec<Pnp>,
+    /// A tile's levels, one after the other (see [`four_point_tiles`]).
+    tile: [Lanes; 2],
 }
 
 thread_local! {
@@ -110,7 +118,7 @@ fn fp_block<S: pulp::Simd, A: LaneAverage>(
         new,
         ..
     } = scratch;
-    let found = block_chains::<A>(&src.nx[..w + 3], &src.ny[..w + 3], chain, w + 2);
+    let found = block_chains::<S, A>(simd, &src.nx[..w + 3], &src.ny[..w + 3], chain, w + 2);
     left.resize(w);
     right.resize(w);
     let (x, y, nx, ny) = (
@@ -165,14 +173,15 @@ fn fp_block<S: pulp::Simd, A: LaneAverage>(
 /// [`block_terms`]), the exact chains where some angle is too wide, both
 /// where the block has both kinds.
 #[inline(always)]
-fn block_chains<A: LaneAverage>(
+fn block_chains<S: pulp::Simd, A: LaneAverage>(
+    simd: S,
     nx: &[f64],
     ny: &[f64],
     chain: &mut ChainLanes,
     count: usize,
 ) -> u64 {
     let (nx, ny) = (&nx[..count + 1], &ny[..count + 1]);
-    let mut found = match block_terms(&nx[..count], &ny[..count], &nx[1..], &ny[1..]) {
+    let mut found = match block_terms(simd, &nx[..count], &ny[..count], &nx[1..], &ny[1..]) {
         2 => chains::<A, 2>(nx, ny, chain, count),
         3 => chains::<A, 3>(nx, ny, chain, count),
         6 => chains::<A, 6>(nx, ny, chain, count),
@@ -474,6 +483,119 @@ pub(super) fn four_point_levels<A: LaneAverage>(
     )
 }
 
+/// `levels ≥ 1` levels of closed M4Pt/L4Pt from the validated pairs `src`
+/// (at least 3) into `out`, tile by tile: the same pairs, bit for bit, as
+/// [`four_point_levels`]; `None` where some normals were opposite (the
+/// caller then goes level by level, which names the first).
+///
+/// A tile is a stretch of the polygon's edges `e₀ … e₁ − 1` taken through
+/// every level while its levels are in the cache, so that no level but the
+/// last ever reaches memory (M4Pt's levels between, 10 MB at 10,000 × 6,
+/// written and read back were a third of its time). At the last level the
+/// tile's edges are `2^{L−1}·[e₀, e₁)`, whose pairs are the result's
+/// `2^L·[e₀, e₁)`; going back a level, the edges `[E, F)` need the pairs
+/// `E − 1 … F + 1`, made by the edges `⌊(E − 1)/2⌋ … ⌊(F + 1)/2⌋` of the
+/// level before. So each level of a tile reaches a pair or two past its
+/// stretch, which the next tile makes again (about 4 edges a level, under
+/// 1 % at 10,000 × 6). The closed polygon's pairs are shift-equivariant from
+/// level to level (pair `i` of a level of `n` is pair `i + n`), so only the
+/// control pairs wrap. Each pair is the function of its four pairs that the
+/// level-by-level kernels compute, whatever the block or tile it is made
+/// in (see [`block_terms`]), so the bits are theirs.
+pub(super) fn four_point_tiles<A: LaneAverage>(
+    src: &[Pnp],
+    levels: u32,
+    out: &mut Vec<Pnp>,
+) -> Option<()> {
+    let n = src.len();
+    // Coarse edges per tile: about `TILE_EDGES` edges at the last level.
+    let per = (TILE_EDGES >> (levels - 1)).max(1);
+    let (total, per_tile) = (n << levels, per << levels);
+    let run = |t: usize, sink: Sink<'_>| {
+        let edges = t * per..((t + 1) * per).min(n);
+        with_scratch(|scratch| {
+            let mut lanes = std::mem::take(&mut scratch.tile);
+            let done = tile::<A>(src, levels, edges, &mut lanes, scratch, sink);
+            scratch.tile = lanes;
+            done
+        })
+    };
+    out.clear();
+    if total >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        fill_in_parallel(out, total, src[0]);
+        out.par_chunks_mut(per_tile)
+            .enumerate()
+            .try_for_each(|(t, chunk)| run(t, Sink::Slice(chunk)))
+    } else {
+        out.reserve(total);
+        let mut pairs = Vec::new();
+        for t in 0..n.div_ceil(per) {
+            run(t, Sink::Vec(out, &mut pairs))?;
+        }
+        Some(())
+    }
+}
+
+/// Edges per tile at the last level of [`four_point_tiles`]: its levels'
+/// lanes, about `32·TILE_EDGES` bytes for the last but one, stay in the
+/// second-level cache.
+const TILE_EDGES: usize = 2048;
+
+/// One tile of [`four_point_tiles`]: the control `edges` through `levels`
+/// levels, in `lanes` (two levels at a time), the last level into `out`.
+/// (Each level is a dispatch of its own: with the levels' loop inside one
+/// [`pulp::WithSimd`] operation, the compiler left the levels between
+/// unvectorised, and M4Pt took 1.6× its time.)
+fn tile<A: LaneAverage>(
+    src: &[Pnp],
+    levels: u32,
+    edges: std::ops::Range<usize>,
+    [a, b]: &mut [Lanes; 2],
+    scratch: &mut FpScratch,
+    out: Sink<'_>,
+) -> Option<()> {
+    let (n, last) = (src.len() as i64, levels as usize - 1);
+    // The edges `[E, F)` each level makes (of that level, unwrapped), from
+    // the last back.
+    let mut ranges = [(0_i64, 0_i64); u64::BITS as usize];
+    ranges[last] = ((edges.start as i64) << last, (edges.end as i64) << last);
+    for j in (0..last).rev() {
+        let (e, f) = ranges[j + 1];
+        ranges[j] = ((e - 1).div_euclid(2), (f + 1).div_euclid(2) + 1);
+    }
+    // `a`'s pair `p` is the level's pair `base + p`.
+    let (e, f) = ranges[0];
+    a.load_cyclic(src, (e - 1).rem_euclid(n) as usize, (f - e + 3) as usize);
+    let mut base = e - 1;
+    let mut out = Some(out);
+    for (j, &(e, f)) in ranges[..=last].iter().enumerate() {
+        let (first, w) = ((e - 1 - base) as usize, (f - e) as usize);
+        let level_out = if j < last {
+            b.room(2 * w);
+            StretchOut::Lanes([
+                &mut b.x[..2 * w],
+                &mut b.y[..2 * w],
+                &mut b.nx[..2 * w],
+                &mut b.ny[..2 * w],
+            ])
+        } else {
+            StretchOut::Pairs(out.take()?)
+        };
+        pulp::Arch::new().dispatch(LaneEdges::<A> {
+            src: a,
+            first,
+            end: first + w,
+            out: level_out,
+            scratch,
+            average: std::marker::PhantomData,
+        })?;
+        std::mem::swap(a, b);
+        base = 2 * e;
+    }
+    Some(())
+}
+
 /// The level of the `n` pairs in `a` (from 1 on) into `out`; first puts the
 /// pairs beyond the ends in `a` (see [`four_point_levels`]). `None` where
 /// some normals were opposite (a ghost, a chain or a `⊙_½`).
@@ -592,7 +714,7 @@ impl<A: LaneAverage> pulp::WithSimd for LaneEdges<'_, A> {
             let w = BLOCK.min(end - s);
             // P_{s−1} … P_{s+w+1}, where they are.
             let pairs = src.view(s, w + 3);
-            let found = block_chains::<A>(pairs.nx, pairs.ny, &mut scratch.chain, w + 2);
+            let found = block_chains::<S, A>(simd, pairs.nx, pairs.ny, &mut scratch.chain, w + 2);
             if found & OPPOSITE != 0 {
                 return None;
             }
@@ -729,7 +851,7 @@ fn edges_into_new<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
     w: usize,
     new: &mut Lanes,
 ) -> u64 {
-    new.resize(w);
+    new.room(w);
     let (x, y, nx, ny) = (
         &src.x[..w + 3],
         &src.y[..w + 3],

@@ -460,6 +460,16 @@ impl Lanes {
     #[inline(always)]
     pub(super) fn gather_cyclic(&mut self, src: &[Pnp], start: usize, count: usize) {
         self.resize(count);
+        self.load_cyclic(src, start, count);
+    }
+
+    /// Overwrites pairs `0 … count − 1` with pairs `start, start + 1, …` of
+    /// `src`, cyclically, after [`Lanes::room`] for them (longer lanes keep
+    /// their length, so that lanes reused for levels of several lengths are
+    /// not written with zeros each time they grow back).
+    #[inline(always)]
+    pub(super) fn load_cyclic(&mut self, src: &[Pnp], start: usize, count: usize) {
+        self.room(count);
         let n = src.len();
         let mut from = start % n;
         let mut at = 0;
@@ -817,33 +827,34 @@ fn series_lane<const T: usize>(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, 
 /// (`refine_update` gives `refine`'s bits). NaN is ignored here; the series
 /// passes flag it.
 #[inline(always)]
-pub(super) fn block_terms(anx: &[f64], any: &[f64], bnx: &[f64], bny: &[f64]) -> usize {
+pub(super) fn block_terms<S: pulp::Simd>(
+    simd: S,
+    anx: &[f64],
+    any: &[f64],
+    bnx: &[f64],
+    bny: &[f64],
+) -> usize {
     let len = anx.len();
     let (any, bnx, bny) = (&any[..len], &bnx[..len], &bny[..len]);
-    // Eight running minima and maxima side by side (one vector register
-    // each): one running value would keep the loop scalar, since the
-    // compiler may not reorder a floating-point reduction.
-    const W: usize = 8;
-    let (mut least, mut most) = ([1.0_f64; W], [-1.0_f64; W]);
-    let whole = len - len % W;
-    for t in (0..whole).step_by(W) {
-        for l in 0..W {
-            let d = anx[t + l] * bnx[t + l] + any[t + l] * bny[t + l];
-            least[l] = if d < least[l] { d } else { least[l] };
-            most[l] = if d > most[l] { d } else { most[l] };
-        }
+    // Running minima and maxima in explicit vectors (`min(d, m)` is `d < m ?
+    // d : m`, so a NaN `d` is passed over, as below). The compiler's own
+    // loop, with one number or eight side by side, kept a dependency from
+    // vector to vector (the scalar one took 8 % of M4Pt's time, measured).
+    let whole = len - len % S::F64_LANES;
+    let (a, b) = (vectors::<S>(&anx[..whole]), vectors::<S>(&any[..whole]));
+    let (c, e) = (vectors::<S>(&bnx[..whole]), vectors::<S>(&bny[..whole]));
+    let (mut least, mut most) = (simd.splat_f64s(1.0), simd.splat_f64s(-1.0));
+    for (((anx, any), bnx), bny) in a.iter().zip(b).zip(c).zip(e) {
+        let d = simd.add_f64s(simd.mul_f64s(*anx, *bnx), simd.mul_f64s(*any, *bny));
+        least = simd.min_f64s(d, least);
+        most = simd.max_f64s(d, most);
     }
+    let (mut least, mut most) = (simd.reduce_min_f64s(least), simd.reduce_max_f64s(most));
     for t in whole..len {
         let d = anx[t] * bnx[t] + any[t] * bny[t];
-        least[0] = if d < least[0] { d } else { least[0] };
-        most[0] = if d > most[0] { d } else { most[0] };
+        least = if d < least { d } else { least };
+        most = if d > most { d } else { most };
     }
-    let least = least
-        .iter()
-        .fold(1.0_f64, |m, &d| if d < m { d } else { m });
-    let most = most
-        .iter()
-        .fold(-1.0_f64, |m, &d| if d > m { d } else { m });
     // The widest angle has the least `d`, the narrowest the most.
     let (widest, narrowest) = (
         series_terms((1.0 - least) * 0.5),

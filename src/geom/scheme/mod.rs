@@ -31,8 +31,8 @@ use super::{Average, GeomError, Pnp};
 use conic::conic_level;
 use consistent::NormalConsistent;
 use dodgson_sabin::dodgson_sabin;
-use four_point::{four_point_level, four_point_levels};
-use kernels::{Circle, Linear, fits_lanes};
+use four_point::{four_point_level, four_point_levels, four_point_tiles};
+use kernels::{Circle, LaneAverage, Linear, fits_lanes};
 use lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_levels, sample_edges};
 pub use yang::{YangArc, YangConstruction, YangFailure, yang_average, yang_edge_construction};
 
@@ -460,7 +460,14 @@ fn refine_into_core(
     // ends in `out`, so it starts there for an even count; the others read
     // it from `spare`; unrefined, it is the result.
     let n = pnps.len();
-    let in_out = n < 2 || levels == 0 || (by_levels_scheme && levels.is_multiple_of(2));
+    // Closed 4-point levels go tile by tile (`four_point_tiles`) where no
+    // one looks at the levels: the control polygon stays apart from `out`.
+    let tiles = visit.is_none()
+        && closed
+        && n >= 3
+        && levels >= 2
+        && matches!(scheme, Scheme::M4pt { .. } | Scheme::L4pt);
+    let in_out = n < 2 || levels == 0 || (by_levels_scheme && levels.is_multiple_of(2) && !tiles);
     let (cur, next) = if in_out { (out, spare) } else { (spare, out) };
     validate_into(pnps, cur)?;
     let total = smooth_len(n, closed, scheme, levels);
@@ -507,7 +514,7 @@ fn refine_into_core(
     // open Lane–Riesenfeld level's ends are made apart from its blocks.)
     let before_last = smooth_len(n, closed, scheme, levels - 1);
     let in_lanes = visit.is_none()
-        && fits_lanes(before_last)
+        && (tiles || fits_lanes(before_last))
         && match scheme {
             Scheme::M4pt { .. } | Scheme::L4pt => true,
             Scheme::Mlr { .. } | Scheme::Llr { .. } => closed,
@@ -535,7 +542,10 @@ fn refine_into_core(
     }
     macro_rules! four_point {
         ($average:ty) => {
-            if in_lanes {
+            if tiles {
+                four_point_tiled::<$average>(cur, next, levels)
+                    .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
+            } else if in_lanes {
                 four_point_levels::<$average>(cur, next, closed, levels)
                     .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
             } else {
@@ -583,6 +593,26 @@ fn refine_into_core(
             yang::yang_four_point_level,
         ),
         Scheme::Ds4pt => Ok(()),
+    }
+}
+
+/// `levels ≥ 2` levels of closed M4Pt/L4Pt from the validated pairs in
+/// `src` (at least 3) into `out`: tile by tile ([`four_point_tiles`]), or
+/// where some normals were opposite level by level, which names the first.
+fn four_point_tiled<A: LaneAverage>(
+    src: &mut Vec<Pnp>,
+    out: &mut Vec<Pnp>,
+    levels: u32,
+) -> Result<(), (u32, StepError)> {
+    if four_point_tiles::<A>(src, levels, out).is_some() {
+        return Ok(());
+    }
+    // The levels alternate, the last in the first buffer for an even count.
+    if levels.is_multiple_of(2) {
+        out.clone_from(src);
+        four_point_levels::<A>(out, src, true, levels)
+    } else {
+        four_point_levels::<A>(src, out, true, levels)
     }
 }
 
