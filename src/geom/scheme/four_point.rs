@@ -483,8 +483,8 @@ pub(super) fn four_point_levels<A: LaneAverage>(
     )
 }
 
-/// `levels ≥ 1` levels of closed M4Pt/L4Pt from the validated pairs `src`
-/// (at least 3) into `out`, tile by tile: the same pairs, bit for bit, as
+/// `levels ≥ 1` levels of M4Pt/L4Pt from the validated pairs `src` (at
+/// least 3) into `out`, tile by tile: the same pairs, bit for bit, as
 /// [`four_point_levels`]; `None` where some normals were opposite (the
 /// caller then goes level by level, which names the first).
 ///
@@ -497,44 +497,54 @@ pub(super) fn four_point_levels<A: LaneAverage>(
 /// `E − 1 … F + 1`, made by the edges `⌊(E − 1)/2⌋ … ⌊(F + 1)/2⌋` of the
 /// level before. So each level of a tile reaches a pair or two past its
 /// stretch, which the next tile makes again (about 4 edges a level, under
-/// 1 % at 10,000 × 6). The closed polygon's pairs are shift-equivariant from
-/// level to level (pair `i` of a level of `n` is pair `i + n`), so only the
-/// control pairs wrap. Each pair is the function of its four pairs that the
-/// level-by-level kernels compute, whatever the block or tile it is made
-/// in (see [`block_terms`]), so the bits are theirs.
+/// 1 % at 10,000 × 6).
+///
+/// A closed polygon's levels are shift-equivariant (pair `i` of a level of
+/// `n` is pair `i + n`), so only the control pairs wrap. An open one's
+/// stretches stop at its ends, where each level takes its own ghosts (as
+/// [`four_point_levels`] does) and its last pair, the last control pair.
+/// Each pair is the function of its four pairs that the level-by-level
+/// kernels compute, whatever the block or tile it is made in (see
+/// [`block_terms`]), so the bits are theirs.
 pub(super) fn four_point_tiles<A: LaneAverage>(
     src: &[Pnp],
+    closed: bool,
     levels: u32,
     out: &mut Vec<Pnp>,
 ) -> Option<()> {
     let n = src.len();
-    // Coarse edges per tile: about `TILE_EDGES` edges at the last level.
+    let edges = if closed { n } else { n - 1 };
+    // Control edges per tile: about `TILE_EDGES` edges at the last level.
     let per = (TILE_EDGES >> (levels - 1)).max(1);
-    let (total, per_tile) = (n << levels, per << levels);
+    let (made, per_tile) = (edges << levels, per << levels);
     let run = |t: usize, sink: Sink<'_>| {
-        let edges = t * per..((t + 1) * per).min(n);
+        let stretch = t * per..((t + 1) * per).min(edges);
         with_scratch(|scratch| {
             let mut lanes = std::mem::take(&mut scratch.tile);
-            let done = tile::<A>(src, levels, edges, &mut lanes, scratch, sink);
+            let done = tile::<A>(src, closed, levels, stretch, &mut lanes, scratch, sink);
             scratch.tile = lanes;
             done
         })
     };
     out.clear();
-    if total >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+    if made >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        fill_in_parallel(out, total, src[0]);
+        fill_in_parallel(out, made, src[0]);
         out.par_chunks_mut(per_tile)
             .enumerate()
-            .try_for_each(|(t, chunk)| run(t, Sink::Slice(chunk)))
+            .try_for_each(|(t, chunk)| run(t, Sink::Slice(chunk)))?;
     } else {
-        out.reserve(total);
+        out.reserve(made + usize::from(!closed));
         let mut pairs = Vec::new();
-        for t in 0..n.div_ceil(per) {
+        for t in 0..edges.div_ceil(per) {
             run(t, Sink::Vec(out, &mut pairs))?;
         }
-        Some(())
     }
+    if !closed {
+        // Every level ends in the last control pair.
+        out.push(src[n - 1]);
+    }
+    Some(())
 }
 
 /// Edges per tile at the last level of [`four_point_tiles`]: its levels'
@@ -542,42 +552,78 @@ pub(super) fn four_point_tiles<A: LaneAverage>(
 /// second-level cache.
 const TILE_EDGES: usize = 2048;
 
-/// One tile of [`four_point_tiles`]: the control `edges` through `levels`
-/// levels, in `lanes` (two levels at a time), the last level into `out`.
+/// One tile of [`four_point_tiles`]: the control edges `stretch` through
+/// `levels` levels, in `lanes` (two levels at a time), the last level's
+/// pairs from the tile's edges into `out` (an open polygon's last pair
+/// left to the caller). Each level's lanes start one pair before the pairs
+/// its edges make, which is where the ghost before an open polygon goes.
 /// (Each level is a dispatch of its own: with the levels' loop inside one
 /// [`pulp::WithSimd`] operation, the compiler left the levels between
 /// unvectorised, and M4Pt took 1.6× its time.)
 fn tile<A: LaneAverage>(
     src: &[Pnp],
+    closed: bool,
     levels: u32,
-    edges: std::ops::Range<usize>,
+    stretch: std::ops::Range<usize>,
     [a, b]: &mut [Lanes; 2],
     scratch: &mut FpScratch,
     out: Sink<'_>,
 ) -> Option<()> {
     let (n, last) = (src.len() as i64, levels as usize - 1);
-    // The edges `[E, F)` each level makes (of that level, unwrapped), from
-    // the last back.
+    // Level `j`'s pairs and edges.
+    let pairs_at = |j: usize| if closed { n << j } else { ((n - 1) << j) + 1 };
+    let edges_at = |j: usize| pairs_at(j) - i64::from(!closed);
+    // The edges `[E, F)` each level makes (of that level; unwrapped where
+    // closed, within the ends where open), from the last back.
     let mut ranges = [(0_i64, 0_i64); u64::BITS as usize];
-    ranges[last] = ((edges.start as i64) << last, (edges.end as i64) << last);
+    ranges[last] = ((stretch.start as i64) << last, (stretch.end as i64) << last);
     for j in (0..last).rev() {
         let (e, f) = ranges[j + 1];
-        ranges[j] = ((e - 1).div_euclid(2), (f + 1).div_euclid(2) + 1);
+        let (e, f) = ((e - 1).div_euclid(2), (f + 1).div_euclid(2) + 1);
+        ranges[j] = if closed {
+            (e, f)
+        } else {
+            (e.max(0), f.min(edges_at(j)))
+        };
     }
     // `a`'s pair `p` is the level's pair `base + p`.
     let (e, f) = ranges[0];
-    a.load_cyclic(src, (e - 1).rem_euclid(n) as usize, (f - e + 3) as usize);
     let mut base = e - 1;
+    if closed {
+        a.load_cyclic(src, (e - 1).rem_euclid(n) as usize, (f - e + 3) as usize);
+    } else {
+        let (lo, hi) = ((e - 1).max(0), (f + 1).min(n - 1));
+        a.room((f - e + 3) as usize);
+        a.load((lo - base) as usize, &src[lo as usize..=hi as usize]);
+    }
     let mut out = Some(out);
     for (j, &(e, f)) in ranges[..=last].iter().enumerate() {
-        let (first, w) = ((e - 1 - base) as usize, (f - e) as usize);
+        let at = |pair: i64| (pair - base) as usize;
+        let ends = !closed && f == edges_at(j);
+        if !closed {
+            if e == 0 {
+                let ghost = A::minus_one(&a.pair(at(0)), &a.pair(at(1)))?;
+                a.set(at(-1), &ghost);
+            }
+            if ends {
+                let m = pairs_at(j);
+                let ghost = A::minus_one(&a.pair(at(m - 1)), &a.pair(at(m - 2)))?;
+                a.set(at(m), &ghost);
+            }
+        }
+        let (first, w) = (at(e - 1), (f - e) as usize);
         let level_out = if j < last {
-            b.room(2 * w);
+            b.room(2 * w + 3);
+            if ends {
+                let q = a.pair(at(pairs_at(j) - 1));
+                b.set(2 * w + 1, &q);
+            }
+            let span = 1..1 + 2 * w;
             StretchOut::Lanes([
-                &mut b.x[..2 * w],
-                &mut b.y[..2 * w],
-                &mut b.nx[..2 * w],
-                &mut b.ny[..2 * w],
+                &mut b.x[span.clone()],
+                &mut b.y[span.clone()],
+                &mut b.nx[span.clone()],
+                &mut b.ny[span],
             ])
         } else {
             StretchOut::Pairs(out.take()?)
@@ -591,7 +637,7 @@ fn tile<A: LaneAverage>(
             average: std::marker::PhantomData,
         })?;
         std::mem::swap(a, b);
-        base = 2 * e;
+        base = 2 * e - 1;
     }
     Some(())
 }

@@ -460,10 +460,9 @@ fn refine_into_core(
     // ends in `out`, so it starts there for an even count; the others read
     // it from `spare`; unrefined, it is the result.
     let n = pnps.len();
-    // Closed 4-point levels go tile by tile (`four_point_tiles`) where no
-    // one looks at the levels: the control polygon stays apart from `out`.
+    // The 4-point levels go tile by tile (`four_point_tiles`) where no one
+    // looks at the levels: the control polygon stays apart from `out`.
     let tiles = visit.is_none()
-        && closed
         && n >= 3
         && levels >= 2
         && matches!(scheme, Scheme::M4pt { .. } | Scheme::L4pt);
@@ -543,7 +542,7 @@ fn refine_into_core(
     macro_rules! four_point {
         ($average:ty) => {
             if tiles {
-                four_point_tiled::<$average>(cur, next, levels)
+                four_point_tiled::<$average>(cur, next, closed, levels)
                     .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
             } else if in_lanes {
                 four_point_levels::<$average>(cur, next, closed, levels)
@@ -596,23 +595,24 @@ fn refine_into_core(
     }
 }
 
-/// `levels ≥ 2` levels of closed M4Pt/L4Pt from the validated pairs in
-/// `src` (at least 3) into `out`: tile by tile ([`four_point_tiles`]), or
-/// where some normals were opposite level by level, which names the first.
+/// `levels ≥ 2` levels of M4Pt/L4Pt from the validated pairs in `src` (at
+/// least 3) into `out`: tile by tile ([`four_point_tiles`]), or where some
+/// normals were opposite level by level, which names the first.
 fn four_point_tiled<A: LaneAverage>(
     src: &mut Vec<Pnp>,
     out: &mut Vec<Pnp>,
+    closed: bool,
     levels: u32,
 ) -> Result<(), (u32, StepError)> {
-    if four_point_tiles::<A>(src, levels, out).is_some() {
+    if four_point_tiles::<A>(src, closed, levels, out).is_some() {
         return Ok(());
     }
     // The levels alternate, the last in the first buffer for an even count.
     if levels.is_multiple_of(2) {
         out.clone_from(src);
-        four_point_levels::<A>(out, src, true, levels)
+        four_point_levels::<A>(out, src, closed, levels)
     } else {
-        four_point_levels::<A>(src, out, true, levels)
+        four_point_levels::<A>(src, out, closed, levels)
     }
 }
 
