@@ -236,9 +236,11 @@ fn chains<A: LaneAverage, const MODE: usize>(
             }
             _ => A::chain_lane_series::<MODE>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
         };
-        bracket[k] = c.bracket;
-        rx[k] = c.rx;
-        ry[k] = c.ry;
+        if A::CHAIN_POINTS {
+            bracket[k] = c.bracket;
+            rx[k] = c.rx;
+            ry[k] = c.ry;
+        }
         nrx[k] = c.nrx;
         nry[k] = c.nry;
         opposite |= f & OPPOSITE != 0;

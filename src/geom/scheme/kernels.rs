@@ -922,6 +922,10 @@ pub(super) trait LaneAverage: Average {
     /// are this average's own (else the kernels' loops leave vectors to the
     /// compiler).
     const VECTOR_FORMS: bool = false;
+    /// Whether the chains' point terms (`bracket`, `rx`, `ry` of
+    /// [`ChainLane`]) are read; where not (the linear average's are 0), the
+    /// chain loops do not store them.
+    const CHAIN_POINTS: bool = true;
     /// [`LaneAverage::half_lane`] on `S::F64_LANES` pairs at once in
     /// `simd`'s explicit vectors (coordinates apart), with the same
     /// operations in the same order, so with the same bits; and the masks of
@@ -1146,6 +1150,7 @@ impl LaneAverage for Circle {
 
 impl LaneAverage for Linear {
     const VECTOR_FORMS: bool = true;
+    const CHAIN_POINTS: bool = false;
     #[inline(always)]
     fn eighths_simd<S: pulp::Simd>(
         simd: S,
