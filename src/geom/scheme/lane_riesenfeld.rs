@@ -136,6 +136,8 @@ pub(super) struct LrScratch {
     ends: Vec<Pnp>,
     /// A block's output pairs, on their way to the level (see [`Sink`]).
     pairs: Vec<Pnp>,
+    /// A tile's levels, one after the other (see [`lane_riesenfeld_tiles`]).
+    tile: [Lanes; 2],
 }
 
 thread_local! {
@@ -362,6 +364,115 @@ pub(super) fn lane_riesenfeld_levels<A: LaneAverage>(
         |a, n, out| lr_lanes_level::<A>(a, n, m, wrap, out),
         |src, out| lane_riesenfeld_level::<A>(src, true, m, out),
     )
+}
+
+/// `levels ≥ 1` closed levels of MLR/LLR of degree `m ≥ 2` from the
+/// validated pairs `src` (at least 2) into `out`, tile by tile, as the
+/// 4-point levels go (`four_point_tiles`): the same pairs, bit for bit, as
+/// [`lane_riesenfeld_levels`]; `None` where some normals were opposite (the
+/// caller then goes level by level, which names the first).
+///
+/// A tile is a stretch of control pairs `s₀ … s₁ − 1`, whose pairs at the
+/// last level are `2^L·[s₀, s₁)`. A level's output pairs `[P, Q)` come
+/// from the blocks of output `2⌊P/2⌋ …`, which read the pairs
+/// `⌊P/2⌋ …` of the level before, [`block_sources`] of them, and so back
+/// to the control pairs, which alone wrap round.
+pub(super) fn lane_riesenfeld_tiles<A: LaneAverage>(
+    src: &[Pnp],
+    m: u32,
+    levels: u32,
+    out: &mut Vec<Pnp>,
+) -> Option<()> {
+    let n = src.len();
+    // Control pairs per tile: about `TILE_PAIRS` pairs at the last level.
+    let per = (TILE_PAIRS >> levels).max(1);
+    let (total, per_tile) = (n << levels, per << levels);
+    let run = |t: usize, sink: Sink<'_>| {
+        let stretch = t * per..((t + 1) * per).min(n);
+        with_scratch(|scratch| {
+            let mut lanes = std::mem::take(&mut scratch.tile);
+            let done = lr_tile::<A>(src, m, levels, stretch, &mut lanes, scratch, sink);
+            scratch.tile = lanes;
+            done
+        })
+    };
+    out.clear();
+    if total >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        fill_in_parallel(out, total, src[0]);
+        out.par_chunks_mut(per_tile)
+            .enumerate()
+            .try_for_each(|(t, chunk)| run(t, Sink::Slice(chunk)))
+    } else {
+        out.reserve(total);
+        let mut pairs = Vec::new();
+        for t in 0..n.div_ceil(per) {
+            run(t, Sink::Vec(out, &mut pairs))?;
+        }
+        Some(())
+    }
+}
+
+/// Pairs per tile at the last level of [`lane_riesenfeld_tiles`] (the
+/// level before in lanes, `16·TILE_PAIRS` bytes, stays in the second-level
+/// cache).
+const TILE_PAIRS: usize = 4096;
+
+/// One tile of [`lane_riesenfeld_tiles`]: the control pairs `stretch`
+/// through `levels` levels in `lanes`, the last level's pairs into `out`
+/// (each level a dispatch of its own, as in `four_point::tile`).
+fn lr_tile<A: LaneAverage>(
+    src: &[Pnp],
+    m: u32,
+    levels: u32,
+    stretch: std::ops::Range<usize>,
+    [a, b]: &mut [Lanes; 2],
+    scratch: &mut LrScratch,
+    out: Sink<'_>,
+) -> Option<()> {
+    let (n, last) = (src.len() as i64, levels as usize);
+    // The pairs `[P, Q)` of each level the tile needs (unwrapped), from the
+    // last level's back.
+    let mut ranges = [(0_i64, 0_i64); u64::BITS as usize + 1];
+    ranges[last] = ((stretch.start as i64) << last, (stretch.end as i64) << last);
+    for j in (0..last).rev() {
+        let (p, q) = ranges[j + 1];
+        let lo = p.div_euclid(2);
+        ranges[j] = (lo, lo + block_sources((q - 2 * lo) as usize, m) as i64);
+    }
+    let (p, q) = ranges[0];
+    a.load_cyclic(src, p.rem_euclid(n) as usize, (q - p) as usize);
+    // `a`'s pair `k` is the level's pair `base + k`.
+    let mut base = p;
+    let mut out = Some(out);
+    for j in 0..last {
+        let ((p, _), (_, q)) = (ranges[j], ranges[j + 1]);
+        // The outputs `2P … Q − 1`, from the pair `P` on.
+        let (first, made) = ((p - base) as usize, (q - 2 * p) as usize);
+        let level_out = if j + 1 < last {
+            b.room(made);
+            StretchOut::Lanes([
+                &mut b.x[..made],
+                &mut b.y[..made],
+                &mut b.nx[..made],
+                &mut b.ny[..made],
+            ])
+        } else {
+            StretchOut::Pairs(out.take()?)
+        };
+        pulp::Arch::new().dispatch(LrLanes::<A> {
+            src: a,
+            m,
+            first,
+            end: 2 * first + made,
+            out: level_out,
+            scratch,
+            average: std::marker::PhantomData,
+        })?;
+        std::mem::swap(a, b);
+        base = 2 * p;
+    }
+    Some(())
 }
 
 /// The closed level of the `n` pairs in `a` into `out`; first puts the

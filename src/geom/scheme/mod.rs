@@ -33,7 +33,9 @@ use consistent::NormalConsistent;
 use dodgson_sabin::dodgson_sabin;
 use four_point::{four_point_level, four_point_levels, four_point_tiles};
 use kernels::{Circle, LaneAverage, Linear, fits_lanes};
-use lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_levels, sample_edges};
+use lane_riesenfeld::{
+    lane_riesenfeld_fused, lane_riesenfeld_levels, lane_riesenfeld_tiles, sample_edges,
+};
 pub use yang::{YangArc, YangConstruction, YangFailure, yang_average, yang_edge_construction};
 
 /// The largest refined polygon [`refine`](crate::geom::refine) will build: 2²⁶ pairs (2 GiB).
@@ -460,12 +462,17 @@ fn refine_into_core(
     // ends in `out`, so it starts there for an even count; the others read
     // it from `spare`; unrefined, it is the result.
     let n = pnps.len();
-    // The 4-point levels go tile by tile (`four_point_tiles`) where no one
-    // looks at the levels: the control polygon stays apart from `out`.
+    // The 4-point levels and the closed Lane–Riesenfeld ones go tile by
+    // tile (`four_point_tiles`, `lane_riesenfeld_tiles`) where no one looks
+    // at the levels: the control polygon stays apart from `out`.
     let tiles = visit.is_none()
         && n >= 3
         && levels >= 2
-        && matches!(scheme, Scheme::M4pt { .. } | Scheme::L4pt);
+        && match scheme {
+            Scheme::M4pt { .. } | Scheme::L4pt => true,
+            Scheme::Mlr { m, .. } | Scheme::Llr { m } => closed && m >= 2,
+            _ => false,
+        };
     let in_out = n < 2 || levels == 0 || (by_levels_scheme && levels.is_multiple_of(2) && !tiles);
     let (cur, next) = if in_out { (out, spare) } else { (spare, out) };
     validate_into(pnps, cur)?;
@@ -554,7 +561,10 @@ fn refine_into_core(
     }
     macro_rules! lane_riesenfeld {
         ($average:ty, $m:expr) => {
-            if in_lanes {
+            if tiles {
+                lane_riesenfeld_tiled::<$average>(cur, next, $m, levels)
+                    .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
+            } else if in_lanes {
                 lane_riesenfeld_levels::<$average>(cur, next, $m, levels)
                     .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
             } else {
@@ -613,6 +623,28 @@ fn four_point_tiled<A: LaneAverage>(
         four_point_levels::<A>(out, src, closed, levels)
     } else {
         four_point_levels::<A>(src, out, closed, levels)
+    }
+}
+
+/// `levels ≥ 2` closed levels of MLR/LLR of degree `m ≥ 2` from the
+/// validated pairs in `src` (at least 3) into `out`: tile by tile
+/// ([`lane_riesenfeld_tiles`]), or where some normals were opposite level
+/// by level, which names the first.
+fn lane_riesenfeld_tiled<A: LaneAverage>(
+    src: &mut Vec<Pnp>,
+    out: &mut Vec<Pnp>,
+    m: u32,
+    levels: u32,
+) -> Result<(), (u32, StepError)> {
+    if lane_riesenfeld_tiles::<A>(src, m, levels, out).is_some() {
+        return Ok(());
+    }
+    // The levels alternate, the last in the first buffer for an even count.
+    if levels.is_multiple_of(2) {
+        out.clone_from(src);
+        lane_riesenfeld_levels::<A>(out, src, m, levels)
+    } else {
+        lane_riesenfeld_levels::<A>(src, out, m, levels)
     }
 }
 

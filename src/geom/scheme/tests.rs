@@ -879,14 +879,16 @@ fn refine_by_blocks_equals_the_reference_levels_over_six_levels() {
     }
 }
 
-/// M4Pt/L4Pt go tile by tile (`four_point_tiles`): every level count from
-/// 2 to 13 (from tiles of many control edges to tiles of one), polygons
-/// open and closed, shorter and longer than a tile and not a multiple of
-/// it, on one and two threads, give bit for bit the pairs of one
-/// `four_point_level` after another; and opposite normals met inside a
-/// tile give the level-by-level error.
+/// M4Pt/L4Pt and closed MLR/LLR go tile by tile (`four_point_tiles`,
+/// `lane_riesenfeld_tiles`): every level count from 2 to 13 (from tiles of
+/// many control edges to tiles of one), polygons open and closed, shorter
+/// and longer than a tile and not a multiple of it, on one and two
+/// threads, give bit for bit the pairs of one level after another (by
+/// `four_point_level`, or the multi-pass `lane_riesenfeld_level`); and
+/// opposite normals met inside a tile give the level-by-level error.
 #[test]
 fn tiles_equal_the_levels_one_by_one_bit_for_bit() {
+    use crate::geom::Average as Avg;
     let one_by_one = |data: &[Pnp], closed: bool, scheme: Scheme, levels: u32| {
         let mut cur = validated(data).unwrap();
         let mut next = Vec::new();
@@ -894,9 +896,18 @@ fn tiles_equal_the_levels_one_by_one_bit_for_bit() {
             let made = match scheme {
                 Scheme::L4pt => four_point_level::<Linear>(&cur, closed, &mut next),
                 Scheme::M4pt {
-                    average: crate::geom::Average::NormalConsistent,
+                    average: Avg::NormalConsistent,
                 } => four_point_level::<NormalConsistent>(&cur, closed, &mut next),
-                _ => four_point_level::<Circle>(&cur, closed, &mut next),
+                Scheme::M4pt { .. } => four_point_level::<Circle>(&cur, closed, &mut next),
+                Scheme::Llr { m } => lane_riesenfeld_level::<Linear>(&cur, closed, m, &mut next),
+                Scheme::Mlr {
+                    m,
+                    average: Avg::NormalConsistent,
+                } => lane_riesenfeld_level::<NormalConsistent>(&cur, closed, m, &mut next),
+                Scheme::Mlr { m, .. } => {
+                    lane_riesenfeld_level::<Circle>(&cur, closed, m, &mut next)
+                }
+                _ => unreachable!("{scheme}"),
             };
             if let Err((step, index)) = made {
                 return Err((level, step, index));
@@ -912,7 +923,13 @@ fn tiles_equal_the_levels_one_by_one_bit_for_bit() {
     let schemes = [
         Scheme::m4pt(),
         Scheme::L4pt,
-        Scheme::m4pt().with_average(crate::geom::Average::NormalConsistent),
+        Scheme::m4pt().with_average(Avg::NormalConsistent),
+        Scheme::mlr(2),
+        Scheme::mlr(3),
+        Scheme::mlr(6),
+        Scheme::mlr(7),
+        Scheme::Llr { m: 3 },
+        Scheme::mlr(3).with_average(Avg::NormalConsistent),
     ];
     // The last two are long enough for two threads (one tile of one control
     // edge per thread's chunk, and tiles of 16).
@@ -949,7 +966,7 @@ fn tiles_equal_the_levels_one_by_one_bit_for_bit() {
         }
     }
     // (A shape whose normals turn a half turn somewhere is passed over.)
-    assert!(compared >= 40, "{compared} of 48 compared");
+    assert!(compared >= 120, "{compared} of 144 compared");
     // Opposite normals across edge 200 → 201, inside the first tile (of
     // 256 control edges at four levels), not at its ends.
     let mut sharp = wobbly(400, 9);
