@@ -50,8 +50,7 @@ pub(super) fn dodgson_sabin(
 }
 
 /// The most points a buffer of [`DS_POINTS`] keeps between calls (32 MiB;
-/// longer refinements allocate their own, as the kept lanes of the
-/// by-level schemes do).
+/// longer refinements allocate their own).
 const DS_POINTS_MAX: usize = 1 << 21;
 
 thread_local! {

@@ -2,10 +2,9 @@
 //! circle-preserving rule (DS4Pt).
 
 use super::kernels::{
-    Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, LanesShape, LevelOut, MIXED,
-    OBTUSE, OPPOSITE, SERIES_MISS, Sink, StretchOut, VectorFlags, View, block_terms,
-    fill_in_parallel, half_into, lanes_by_stretches, levels_in_lanes, series_max, two, vectors,
-    vectors_mut,
+    Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, MIXED, OBTUSE, OPPOSITE,
+    SERIES_MISS, Sink, StretchOut, VectorFlags, View, block_terms, fill_in_parallel, half_into,
+    series_max, two, vectors, vectors_mut,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -449,46 +448,11 @@ pub(super) fn four_point_pairs<A: Average>(
     Ok(())
 }
 
-/// `levels ≥ 1` levels of M4Pt/L4Pt from the validated pairs in `cur` (at
-/// least 2), ending in `cur` for an even count and in `next` for an odd one
-/// (as `by_levels` does): the same pairs, bit for bit, as `levels` calls of
-/// [`four_point_level`], and the same errors (`(level, (step, index))`).
-///
-/// The levels in between stay coordinates apart ([`levels_in_lanes`]) with
-/// room for the pairs beyond the ends: pair `k` of a level of `n` is at
-/// `k + 1`, `P_{−1}` at 0 and `P_n, P_{n+1}` at `n + 1, n + 2` (the
-/// polygon's own pairs, wrapped round, when closed; the ghosts
-/// `P_0 ⊙_{−1} P_1` and `P_{n−1} ⊙_{−1} P_{n−2}` when open). So every block
-/// reads the pairs it needs where they are (no gather), writes the next
-/// level's coordinates where they go in one pass with the averages (no
-/// block of pairs, no copy), and only the last level is written as pairs.
-/// Where the lanes meet opposite normals, that level is made by
-/// [`four_point_pairs`], the exact path, which names the edge of an error.
-pub(super) fn four_point_levels<A: LaneAverage>(
-    cur: &mut Vec<Pnp>,
-    next: &mut Vec<Pnp>,
-    closed: bool,
-    levels: u32,
-) -> Result<(), (u32, StepError)> {
-    let shape = LanesShape {
-        front: 1,
-        room: |n| n + 3,
-        next_len: |n| if closed { 2 * n } else { 2 * n - 1 },
-    };
-    levels_in_lanes(
-        cur,
-        next,
-        levels,
-        &shape,
-        |a, n, out| lanes_level::<A>(a, n, closed, out),
-        |src, out| four_point_pairs::<A>(src, closed, out),
-    )
-}
-
 /// `levels ≥ 1` levels of M4Pt/L4Pt from the validated pairs `src` (at
 /// least 3) into `out`, tile by tile: the same pairs, bit for bit, as
-/// [`four_point_levels`]; `None` where some normals were opposite (the
-/// caller then goes level by level, which names the first).
+/// one level after another ([`four_point_level`]); `None` where some
+/// normals were opposite (the caller then goes level by level, which names
+/// the first).
 ///
 /// A tile is a stretch of the polygon's edges `e₀ … e₁ − 1` taken through
 /// every level while its levels are in the cache, so that no level but the
@@ -504,7 +468,7 @@ pub(super) fn four_point_levels<A: LaneAverage>(
 /// A closed polygon's levels are shift-equivariant (pair `i` of a level of
 /// `n` is pair `i + n`), so only the control pairs wrap. An open one's
 /// stretches stop at its ends, where each level takes its own ghosts (as
-/// [`four_point_levels`] does) and its last pair, the last control pair.
+/// [`four_point_level`] does) and its last pair, the last control pair.
 /// Each pair is the function of its four pairs that the level-by-level
 /// kernels compute, whatever the block or tile it is made in (see
 /// [`block_terms`]), so the bits are theirs.
@@ -644,96 +608,8 @@ fn tile<A: LaneAverage>(
     Some(())
 }
 
-/// The level of the `n` pairs in `a` (from 1 on) into `out`; first puts the
-/// pairs beyond the ends in `a` (see [`four_point_levels`]). `None` where
-/// some normals were opposite (a ghost, a chain or a `⊙_½`).
-fn lanes_level<A: LaneAverage>(
-    a: &mut Lanes,
-    n: usize,
-    closed: bool,
-    out: LevelOut<'_>,
-) -> Option<()> {
-    if closed {
-        for (to, from) in [(0, n), (n + 1, 1), (n + 2, 2)] {
-            let q = a.pair(from);
-            a.set(to, &q);
-        }
-    } else {
-        let before = A::minus_one(&a.pair(1), &a.pair(2))?;
-        let after = A::minus_one(&a.pair(n), &a.pair(n - 1))?;
-        a.set(0, &before);
-        a.set(n + 1, &after);
-    }
-    let a = &*a;
-    let edges = if closed { n } else { n - 1 };
-    let parallel = 2 * edges >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1;
-    // Stretches of edges for the threads, each worked out whole by one
-    // thread with exactly the serial arithmetic, so the result does not
-    // depend on threads.
-    const STRETCH: usize = 32 * BLOCK;
-    // The edges `first …` (up to `STRETCH` of them where `parallel`).
-    let stretch = |first: usize, out: StretchOut<'_>| {
-        with_scratch(|scratch| {
-            pulp::Arch::new().dispatch(LaneEdges::<A> {
-                src: a,
-                first,
-                end: if parallel {
-                    (first + STRETCH).min(edges)
-                } else {
-                    edges
-                },
-                out,
-                scratch,
-                average: std::marker::PhantomData,
-            })
-        })
-    };
-    match out {
-        LevelOut::Lanes(b) => {
-            lanes_by_stretches(b, 1..1 + 2 * edges, 2 * STRETCH, parallel, |k, lanes| {
-                stretch(k * STRETCH, StretchOut::Lanes(lanes))
-            })?;
-            if !closed {
-                let last = a.pair(n);
-                b.set(2 * edges + 1, &last);
-            }
-        }
-        LevelOut::Pairs(out) => {
-            out.clear();
-            if parallel {
-                use rayon::prelude::*;
-                fill_in_parallel(out, 2 * edges, a.pair(1));
-                out.par_chunks_mut(2 * STRETCH)
-                    .enumerate()
-                    .try_for_each(|(k, chunk)| {
-                        stretch(k * STRETCH, StretchOut::Pairs(Sink::Slice(chunk)))
-                    })?;
-            } else {
-                out.reserve(2 * edges + usize::from(!closed));
-                with_scratch(|scratch| {
-                    let mut pairs = std::mem::take(&mut scratch.pairs);
-                    let done = pulp::Arch::new().dispatch(LaneEdges::<A> {
-                        src: a,
-                        first: 0,
-                        end: edges,
-                        out: StretchOut::Pairs(Sink::Vec(out, &mut pairs)),
-                        scratch,
-                        average: std::marker::PhantomData,
-                    });
-                    scratch.pairs = pairs;
-                    done
-                })?;
-            }
-            if !closed {
-                out.push(a.pair(n));
-            }
-        }
-    }
-    Some(())
-}
-
 /// The edges `first … end − 1` of a 4-point level whose pairs are in the
-/// lanes `src` (as [`four_point_levels`] keeps them) into `out`, block by
+/// lanes `src` (as [`four_point_tiles`] keeps them) into `out`, block by
 /// block, as a [`pulp::WithSimd`] operation (see [`FpEdges`]).
 struct LaneEdges<'a, A> {
     src: &'a Lanes,

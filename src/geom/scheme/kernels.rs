@@ -5,7 +5,7 @@
 use super::super::average::{
     circle_half_with, circle_minus_one_with, conj, geodesic_with, half_angle, rotation_between,
 };
-use super::{Pnp, StepError};
+use super::Pnp;
 
 /// The binary averages a scheme is built from; `None` means opposite normals.
 pub(super) trait Average {
@@ -1493,112 +1493,6 @@ impl<'a> View<'a> {
     }
 }
 
-/// How a by-level scheme keeps a level in the lanes of [`levels_in_lanes`]:
-/// pair `k` of a level at `front + k`, in lanes of `room(n)` pairs for a
-/// level of `n` (the rest the scheme's own, for the pairs beyond the ends),
-/// and `next_len(n)` pairs in the level after one of `n`.
-pub(super) struct LanesShape<R, L> {
-    pub(super) front: usize,
-    pub(super) room: R,
-    pub(super) next_len: L,
-}
-
-/// Where a level made in lanes goes: the next level's lanes (from the
-/// shape's `front` on, the pairs beyond the ends left to the level after),
-/// or the last level's pairs.
-pub(super) enum LevelOut<'a> {
-    Lanes(&'a mut Lanes),
-    Pairs(&'a mut Vec<Pnp>),
-}
-
-/// `levels ≥ 1` levels of a by-level scheme from the validated pairs in
-/// `cur`, ending in `cur` for an even count and in `next` for an odd one
-/// (as `by_levels` does), with the levels in between kept coordinates apart
-/// in this thread's [`LEVEL_LANES`] (laid out as `shape` says), so that no
-/// level but the last is gathered from pairs or written as pairs.
-///
-/// `level(lanes, n, out)` makes the level after the `n` pairs in `lanes`
-/// into `out`, or `None` where its lanes met a rare case; that level is then
-/// made by `exact` from its pairs (the exact path, whose error is returned
-/// with the level's number).
-pub(super) fn levels_in_lanes<R: Fn(usize) -> usize, L: Fn(usize) -> usize>(
-    cur: &mut Vec<Pnp>,
-    next: &mut Vec<Pnp>,
-    levels: u32,
-    shape: &LanesShape<R, L>,
-    mut level: impl FnMut(&mut Lanes, usize, LevelOut<'_>) -> Option<()>,
-    mut exact: impl FnMut(&[Pnp], &mut Vec<Pnp>) -> Result<(), StepError>,
-) -> Result<(), (u32, StepError)> {
-    let [mut a, mut b] = LEVEL_LANES.with(std::cell::Cell::take);
-    let (a_lanes, b_lanes) = (&mut a, &mut b);
-    let mut run = || -> Result<(), (u32, StepError)> {
-        let (a, b) = (&mut *a_lanes, &mut *b_lanes);
-        let mut n = cur.len();
-        // Each buffer's room for the largest level it holds, made at once:
-        // the levels alternate, `a` holding the even ones (from the polygon
-        // on), `b` the odd ones, up to the level before the last.
-        let mut len = n;
-        for k in 0..levels {
-            let lanes = if k % 2 == 0 { &mut *a } else { &mut *b };
-            lanes.room((shape.room)(len));
-            len = (shape.next_len)(len);
-        }
-        a.load(shape.front, cur);
-        let mut by_pairs = |a: &Lanes, n: usize, out: &mut Vec<Pnp>| {
-            #[cfg(test)]
-            super::tests::FALLBACKS.with(|c| c.set(c.get() + 1));
-            let src: Vec<Pnp> = (0..n).map(|k| a.pair(shape.front + k)).collect();
-            exact(&src, out)
-        };
-        for k in 1..=levels {
-            if k == levels {
-                let out = if levels.is_multiple_of(2) {
-                    &mut *cur
-                } else {
-                    &mut *next
-                };
-                if level(a, n, LevelOut::Pairs(out)).is_none() {
-                    by_pairs(a, n, out).map_err(|e| (k, e))?;
-                }
-            } else {
-                if level(a, n, LevelOut::Lanes(b)).is_none() {
-                    let mut made = Vec::new();
-                    by_pairs(a, n, &mut made).map_err(|e| (k, e))?;
-                    b.load(shape.front, &made);
-                }
-                std::mem::swap(a, b);
-            }
-            n = (shape.next_len)(n);
-        }
-        Ok(())
-    };
-    let result = run();
-    if a.x.capacity().max(b.x.capacity()) <= LEVEL_LANES_MAX {
-        LEVEL_LANES.with(|cell| cell.set([a, b]));
-    }
-    result
-}
-
-/// The most pairs a lane buffer of [`LEVEL_LANES`] keeps between calls
-/// (32 MiB, so a refinement to 2²¹ pairs keeps both buffers, 48 MiB in
-/// all). Longer levels go pair by pair through `by_levels` (see
-/// [`fits_lanes`]): lanes made for one call only would be written twice,
-/// zeros first.
-const LEVEL_LANES_MAX: usize = 1 << 20;
-
-/// Whether [`levels_in_lanes`] keeps its buffers for a refinement whose
-/// level before the last has `before_last` pairs (and room for its ends).
-pub(super) fn fits_lanes(before_last: usize) -> bool {
-    before_last + 8 <= LEVEL_LANES_MAX
-}
-
-thread_local! {
-    /// Each thread's two level buffers for [`levels_in_lanes`], kept from
-    /// call to call so that they are neither allocated nor faulted in again
-    /// (taken out for a call: a refinement inside one finds them empty).
-    static LEVEL_LANES: std::cell::Cell<[Lanes; 2]> = std::cell::Cell::default();
-}
-
 /// Where one stretch of a level made in lanes writes: the next level's
 /// coordinates (`x, y, nx, ny`, from the stretch's first pair on), or pairs.
 pub(super) enum StretchOut<'a> {
@@ -1644,33 +1538,4 @@ pub(super) fn fill_in_parallel(out: &mut Vec<Pnp>, len: usize, q: Pnp) {
     use rayon::prelude::*;
     out.clear();
     out.par_extend(rayon::iter::repeat_n(q, len));
-}
-
-/// The coordinates `span` of `lanes` cut into stretches of `len` numbers,
-/// each handed to `stretch(k, [x, y, nx, ny])` (`k` its index): on rayon's
-/// threads where `parallel`, else as one stretch of them all (`k = 0`).
-/// `None` where a stretch said so.
-pub(super) fn lanes_by_stretches(
-    lanes: &mut Lanes,
-    span: std::ops::Range<usize>,
-    len: usize,
-    parallel: bool,
-    stretch: impl Fn(usize, [&mut [f64]; 4]) -> Option<()> + Sync,
-) -> Option<()> {
-    let Lanes { x, y, nx, ny } = lanes;
-    let (x, y) = (&mut x[span.clone()], &mut y[span.clone()]);
-    let (nx, ny) = (&mut nx[span.clone()], &mut ny[span]);
-    if !parallel {
-        return stretch(0, [x, y, nx, ny]);
-    }
-    use rayon::prelude::*;
-    (
-        x.par_chunks_mut(len),
-        y.par_chunks_mut(len),
-        nx.par_chunks_mut(len),
-        ny.par_chunks_mut(len),
-    )
-        .into_par_iter()
-        .enumerate()
-        .try_for_each(|(k, (x, y, nx, ny))| stretch(k, [x, y, nx, ny]))
 }

@@ -2,8 +2,8 @@
 //! `m = 1`, the fused single-pass level and the multi-pass reference level.
 
 use super::kernels::{
-    Average, LaneAverage, Lanes, LanesShape, LevelOut, Sink, StretchOut, View, fill_in_parallel,
-    half_into, interleave_lanes, lanes_by_stretches, levels_in_lanes,
+    Average, LaneAverage, Lanes, Sink, StretchOut, View, fill_in_parallel, half_into,
+    interleave_lanes,
 };
 use super::{PARALLEL_MIN_PAIRS, Pnp, StepError};
 
@@ -331,46 +331,12 @@ impl<A: LaneAverage> pulp::WithSimd for LrClosed<'_, A> {
     }
 }
 
-/// `levels ≥ 1` closed levels of MLR/LLR of degree `m ≥ 2` from the
-/// validated pairs in `cur` (at least 2), ending in `cur` for an even count
-/// and in `next` for an odd one (as `by_levels` does): the same pairs, bit
-/// for bit, as `levels` calls of [`lane_riesenfeld_fused`], and the same
-/// errors (`(level, (step, index))`).
-///
-/// The levels in between stay coordinates apart ([`levels_in_lanes`]):
-/// pair `k` of a level of `n` at `k`, followed by its first `m/2 + 1` pairs
-/// again, so that every block reads its control pairs where they are (no
-/// gather) and writes the next level's coordinates where they go (no block
-/// of pairs, no copy); only the last level is written as pairs. Where the
-/// lanes meet opposite normals, that level is made by
-/// [`lane_riesenfeld_level`], which names the step and index exactly.
-pub(super) fn lane_riesenfeld_levels<A: LaneAverage>(
-    cur: &mut Vec<Pnp>,
-    next: &mut Vec<Pnp>,
-    m: u32,
-    levels: u32,
-) -> Result<(), (u32, StepError)> {
-    let wrap = m as usize / 2 + 1;
-    let shape = LanesShape {
-        front: 0,
-        room: |n| n + wrap,
-        next_len: |n| 2 * n,
-    };
-    levels_in_lanes(
-        cur,
-        next,
-        levels,
-        &shape,
-        |a, n, out| lr_lanes_level::<A>(a, n, m, wrap, out),
-        |src, out| lane_riesenfeld_level::<A>(src, true, m, out),
-    )
-}
-
-/// `levels ≥ 1` closed levels of MLR/LLR of degree `m ≥ 2` from the
-/// validated pairs `src` (at least 2) into `out`, tile by tile, as the
-/// 4-point levels go (`four_point_tiles`): the same pairs, bit for bit, as
-/// [`lane_riesenfeld_levels`]; `None` where some normals were opposite (the
-/// caller then goes level by level, which names the first).
+/// `levels ≥ 1` closed levels of MLR/LLR (of degree `m ≥ 2`, or 1 with the
+/// normal-consistent average) from the validated pairs `src` (at least 2)
+/// into `out`, tile by tile, as the 4-point levels go
+/// (`four_point_tiles`): the same pairs, bit for bit, as one level after
+/// another ([`lane_riesenfeld_fused`]); `None` where some normals were
+/// opposite (the caller then goes level by level, which names the first).
 ///
 /// A tile is a stretch of control pairs `s₀ … s₁ − 1`, whose pairs at the
 /// last level are `2^L·[s₀, s₁)`. A level's output pairs `[P, Q)` come
@@ -475,82 +441,9 @@ fn lr_tile<A: LaneAverage>(
     Some(())
 }
 
-/// The closed level of the `n` pairs in `a` into `out`; first puts the
-/// first `wrap` pairs again after the last. `None` where some normals were
-/// opposite.
-fn lr_lanes_level<A: LaneAverage>(
-    a: &mut Lanes,
-    n: usize,
-    m: u32,
-    wrap: usize,
-    out: LevelOut<'_>,
-) -> Option<()> {
-    for k in 0..wrap {
-        let q = a.pair(k % n);
-        a.set(n + k, &q);
-    }
-    let a = &*a;
-    let len = 2 * n;
-    let parallel = len >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1;
-    // Stretches of control pairs for the threads, each worked out whole by
-    // one thread with exactly the serial arithmetic, so the result does not
-    // depend on threads.
-    const STRETCH: usize = 32 * BLOCK;
-    let stretch = |first: usize, end: usize, out: StretchOut<'_>| {
-        with_scratch(|scratch| {
-            pulp::Arch::new().dispatch(LrLanes::<A> {
-                src: a,
-                m,
-                first,
-                end,
-                out,
-                scratch,
-                average: std::marker::PhantomData,
-            })
-        })
-    };
-    match out {
-        LevelOut::Lanes(b) => lanes_by_stretches(b, 0..len, 2 * STRETCH, parallel, |k, lanes| {
-            let first = k * STRETCH;
-            let end = 2 * first + lanes[0].len();
-            stretch(first, end, StretchOut::Lanes(lanes))
-        }),
-        LevelOut::Pairs(out) => {
-            out.clear();
-            if parallel {
-                use rayon::prelude::*;
-                fill_in_parallel(out, len, a.pair(0));
-                out.par_chunks_mut(2 * STRETCH)
-                    .enumerate()
-                    .try_for_each(|(k, chunk)| {
-                        let first = k * STRETCH;
-                        let end = 2 * first + chunk.len();
-                        stretch(first, end, StretchOut::Pairs(Sink::Slice(chunk)))
-                    })
-            } else {
-                out.reserve(len);
-                with_scratch(|scratch| {
-                    let mut pairs = std::mem::take(&mut scratch.pairs);
-                    let done = pulp::Arch::new().dispatch(LrLanes::<A> {
-                        src: a,
-                        m,
-                        first: 0,
-                        end: len,
-                        out: StretchOut::Pairs(Sink::Vec(out, &mut pairs)),
-                        scratch,
-                        average: std::marker::PhantomData,
-                    });
-                    scratch.pairs = pairs;
-                    done
-                })
-            }
-        }
-    }
-}
-
 /// The blocks of a closed MLR/LLR level from control pair `first` on, for
 /// the output pairs `2·first … end − 1`, from the lanes `src` (as
-/// [`lane_riesenfeld_levels`] keeps them) into `out`, as a
+/// [`lane_riesenfeld_tiles`] keeps them) into `out`, as a
 /// [`pulp::WithSimd`] operation (see [`LrClosed`]).
 struct LrLanes<'a, A> {
     src: &'a Lanes,

@@ -31,11 +31,9 @@ use super::{Average, GeomError, Pnp};
 use conic::conic_level;
 use consistent::NormalConsistent;
 use dodgson_sabin::dodgson_sabin;
-use four_point::{four_point_level, four_point_levels, four_point_tiles};
-use kernels::{Circle, LaneAverage, Linear, fits_lanes};
-use lane_riesenfeld::{
-    lane_riesenfeld_fused, lane_riesenfeld_levels, lane_riesenfeld_tiles, sample_edges,
-};
+use four_point::{four_point_level, four_point_tiles};
+use kernels::{Circle, Linear};
+use lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_tiles, sample_edges};
 pub use yang::{YangArc, YangConstruction, YangFailure, yang_average, yang_edge_construction};
 
 /// The largest refined polygon [`refine`](crate::geom::refine) will build: 2²⁶ pairs (2 GiB).
@@ -341,8 +339,8 @@ pub(crate) fn visiting_smooth(
     Ok(result)
 }
 
-/// Whether `scheme` is made level by level (through `by_levels` or
-/// `levels_in_lanes`), rather than in closed form (MLR/LLR m = 1 with the
+/// Whether `scheme` is made level by level (through `by_levels`, or tile
+/// by tile), rather than in closed form (MLR/LLR m = 1 with the
 /// circle or linear average, Dodgson–Sabin).
 fn by_levels_scheme(scheme: Scheme) -> bool {
     match scheme {
@@ -366,8 +364,8 @@ fn by_levels_scheme(scheme: Scheme) -> bool {
 /// the output, is made here), so that a caller that refines again and again
 /// (a fit, an editor's cache) allocates nothing once both have grown to the
 /// size of its refinements. (The 4-point and the closed Lane–Riesenfeld
-/// schemes keep their levels between in lanes each thread keeps instead,
-/// up to 2²⁰ pairs a level, and write only the last into the output.)
+/// schemes go tile by tile instead, their levels between in a few lanes of
+/// the cache, and write only the last into the output.)
 ///
 /// ```
 /// use pnp_sketch::geom::{refine, refine_into, DVec2, Pnp, Polygon, RefineBuffers, Refined, Scheme};
@@ -467,10 +465,11 @@ fn refine_into_core(
     // at the levels: the control polygon stays apart from `out`.
     let tiles = visit.is_none()
         && n >= 3
-        && levels >= 2
         && match scheme {
             Scheme::M4pt { .. } | Scheme::L4pt => true,
-            Scheme::Mlr { m, .. } | Scheme::Llr { m } => closed && m >= 2,
+            // (m = 1 with the circle or linear average is sampled in closed
+            // form, below.)
+            Scheme::Mlr { .. } | Scheme::Llr { .. } => closed,
             _ => false,
         };
     let in_out = n < 2 || levels == 0 || (by_levels_scheme && levels.is_multiple_of(2) && !tiles);
@@ -513,63 +512,47 @@ fn refine_into_core(
             },
         );
     }
-    // The 4-point and the closed Lane–Riesenfeld levels stay coordinates
-    // apart from level to level (`levels_in_lanes`) where no one looks at
-    // them and the lanes are kept for the next call; the other by-level
-    // schemes, and those where a visitor looks, go through `by_levels`. (An
-    // open Lane–Riesenfeld level's ends are made apart from its blocks.)
-    let before_last = smooth_len(n, closed, scheme, levels - 1);
-    let in_lanes = visit.is_none()
-        && (tiles || fits_lanes(before_last))
-        && match scheme {
-            Scheme::M4pt { .. } | Scheme::L4pt => true,
-            Scheme::Mlr { .. } | Scheme::Llr { .. } => closed,
-            _ => false,
-        };
     // Room for the last level in `out`, and the one before in `spare`
-    // where the levels are made as pairs.
+    // where the levels are made as pairs (tiles need none).
+    let before_last = smooth_len(n, closed, scheme, levels - 1);
     next.clear();
     if in_out {
         cur.reserve(total.saturating_sub(cur.len()));
-        if !in_lanes {
-            next.reserve(before_last);
-        }
+        next.reserve(before_last);
     } else {
-        if !in_lanes {
+        if !tiles {
             cur.reserve(before_last.saturating_sub(cur.len()));
         }
         next.reserve(total);
     }
-    // The by-level schemes' levels, each through `by_levels`.
+    // The by-level schemes' levels, each through `by_levels` (tile by tile
+    // where `tiles`, level by level where a tile meets opposite normals).
     macro_rules! run {
         ($level:expr) => {
             by_levels(cur, next, closed, levels, visit, scheme, $level)
         };
+        ($tiles:expr, $level:expr) => {
+            if tiles {
+                tiled(cur, next, closed, levels, scheme, $tiles, $level)
+            } else {
+                run!($level)
+            }
+        };
     }
     macro_rules! four_point {
         ($average:ty) => {
-            if tiles {
-                four_point_tiled::<$average>(cur, next, closed, levels)
-                    .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
-            } else if in_lanes {
-                four_point_levels::<$average>(cur, next, closed, levels)
-                    .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
-            } else {
-                run!(four_point_level::<$average>)
-            }
+            run!(
+                |src, out| four_point_tiles::<$average>(src, closed, levels, out),
+                four_point_level::<$average>
+            )
         };
     }
     macro_rules! lane_riesenfeld {
         ($average:ty, $m:expr) => {
-            if tiles {
-                lane_riesenfeld_tiled::<$average>(cur, next, $m, levels)
-                    .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
-            } else if in_lanes {
-                lane_riesenfeld_levels::<$average>(cur, next, $m, levels)
-                    .map_err(|(level, (step, index))| failed_average(scheme, level, step, index))
-            } else {
-                run!(|src, closed, out| lane_riesenfeld_fused::<$average>(src, closed, $m, out))
-            }
+            run!(
+                |src, out| lane_riesenfeld_tiles::<$average>(src, $m, levels, out),
+                |src, closed, out| lane_riesenfeld_fused::<$average>(src, closed, $m, out)
+            )
         };
     }
     match scheme {
@@ -605,46 +588,28 @@ fn refine_into_core(
     }
 }
 
-/// `levels ≥ 2` levels of M4Pt/L4Pt from the validated pairs in `src` (at
-/// least 3) into `out`: tile by tile ([`four_point_tiles`]), or where some
-/// normals were opposite level by level, which names the first.
-fn four_point_tiled<A: LaneAverage>(
+/// `levels` levels of a by-level scheme from the validated pairs in `src`
+/// into `out` by `tiles` (`four_point_tiles`, `lane_riesenfeld_tiles`), or
+/// where a tile met opposite normals level by level through `level`, which
+/// names the first (as [`by_levels`], whose buffers alternate so that the
+/// last level ends in the first for an even count).
+fn tiled(
     src: &mut Vec<Pnp>,
     out: &mut Vec<Pnp>,
     closed: bool,
     levels: u32,
-) -> Result<(), (u32, StepError)> {
-    if four_point_tiles::<A>(src, closed, levels, out).is_some() {
+    scheme: Scheme,
+    tiles: impl FnOnce(&[Pnp], &mut Vec<Pnp>) -> Option<()>,
+    level: impl Fn(&[Pnp], bool, &mut Vec<Pnp>) -> Result<(), StepError>,
+) -> Result<(), GeomError> {
+    if tiles(src, out).is_some() {
         return Ok(());
     }
-    // The levels alternate, the last in the first buffer for an even count.
     if levels.is_multiple_of(2) {
         out.clone_from(src);
-        four_point_levels::<A>(out, src, closed, levels)
+        by_levels(out, src, closed, levels, None, scheme, level)
     } else {
-        four_point_levels::<A>(src, out, closed, levels)
-    }
-}
-
-/// `levels ≥ 2` closed levels of MLR/LLR of degree `m ≥ 2` from the
-/// validated pairs in `src` (at least 3) into `out`: tile by tile
-/// ([`lane_riesenfeld_tiles`]), or where some normals were opposite level
-/// by level, which names the first.
-fn lane_riesenfeld_tiled<A: LaneAverage>(
-    src: &mut Vec<Pnp>,
-    out: &mut Vec<Pnp>,
-    m: u32,
-    levels: u32,
-) -> Result<(), (u32, StepError)> {
-    if lane_riesenfeld_tiles::<A>(src, m, levels, out).is_some() {
-        return Ok(());
-    }
-    // The levels alternate, the last in the first buffer for an even count.
-    if levels.is_multiple_of(2) {
-        out.clone_from(src);
-        lane_riesenfeld_levels::<A>(out, src, m, levels)
-    } else {
-        lane_riesenfeld_levels::<A>(src, out, m, levels)
+        by_levels(src, out, closed, levels, None, scheme, level)
     }
 }
 

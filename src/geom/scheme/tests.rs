@@ -265,8 +265,8 @@ fn threaded_paths_report_the_first_opposite_normals() {
     for i in [30_000, 20_000] {
         data[i + 1].n = -data[i].n;
     }
-    // One level, and three (where the 4-point levels stay in lanes and the
-    // error comes from the first of them).
+    // One level, and three (where the 4-point levels go tile by tile, the
+    // tiles meet the normals, and the levels one by one then name them).
     for (scheme, levels) in [
         (Scheme::mlr(1), 1),
         (Scheme::mlr(3), 1),
@@ -930,6 +930,7 @@ fn tiles_equal_the_levels_one_by_one_bit_for_bit() {
         Scheme::mlr(7),
         Scheme::Llr { m: 3 },
         Scheme::mlr(3).with_average(Avg::NormalConsistent),
+        Scheme::mlr(1).with_average(Avg::NormalConsistent),
     ];
     // The last two are long enough for two threads (one tile of one control
     // edge per thread's chunk, and tiles of 16).
@@ -966,7 +967,7 @@ fn tiles_equal_the_levels_one_by_one_bit_for_bit() {
         }
     }
     // (A shape whose normals turn a half turn somewhere is passed over.)
-    assert!(compared >= 120, "{compared} of 144 compared");
+    assert!(compared >= 130, "{compared} of 160 compared");
     // Opposite normals across edge 200 → 201, inside the first tile (of
     // 256 control edges at four levels), not at its ends.
     let mut sharp = wobbly(400, 9);
