@@ -381,8 +381,9 @@ pub(super) fn lane_riesenfeld_tiles<A: LaneAverage>(
 
 /// Pairs per tile at the last level of [`lane_riesenfeld_tiles`] (the
 /// level before in lanes, `16·TILE_PAIRS` bytes, stays in the second-level
-/// cache).
-const TILE_PAIRS: usize = 4096;
+/// cache). At 10,000 × 5, MLR m = 3 took 1.10× this one's time with half
+/// of it; at 10,000 × 6 the two were even (measured).
+const TILE_PAIRS: usize = 8192;
 
 /// One tile of [`lane_riesenfeld_tiles`]: the control pairs `stretch`
 /// through `levels` levels in `lanes`, the last level's pairs into `out`
