@@ -3,8 +3,8 @@
 
 use super::kernels::{
     Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, MIXED, OBTUSE, OPPOSITE,
-    SERIES_MISS, Sink, StretchOut, VectorFlags, View, block_terms, fill_in_parallel, half_into,
-    series_max, two, vectors, vectors_mut,
+    SERIES_MISS, Sink, StretchOut, VectorFlags, View, block_terms, by_tiles, fill_in_parallel,
+    half_into, series_max, two, vectors, vectors_mut,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -482,30 +482,14 @@ pub(super) fn four_point_tiles<A: LaneAverage>(
     let edges = if closed { n } else { n - 1 };
     // Control edges per tile: about `TILE_EDGES` edges at the last level.
     let per = (TILE_EDGES >> (levels - 1)).max(1);
-    let (made, per_tile) = (edges << levels, per << levels);
-    let run = |t: usize, sink: Sink<'_>| {
-        let stretch = t * per..((t + 1) * per).min(edges);
+    by_tiles(out, edges, per, levels, src[0], |stretch, sink| {
         with_scratch(|scratch| {
             let mut lanes = std::mem::take(&mut scratch.tile);
             let done = tile::<A>(src, closed, levels, stretch, &mut lanes, scratch, sink);
             scratch.tile = lanes;
             done
         })
-    };
-    out.clear();
-    if made >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
-        use rayon::prelude::*;
-        fill_in_parallel(out, made, src[0]);
-        out.par_chunks_mut(per_tile)
-            .enumerate()
-            .try_for_each(|(t, chunk)| run(t, Sink::Slice(chunk)))?;
-    } else {
-        out.reserve(made + usize::from(!closed));
-        let mut pairs = Vec::new();
-        for t in 0..edges.div_ceil(per) {
-            run(t, Sink::Vec(out, &mut pairs))?;
-        }
-    }
+    })?;
     if !closed {
         // Every level ends in the last control pair.
         out.push(src[n - 1]);

@@ -5,7 +5,7 @@
 use super::super::average::{
     circle_half_with, circle_minus_one_with, conj, geodesic_with, half_angle, rotation_between,
 };
-use super::Pnp;
+use super::{PARALLEL_MIN_PAIRS, Pnp};
 
 /// The binary averages a scheme is built from; `None` means opposite normals.
 pub(super) trait Average {
@@ -1527,6 +1527,40 @@ pub(super) fn interleave_lanes(even: View<'_>, odd: View<'_>, to: &mut [&mut [f6
         for t in 0..half {
             pairs[t] = [e[t], o[t]];
         }
+    }
+}
+
+/// The last level of a refinement by `levels` levels, tile by tile, into
+/// `out` (room kept for one pair more): `tile(stretch, sink)` writes the
+/// `2^levels` pairs of each of the control edges (or pairs) `stretch`,
+/// `per` of them a tile out of `items`, through `sink`, appended in order
+/// on one thread, or into the tile's own stretch of `out` (filled first,
+/// see [`fill_in_parallel`]) on rayon's threads where the level is long
+/// enough. `None` where a tile said so.
+pub(super) fn by_tiles(
+    out: &mut Vec<Pnp>,
+    items: usize,
+    per: usize,
+    levels: u32,
+    fill: Pnp,
+    tile: impl Fn(std::ops::Range<usize>, Sink<'_>) -> Option<()> + Sync,
+) -> Option<()> {
+    let (made, per_tile) = (items << levels, per << levels);
+    let tile = |t: usize, sink: Sink<'_>| tile(t * per..((t + 1) * per).min(items), sink);
+    out.clear();
+    if made >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        fill_in_parallel(out, made, fill);
+        out.par_chunks_mut(per_tile)
+            .enumerate()
+            .try_for_each(|(t, chunk)| tile(t, Sink::Slice(chunk)))
+    } else {
+        out.reserve(made + 1);
+        let mut pairs = Vec::new();
+        for t in 0..made.div_ceil(per_tile) {
+            tile(t, Sink::Vec(out, &mut pairs))?;
+        }
+        Some(())
     }
 }
 

@@ -2,7 +2,7 @@
 //! `m = 1`, the fused single-pass level and the multi-pass reference level.
 
 use super::kernels::{
-    Average, LaneAverage, Lanes, Sink, StretchOut, View, fill_in_parallel, half_into,
+    Average, LaneAverage, Lanes, Sink, StretchOut, View, by_tiles, fill_in_parallel, half_into,
     interleave_lanes,
 };
 use super::{PARALLEL_MIN_PAIRS, Pnp, StepError};
@@ -349,34 +349,16 @@ pub(super) fn lane_riesenfeld_tiles<A: LaneAverage>(
     levels: u32,
     out: &mut Vec<Pnp>,
 ) -> Option<()> {
-    let n = src.len();
     // Control pairs per tile: about `TILE_PAIRS` pairs at the last level.
     let per = (TILE_PAIRS >> levels).max(1);
-    let (total, per_tile) = (n << levels, per << levels);
-    let run = |t: usize, sink: Sink<'_>| {
-        let stretch = t * per..((t + 1) * per).min(n);
+    by_tiles(out, src.len(), per, levels, src[0], |stretch, sink| {
         with_scratch(|scratch| {
             let mut lanes = std::mem::take(&mut scratch.tile);
             let done = lr_tile::<A>(src, m, levels, stretch, &mut lanes, scratch, sink);
             scratch.tile = lanes;
             done
         })
-    };
-    out.clear();
-    if total >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
-        use rayon::prelude::*;
-        fill_in_parallel(out, total, src[0]);
-        out.par_chunks_mut(per_tile)
-            .enumerate()
-            .try_for_each(|(t, chunk)| run(t, Sink::Slice(chunk)))
-    } else {
-        out.reserve(total);
-        let mut pairs = Vec::new();
-        for t in 0..n.div_ceil(per) {
-            run(t, Sink::Vec(out, &mut pairs))?;
-        }
-        Some(())
-    }
+    })
 }
 
 /// Pairs per tile at the last level of [`lane_riesenfeld_tiles`] (the
