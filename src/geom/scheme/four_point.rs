@@ -482,6 +482,9 @@ pub(super) fn four_point_tiles<A: LaneAverage>(
     let edges = if closed { n } else { n - 1 };
     // Control edges per tile: about `TILE_EDGES` edges at the last level.
     let per = (TILE_EDGES >> (levels - 1)).max(1);
+    // Room for the last control pair too.
+    out.clear();
+    out.reserve((edges << levels) + usize::from(!closed));
     by_tiles(out, edges, per, levels, src[0], |stretch, sink| {
         with_scratch(|scratch| {
             let mut lanes = std::mem::take(&mut scratch.tile);

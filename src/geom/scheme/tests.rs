@@ -992,6 +992,28 @@ fn tiles_equal_the_levels_one_by_one_bit_for_bit() {
     }
 }
 
+/// A refinement's result is allocated once, at its length: the tiles
+/// reserve no more room than `refine_into_core` did (one pair more made the
+/// whole result move to a new allocation at every call: 5,000 page faults
+/// at 10,000 × 6 and 5× the time, seen in the benchmarks).
+#[test]
+fn the_result_is_allocated_once_at_its_length() {
+    let data = wobbly(300, 2);
+    for scheme in [
+        Scheme::m4pt(),
+        Scheme::L4pt,
+        Scheme::mlr(3),
+        Scheme::Llr { m: 2 },
+    ] {
+        for closed in [true, false] {
+            let Ok(fine) = refine(Polygon::new(&data, closed), scheme, 5).map(|r| r.pnps) else {
+                continue;
+            };
+            assert_eq!(fine.capacity(), fine.len(), "{scheme} closed {closed}");
+        }
+    }
+}
+
 /// `refine_into` gives `refine`'s pairs bit for bit and its errors, for
 /// every scheme, open and closed, at every level count, with one pair of
 /// buffers reused throughout (so each call starts from what the one before
