@@ -400,6 +400,22 @@ fn bench_edit_latency(c: &mut Criterion) {
                 BatchSize::LargeInput,
             );
         });
+        // A full recompute of a cache that holds the curve already (two
+        // pairs moved, so not one pair's update): its memory is reused.
+        let mut again = curve.clone();
+        let mut cache = CurveCache::default();
+        cache.update(&again, levels);
+        let (moved, home) = (again.pnps[10].p, again.pnps[20].p);
+        let mut flip = false;
+        g.bench_function(format!("{name}_full_again"), |b| {
+            b.iter(|| {
+                flip = !flip;
+                let shift = if flip { 1e-4 } else { 0.0 };
+                again.pnps[10].p = moved + DVec2::splat(shift);
+                again.pnps[20].p = home + DVec2::splat(shift);
+                black_box(cache.update(&again, levels))
+            })
+        });
     }
     // Through the editor: the edit as a drag applies it (a gesture step),
     // then the editor's cache update at the screen-depth zoom (400 physical

@@ -137,13 +137,30 @@ fn next_revision() -> u64 {
 }
 
 impl Refined {
-    fn compute(curve: &Curve, scheme: Scheme, levels: u32) -> Self {
+    /// The curve refined afresh, into the memory of `reuse` (the pairs it
+    /// replaces) with the working memory of `buffers`, so that a full
+    /// recompute of a curve of the same size allocates nothing: a fresh
+    /// result of 1.6 million pairs (51 MB) came from new pages at every
+    /// recompute, about a third of its time.
+    fn compute(
+        curve: &Curve,
+        scheme: Scheme,
+        levels: u32,
+        buffers: &mut geom::RefineBuffers,
+        reuse: Vec<Pnp>,
+    ) -> Self {
         // Through the corners: the chain of pieces between them (with no
         // corners, exactly `geom::refine`).
-        let refine = |levels: u32| geom::refine(curve.polygon(), scheme, levels);
+        let mut chain = geom::Refined {
+            pnps: reuse,
+            corners: Vec::new(),
+        };
+        let mut refine = |levels: u32, chain: &mut geom::Refined| {
+            geom::refine_into(curve.polygon(), scheme, levels, buffers, chain)
+        };
         let corners: Vec<usize>;
-        let mut out = match refine(levels) {
-            Ok(chain) => {
+        let mut out = match refine(levels, &mut chain) {
+            Ok(()) => {
                 corners = chain.corners.iter().map(|c| c.index).collect();
                 Self::finite(chain.pnps, levels, None)
             }
@@ -157,7 +174,8 @@ impl Refined {
                     },
                     _ => 0,
                 };
-                let chain = refine(ok_levels).unwrap_or_default();
+                // (On an error `refine_into` leaves the chain empty.)
+                let _ = refine(ok_levels, &mut chain);
                 corners = chain.corners.iter().map(|c| c.index).collect();
                 let pnps = chain.pnps;
                 Self::finite(pnps, ok_levels, Some(error))
@@ -352,6 +370,9 @@ pub struct CurveCache {
     /// How many updates were incremental, and how many full (for tests and
     /// the status of the cache).
     pub counts: UpdateCounts,
+    /// The working memory of the full recomputes (see
+    /// [`geom::RefineBuffers`]).
+    buffers: geom::RefineBuffers,
     /// The zoom (physical pixels per canvas unit) and the levels the curve was
     /// last resolved to, for [`CurveCache::levels_for`] (`None` after a fixed
     /// level).
@@ -603,9 +624,12 @@ impl CurveCache {
             }
             Update::Full => {}
         }
-        self.modified = Refined::compute(curve, curve.scheme, levels);
+        let buffers = &mut self.buffers;
+        let reuse = std::mem::take(&mut self.modified.pnps);
+        self.modified = Refined::compute(curve, curve.scheme, levels, buffers, reuse);
         let comparison = curve.comparison_scheme();
-        self.comparison = Refined::compute(curve, comparison, levels);
+        let reuse = std::mem::take(&mut self.comparison.pnps);
+        self.comparison = Refined::compute(curve, comparison, levels, buffers, reuse);
         self.issues = edge_issues(&curve.pnps, curve.closed);
         self.scale = coord_scale(&curve.pnps);
         self.counts.full += 1;
@@ -1202,6 +1226,26 @@ mod tests {
         assert_eq!(cache.update(&curve, 5), Update::Full);
         assert!(cache.modified.error.is_none());
         assert_same(&cache, &curve, 5, "repaired");
+    }
+
+    /// A full recompute of a curve of the same size refines into the
+    /// memory the cache holds (both curves), and gives what a fresh cache
+    /// gives.
+    #[test]
+    fn a_full_recompute_reuses_the_cache_s_memory() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut curve = wobbly(40, true, &mut rng);
+        let mut cache = CurveCache::default();
+        assert_eq!(cache.update(&curve, 5), Update::Full);
+        let held = (cache.modified.pnps.as_ptr(), cache.comparison.pnps.as_ptr());
+        curve.pnps[3].p.x += 0.1;
+        curve.pnps[9].p.x += 0.1;
+        assert_eq!(cache.update(&curve, 5), Update::Full);
+        assert_eq!(
+            (cache.modified.pnps.as_ptr(), cache.comparison.pnps.as_ptr()),
+            held
+        );
+        assert_same(&cache, &curve, 5, "after the recompute");
     }
 
     #[test]

@@ -213,8 +213,7 @@ pub fn refine(polygon: Polygon<'_>, scheme: Scheme, levels: u32) -> Result<Refin
 /// corners into them again allocates nothing once they have grown to the
 /// size of the refinement ([`refine`] allocates its result each time, and
 /// keeps the level before the last in a buffer per thread, up to 2²⁰
-/// pairs). A polygon with corners, and the Dodgson–Sabin scheme, still
-/// allocate their result.
+/// pairs). A polygon with corners still allocates its result.
 ///
 /// # Errors
 /// As [`refine`]; `out` is then empty.
