@@ -19,7 +19,8 @@ pub(super) type Coincident = (usize, usize);
 /// buffers ([`DS_POINTS`]), so that a call allocates nothing but what `out`
 /// still lacks: with a fresh pair of point buffers each call, a refinement
 /// of 10,000 points × 6 levels met 5,000 page faults (its buffers' 20 MB,
-/// handed back to the system at each return) and took 8× its time.
+/// handed back to the system at each return) and took twice its time
+/// (21 against 10 ms on one thread, measured).
 ///
 /// `Err((level, (i, j)))` names the first coincident points `i` and `j`, in
 /// the points of `level` (0: the control points).

@@ -456,8 +456,9 @@ pub(super) fn four_point_pairs<A: Average>(
 ///
 /// A tile is a stretch of the polygon's edges `e₀ … e₁ − 1` taken through
 /// every level while its levels are in the cache, so that no level but the
-/// last ever reaches memory (M4Pt's levels between, 10 MB at 10,000 × 6,
-/// written and read back were a third of its time). At the last level the
+/// last ever reaches memory (M4Pt's level before the last, 10 MB at
+/// 10,000 × 6, was written at one level and read back at the next; with
+/// tiles M4Pt takes about 0.8× its time). At the last level the
 /// tile's edges are `2^{L−1}·[e₀, e₁)`, whose pairs are the result's
 /// `2^L·[e₀, e₁)`; going back a level, the edges `[E, F)` need the pairs
 /// `E − 1 … F + 1`, made by the edges `⌊(E − 1)/2⌋ … ⌊(F + 1)/2⌋` of the

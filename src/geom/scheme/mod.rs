@@ -463,12 +463,11 @@ fn refine_into_core(
     // The 4-point levels and the closed Lane–Riesenfeld ones go tile by
     // tile (`four_point_tiles`, `lane_riesenfeld_tiles`) where no one looks
     // at the levels: the control polygon stays apart from `out`.
-    let tiles = visit.is_none()
+    let tiles = by_levels_scheme
+        && visit.is_none()
         && n >= 3
         && match scheme {
             Scheme::M4pt { .. } | Scheme::L4pt => true,
-            // (m = 1 with the circle or linear average is sampled in closed
-            // form, below.)
             Scheme::Mlr { .. } | Scheme::Llr { .. } => closed,
             _ => false,
         };
