@@ -46,6 +46,8 @@ struct ChainLanes {
     ry: Vec<f64>,
     nrx: Vec<f64>,
     nry: Vec<f64>,
+    /// The series tier the last block took (see [`block_chains`]), or `0`.
+    terms: usize,
 }
 
 impl ChainLanes {
@@ -171,6 +173,12 @@ fn fp_block<S: pulp::Simd, A: LaneAverage>(
 /// the block takes the series tier of its widest angle (see
 /// [`block_terms`]), the exact chains where some angle is too wide, both
 /// where the block has both kinds.
+///
+/// A block first tries the tier the last one took (`chain.terms`): where
+/// every pair's `v` is within that tier's bound (no [`SERIES_MISS`]), its
+/// pass gives each pair the bits of the pass [`block_terms`] would choose,
+/// the series being nested; only a miss costs the pass again. This spares
+/// most blocks [`block_terms`]' own pass over the normals.
 #[inline(always)]
 fn block_chains<S: pulp::Simd, A: LaneAverage>(
     simd: S,
@@ -180,7 +188,18 @@ fn block_chains<S: pulp::Simd, A: LaneAverage>(
     count: usize,
 ) -> u64 {
     let (nx, ny) = (&nx[..count + 1], &ny[..count + 1]);
-    let mut found = match block_terms(simd, &nx[..count], &ny[..count], &nx[1..], &ny[1..]) {
+    let tried = match chain.terms {
+        2 => chains::<A, 2>(nx, ny, chain, count),
+        3 => chains::<A, 3>(nx, ny, chain, count),
+        6 => chains::<A, 6>(nx, ny, chain, count),
+        _ => SERIES_MISS,
+    };
+    if tried & SERIES_MISS == 0 {
+        return tried;
+    }
+    let terms = block_terms(simd, &nx[..count], &ny[..count], &nx[1..], &ny[1..]);
+    chain.terms = terms;
+    let mut found = match terms {
         2 => chains::<A, 2>(nx, ny, chain, count),
         3 => chains::<A, 3>(nx, ny, chain, count),
         6 => chains::<A, 6>(nx, ny, chain, count),
@@ -217,6 +236,7 @@ fn chains<A: LaneAverage, const MODE: usize>(
         ry,
         nrx,
         nry,
+        ..
     } = chain;
     let (bracket, rx, ry) = (&mut bracket[..count], &mut rx[..count], &mut ry[..count]);
     let (nrx, nry) = (&mut nrx[..count], &mut nry[..count]);
@@ -336,6 +356,9 @@ impl<A: LaneAverage> pulp::WithSimd for FpEdges<'_, A> {
             ..
         } = self;
         let n = src.len();
+        // A fresh level: its first block chooses its tier (see
+        // [`block_chains`]).
+        scratch.chain.terms = 0;
         let mut s = first;
         while s < end {
             let w = BLOCK.min(end - s);
@@ -621,6 +644,9 @@ impl<A: LaneAverage> pulp::WithSimd for LaneEdges<'_, A> {
             scratch,
             ..
         } = self;
+        // Each level's angles are half its parent's: its first block
+        // chooses its tier afresh.
+        scratch.chain.terms = 0;
         let mut s = first;
         while s < end {
             let w = BLOCK.min(end - s);

@@ -699,6 +699,16 @@ fn block_inputs() -> Vec<(String, Vec<Pnp>)> {
         }
         inputs.push((format!("sharp {k}"), sharp));
     }
+    // Each block of edges (128 of them) in a series tier of its own, up and
+    // down: a block first tries the last one's tier (see `block_chains`),
+    // which here misses, takes more terms than needed, and meets exact ones.
+    let mut tiers = wobbly(900, 5);
+    let mut angle = 0.0_f64;
+    for (i, q) in tiers.iter_mut().enumerate() {
+        angle += [1e-5, 1e-2, 1e-5, 0.5, 1e-3, 3e-5, 2.0][(i / 128) % 7];
+        q.n = DVec2::from_angle(angle);
+    }
+    inputs.push(("tiers by block".into(), tiers));
     let base = wobbly(300, 77);
     let mut parallel = base.clone();
     for q in &mut parallel {
