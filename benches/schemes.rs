@@ -17,6 +17,7 @@ use std::time::Duration;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group};
 use pnp_sketch::geom::{
     Average, DVec2, Pnp, Polygon, Scheme, circle_average, linear_average, refine, refine_update,
+    refine_visiting,
 };
 
 /// A closed, irregular star-ish polygon of `n` pairs with smooth-ish normals:
@@ -456,8 +457,9 @@ fn faults() {
 
 /// `PNP_BENCH_PROFILE=NAME[,ROUNDS]`: `ROUNDS` (default 3) refinements of
 /// 10,000 closed vertices × 6 levels by the scheme `NAME` (an id of
-/// `SCHEMES`, or `points_4pt`/`points_bspline3`), and nothing else: the
-/// run to put under `valgrind --tool=callgrind`.
+/// `SCHEMES`, or `points_4pt`/`points_bspline3`; `visit:NAME` refines
+/// through `refine_visiting`, level by level), and nothing else: the run
+/// to put under `valgrind --tool=callgrind`.
 fn profile(spec: &str) {
     let (name, rounds) = spec.split_once(',').unwrap_or((spec, "3"));
     let rounds: usize = rounds.parse().unwrap_or(3);
@@ -468,7 +470,16 @@ fn profile(spec: &str) {
         let len = match name {
             "points_4pt" => four_point_points(&points, LEVELS, &mut spare).len(),
             "points_bspline3" => bspline3_points(&points, LEVELS, &mut spare).len(),
-            _ => match SCHEMES.iter().find(|&&s| id(s) == name) {
+            _ => match SCHEMES
+                .iter()
+                .find(|&&s| id(s) == name.trim_start_matches("visit:"))
+            {
+                Some(&scheme) if name.starts_with("visit:") => {
+                    refine_visiting(Polygon::new(&data, true), scheme, LEVELS, |_, _, q| {
+                        black_box(q.len());
+                    })
+                    .map_or(0, |r| r.pnps.len())
+                }
                 Some(&scheme) => {
                     refine(Polygon::new(&data, true), scheme, LEVELS).map_or(0, |r| r.pnps.len())
                 }

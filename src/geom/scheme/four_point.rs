@@ -4,7 +4,7 @@
 use super::kernels::{
     Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, MIXED, OBTUSE, OPPOSITE,
     SERIES_MISS, Sink, StretchOut, VectorFlags, View, block_terms, by_tiles, fill_in_parallel,
-    half_into, series_max, two, vectors, vectors_mut,
+    series_max, two, vectors, vectors_mut,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -13,20 +13,23 @@ use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
 /// exactly the arithmetic of [`four_point_pairs`] (so bit for bit the same
 /// pairs).
 ///
-/// The level is made block by block: each block of edges gathers the pairs
-/// it depends on (with the ghosts of an open polygon) into [`Lanes`] in the
-/// first-level cache, works out each edge's `⊙_{−⅛}` chain once, then the two
-/// `⊙_{−⅛}` averages and the `⊙_½` of every new pair, each as one loop over
-/// the block's coordinates (compiled for the widest vector instructions the
-/// processor has), and writes its pairs once. Where a block meets opposite
-/// normals the whole level is made again by [`four_point_pairs`], which
-/// names the edge exactly.
+/// The level is one level of [`four_point_tiles`]: each tile loads the
+/// pairs its edges depend on into [`Lanes`], and each block of edges works
+/// out its `⊙_{−⅛}` chains once, then the two `⊙_{−⅛}` averages and the
+/// `⊙_½` of every new pair in loops over the block's coordinates (compiled
+/// for the widest vector instructions the processor has), and writes its
+/// pairs once. Where a block meets opposite normals the whole level is
+/// made again by [`four_point_pairs`], which names the edge exactly, as it
+/// makes polygons of two pairs.
 pub(super) fn four_point_level<A: LaneAverage>(
     src: &[Pnp],
     closed: bool,
     out: &mut Vec<Pnp>,
 ) -> Result<(), StepError> {
-    if fp_blocks::<A>(src, closed, out).is_none() {
+    if src.len() < 3 {
+        return four_point_pairs::<A>(src, closed, out);
+    }
+    if four_point_tiles::<A>(src, closed, 1, out).is_none() {
         #[cfg(test)]
         super::tests::FALLBACKS.with(|n| n.set(n.get() + 1));
         return four_point_pairs::<A>(src, closed, out);
@@ -71,17 +74,10 @@ impl ChainLanes {
 /// block and (per thread) from call to call.
 #[derive(Default)]
 struct FpScratch {
-    /// `P_{s−1} … P_{s+w+1}` for the edges `s … s + w − 1`.
-    src: Lanes,
-    /// The chain of edge `src[k] → src[k + 1]`.
+    /// The chain of edge `P_k → P_{k+1}` of a block.
     chain: ChainLanes,
-    /// The left and right `⊙_{−⅛}` averages of each edge.
-    left: Lanes,
-    right: Lanes,
-    /// The new pairs.
+    /// The new pairs of a block of the last level.
     new: Lanes,
-    /// The same as pairs, on their way to the level (see [`Sink`]).
-    pairs: Vec<Pnp>,
     /// A tile's levels, one after the other (see [`four_point_tiles`]).
     tile: [Lanes; 2],
 }
@@ -97,75 +93,6 @@ fn with_scratch<R>(f: impl FnOnce(&mut FpScratch) -> R) -> R {
         Ok(mut scratch) => f(&mut scratch),
         Err(_) => f(&mut FpScratch::default()),
     })
-}
-
-/// One block of edges: the chains, averages and new pairs of the edges
-/// whose pairs `P_{s−1} … P_{s+w+1}` are in `scratch.src` (`w + 3` of
-/// them), then the `2w` output pairs (`P_i` and edge `i`'s new pair) into
-/// `out` at `at`. Returns `None` where some normals were opposite.
-#[inline(always)]
-fn fp_block<S: pulp::Simd, A: LaneAverage>(
-    simd: S,
-    scratch: &mut FpScratch,
-    w: usize,
-    out: &mut Sink<'_>,
-    at: usize,
-) -> Option<()> {
-    let FpScratch {
-        src,
-        chain,
-        left,
-        right,
-        new,
-        ..
-    } = scratch;
-    let found = block_chains::<S, A>(simd, &src.nx[..w + 3], &src.ny[..w + 3], chain, w + 2);
-    left.resize(w);
-    right.resize(w);
-    let (x, y, nx, ny) = (
-        &src.x[..w + 3],
-        &src.y[..w + 3],
-        &src.nx[..w + 3],
-        &src.ny[..w + 3],
-    );
-    let (bracket, rx, ry) = (
-        &chain.bracket[..w + 2],
-        &chain.rx[..w + 2],
-        &chain.ry[..w + 2],
-    );
-    let (nrx, nry) = (&chain.nrx[..w + 2], &chain.nry[..w + 2]);
-    let (lx, ly, lnx, lny) = (
-        &mut left.x[..w],
-        &mut left.y[..w],
-        &mut left.nx[..w],
-        &mut left.ny[..w],
-    );
-    let (qx, qy, qnx, qny) = (
-        &mut right.x[..w],
-        &mut right.y[..w],
-        &mut right.nx[..w],
-        &mut right.ny[..w],
-    );
-    for t in 0..w {
-        let g = |k: usize| [x[k], y[k], nx[k], ny[k]];
-        let c = |k: usize| ChainLane {
-            bracket: bracket[k],
-            rx: rx[k],
-            ry: ry[k],
-            nrx: nrx[k],
-            nry: nry[k],
-        };
-        let l = A::backward_lane(g(t), g(t + 1), &c(t));
-        let r = A::forward_lane(g(t + 2), g(t + 3), &c(t + 2));
-        (lx[t], ly[t], lnx[t], lny[t]) = (l[0], l[1], l[2], l[3]);
-        (qx[t], qy[t], qnx[t], qny[t]) = (r[0], r[1], r[2], r[3]);
-    }
-    let rare = half_into::<S, A>(simd, left.view(0, w), right.view(0, w), new);
-    if rare || found & OPPOSITE != 0 {
-        return None;
-    }
-    out.put(src.view(1, w), new.view(0, w), at, 2 * w);
-    Some(())
 }
 
 /// The chains of the edges with normals `(nx[k], ny[k]) → (nx[k + 1],
@@ -267,122 +194,6 @@ fn chains<A: LaneAverage, const MODE: usize>(
         miss |= f & SERIES_MISS != 0;
     }
     u64::from(opposite) | (u64::from(obtuse) << 1) | (u64::from(miss) << 2)
-}
-
-/// The level of [`four_point_level`] by blocks; `None` where some normals
-/// were opposite.
-fn fp_blocks<A: LaneAverage>(src: &[Pnp], closed: bool, out: &mut Vec<Pnp>) -> Option<()> {
-    let n = src.len();
-    out.clear();
-    let ghosts = if closed {
-        None
-    } else {
-        Some((
-            A::minus_one(&src[0], &src[1])?,
-            A::minus_one(&src[n - 1], &src[n - 2])?,
-        ))
-    };
-    let edges = if closed { n } else { n - 1 };
-    if 2 * edges >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
-        use rayon::prelude::*;
-        // Stretches of edges, each worked out whole by one thread with
-        // exactly the serial arithmetic, so the result does not depend on
-        // threads.
-        const STRETCH: usize = 32 * BLOCK;
-        fill_in_parallel(out, 2 * edges, src[0]);
-        out.par_chunks_mut(2 * STRETCH)
-            .enumerate()
-            .try_for_each(|(k, chunk)| {
-                with_scratch(|scratch| {
-                    pulp::Arch::new().dispatch(FpEdges::<A> {
-                        src,
-                        ghosts,
-                        first: k * STRETCH,
-                        end: (k * STRETCH + chunk.len() / 2).min(edges),
-                        out: Sink::Slice(chunk),
-                        scratch,
-                        average: std::marker::PhantomData,
-                    })
-                })
-            })?;
-    } else {
-        with_scratch(|scratch| {
-            let mut pairs = std::mem::take(&mut scratch.pairs);
-            let done = pulp::Arch::new().dispatch(FpEdges::<A> {
-                src,
-                ghosts,
-                first: 0,
-                end: edges,
-                out: Sink::Vec(out, &mut pairs),
-                scratch,
-                average: std::marker::PhantomData,
-            });
-            scratch.pairs = pairs;
-            done
-        })?;
-    }
-    if !closed {
-        out.push(src[n - 1]);
-    }
-    Some(())
-}
-
-/// The edges `first … end − 1` of a 4-point level into `out`, block by
-/// block, as a [`pulp::WithSimd`] operation so that the block loops are
-/// compiled for the widest vectors the processor has. `ghosts` are the
-/// pairs beyond the ends of an open polygon (`None`: closed).
-struct FpEdges<'a, A> {
-    src: &'a [Pnp],
-    ghosts: Option<(Pnp, Pnp)>,
-    first: usize,
-    end: usize,
-    out: Sink<'a>,
-    scratch: &'a mut FpScratch,
-    average: std::marker::PhantomData<A>,
-}
-
-impl<A: LaneAverage> pulp::WithSimd for FpEdges<'_, A> {
-    type Output = Option<()>;
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
-        let Self {
-            src,
-            ghosts,
-            first,
-            end,
-            mut out,
-            scratch,
-            ..
-        } = self;
-        let n = src.len();
-        // A fresh level: its first block chooses its tier (see
-        // [`block_chains`]).
-        scratch.chain.terms = 0;
-        let mut s = first;
-        while s < end {
-            let w = BLOCK.min(end - s);
-            // P_{s−1} … P_{s+w+1}.
-            match ghosts {
-                None => scratch.src.gather_cyclic(src, s + n - 1, w + 3),
-                Some((before, after)) => {
-                    scratch.src.clear();
-                    if s == 0 {
-                        scratch.src.push(&before);
-                    }
-                    scratch
-                        .src
-                        .extend_from(&src[s.max(1) - 1..(s + w + 2).min(n)]);
-                    if s + w + 2 > n {
-                        scratch.src.push(&after);
-                    }
-                }
-            }
-            fp_block::<S, A>(simd, scratch, w, &mut out, 2 * (s - first))?;
-            s += w;
-        }
-        Some(())
-    }
 }
 
 /// One level of M4Pt/L4Pt from `src` (at least 2 pairs) into `out`, pair by
@@ -621,7 +432,8 @@ fn tile<A: LaneAverage>(
 
 /// The edges `first … end − 1` of a 4-point level whose pairs are in the
 /// lanes `src` (as [`four_point_tiles`] keeps them) into `out`, block by
-/// block, as a [`pulp::WithSimd`] operation (see [`FpEdges`]).
+/// block, as a [`pulp::WithSimd`] operation, so that the block loops are
+/// compiled for the widest vectors the processor has.
 struct LaneEdges<'a, A> {
     src: &'a Lanes,
     first: usize,

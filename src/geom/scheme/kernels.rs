@@ -424,15 +424,6 @@ impl Lanes {
         self.x.len()
     }
 
-    /// Appends one pair.
-    #[inline(always)]
-    pub(super) fn push(&mut self, q: &Pnp) {
-        self.x.push(q.p.x);
-        self.y.push(q.p.y);
-        self.nx.push(q.n.x);
-        self.ny.push(q.n.y);
-    }
-
     /// Appends the pairs of `src`.
     #[inline(always)]
     pub(super) fn extend_from(&mut self, src: &[Pnp]) {

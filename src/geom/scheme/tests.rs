@@ -1296,8 +1296,8 @@ fn explicit_vector_halves_equal_the_pair_by_pair_half_bit_for_bit() {
                     if spread > 3.0 && i % 7 == 3 {
                         q.n = -p.n;
                     }
-                    a.push(&p);
-                    b.push(&q);
+                    a.extend_from(&[p]);
+                    b.extend_from(&[q]);
                 }
                 for (arch_name, arch) in &archs {
                     let mut out = Lanes::default();
