@@ -446,14 +446,6 @@ impl Lanes {
         }
     }
 
-    /// Replaces the lanes by pairs `start, start + 1, …` of `src`, `count`
-    /// of them, cyclically (indices mod `src.len()`).
-    #[inline(always)]
-    pub(super) fn gather_cyclic(&mut self, src: &[Pnp], start: usize, count: usize) {
-        self.resize(count);
-        self.load_cyclic(src, start, count);
-    }
-
     /// Overwrites pairs `0 … count − 1` with pairs `start, start + 1, …` of
     /// `src`, cyclically, after [`Lanes::room`] for them (longer lanes keep
     /// their length, so that lanes reused for levels of several lengths are

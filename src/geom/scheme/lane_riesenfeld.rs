@@ -2,10 +2,9 @@
 //! `m = 1`, the fused single-pass level and the multi-pass reference level.
 
 use super::kernels::{
-    Average, LaneAverage, Lanes, Sink, StretchOut, View, by_tiles, fill_in_parallel, half_into,
-    interleave_lanes,
+    Average, LaneAverage, Lanes, Sink, StretchOut, View, by_tiles, half_into, interleave_lanes,
 };
-use super::{PARALLEL_MIN_PAIRS, Pnp, StepError};
+use super::{Pnp, StepError};
 
 /// MLR/LLR with `m = 1` at `levels ≥ 1` in one pass: each edge sampled at
 /// `2^levels` dyadic weights, then (open) the last pair. `Err(index)` names
@@ -97,9 +96,10 @@ impl<A: Average> pulp::WithSimd for SampleEdges<'_, A> {
 /// the first-level cache, inserts the midpoints and runs the `m − 1`
 /// smoothing steps there, each as one loop over the block's coordinates
 /// (compiled for the widest vector instructions the processor has), then
-/// writes its pairs once. A closed polygon gathers cyclically; an open one
-/// takes its first and last `m − 1` pairs (where the repeated ends act) from
-/// the multi-pass level of a few end pairs. Where a block meets normals
+/// writes its pairs once. A closed polygon's level is one level of
+/// [`lane_riesenfeld_tiles`]; an open one takes its first and last `m − 1`
+/// pairs (where the repeated ends act) from the multi-pass level of a few
+/// end pairs. Where a block meets normals
 /// opposite within [`OPPOSITE_TOLERANCE`](crate::geom::OPPOSITE_TOLERANCE)
 /// (the circle average's error, or the linear twin's kept normal) the whole
 /// level is made again by the multi-pass level, which names the step and
@@ -234,42 +234,8 @@ fn lr_blocks<A: LaneAverage>(src: &[Pnp], closed: bool, m: u32, out: &mut Vec<Pn
     let n = src.len();
     out.clear();
     if closed {
-        let len = 2 * n;
-        if len >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
-            use rayon::prelude::*;
-            // Stretches of output, each from its own blocks with exactly the
-            // serial arithmetic, so the result does not depend on threads.
-            const STRETCH: usize = 32 * BLOCK;
-            fill_in_parallel(out, len, src[0]);
-            return out
-                .par_chunks_mut(2 * STRETCH)
-                .enumerate()
-                .try_for_each(|(k, chunk)| {
-                    with_scratch(|scratch| {
-                        pulp::Arch::new().dispatch(LrClosed::<A> {
-                            src,
-                            m,
-                            first: k * STRETCH,
-                            out: Sink::Slice(chunk),
-                            scratch,
-                            average: std::marker::PhantomData,
-                        })
-                    })
-                });
-        }
-        return with_scratch(|scratch| {
-            let mut pairs = std::mem::take(&mut scratch.pairs);
-            let done = pulp::Arch::new().dispatch(LrClosed::<A> {
-                src,
-                m,
-                first: 0,
-                out: Sink::Vec(out, &mut pairs),
-                scratch,
-                average: std::marker::PhantomData,
-            });
-            scratch.pairs = pairs;
-            done
-        });
+        // One level of the tiles.
+        return lane_riesenfeld_tiles::<A>(src, m, 1, out);
     }
     // The repeated ends reach m − 1 pairs in from each end; `ends` control
     // pairs from an end make those exactly (see `LrOpen`).
@@ -289,50 +255,10 @@ fn lr_blocks<A: LaneAverage>(src: &[Pnp], closed: bool, m: u32, out: &mut Vec<Pn
     })
 }
 
-/// The blocks of a closed MLR/LLR level from control pair `first` on, into
-/// `out` (a vector: every pair from `first` on; a slice: as many as it
-/// holds), as a [`pulp::WithSimd`] operation so that the block loops are
-/// compiled for the widest vectors the processor has.
-struct LrClosed<'a, A> {
-    src: &'a [Pnp],
-    m: u32,
-    first: usize,
-    out: Sink<'a>,
-    scratch: &'a mut LrScratch,
-    average: std::marker::PhantomData<A>,
-}
-
-impl<A: LaneAverage> pulp::WithSimd for LrClosed<'_, A> {
-    type Output = Option<()>;
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
-        let Self {
-            src,
-            m,
-            first,
-            mut out,
-            scratch,
-            ..
-        } = self;
-        let n = src.len();
-        let end = match &out {
-            Sink::Vec(..) => 2 * n,
-            Sink::Slice(s) => (2 * first + s.len()).min(2 * n),
-        };
-        let mut s = first;
-        while 2 * s < end {
-            let w = (2 * BLOCK).min(end - 2 * s);
-            scratch.src.gather_cyclic(src, s, block_sources(w, m));
-            lr_block_put::<S, A>(simd, scratch, m, w, &mut out, 2 * (s - first))?;
-            s += BLOCK;
-        }
-        Some(())
-    }
-}
-
-/// `levels ≥ 1` closed levels of MLR/LLR (of degree `m ≥ 2`, or 1 with the
-/// normal-consistent average) from the validated pairs `src` (at least 2)
+/// `levels ≥ 1` closed levels of MLR/LLR of degree `m ≥ 1` (refinements
+/// by MLR/LLR of degree 1 come this way only with the normal-consistent
+/// average, or a level at a time: the others are sampled in closed form)
+/// from the validated pairs `src` (at least 2)
 /// into `out`, tile by tile, as the 4-point levels go
 /// (`four_point_tiles`): the same pairs, bit for bit, as one level after
 /// another ([`lane_riesenfeld_fused`]); `None` where some normals were
