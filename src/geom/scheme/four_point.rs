@@ -4,7 +4,7 @@
 use super::kernels::{
     Average, BY_NARROW, BY_WIDE, ChainLane, LaneAverage, Lanes, MIXED, OBTUSE, OPPOSITE,
     SERIES_MISS, Sink, StretchOut, VectorFlags, View, block_terms, by_tiles, fill_in_parallel,
-    series_max, two, vectors, vectors_mut,
+    series_max, two, vectors, vectors_mut, with_kept,
 };
 
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
@@ -87,12 +87,9 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<FpScratch> = std::cell::RefCell::new(FpScratch::default());
 }
 
-/// Runs `f` with this thread's [`FpScratch`] (a fresh one if it is in use).
+/// Runs `f` with this thread's [`FpScratch`] (see [`with_kept`]).
 fn with_scratch<R>(f: impl FnOnce(&mut FpScratch) -> R) -> R {
-    SCRATCH.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut scratch) => f(&mut scratch),
-        Err(_) => f(&mut FpScratch::default()),
-    })
+    with_kept(&SCRATCH, f)
 }
 
 /// The chains of the edges with normals `(nx[k], ny[k]) → (nx[k + 1],

@@ -1513,6 +1513,20 @@ pub(super) fn interleave_lanes(even: View<'_>, odd: View<'_>, to: &mut [&mut [f6
     }
 }
 
+/// Runs `f` with this thread's value in `kept` (a thread-local kept from
+/// call to call, so that a kernel's buffers are allocated once), or with a
+/// fresh one where the thread's is in use (a refinement within a
+/// refinement, as a fallback may start).
+pub(super) fn with_kept<T: Default + 'static, R>(
+    kept: &'static std::thread::LocalKey<std::cell::RefCell<T>>,
+    f: impl FnOnce(&mut T) -> R,
+) -> R {
+    kept.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut value) => f(&mut value),
+        Err(_) => f(&mut T::default()),
+    })
+}
+
 /// The last level of a refinement by `levels` levels, tile by tile, into
 /// `out` (with room for just that: room for one pair more than the caller
 /// had reserved made the 20 MB result of 10,000 × 6 move at every call, with

@@ -3,6 +3,7 @@
 
 use super::kernels::{
     Average, LaneAverage, Lanes, Sink, StretchOut, View, by_tiles, half_into, interleave_lanes,
+    with_kept,
 };
 use super::{Pnp, StepError};
 
@@ -145,12 +146,9 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<LrScratch> = std::cell::RefCell::new(LrScratch::default());
 }
 
-/// Runs `f` with this thread's [`LrScratch`] (a fresh one if it is in use).
+/// Runs `f` with this thread's [`LrScratch`] (see [`with_kept`]).
 fn with_scratch<R>(f: impl FnOnce(&mut LrScratch) -> R) -> R {
-    SCRATCH.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut scratch) => f(&mut scratch),
-        Err(_) => f(&mut LrScratch::default()),
-    })
+    with_kept(&SCRATCH, f)
 }
 
 /// One block of an MLR/LLR level of degree `m`: from the control pairs
