@@ -18,9 +18,9 @@ use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
 /// out its `⊙_{−⅛}` chains once, then the two `⊙_{−⅛}` averages and the
 /// `⊙_½` of every new pair in loops over the block's coordinates (compiled
 /// for the widest vector instructions the processor has), and writes its
-/// pairs once. Where a block meets opposite normals the whole level is
-/// made again by [`four_point_pairs`], which names the edge exactly, as it
-/// makes polygons of two pairs.
+/// pairs once. A polygon of two pairs, and a level where a block meets
+/// opposite normals, are made by [`four_point_pairs`] (which then names
+/// the edge exactly).
 pub(super) fn four_point_level<A: LaneAverage>(
     src: &[Pnp],
     closed: bool,
