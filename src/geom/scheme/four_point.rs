@@ -317,7 +317,7 @@ pub(super) fn four_point_tiles<A: LaneAverage>(
     // Room for the last control pair too.
     out.clear();
     out.reserve((edges << levels) + usize::from(!closed));
-    by_tiles(out, edges, per, levels, src[0], |stretch, sink| {
+    by_tiles(out, edges, per, levels, |stretch, sink| {
         with_scratch(|scratch| {
             let mut lanes = std::mem::take(&mut scratch.tile);
             let done = tile::<A>(src, closed, levels, stretch, &mut lanes, scratch, sink);

@@ -1533,15 +1533,15 @@ pub(super) fn with_kept<T: Default + 'static, R>(
 /// 5,000 page faults, 5× the time): `tile(stretch, sink)` writes the
 /// `2^levels` pairs of each of the control edges (or pairs) `stretch`,
 /// `per` of them a tile out of `items`, through `sink`, appended in order
-/// on one thread, or into the tile's own stretch of `out` (filled first,
-/// see [`fill_in_parallel`]) on rayon's threads where the level is long
-/// enough. `None` where a tile said so.
+/// on one thread (through a block kept per thread, [`TILE_BLOCK`]), or into
+/// the tile's own stretch of `out` (filled first, see [`fill_in_parallel`];
+/// every pair is then written over) on rayon's threads where the level is
+/// long enough. `None` where a tile said so.
 pub(super) fn by_tiles(
     out: &mut Vec<Pnp>,
     items: usize,
     per: usize,
     levels: u32,
-    fill: Pnp,
     tile: impl Fn(std::ops::Range<usize>, Sink<'_>) -> Option<()> + Sync,
 ) -> Option<()> {
     let (made, per_tile) = (items << levels, per << levels);
@@ -1549,18 +1549,25 @@ pub(super) fn by_tiles(
     out.clear();
     if made >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        fill_in_parallel(out, made, fill);
+        fill_in_parallel(out, made, NO_PAIR);
         out.par_chunks_mut(per_tile)
             .enumerate()
             .try_for_each(|(t, chunk)| tile(t, Sink::Slice(chunk)))
     } else {
         out.reserve(made);
-        let mut pairs = Vec::new();
-        for t in 0..made.div_ceil(per_tile) {
-            tile(t, Sink::Vec(out, &mut pairs))?;
-        }
-        Some(())
+        with_kept(&TILE_BLOCK, |block| {
+            for t in 0..made.div_ceil(per_tile) {
+                tile(t, Sink::Vec(out, block))?;
+            }
+            Some(())
+        })
     }
+}
+
+thread_local! {
+    /// The block of pairs [`by_tiles`] appends through on one thread, kept
+    /// so that a refinement into kept buffers allocates nothing.
+    static TILE_BLOCK: std::cell::RefCell<Vec<Pnp>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 /// `out` made `len` copies of `q` (it is empty), both threads writing: the

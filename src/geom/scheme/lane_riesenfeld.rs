@@ -100,11 +100,11 @@ impl<A: Average> pulp::WithSimd for SampleEdges<'_, A> {
 /// writes its pairs once. A closed polygon's level is one level of
 /// [`lane_riesenfeld_tiles`]; an open one takes its first and last `m − 1`
 /// pairs (where the repeated ends act) from the multi-pass level of a few
-/// end pairs. Where a block meets normals
-/// opposite within [`OPPOSITE_TOLERANCE`](crate::geom::OPPOSITE_TOLERANCE)
-/// (the circle average's error, or the linear twin's kept normal) the whole
-/// level is made again by the multi-pass level, which names the step and
-/// index exactly.
+/// end pairs. Where a block meets normals opposite within
+/// [`OPPOSITE_TOLERANCE`](crate::geom::OPPOSITE_TOLERANCE) (the circle
+/// average's error, or the linear twin's kept normal) the whole level is
+/// made again by the multi-pass level, which names the step and index
+/// exactly.
 pub(super) fn lane_riesenfeld_fused<A: LaneAverage>(
     src: &[Pnp],
     closed: bool,
@@ -256,11 +256,11 @@ fn lr_blocks<A: LaneAverage>(src: &[Pnp], closed: bool, m: u32, out: &mut Vec<Pn
 /// `levels ≥ 1` closed levels of MLR/LLR of degree `m ≥ 1` (refinements
 /// by MLR/LLR of degree 1 come this way only with the normal-consistent
 /// average, or a level at a time: the others are sampled in closed form)
-/// from the validated pairs `src` (at least 2)
-/// into `out`, tile by tile, as the 4-point levels go
-/// (`four_point_tiles`): the same pairs, bit for bit, as one level after
-/// another ([`lane_riesenfeld_fused`]); `None` where some normals were
-/// opposite (the caller then goes level by level, which names the first).
+/// from the validated pairs `src` (at least 2) into `out`, tile by tile, as
+/// the 4-point levels go (`four_point_tiles`): the same pairs, bit for bit,
+/// as one level after another ([`lane_riesenfeld_fused`]); `None` where
+/// some normals were opposite (the caller then goes level by level, which
+/// names the first).
 ///
 /// A tile is a stretch of control pairs `s₀ … s₁ − 1`, whose pairs at the
 /// last level are `2^L·[s₀, s₁)`. A level's output pairs `[P, Q)` come
@@ -275,7 +275,7 @@ pub(super) fn lane_riesenfeld_tiles<A: LaneAverage>(
 ) -> Option<()> {
     // Control pairs per tile: about `TILE_PAIRS` pairs at the last level.
     let per = (TILE_PAIRS >> levels).max(1);
-    by_tiles(out, src.len(), per, levels, src[0], |stretch, sink| {
+    by_tiles(out, src.len(), per, levels, |stretch, sink| {
         with_scratch(|scratch| {
             let mut lanes = std::mem::take(&mut scratch.tile);
             let done = lr_tile::<A>(src, m, levels, stretch, &mut lanes, scratch, sink);
