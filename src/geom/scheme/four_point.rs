@@ -44,9 +44,8 @@ const BLOCK: usize = 128;
 /// [`ChainLane`]).
 #[derive(Default)]
 struct ChainLanes {
-    bracket: Vec<f64>,
-    rx: Vec<f64>,
-    ry: Vec<f64>,
+    cx: Vec<f64>,
+    cy: Vec<f64>,
     nrx: Vec<f64>,
     nry: Vec<f64>,
     /// The series tier the last block took (see [`block_chains`]), or `0`.
@@ -59,12 +58,11 @@ impl ChainLanes {
     /// otherwise write zeros to grow them back).
     #[inline(always)]
     fn resize(&mut self, len: usize) {
-        if self.bracket.len() >= len {
+        if self.cx.len() >= len {
             return;
         }
-        self.bracket.resize(len, 0.0);
-        self.rx.resize(len, 0.0);
-        self.ry.resize(len, 0.0);
+        self.cx.resize(len, 0.0);
+        self.cy.resize(len, 0.0);
         self.nrx.resize(len, 0.0);
         self.nry.resize(len, 0.0);
     }
@@ -155,14 +153,9 @@ fn chains<A: LaneAverage, const MODE: usize>(
     chain.resize(count);
     let (nx, ny) = (&nx[..count + 1], &ny[..count + 1]);
     let ChainLanes {
-        bracket,
-        rx,
-        ry,
-        nrx,
-        nry,
-        ..
+        cx, cy, nrx, nry, ..
     } = chain;
-    let (bracket, rx, ry) = (&mut bracket[..count], &mut rx[..count], &mut ry[..count]);
+    let (cx, cy) = (&mut cx[..count], &mut cy[..count]);
     let (nrx, nry) = (&mut nrx[..count], &mut nry[..count]);
     // Two flags apart: an `or` of the bits as one number kept the loop
     // from vectorising (measured).
@@ -180,9 +173,8 @@ fn chains<A: LaneAverage, const MODE: usize>(
             _ => A::chain_lane_series::<MODE>(nx[k], ny[k], nx[k + 1], ny[k + 1]),
         };
         if A::CHAIN_POINTS {
-            bracket[k] = c.bracket;
-            rx[k] = c.rx;
-            ry[k] = c.ry;
+            cx[k] = c.cx;
+            cy[k] = c.cy;
         }
         nrx[k] = c.nrx;
         nry[k] = c.nry;
@@ -556,11 +548,7 @@ fn edges_into_lanes<A: LaneAverage, const WIDE: bool>(
         &src.nx[..w + 3],
         &src.ny[..w + 3],
     );
-    let (bracket, rx, ry) = (
-        &chain.bracket[..w + 2],
-        &chain.rx[..w + 2],
-        &chain.ry[..w + 2],
-    );
+    let (cx, cy) = (&chain.cx[..w + 2], &chain.cy[..w + 2]);
     let (nrx, nry) = (&chain.nrx[..w + 2], &chain.nry[..w + 2]);
     let [ox, oy, onx, ony] = to;
     let (ox, oy) = (&mut two(ox)[..w], &mut two(oy)[..w]);
@@ -571,9 +559,8 @@ fn edges_into_lanes<A: LaneAverage, const WIDE: bool>(
     for t in 0..w {
         let g = |k: usize| [x[k], y[k], nx[k], ny[k]];
         let c = |k: usize| ChainLane {
-            bracket: bracket[k],
-            rx: rx[k],
-            ry: ry[k],
+            cx: cx[k],
+            cy: cy[k],
             nrx: nrx[k],
             nry: nry[k],
         };
@@ -605,11 +592,7 @@ fn edges_into_new<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
         &src.nx[..w + 3],
         &src.ny[..w + 3],
     );
-    let (bracket, rx, ry) = (
-        &chain.bracket[..w + 2],
-        &chain.rx[..w + 2],
-        &chain.ry[..w + 2],
-    );
+    let (cx, cy) = (&chain.cx[..w + 2], &chain.cy[..w + 2]);
     let (nrx, nry) = (&chain.nrx[..w + 2], &chain.nry[..w + 2]);
     let (ox, oy) = (&mut new.x[..w], &mut new.y[..w]);
     let (onx, ony) = (&mut new.nx[..w], &mut new.ny[..w]);
@@ -629,9 +612,8 @@ fn edges_into_new<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
         };
         let chains = |k: usize| {
             [
-                vectors::<S>(&bracket[k..k + whole]),
-                vectors::<S>(&rx[k..k + whole]),
-                vectors::<S>(&ry[k..k + whole]),
+                vectors::<S>(&cx[k..k + whole]),
+                vectors::<S>(&cy[k..k + whole]),
                 vectors::<S>(&nrx[k..k + whole]),
                 vectors::<S>(&nry[k..k + whole]),
             ]
@@ -650,7 +632,7 @@ fn edges_into_new<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
         let mut flags = VectorFlags::new(simd);
         for t in 0..vecs {
             let g = |p: &[&[S::f64s]; 4]| [p[0][t], p[1][t], p[2][t], p[3][t]];
-            let c = |c: &[&[S::f64s]; 5]| [c[0][t], c[1][t], c[2][t], c[3][t], c[4][t]];
+            let c = |c: &[&[S::f64s]; 4]| [c[0][t], c[1][t], c[2][t], c[3][t]];
             let (left, right) =
                 A::eighths_simd(simd, (g(&p0), g(&p1), c(&c0)), (g(&p2), g(&p3), c(&c2)));
             let (q, o, b) = A::half_simd::<S, WIDE>(simd, left, right);
@@ -663,9 +645,8 @@ fn edges_into_new<S: pulp::Simd, A: LaneAverage, const WIDE: bool>(
     for t in first..w {
         let g = |k: usize| [x[k], y[k], nx[k], ny[k]];
         let c = |k: usize| ChainLane {
-            bracket: bracket[k],
-            rx: rx[k],
-            ry: ry[k],
+            cx: cx[k],
+            cy: cy[k],
             nrx: nrx[k],
             nry: nry[k],
         };

@@ -35,10 +35,11 @@ pub(super) trait Average {
 /// (see [`average`](super::average)): `e₁ = e(σ/2)`, …, `e₄ = e(σ/16)`.
 #[derive(Clone, Copy)]
 pub(super) struct EighthChain {
-    /// `−1 / (8 cos(σ/16) cos(σ/8) cos(σ/4))`.
-    bracket: f64,
-    /// `e(−σ/2 − σ/16)`, the chord rotation `R(−(1−ω)σ/2)` at `ω = −⅛`.
-    rot: glam::DVec2,
+    /// `k·e(−σ/2 − σ/16)`, the chord's map: the chord rotation
+    /// `R(−(1−ω)σ/2)` at `ω = −⅛` scaled by the bracket
+    /// `k = −1 / (8 cos(σ/16) cos(σ/8) cos(σ/4))`, one complex number, so
+    /// that an average takes one product for both.
+    chord: glam::DVec2,
     /// `e(−σ/8)`, the normal's rotation `R(ωσ)`; `None`: the normal stays
     /// `a`'s (the linear average of opposite normals now takes the identity).
     normal_rot: Option<glam::DVec2>,
@@ -51,9 +52,9 @@ impl EighthChain {
         let e2 = half_angle(e1);
         let e3 = half_angle(e2);
         let e4 = half_angle(e3);
+        let bracket = -1.0 / (8.0 * e4.x * e3.x * e2.x);
         Self {
-            bracket: -1.0 / (8.0 * e4.x * e3.x * e2.x),
-            rot: conj(e1.rotate(e4)),
+            chord: conj(e1.rotate(e4)) * bracket,
             normal_rot: Some(conj(e3)),
         }
     }
@@ -133,8 +134,7 @@ impl EighthChain {
     #[inline(always)]
     fn from_lane(c: ChainLane) -> Self {
         Self {
-            bracket: c.bracket,
-            rot: glam::DVec2::new(c.rx, c.ry),
+            chord: glam::DVec2::new(c.cx, c.cy),
             normal_rot: Some(glam::DVec2::new(c.nrx, c.nry)),
         }
     }
@@ -170,14 +170,14 @@ impl Average for Circle {
     #[inline]
     fn minus_eighth_forward(a: &Pnp, b: &Pnp, c: &EighthChain) -> Pnp {
         Pnp {
-            p: a.p + c.bracket * c.rot.rotate(b.p - a.p),
+            p: a.p + c.chord.rotate(b.p - a.p),
             n: c.normal_rot.map_or(a.n, |r| r.rotate(a.n)),
         }
     }
     #[inline]
     fn minus_eighth_backward(a: &Pnp, b: &Pnp, c: &EighthChain) -> Pnp {
         Pnp {
-            p: b.p + c.bracket * conj(c.rot).rotate(a.p - b.p),
+            p: b.p + conj(c.chord).rotate(a.p - b.p),
             n: c.normal_rot.map_or(b.n, |r| conj(r).rotate(b.n)),
         }
     }
@@ -342,8 +342,7 @@ impl Average for Linear {
             _ => {}
         }
         Some(EighthChain {
-            bracket: 0.0,
-            rot: glam::DVec2::ZERO,
+            chord: glam::DVec2::ZERO,
             // Opposite normals: the identity rotation (the first pair's
             // normal), as the block loops make it.
             normal_rot: Some(rotation_between(a.n, b.n).map_or(glam::DVec2::X, |e| {
@@ -653,13 +652,13 @@ fn half_angle_simd<S: pulp::Simd, const WIDE: bool>(
     }
 }
 
-/// The two pairs of one `⊙_{−⅛}` average and their edge's chain (`[bracket,
-/// rx, ry, nrx, nry]`), in `S`'s vectors (see
+/// The two pairs of one `⊙_{−⅛}` average and their edge's chain (`[cx, cy,
+/// nrx, nry]`), in `S`'s vectors (see
 /// [`LaneAverage::eighths_simd`]).
 pub(super) type EighthLanes<S> = (
     [<S as pulp::Simd>::f64s; 4],
     [<S as pulp::Simd>::f64s; 4],
-    [<S as pulp::Simd>::f64s; 5],
+    [<S as pulp::Simd>::f64s; 4],
 );
 
 /// A pair on plain numbers: point `x, y`, normal `nx, ny`.
@@ -739,16 +738,6 @@ fn series<const T: usize>(k: &[f64; 6], u: f64, u2: f64, v: f64) -> f64 {
 /// `f64`. In `u` rather than in `1 − cos σ`, the rotations they make stay
 /// unit where the normals' lengths are off by rounding.
 ///
-/// `−1 / (8 cos(σ/16) cos(σ/8) cos(σ/4)) = −sin(σ/16) / sin(σ/2)`, the
-/// bracket of `⊙_{−⅛}`: `−1/8, −21/4096, −7791/4194304, …`.
-const EIGHTH_BRACKET: [f64; 6] = [
-    -0.125,
-    -0.005126953125,
-    -0.0018575191497802734,
-    -0.0010143877007067204,
-    -0.0006592598572296993,
-    -0.0004717427514164818,
-];
 /// `cos(σ/8)`: `1, −1/128, −85/32768, …`.
 const COS_EIGHTH: [f64; 6] = [
     1.0,
@@ -767,23 +756,31 @@ const SIN_EIGHTH: [f64; 6] = [
     0.003728391311597079,
     0.0027449221829556336,
 ];
-/// `cos(9σ/16)`, the chord rotation of `⊙_{−⅛}`: `1, −81/512, …`.
-const COS_CHORD: [f64; 6] = [
-    1.0,
-    -0.158203125,
-    -0.04856300354003906,
-    -0.02538808062672615,
-    -0.01617746348529181,
-    -0.011447100138919808,
+/// `k·cos(9σ/16)`, the chord map's first number (see [`EighthChain`]):
+/// the bracket `k = −1 / (8 cos(σ/16) cos(σ/8) cos(σ/4)) = −sin(σ/16) /
+/// sin(σ/2)` (`−1/8, −21/4096, …`) times the chord rotation's cosine
+/// (`1, −81/512, …`), as one series: `−1/8, 15/1024, 1317/262144, …`. Its
+/// truncation error, and that of [`CHORD_SIN`], is below `3·10⁻¹⁷`
+/// relative at the bounds of [`series_max`] (checked against 40-digit
+/// values), no more than the factors' own.
+const CHORD_COS: [f64; 6] = [
+    -0.125,
+    0.0146484375,
+    0.005023956298828125,
+    0.00270196795463562,
+    0.0017437725909985602,
+    0.0012428033919604786,
 ];
-/// `−sin(9σ/16) / c`: `−9/16, −525/8192, …`.
-const SIN_CHORD: [f64; 6] = [
-    -0.5625,
-    -0.0640869140625,
-    -0.027825236320495605,
-    -0.016353019746020436,
-    -0.011057274581958154,
-    -0.008110369548662844,
+/// `−k·sin(9σ/16) / c`, the chord map's second number over `c` (the
+/// bracket times `−sin(9σ/16) / c`, `−9/16, −525/8192, …`): `9/128,
+/// 357/32768, 20349/4194304, …`.
+const CHORD_SIN: [f64; 6] = [
+    0.0703125,
+    0.010894775390625,
+    0.004851579666137695,
+    0.0028764219023287296,
+    0.001953529044840252,
+    0.0014366931743694522,
 ];
 
 /// `c = n_a × n_b`, `u = c²`, `u²` and `v = (1 − n_a · n_b)/2`, and the
@@ -863,12 +860,12 @@ fn flags(d: f64, opposite: bool) -> u64 {
 }
 
 /// The chain of one edge for the 4-point block kernel on plain numbers (the
-/// fields of [`EighthChain`]): bracket, chord rotation, normal rotation.
+/// fields of [`EighthChain`]): the chord map (the bracket times the chord
+/// rotation, one complex number), the normal rotation.
 #[derive(Clone, Copy, Default)]
 pub(super) struct ChainLane {
-    pub(super) bracket: f64,
-    pub(super) rx: f64,
-    pub(super) ry: f64,
+    pub(super) cx: f64,
+    pub(super) cy: f64,
     pub(super) nrx: f64,
     pub(super) nry: f64,
 }
@@ -905,7 +902,7 @@ pub(super) trait LaneAverage: Average {
     /// are this average's own (else the kernels' loops leave vectors to the
     /// compiler).
     const VECTOR_FORMS: bool = false;
-    /// Whether the chains' point terms (`bracket`, `rx`, `ry` of
+    /// Whether the chains' point terms (`cx`, `cy` of
     /// [`ChainLane`]) are read; where not (the linear average's are 0), the
     /// chain loops do not store them.
     const CHAIN_POINTS: bool = true;
@@ -949,8 +946,8 @@ pub(super) trait LaneAverage: Average {
     }
     /// [`LaneAverage::forward_lane`] and [`LaneAverage::backward_lane`] on
     /// `S::F64_LANES` pairs at once in `simd`'s explicit vectors, with the
-    /// same operations in the same order; the chains as `[bracket, rx, ry,
-    /// nrx, nry]`. The default goes lane by lane, as for
+    /// same operations in the same order; the chains as `[cx, cy, nrx,
+    /// nry]`. The default goes lane by lane, as for
     /// [`LaneAverage::half_simd`].
     #[inline(always)]
     fn eighths_simd<S: pulp::Simd>(
@@ -969,11 +966,10 @@ pub(super) trait LaneAverage: Average {
             let pair =
                 |v: &[f64], l: usize| [v[l], v[lanes + l], v[2 * lanes + l], v[3 * lanes + l]];
             let chain = |v: &[f64], l: usize| ChainLane {
-                bracket: v[l],
-                rx: v[lanes + l],
-                ry: v[2 * lanes + l],
-                nrx: v[3 * lanes + l],
-                nry: v[4 * lanes + l],
+                cx: v[l],
+                cy: v[lanes + l],
+                nrx: v[2 * lanes + l],
+                nry: v[3 * lanes + l],
             };
             for l in 0..lanes {
                 let q = Self::backward_lane(pair(a, l), pair(b, l), &chain(c, l));
@@ -997,29 +993,19 @@ impl LaneAverage for Circle {
     #[inline(always)]
     fn eighths_simd<S: pulp::Simd>(
         simd: S,
-        (a, b, [bracket, rx, ry, nrx, nry]): EighthLanes<S>,
-        (fa, fb, [fbracket, frx, fry, fnrx, fnry]): EighthLanes<S>,
+        (a, b, [cx, cy, nrx, nry]): EighthLanes<S>,
+        (fa, fb, [fcx, fcy, fnrx, fnry]): EighthLanes<S>,
     ) -> ([S::f64s; 4], [S::f64s; 4]) {
         // `backward_lane`: the chain conjugated, from `b` back past it.
         let (vx, vy) = (simd.sub_f64s(a[0], b[0]), simd.sub_f64s(a[1], b[1]));
-        let (px, py) = rotate_simd(simd, (rx, neg_simd(simd, ry)), (vx, vy));
+        let (px, py) = rotate_simd(simd, (cx, neg_simd(simd, cy)), (vx, vy));
         let (lnx, lny) = rotate_simd(simd, (nrx, neg_simd(simd, nry)), (b[2], b[3]));
-        let left = [
-            simd.add_f64s(b[0], simd.mul_f64s(bracket, px)),
-            simd.add_f64s(b[1], simd.mul_f64s(bracket, py)),
-            lnx,
-            lny,
-        ];
+        let left = [simd.add_f64s(b[0], px), simd.add_f64s(b[1], py), lnx, lny];
         // `forward_lane`.
         let (vx, vy) = (simd.sub_f64s(fb[0], fa[0]), simd.sub_f64s(fb[1], fa[1]));
-        let (px, py) = rotate_simd(simd, (frx, fry), (vx, vy));
+        let (px, py) = rotate_simd(simd, (fcx, fcy), (vx, vy));
         let (rnx, rny) = rotate_simd(simd, (fnrx, fnry), (fa[2], fa[3]));
-        let right = [
-            simd.add_f64s(fa[0], simd.mul_f64s(fbracket, px)),
-            simd.add_f64s(fa[1], simd.mul_f64s(fbracket, py)),
-            rnx,
-            rny,
-        ];
+        let right = [simd.add_f64s(fa[0], px), simd.add_f64s(fa[1], py), rnx, rny];
         (left, right)
     }
     #[inline(always)]
@@ -1049,7 +1035,7 @@ impl LaneAverage for Circle {
             simd.less_than_f64s(d, simd.splat_f64s(0.0)),
         )
     }
-    /// The bracket, `e(−9σ/16)` and `e(−σ/8)` by their series.
+    /// The chord map `k·e(−9σ/16)` and `e(−σ/8)` by their series.
     #[inline(always)]
     fn chain_lane_series<const T: usize>(
         anx: f64,
@@ -1060,9 +1046,8 @@ impl LaneAverage for Circle {
         let (c, [u, u2, v], miss) = series_lane::<T>(anx, any, bnx, bny);
         (
             ChainLane {
-                bracket: series::<T>(&EIGHTH_BRACKET, u, u2, v),
-                rx: series::<T>(&COS_CHORD, u, u2, v),
-                ry: c * series::<T>(&SIN_CHORD, u, u2, v),
+                cx: series::<T>(&CHORD_COS, u, u2, v),
+                cy: c * series::<T>(&CHORD_SIN, u, u2, v),
                 nrx: series::<T>(&COS_EIGHTH, u, u2, v),
                 nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, v)),
             },
@@ -1095,12 +1080,12 @@ impl LaneAverage for Circle {
         let (c2, s2) = half_angle_lane::<false>(c1, s1);
         let (c3, s3) = half_angle_lane::<false>(c2, s2);
         let (c4, s4) = half_angle_lane::<false>(c3, s3);
+        let bracket = -1.0 / (8.0 * c4 * c3 * c2);
         (
             ChainLane {
-                bracket: -1.0 / (8.0 * c4 * c3 * c2),
-                // conj(e1.rotate(e4)).
-                rx: c1 * c4 - s1 * s4,
-                ry: -(s1 * c4 + c1 * s4),
+                // conj(e1.rotate(e4)) * bracket.
+                cx: (c1 * c4 - s1 * s4) * bracket,
+                cy: -(s1 * c4 + c1 * s4) * bracket,
                 nrx: c3,
                 nry: -s3,
             },
@@ -1111,8 +1096,8 @@ impl LaneAverage for Circle {
     fn forward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4 {
         let (vx, vy) = (b[0] - a[0], b[1] - a[1]);
         [
-            a[0] + c.bracket * (c.rx * vx - c.ry * vy),
-            a[1] + c.bracket * (c.ry * vx + c.rx * vy),
+            a[0] + (c.cx * vx - c.cy * vy),
+            a[1] + (c.cy * vx + c.cx * vy),
             c.nrx * a[2] - c.nry * a[3],
             c.nry * a[2] + c.nrx * a[3],
         ]
@@ -1120,11 +1105,11 @@ impl LaneAverage for Circle {
     #[inline(always)]
     fn backward_lane(a: Lane4, b: Lane4, c: &ChainLane) -> Lane4 {
         let (vx, vy) = (a[0] - b[0], a[1] - b[1]);
-        let (rx, ry) = (c.rx, -c.ry);
+        let (cx, cy) = (c.cx, -c.cy);
         let (nrx, nry) = (c.nrx, -c.nry);
         [
-            b[0] + c.bracket * (rx * vx - ry * vy),
-            b[1] + c.bracket * (ry * vx + rx * vy),
+            b[0] + (cx * vx - cy * vy),
+            b[1] + (cy * vx + cx * vy),
             nrx * b[2] - nry * b[3],
             nry * b[2] + nrx * b[3],
         ]
@@ -1137,8 +1122,8 @@ impl LaneAverage for Linear {
     #[inline(always)]
     fn eighths_simd<S: pulp::Simd>(
         simd: S,
-        (a, b, [_, _, _, nrx, nry]): EighthLanes<S>,
-        (fa, fb, [_, _, _, fnrx, fnry]): EighthLanes<S>,
+        (a, b, [_, _, nrx, nry]): EighthLanes<S>,
+        (fa, fb, [_, _, fnrx, fnry]): EighthLanes<S>,
     ) -> ([S::f64s; 4], [S::f64s; 4]) {
         let (nine, one) = (simd.splat_f64s(1.125), simd.splat_f64s(0.125));
         let line = |p, q| simd.sub_f64s(simd.mul_f64s(nine, p), simd.mul_f64s(one, q));
@@ -1186,9 +1171,8 @@ impl LaneAverage for Linear {
         let (c, [u, u2, v], miss) = series_lane::<T>(anx, any, bnx, bny);
         (
             ChainLane {
-                bracket: 0.0,
-                rx: 0.0,
-                ry: 0.0,
+                cx: 0.0,
+                cy: 0.0,
                 nrx: series::<T>(&COS_EIGHTH, u, u2, v),
                 nry: -(c * series::<T>(&SIN_EIGHTH, u, u2, v)),
             },
@@ -1219,9 +1203,8 @@ impl LaneAverage for Linear {
         let (nrx, nry) = if opposite { (1.0, 0.0) } else { (c3, -s3) };
         (
             ChainLane {
-                bracket: 0.0,
-                rx: 0.0,
-                ry: 0.0,
+                cx: 0.0,
+                cy: 0.0,
                 nrx,
                 nry,
             },

@@ -1374,19 +1374,18 @@ fn vector_averages_equal_their_lane_functions_bit_for_bit() {
                 // arithmetic is checked, not the chains'.
                 let chain = |from: usize| {
                     let c = pairs(from, spin);
-                    [c[0], c[1], c[2], c[3], c[0]]
+                    [c[0], c[1], c[2], c[3]]
                 };
                 let (c, fc) = (chain(2 * lanes), chain(3 * lanes));
                 let (fa, fb) = (pairs(lanes, spin), pairs(0, spin));
                 let (left, right) = A::eighths_simd(simd, (a, b, c), (fa, fb, fc));
-                let chain_lane = |c: &[S::f64s; 5], l: usize| {
+                let chain_lane = |c: &[S::f64s; 4], l: usize| {
                     let v = c.map(|x| pulp::bytemuck::cast_slice::<S::f64s, f64>(&[x])[l]);
                     ChainLane {
-                        bracket: v[0],
-                        rx: v[1],
-                        ry: v[2],
-                        nrx: v[3],
-                        nry: v[4],
+                        cx: v[0],
+                        cy: v[1],
+                        nrx: v[2],
+                        nry: v[3],
                     }
                 };
                 for l in 0..lanes {
