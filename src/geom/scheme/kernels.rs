@@ -518,15 +518,20 @@ pub(super) fn half_angle_lane<const WIDE: bool>(x: f64, y: f64) -> (f64, f64) {
 }
 
 /// `(n₀ · n₁, n₀ × n₁)` and whether the normals are opposite, as
-/// [`rotation_between`] decides it.
+/// [`rotation_between`] decides it, for a pass with the half angle's
+/// branches as `WIDE` says ([`half_angle_lane`]). A narrow pass
+/// (`WIDE = false`) never says opposite: opposite normals are obtuse
+/// (`n₀ · n₁ < 0`), and a narrow pass that meets an obtuse pair is run
+/// again wide, whose flags decide (so its values for obtuse pairs are
+/// never kept, and it spares each pair the test).
 #[inline(always)]
-fn rotation_lane(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, f64, bool) {
+fn rotation_lane<const WIDE: bool>(anx: f64, any: f64, bnx: f64, bny: f64) -> (f64, f64, bool) {
     let d = anx * bnx + any * bny;
     let c = anx * bny - any * bnx;
     (
         d,
         c,
-        (d < 0.0) & (c.abs() <= super::super::average::OPPOSITE_TOLERANCE),
+        WIDE && (d < 0.0) & (c.abs() <= super::super::average::OPPOSITE_TOLERANCE),
     )
 }
 
@@ -607,7 +612,7 @@ fn neg_simd<S: pulp::Simd>(simd: S, v: S::f64s) -> S::f64s {
 
 /// [`rotation_lane`] in `simd`'s vectors: `(d, c, opposite)`.
 #[inline(always)]
-fn rotation_simd<S: pulp::Simd>(
+fn rotation_simd<S: pulp::Simd, const WIDE: bool>(
     simd: S,
     anx: S::f64s,
     any: S::f64s,
@@ -616,9 +621,13 @@ fn rotation_simd<S: pulp::Simd>(
 ) -> (S::f64s, S::f64s, S::m64s) {
     let d = simd.add_f64s(simd.mul_f64s(anx, bnx), simd.mul_f64s(any, bny));
     let c = simd.sub_f64s(simd.mul_f64s(anx, bny), simd.mul_f64s(any, bnx));
+    let zero = simd.splat_f64s(0.0);
+    if !WIDE {
+        return (d, c, simd.less_than_f64s(zero, zero));
+    }
     let tolerance = simd.splat_f64s(super::super::average::OPPOSITE_TOLERANCE);
     let opposite = simd.and_m64s(
-        simd.less_than_f64s(d, simd.splat_f64s(0.0)),
+        simd.less_than_f64s(d, zero),
         simd.less_than_or_equal_f64s(simd.abs_f64s(c), tolerance),
     );
     (d, c, opposite)
@@ -887,8 +896,8 @@ pub(super) trait LaneAverage: Average {
     /// `sin²(σ/2) ≤` [`series_max`]`(TERMS)` (`TERMS` = 2, 3 or 6; the
     /// narrower angles take their own shorter series, see [`series`]);
     /// elsewhere it flags [`SERIES_MISS`] and the block is redone by
-    /// `chain_lane`. The default is `chain_lane`'s first branch (for averages
-    /// without series).
+    /// `chain_lane`. The default is `chain_lane` with both branches (for
+    /// averages without series: a series pass is not run again wide).
     #[inline(always)]
     fn chain_lane_series<const TERMS: usize>(
         anx: f64,
@@ -896,7 +905,7 @@ pub(super) trait LaneAverage: Average {
         bnx: f64,
         bny: f64,
     ) -> (ChainLane, u64) {
-        Self::chain_lane::<false>(anx, any, bnx, bny)
+        Self::chain_lane::<true>(anx, any, bnx, bny)
     }
     /// Whether [`LaneAverage::half_simd`] and [`LaneAverage::eighths_simd`]
     /// are this average's own (else the kernels' loops leave vectors to the
@@ -1016,7 +1025,7 @@ impl LaneAverage for Circle {
     ) -> ([S::f64s; 4], S::m64s, S::m64s) {
         let [ax, ay, anx, any] = a;
         let [bx, by, bnx, bny] = b;
-        let (d, c, opposite) = rotation_simd(simd, anx, any, bnx, bny);
+        let (d, c, opposite) = rotation_simd::<S, WIDE>(simd, anx, any, bnx, bny);
         let (c1, s1) = half_angle_simd::<S, WIDE>(simd, d, c);
         let (half, one) = (simd.splat_f64s(0.5), simd.splat_f64s(1.0));
         let tan_quarter = simd.div_f64s(s1, simd.add_f64s(one, c1));
@@ -1058,7 +1067,7 @@ impl LaneAverage for Circle {
     fn half_lane<const WIDE: bool>(a: Lane4, b: Lane4) -> (Lane4, u64) {
         let [ax, ay, anx, any] = a;
         let [bx, by, _, _] = b;
-        let (d, c, opposite) = rotation_lane(anx, any, b[2], b[3]);
+        let (d, c, opposite) = rotation_lane::<WIDE>(anx, any, b[2], b[3]);
         let (c1, s1) = half_angle_lane::<WIDE>(d, c);
         let tan_quarter = s1 / (1.0 + c1);
         let (vx, vy) = (bx - ax, by - ay);
@@ -1075,7 +1084,7 @@ impl LaneAverage for Circle {
     }
     #[inline(always)]
     fn chain_lane<const WIDE: bool>(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64) {
-        let (d, c, opposite) = rotation_lane(anx, any, bnx, bny);
+        let (d, c, opposite) = rotation_lane::<WIDE>(anx, any, bnx, bny);
         let (c1, s1) = half_angle_lane::<WIDE>(d, c);
         let (c2, s2) = half_angle_lane::<false>(c1, s1);
         let (c3, s3) = half_angle_lane::<false>(c2, s2);
@@ -1142,7 +1151,7 @@ impl LaneAverage for Linear {
     ) -> ([S::f64s; 4], S::m64s, S::m64s) {
         let [ax, ay, anx, any] = a;
         let [bx, by, bnx, bny] = b;
-        let (d, c, opposite) = rotation_simd(simd, anx, any, bnx, bny);
+        let (d, c, opposite) = rotation_simd::<S, WIDE>(simd, anx, any, bnx, bny);
         let (c1, s1) = half_angle_simd::<S, WIDE>(simd, d, c);
         let nx = simd.sub_f64s(simd.mul_f64s(c1, anx), simd.mul_f64s(s1, any));
         let ny = simd.add_f64s(simd.mul_f64s(s1, anx), simd.mul_f64s(c1, any));
@@ -1182,7 +1191,7 @@ impl LaneAverage for Linear {
     #[inline(always)]
     fn half_lane<const WIDE: bool>(a: Lane4, b: Lane4) -> (Lane4, u64) {
         let [ax, ay, anx, any] = a;
-        let (d, c, opposite) = rotation_lane(anx, any, b[2], b[3]);
+        let (d, c, opposite) = rotation_lane::<WIDE>(anx, any, b[2], b[3]);
         let (c1, s1) = half_angle_lane::<WIDE>(d, c);
         let (nx, ny) = (c1 * anx - s1 * any, s1 * anx + c1 * any);
         // Opposite normals: the first pair's normal, as `Linear::normal`.
@@ -1194,7 +1203,7 @@ impl LaneAverage for Linear {
     }
     #[inline(always)]
     fn chain_lane<const WIDE: bool>(anx: f64, any: f64, bnx: f64, bny: f64) -> (ChainLane, u64) {
-        let (d, c, opposite) = rotation_lane(anx, any, bnx, bny);
+        let (d, c, opposite) = rotation_lane::<WIDE>(anx, any, bnx, bny);
         let (c1, s1) = half_angle_lane::<WIDE>(d, c);
         let (c2, s2) = half_angle_lane::<false>(c1, s1);
         let (c3, s3) = half_angle_lane::<false>(c2, s2);
