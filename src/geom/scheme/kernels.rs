@@ -549,12 +549,18 @@ pub(super) struct VectorFlags<S: pulp::Simd> {
     obtuse: S::m64s,
 }
 
+/// A mask of `S`'s vectors with no lane set.
+#[inline(always)]
+fn no_lanes<S: pulp::Simd>(simd: S) -> S::m64s {
+    let zero = simd.splat_f64s(0.0);
+    simd.less_than_f64s(zero, zero)
+}
+
 impl<S: pulp::Simd> VectorFlags<S> {
     /// None yet.
     #[inline(always)]
     pub(super) fn new(simd: S) -> Self {
-        let zero = simd.splat_f64s(0.0);
-        let none = simd.less_than_f64s(zero, zero);
+        let none = no_lanes(simd);
         Self {
             opposite: none,
             obtuse: none,
@@ -621,13 +627,12 @@ fn rotation_simd<S: pulp::Simd, const WIDE: bool>(
 ) -> (S::f64s, S::f64s, S::m64s) {
     let d = simd.add_f64s(simd.mul_f64s(anx, bnx), simd.mul_f64s(any, bny));
     let c = simd.sub_f64s(simd.mul_f64s(anx, bny), simd.mul_f64s(any, bnx));
-    let zero = simd.splat_f64s(0.0);
     if !WIDE {
-        return (d, c, simd.less_than_f64s(zero, zero));
+        return (d, c, no_lanes(simd));
     }
     let tolerance = simd.splat_f64s(super::super::average::OPPOSITE_TOLERANCE);
     let opposite = simd.and_m64s(
-        simd.less_than_f64s(d, zero),
+        simd.less_than_f64s(d, simd.splat_f64s(0.0)),
         simd.less_than_or_equal_f64s(simd.abs_f64s(c), tolerance),
     );
     (d, c, opposite)
@@ -1165,7 +1170,7 @@ impl LaneAverage for Linear {
                 simd.select_f64s(opposite, anx, nx),
                 simd.select_f64s(opposite, any, ny),
             ],
-            simd.less_than_f64s(zero, zero),
+            no_lanes(simd),
             simd.less_than_f64s(d, zero),
         )
     }
