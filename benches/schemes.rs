@@ -6,7 +6,8 @@
 //! `PNP_BENCH_INTERLEAVED=ROUNDS` set, the bench instead prints the minimum
 //! time of `ROUNDS` interleaved runs of each scheme and its twin, and with
 //! `PNP_BENCH_FLOORS=ROUNDS` those of the by-level schemes and the
-//! points-only floors, with their ratios (issue 29).
+//! points-only floors, with their ratios (issue 29), and the stores of the
+//! results alone (what writing their bytes costs without arithmetic).
 
 // `criterion_group!` generates an undocumented `pub fn benches`.
 #![allow(missing_docs)]
@@ -153,6 +154,21 @@ fn bspline3_points(src: &[DVec2], levels: u32, spare: &mut Vec<DVec2>) -> Vec<DV
             next[2 * n - 1] = (next[2 * n - 1] + first) * 0.5;
         }
     })
+}
+
+/// The stores alone (issue 29): `len` copies of `q` written into a fresh
+/// result from a small block that stays in the first-level cache, as the
+/// kernels' last level writes its pairs. No arithmetic: what writing the
+/// result's bytes to memory costs on its own, for points (16 bytes each)
+/// and pairs (32).
+fn stores_only<T: Copy>(q: T, len: usize) -> Vec<T> {
+    let block = [q; 256];
+    let mut out = Vec::with_capacity(len);
+    while out.len() < len {
+        let k = (len - out.len()).min(block.len());
+        out.extend_from_slice(black_box(&block[..k]));
+    }
+    out
 }
 
 /// `levels` doubling levels of `level` from `src`, alternating between a
@@ -361,6 +377,8 @@ fn floors(rounds: usize) {
     let names = [
         "points_4pt",
         "points_bspline3",
+        "stores_points",
+        "stores_pairs",
         "m4pt",
         "l4pt",
         "mlr3",
@@ -371,13 +389,15 @@ fn floors(rounds: usize) {
         "m4ptnc",
         "mlr1nc",
     ];
-    let mut best = [f64::INFINITY; 11];
+    let mut best = [f64::INFINITY; 13];
     for _ in 0..rounds {
         for (k, name) in names.iter().enumerate() {
             let start = Instant::now();
             let len = match *name {
                 "points_4pt" => four_point_points(black_box(&points), levels, &mut spare).len(),
                 "points_bspline3" => bspline3_points(black_box(&points), levels, &mut spare).len(),
+                "stores_points" => stores_only(points[0], points.len() << levels).len(),
+                "stores_pairs" => stores_only(data[0], data.len() << levels).len(),
                 _ => SCHEMES
                     .iter()
                     .find(|&&s| id(s) == *name)
@@ -399,6 +419,10 @@ fn floors(rounds: usize) {
     for (a, b) in [
         ("m4pt", "points_4pt"),
         ("l4pt", "points_4pt"),
+        ("stores_pairs", "stores_points"),
+        ("points_4pt", "stores_points"),
+        ("l4pt", "stores_pairs"),
+        ("m4pt", "stores_pairs"),
         ("mlr3", "points_bspline3"),
         ("llr3", "points_bspline3"),
         ("m4pt", "l4pt"),
