@@ -7,7 +7,8 @@
 //! time of `ROUNDS` interleaved runs of each scheme and its twin, and with
 //! `PNP_BENCH_FLOORS=ROUNDS` those of the by-level schemes and the
 //! points-only floors, with their ratios (issue 29), and the stores of the
-//! results alone (what writing their bytes costs without arithmetic).
+//! results alone (what writing their bytes costs without arithmetic);
+//! `PNP_BENCH_OPEN=1` refines the polygon open there.
 
 // `criterion_group!` generates an undocumented `pub fn benches`.
 #![allow(missing_docs)]
@@ -371,6 +372,9 @@ fn floors(rounds: usize) {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(LEVELS);
+    // `PNP_BENCH_OPEN=1` for the schemes on the open polygon (the floors
+    // stay closed).
+    let closed = std::env::var_os("PNP_BENCH_OPEN").is_none();
     let data = polygon(10_000);
     let points: Vec<DVec2> = data.iter().map(|q| q.p).collect();
     let mut spare = Vec::new();
@@ -401,7 +405,7 @@ fn floors(rounds: usize) {
                 _ => SCHEMES
                     .iter()
                     .find(|&&s| id(s) == *name)
-                    .and_then(|&s| refine(Polygon::new(black_box(&data), true), s, levels).ok())
+                    .and_then(|&s| refine(Polygon::new(black_box(&data), closed), s, levels).ok())
                     .map_or(0, |r| r.pnps.len()),
             };
             best[k] = best[k].min(start.elapsed().as_secs_f64());
@@ -483,10 +487,13 @@ fn faults() {
 /// 10,000 closed vertices × 6 levels by the scheme `NAME` (an id of
 /// `SCHEMES`, or `points_4pt`/`points_bspline3`; `visit:NAME` refines
 /// through `refine_visiting`, level by level), and nothing else: the run
-/// to put under `valgrind --tool=callgrind`.
+/// to put under `valgrind --tool=callgrind`. `PNP_BENCH_OPEN=1` refines the
+/// polygon open.
 fn profile(spec: &str) {
     let (name, rounds) = spec.split_once(',').unwrap_or((spec, "3"));
     let rounds: usize = rounds.parse().unwrap_or(3);
+    // `PNP_BENCH_OPEN=1`: the schemes on the open polygon.
+    let closed = std::env::var_os("PNP_BENCH_OPEN").is_none();
     let data = polygon(10_000);
     let points: Vec<DVec2> = data.iter().map(|q| q.p).collect();
     let mut spare = Vec::new();
@@ -499,13 +506,13 @@ fn profile(spec: &str) {
                 .find(|&&s| id(s) == name.trim_start_matches("visit:"))
             {
                 Some(&scheme) if name.starts_with("visit:") => {
-                    refine_visiting(Polygon::new(&data, true), scheme, LEVELS, |_, _, q| {
+                    refine_visiting(Polygon::new(&data, closed), scheme, LEVELS, |_, _, q| {
                         black_box(q.len());
                     })
                     .map_or(0, |r| r.pnps.len())
                 }
                 Some(&scheme) => {
-                    refine(Polygon::new(&data, true), scheme, LEVELS).map_or(0, |r| r.pnps.len())
+                    refine(Polygon::new(&data, closed), scheme, LEVELS).map_or(0, |r| r.pnps.len())
                 }
                 None => {
                     eprintln!("PNP_BENCH_PROFILE: no scheme {name}");

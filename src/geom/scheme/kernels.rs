@@ -1404,6 +1404,24 @@ impl Sink<'_> {
             Self::Slice(s) => interleave(even, odd, &mut s[at..at + count]),
         }
     }
+
+    /// Writes `pairs` at `at` (a vector is appended to).
+    #[inline]
+    pub(super) fn put_pairs(&mut self, pairs: &[Pnp], at: usize) {
+        match self {
+            Self::Vec(v, _) => v.extend_from_slice(pairs),
+            Self::Slice(s) => s[at..at + pairs.len()].copy_from_slice(pairs),
+        }
+    }
+
+    /// The same sink, borrowed for a while.
+    #[inline]
+    pub(super) fn reborrow(&mut self) -> Sink<'_> {
+        match self {
+            Self::Vec(v, block) => Sink::Vec(v, block),
+            Self::Slice(s) => Sink::Slice(s),
+        }
+    }
 }
 
 /// `out = even[0], odd[0], even[1], odd[1], …` as pairs, compiled for
@@ -1528,7 +1546,9 @@ pub(super) fn with_kept<T: Default + 'static, R>(
 /// `out` (with room for just that: room for one pair more than the caller
 /// had reserved made the 20 MB result of 10,000 × 6 move at every call, with
 /// 5,000 page faults, 5× the time): `tile(stretch, sink)` writes the
-/// `2^levels` pairs of each of the control edges (or pairs) `stretch`,
+/// `2^levels` pairs of each of the control edges (or pairs) `stretch` (with
+/// `levels` 0, the result's own pairs `stretch`, as the open
+/// Lane–Riesenfeld tiles take them),
 /// `per` of them a tile out of `items`, through `sink`, appended in order
 /// on one thread (through a block kept per thread, [`TILE_BLOCK`]), or into
 /// the tile's own stretch of `out` (filled first, see [`fill_in_parallel`];

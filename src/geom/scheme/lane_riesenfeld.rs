@@ -135,6 +135,8 @@ pub(super) struct LrScratch {
     odd: [Lanes; 2],
     /// The end pairs of an open level.
     ends: Vec<Pnp>,
+    /// The pairs those are made from, in an open tile.
+    end_src: Vec<Pnp>,
     /// A block's output pairs, on their way to the level (see [`Sink`]).
     pairs: Vec<Pnp>,
     /// A tile's levels, one after the other (see [`lane_riesenfeld_tiles`]).
@@ -339,6 +341,8 @@ fn lr_tile<A: LaneAverage>(
             first,
             end: 2 * first + made,
             out: level_out,
+            at: 0,
+            skip: false,
             scratch,
             average: std::marker::PhantomData,
         })?;
@@ -346,6 +350,200 @@ fn lr_tile<A: LaneAverage>(
         base = 2 * p;
     }
     Some(())
+}
+
+/// `levels ≥ 1` open levels of MLR/LLR of degree `m ≥ 1` from the
+/// validated pairs `src` into `out`, tile by tile, as the closed ones go
+/// ([`lane_riesenfeld_tiles`]): the same pairs, bit for bit, as one open
+/// level after another ([`lane_riesenfeld_fused`], [`LrOpen`]); `None`
+/// where some normals were opposite, or where the polygon is too short
+/// for the blocks (`n < m + 4`; the caller then goes level by level).
+///
+/// An open level of `nⱼ` pairs has `nⱼ₊₁ = 2nⱼ + m − 2`: output `k` is
+/// window `k − (m − 1)` for `m − 1 ≤ k < 2nⱼ − 1`, and the `m − 1` pairs
+/// at either end, where the repeated end pairs act, come from the
+/// multi-pass level of the `ends` pairs at that end (as [`LrOpen`] makes
+/// them). A tile is a stretch of the last level's pairs; going back a
+/// level, its windows need the pairs [`block_sources`] says, and its ends
+/// (the first and the last tile) the end pairs.
+pub(super) fn lane_riesenfeld_open_tiles<A: LaneAverage>(
+    src: &[Pnp],
+    m: u32,
+    levels: u32,
+    out: &mut Vec<Pnp>,
+) -> Option<()> {
+    let n = src.len();
+    if n < m as usize + 4 {
+        return None;
+    }
+    // Each level's length.
+    let mut lens = [0_usize; u64::BITS as usize + 1];
+    lens[0] = n;
+    for j in 0..levels as usize {
+        lens[j + 1] = (2 * lens[j] + m as usize).checked_sub(2)?;
+    }
+    let total = lens[levels as usize];
+    by_tiles(out, total, TILE_PAIRS, 0, |stretch, sink| {
+        with_scratch(|scratch| {
+            let mut lanes = std::mem::take(&mut scratch.tile);
+            let done = lr_open_tile::<A>(
+                src,
+                m,
+                &lens[..=levels as usize],
+                stretch,
+                &mut lanes,
+                scratch,
+                sink,
+            );
+            scratch.tile = lanes;
+            done
+        })
+    })
+}
+
+/// One tile of [`lane_riesenfeld_open_tiles`]: the last level's pairs
+/// `stretch` (of the levels of lengths `lens`, the control pairs first),
+/// through every level in `lanes`, into `out`.
+///
+/// Each level's windows start at an even window, so that a block reads its
+/// control pairs from the first (as the closed blocks do): where a tile's
+/// first window is odd, a level between makes one pair more before it, and
+/// the last level leaves that pair out.
+fn lr_open_tile<A: LaneAverage>(
+    src: &[Pnp],
+    m: u32,
+    lens: &[usize],
+    stretch: std::ops::Range<usize>,
+    [a, b]: &mut [Lanes; 2],
+    scratch: &mut LrScratch,
+    mut out: Sink<'_>,
+) -> Option<()> {
+    let last = lens.len() - 1;
+    let (reach, ends) = (m as usize - 1, m as usize / 2 + 2);
+    // The pairs `[P, Q)` each level makes (level 0: the control pairs it
+    // reads), from the last level's back; and the windows `[W, V)` that
+    // make each level's pairs between its ends (`W` even; empty where a
+    // tile is all ends).
+    let mut ranges = [(0_usize, 0_usize); u64::BITS as usize + 1];
+    let mut windows = [(0_usize, 0_usize); u64::BITS as usize + 1];
+    ranges[last] = (stretch.start, stretch.end);
+    for j in (0..last).rev() {
+        let (p, q) = ranges[j + 1];
+        let (nj, inner_end) = (lens[j], 2 * lens[j] - 1);
+        let (mut lo, mut hi) = (nj, 0);
+        if p < reach {
+            (lo, hi) = (0, ends);
+        }
+        if q > inner_end {
+            (lo, hi) = (lo.min(nj - ends), nj);
+        }
+        let (wa, wb) = (p.max(reach) - reach, q.min(inner_end).saturating_sub(reach));
+        if wa < wb {
+            let even = wa & !1;
+            windows[j + 1] = (even, wb);
+            lo = lo.min(even / 2);
+            hi = hi.max(even / 2 + block_sources(wb - even, m));
+            if j + 1 < last {
+                ranges[j + 1].0 = p.min(even + reach);
+            }
+        }
+        ranges[j] = (lo, hi.min(nj));
+    }
+    let (lo, hi) = ranges[0];
+    a.room(hi - lo);
+    a.load(0, &src[lo..hi]);
+    // `a`'s pair `k` is the level's pair `base + k`.
+    let mut base = lo;
+    for j in 0..last {
+        let (p, q) = ranges[j + 1];
+        let (nj, inner_end) = (lens[j], 2 * lens[j] - 1);
+        let to_pairs = j + 1 == last;
+        if !to_pairs {
+            b.room(q - p);
+        }
+        if p < reach {
+            let head = open_ends::<A>(a, base, 0, m, scratch)?;
+            put_ends(&head[p..reach.min(q)], p, p, to_pairs, b, &mut out);
+            scratch.ends = head;
+        }
+        let (even, wb) = windows[j + 1];
+        if even < wb {
+            let offset = (even + reach).max(p) - p;
+            let first = even / 2 - base;
+            let level_out = if to_pairs {
+                StretchOut::Pairs(out.reborrow())
+            } else {
+                let span = offset..offset + (wb - even);
+                StretchOut::Lanes([
+                    &mut b.x[span.clone()],
+                    &mut b.y[span.clone()],
+                    &mut b.nx[span.clone()],
+                    &mut b.ny[span],
+                ])
+            };
+            pulp::Arch::new().dispatch(LrLanes::<A> {
+                src: a,
+                m,
+                first,
+                end: 2 * first + (wb - even),
+                out: level_out,
+                at: offset,
+                skip: even + reach < p,
+                scratch,
+                average: std::marker::PhantomData,
+            })?;
+        }
+        if q > inner_end {
+            let tail = open_ends::<A>(a, base, nj - ends, m, scratch)?;
+            let from = p.max(inner_end);
+            let pairs = &tail[tail.len() - reach..][from - inner_end..q - inner_end];
+            put_ends(pairs, from, p, to_pairs, b, &mut out);
+            scratch.ends = tail;
+        }
+        std::mem::swap(a, b);
+        base = p;
+    }
+    Some(())
+}
+
+/// The multi-pass open level of the level's pairs `start … start + ends −
+/// 1` (`a`'s pair `k` the level's `base + k`), whose first (last) `m − 1`
+/// pairs are the whole level's where `start` is its first (last `ends`)
+/// pair; in `scratch.ends`' room, taken out (the caller puts it back).
+fn open_ends<A: LaneAverage>(
+    a: &Lanes,
+    base: usize,
+    start: usize,
+    m: u32,
+    scratch: &mut LrScratch,
+) -> Option<Vec<Pnp>> {
+    let ends = m as usize / 2 + 2;
+    scratch.end_src.clear();
+    scratch
+        .end_src
+        .extend((start..start + ends).map(|k| a.pair(k - base)));
+    let mut pairs = std::mem::take(&mut scratch.ends);
+    lane_riesenfeld_level::<A>(&scratch.end_src, false, m, &mut pairs).ok()?;
+    Some(pairs)
+}
+
+/// The end pairs `pairs`, the level's pairs `from, from + 1, …`, into the
+/// level's lanes `b` (pair `k` at `k − p`) or, at the last level, `out`.
+fn put_ends(
+    pairs: &[Pnp],
+    from: usize,
+    p: usize,
+    to_pairs: bool,
+    b: &mut Lanes,
+    out: &mut Sink<'_>,
+) {
+    if to_pairs {
+        out.put_pairs(pairs, from - p);
+    } else {
+        for (i, q) in pairs.iter().enumerate() {
+            b.set(from - p + i, q);
+        }
+    }
 }
 
 /// The blocks of a closed MLR/LLR level from control pair `first` on, for
@@ -358,6 +556,11 @@ struct LrLanes<'a, A> {
     first: usize,
     end: usize,
     out: StretchOut<'a>,
+    /// Where the first pair goes in a sink that is a slice.
+    at: usize,
+    /// Whether the first output pair is left out (an open tile's last
+    /// level whose first window is odd, see [`lr_open_tile`]).
+    skip: bool,
     scratch: &'a mut LrScratch,
     average: std::marker::PhantomData<A>,
 }
@@ -373,6 +576,8 @@ impl<A: LaneAverage> pulp::WithSimd for LrLanes<'_, A> {
             first,
             end,
             mut out,
+            at: offset,
+            skip,
             scratch,
             ..
         } = self;
@@ -393,7 +598,9 @@ impl<A: LaneAverage> pulp::WithSimd for LrLanes<'_, A> {
                     ];
                     interleave_lanes(e, o, &mut to);
                 }
-                StretchOut::Pairs(sink) => sink.put(e, o, at, w),
+                // The first pair left out: `o₀, e₁, o₁, …`.
+                StretchOut::Pairs(sink) if skip && at == 0 => sink.put(o, e.skip(1), offset, w - 1),
+                StretchOut::Pairs(sink) => sink.put(e, o, offset + at - usize::from(skip), w),
             }
             s += BLOCK;
         }

@@ -33,7 +33,9 @@ use consistent::NormalConsistent;
 use dodgson_sabin::dodgson_sabin;
 use four_point::{four_point_level, four_point_tiles};
 use kernels::{Circle, Linear};
-use lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_tiles, sample_edges};
+use lane_riesenfeld::{
+    lane_riesenfeld_fused, lane_riesenfeld_open_tiles, lane_riesenfeld_tiles, sample_edges,
+};
 pub use yang::{YangArc, YangConstruction, YangFailure, yang_average, yang_edge_construction};
 
 /// The largest refined polygon [`refine`](crate::geom::refine) will build: 2²⁶ pairs (2 GiB).
@@ -460,17 +462,17 @@ fn refine_into_core(
     // ends in `out`, so it starts there for an even count; the others read
     // it from `spare`; unrefined, it is the result.
     let n = pnps.len();
-    // The 4-point levels and the closed Lane–Riesenfeld ones go tile by
-    // tile (`four_point_tiles`, `lane_riesenfeld_tiles`) where no one looks
-    // at the levels: the control polygon stays apart from `out`.
+    // The 4-point levels and the Lane–Riesenfeld ones go tile by tile
+    // (`four_point_tiles`, `lane_riesenfeld_tiles`,
+    // `lane_riesenfeld_open_tiles`) where no one looks at the levels: the
+    // control polygon stays apart from `out`.
     let tiles = by_levels_scheme
         && visit.is_none()
         && n >= 3
-        && match scheme {
-            Scheme::M4pt { .. } | Scheme::L4pt => true,
-            Scheme::Mlr { .. } | Scheme::Llr { .. } => closed,
-            _ => false,
-        };
+        && matches!(
+            scheme,
+            Scheme::M4pt { .. } | Scheme::L4pt | Scheme::Mlr { .. } | Scheme::Llr { .. }
+        );
     let in_out = n < 2 || levels == 0 || (by_levels_scheme && levels.is_multiple_of(2) && !tiles);
     let (cur, next) = if in_out { (out, spare) } else { (spare, out) };
     validate_into(pnps, cur)?;
@@ -549,7 +551,11 @@ fn refine_into_core(
     macro_rules! lane_riesenfeld {
         ($average:ty, $m:expr) => {
             run!(
-                |src, out| lane_riesenfeld_tiles::<$average>(src, $m, levels, out),
+                |src, out| if closed {
+                    lane_riesenfeld_tiles::<$average>(src, $m, levels, out)
+                } else {
+                    lane_riesenfeld_open_tiles::<$average>(src, $m, levels, out)
+                },
                 |src, closed, out| lane_riesenfeld_fused::<$average>(src, closed, $m, out)
             )
         };
@@ -604,6 +610,8 @@ fn tiled(
     if tiles(src, out).is_some() {
         return Ok(());
     }
+    #[cfg(test)]
+    tests::TILE_FALLBACKS.with(|n| n.set(n.get() + 1));
     if levels.is_multiple_of(2) {
         out.clone_from(src);
         by_levels(out, src, closed, levels, None, scheme, level)

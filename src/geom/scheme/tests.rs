@@ -18,6 +18,8 @@ thread_local! {
     pub(super) static REFINEMENTS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
     /// How many levels the block kernels handed to the pair-by-pair ones.
     pub(super) static FALLBACKS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    /// How many refinements the tiles handed to the levels one by one.
+    pub(super) static TILE_FALLBACKS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
 /// `refine` refines once, whatever the scheme; `refine_visiting` refines
@@ -963,10 +965,19 @@ fn tiles_equal_the_levels_one_by_one_bit_for_bit() {
                     continue;
                 };
                 let case = format!("{scheme} {k} × {levels} closed {closed}");
+                TILE_FALLBACKS.with(|n| n.set(0));
                 let got = refine(Polygon::new(&data, closed), scheme, levels)
                     .unwrap()
                     .pnps;
                 assert!(same_bits(&got, &want), "{case}");
+                // The tiles made it, open or closed, but for an open
+                // Lane–Riesenfeld polygon too short for the blocks.
+                let short = !closed && scheme.degree().is_some_and(|m| k < m as usize + 4);
+                assert_eq!(
+                    TILE_FALLBACKS.with(|n| n.get()),
+                    usize::from(short),
+                    "{case}"
+                );
                 let threaded = two
                     .install(|| refine(Polygon::new(&data, closed), scheme, levels))
                     .unwrap()
