@@ -598,9 +598,16 @@ impl<A: LaneAverage> pulp::WithSimd for LrLanes<'_, A> {
                     ];
                     interleave_lanes(e, o, &mut to);
                 }
-                // The first pair left out: `o₀, e₁, o₁, …`.
-                StretchOut::Pairs(sink) if skip && at == 0 => sink.put(o, e.skip(1), offset, w - 1),
-                StretchOut::Pairs(sink) => sink.put(e, o, offset + at - usize::from(skip), w),
+                StretchOut::Pairs(sink) => {
+                    // With the first pair left out, the first block is
+                    // `o₀, e₁, o₁, …` and every pair one place earlier.
+                    let (e, o, at, w) = if skip && at == 0 {
+                        (o, e.skip(1), offset, w - 1)
+                    } else {
+                        (e, o, offset + at - usize::from(skip), w)
+                    };
+                    sink.put(e, o, at, w)
+                }
             }
             s += BLOCK;
         }
