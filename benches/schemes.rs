@@ -393,7 +393,7 @@ fn floors(rounds: usize) {
         "m4ptnc",
         "mlr1nc",
     ];
-    let mut best = [f64::INFINITY; 13];
+    let mut best = vec![f64::INFINITY; names.len()];
     for _ in 0..rounds {
         for (k, name) in names.iter().enumerate() {
             let start = Instant::now();

@@ -5,7 +5,7 @@ use super::kernels::{
     Average, LaneAverage, Lanes, Sink, StretchOut, View, by_tiles, half_into, interleave_lanes,
     with_kept,
 };
-use super::{Pnp, StepError};
+use super::{Pnp, Scheme, StepError};
 
 /// MLR/LLR with `m = 1` at `levels ≥ 1` in one pass: each edge sampled at
 /// `2^levels` dyadic weights, then (open) the last pair. `Err(index)` names
@@ -237,17 +237,14 @@ fn lr_blocks<A: LaneAverage>(src: &[Pnp], closed: bool, m: u32, out: &mut Vec<Pn
         // One level of the tiles.
         return lane_riesenfeld_tiles::<A>(src, m, 1, out);
     }
-    // The repeated ends reach m − 1 pairs in from each end; `ends` control
-    // pairs from an end make those exactly (see `LrOpen`).
-    let ends = m as usize / 2 + 2;
-    if n < m as usize + 4 {
+    if !open_blocks_fit(n, m) {
         return None;
     }
     with_scratch(|scratch| {
         pulp::Arch::new().dispatch(LrOpen::<A> {
             src,
             m,
-            ends,
+            ends: end_sources(m),
             out,
             scratch,
             average: std::marker::PhantomData,
@@ -352,6 +349,19 @@ fn lr_tile<A: LaneAverage>(
     Some(())
 }
 
+/// The repeated ends of an open level reach `m − 1` pairs in from each
+/// end; this many control pairs from an end make those exactly (see
+/// [`LrOpen`]).
+const fn end_sources(m: u32) -> usize {
+    m as usize / 2 + 2
+}
+
+/// Whether an open polygon of `n` pairs is long enough for the blocks of
+/// degree `m` (its ends' sources apart from the windows between).
+const fn open_blocks_fit(n: usize, m: u32) -> bool {
+    n >= m as usize + 4
+}
+
 /// `levels ≥ 1` open levels of MLR/LLR of degree `m ≥ 1` from the
 /// validated pairs `src` into `out`, tile by tile, as the closed ones go
 /// ([`lane_riesenfeld_tiles`]): the same pairs, bit for bit, as one open
@@ -373,14 +383,14 @@ pub(super) fn lane_riesenfeld_open_tiles<A: LaneAverage>(
     out: &mut Vec<Pnp>,
 ) -> Option<()> {
     let n = src.len();
-    if n < m as usize + 4 {
+    if !open_blocks_fit(n, m) {
         return None;
     }
-    // Each level's length.
+    // Each level's length (LLR's levels are as long as MLR's).
     let mut lens = [0_usize; u64::BITS as usize + 1];
     lens[0] = n;
     for j in 0..levels as usize {
-        lens[j + 1] = (2 * lens[j] + m as usize).checked_sub(2)?;
+        lens[j + 1] = Scheme::mlr(m).level_len(lens[j], false);
     }
     let total = lens[levels as usize];
     by_tiles(out, total, TILE_PAIRS, 0, |stretch, sink| {
@@ -419,7 +429,7 @@ fn lr_open_tile<A: LaneAverage>(
     mut out: Sink<'_>,
 ) -> Option<()> {
     let last = lens.len() - 1;
-    let (reach, ends) = (m as usize - 1, m as usize / 2 + 2);
+    let (reach, ends) = (m as usize - 1, end_sources(m));
     // The pairs `[P, Q)` each level makes (level 0: the control pairs it
     // reads), from the last level's back; and the windows `[W, V)` that
     // make each level's pairs between its ends (`W` even; empty where a
@@ -517,11 +527,10 @@ fn open_ends<A: LaneAverage>(
     m: u32,
     scratch: &mut LrScratch,
 ) -> Option<Vec<Pnp>> {
-    let ends = m as usize / 2 + 2;
     scratch.end_src.clear();
     scratch
         .end_src
-        .extend((start..start + ends).map(|k| a.pair(k - base)));
+        .extend((start..start + end_sources(m)).map(|k| a.pair(k - base)));
     let mut pairs = std::mem::take(&mut scratch.ends);
     lane_riesenfeld_level::<A>(&scratch.end_src, false, m, &mut pairs).ok()?;
     Some(pairs)
