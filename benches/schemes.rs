@@ -8,7 +8,8 @@
 //! `PNP_BENCH_FLOORS=ROUNDS` those of the by-level schemes and the
 //! points-only floors, with their ratios (issue 29), and the stores of the
 //! results alone (what writing their bytes costs without arithmetic);
-//! `PNP_BENCH_OPEN=1` refines the polygon open there.
+//! `PNP_BENCH_OPEN=1` refines the polygon open there, and `PNP_BENCH_KEPT=1`
+//! refines into kept buffers (`refine_into`, the floors' results kept too).
 
 // `criterion_group!` generates an undocumented `pub fn benches`.
 #![allow(missing_docs)]
@@ -18,8 +19,8 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group};
 use pnp_sketch::geom::{
-    Average, DVec2, Pnp, Polygon, Scheme, circle_average, linear_average, refine, refine_update,
-    refine_visiting,
+    Average, DVec2, Pnp, Polygon, RefineBuffers, Refined, Scheme, circle_average, linear_average,
+    refine, refine_into, refine_update, refine_visiting,
 };
 
 /// A closed, irregular star-ish polygon of `n` pairs with smooth-ish normals:
@@ -119,8 +120,21 @@ fn id(scheme: Scheme) -> String {
 /// [`refine`], it allocates its result and keeps the other level buffer
 /// (`spare`) from call to call, so that neither side pays for fresh pages.
 fn four_point_points(src: &[DVec2], levels: u32, spare: &mut Vec<DVec2>) -> Vec<DVec2> {
+    let mut out = Vec::new();
+    four_point_points_into(src, levels, spare, &mut out);
+    out
+}
+
+/// [`four_point_points`] into `out`, whose memory is kept (the floor of
+/// `refine_into` with kept buffers).
+fn four_point_points_into(
+    src: &[DVec2],
+    levels: u32,
+    spare: &mut Vec<DVec2>,
+    out: &mut Vec<DVec2>,
+) {
     let rule = |a: DVec2, b: DVec2, c: DVec2, d: DVec2| 0.5625 * (b + c) - 0.0625 * (a + d);
-    ping_pong(src, levels, spare, |cur, next| {
+    ping_pong(src, levels, spare, out, |cur, next| {
         let n = cur.len();
         next.clear();
         next.push(cur[0]);
@@ -141,7 +155,14 @@ fn four_point_points(src: &[DVec2], levels: u32, spare: &mut Vec<DVec2>) -> Vec<
 /// midpoints), then average neighbours twice, in place. Buffers as for
 /// [`four_point_points`].
 fn bspline3_points(src: &[DVec2], levels: u32, spare: &mut Vec<DVec2>) -> Vec<DVec2> {
-    ping_pong(src, levels, spare, |cur, next| {
+    let mut out = Vec::new();
+    bspline3_points_into(src, levels, spare, &mut out);
+    out
+}
+
+/// [`bspline3_points`] into `out`, whose memory is kept.
+fn bspline3_points_into(src: &[DVec2], levels: u32, spare: &mut Vec<DVec2>, out: &mut Vec<DVec2>) {
+    ping_pong(src, levels, spare, out, |cur, next| {
         let n = cur.len();
         next.clear();
         next.extend(cur.windows(2).flat_map(|w| [w[0], (w[0] + w[1]) * 0.5]));
@@ -172,20 +193,22 @@ fn stores_only<T: Copy>(q: T, len: usize) -> Vec<T> {
     out
 }
 
-/// `levels` doubling levels of `level` from `src`, alternating between a
-/// fresh result and `spare` so that the last level ends in the result.
+/// `levels` doubling levels of `level` from `src`, alternating between
+/// `out` (emptied first) and `spare` so that the last level ends in `out`.
 fn ping_pong(
     src: &[DVec2],
     levels: u32,
     spare: &mut Vec<DVec2>,
+    out: &mut Vec<DVec2>,
     level: impl Fn(&[DVec2], &mut Vec<DVec2>),
-) -> Vec<DVec2> {
-    let mut out = Vec::with_capacity(src.len() << levels);
+) {
+    out.clear();
+    out.reserve(src.len() << levels);
     spare.reserve(src.len() << levels.saturating_sub(1));
     let (mut cur, mut next) = if levels.is_multiple_of(2) {
-        (&mut out, &mut *spare)
+        (out, &mut *spare)
     } else {
-        (&mut *spare, &mut out)
+        (&mut *spare, out)
     };
     cur.clear();
     cur.extend_from_slice(src);
@@ -193,7 +216,6 @@ fn ping_pong(
         level(cur, next);
         std::mem::swap(&mut cur, &mut next);
     }
-    out
 }
 
 fn schemes(c: &mut Criterion) {
@@ -393,20 +415,46 @@ fn floors(rounds: usize) {
         "m4ptnc",
         "mlr1nc",
     ];
+    // `PNP_BENCH_KEPT=1`: every run writes into memory of its own kept
+    // from its run before, as the editor, fits and fair normals refine
+    // (`refine_into` with kept buffers; the floors' results kept too).
+    let kept = std::env::var_os("PNP_BENCH_KEPT").is_some();
+    let mut kept_points: Vec<Vec<DVec2>> = vec![Vec::new(); names.len()];
+    let mut kept_pairs: Vec<(RefineBuffers, Refined)> = (0..names.len())
+        .map(|_| (RefineBuffers::default(), Refined::default()))
+        .collect();
     let mut best = vec![f64::INFINITY; names.len()];
     for _ in 0..rounds {
         for (k, name) in names.iter().enumerate() {
             let start = Instant::now();
-            let len = match *name {
-                "points_4pt" => four_point_points(black_box(&points), levels, &mut spare).len(),
-                "points_bspline3" => bspline3_points(black_box(&points), levels, &mut spare).len(),
-                "stores_points" => stores_only(points[0], points.len() << levels).len(),
-                "stores_pairs" => stores_only(data[0], data.len() << levels).len(),
-                _ => SCHEMES
-                    .iter()
-                    .find(|&&s| id(s) == *name)
-                    .and_then(|&s| refine(Polygon::new(black_box(&data), closed), s, levels).ok())
+            let scheme = SCHEMES.iter().find(|&&s| id(s) == *name);
+            let len = match (*name, kept, scheme) {
+                ("points_4pt", false, _) => {
+                    four_point_points(black_box(&points), levels, &mut spare).len()
+                }
+                ("points_4pt", true, _) => {
+                    let out = &mut kept_points[k];
+                    four_point_points_into(black_box(&points), levels, &mut spare, out);
+                    out.len()
+                }
+                ("points_bspline3", false, _) => {
+                    bspline3_points(black_box(&points), levels, &mut spare).len()
+                }
+                ("points_bspline3", true, _) => {
+                    let out = &mut kept_points[k];
+                    bspline3_points_into(black_box(&points), levels, &mut spare, out);
+                    out.len()
+                }
+                ("stores_points", ..) => stores_only(points[0], points.len() << levels).len(),
+                ("stores_pairs", ..) => stores_only(data[0], data.len() << levels).len(),
+                (_, false, Some(&s)) => refine(Polygon::new(black_box(&data), closed), s, levels)
                     .map_or(0, |r| r.pnps.len()),
+                (_, true, Some(&s)) => {
+                    let (buffers, out) = &mut kept_pairs[k];
+                    let polygon = Polygon::new(black_box(&data), closed);
+                    refine_into(polygon, s, levels, buffers, out).map_or(0, |()| out.pnps.len())
+                }
+                (_, _, None) => 0,
             };
             best[k] = best[k].min(start.elapsed().as_secs_f64());
             black_box(len);
