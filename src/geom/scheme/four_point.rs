@@ -307,9 +307,8 @@ pub(super) fn four_point_tiles<A: LaneAverage>(
     // Control edges per tile: about `TILE_EDGES` edges at the last level.
     let per = (TILE_EDGES >> (levels - 1)).max(1);
     // Room for the last control pair too.
-    out.clear();
-    out.reserve((edges << levels) + usize::from(!closed));
-    by_tiles(out, edges, per, levels, |stretch, sink| {
+    let extra = usize::from(!closed);
+    by_tiles(out, edges, per, levels, extra, |stretch, sink| {
         with_scratch(|scratch| {
             let mut lanes = std::mem::take(&mut scratch.tile);
             let done = tile::<A>(src, closed, levels, stretch, &mut lanes, scratch, sink);

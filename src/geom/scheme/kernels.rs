@@ -1543,35 +1543,49 @@ pub(super) fn with_kept<T: Default + 'static, R>(
 }
 
 /// The last level of a refinement by `levels` levels, tile by tile, into
-/// `out` (with room for just that: room for one pair more than the caller
-/// had reserved made the 20 MB result of 10,000 × 6 move at every call, with
-/// 5,000 page faults, 5× the time): `tile(stretch, sink)` writes the
-/// `2^levels` pairs of each of the control edges (or pairs) `stretch` (with
-/// `levels` 0, the result's own pairs `stretch`, as the open
-/// Lane–Riesenfeld tiles take them),
-/// `per` of them a tile out of `items`, through `sink`, appended in order
-/// on one thread (through a block kept per thread, [`TILE_BLOCK`]), or into
-/// the tile's own stretch of `out` (filled first, see [`fill_in_parallel`];
-/// every pair is then written over) on rayon's threads where the level is
-/// long enough. `None` where a tile said so.
+/// `out`: `tile(stretch, sink)` writes the `2^levels` pairs of each of the
+/// control edges (or pairs) `stretch` (with `levels` 0, the result's own
+/// pairs `stretch`, as the open Lane–Riesenfeld tiles take them), `per` of
+/// them a tile out of `items`, through `sink`. `None` where a tile said so.
+/// `out` ends with the level's pairs and room for `extra` more (what the
+/// caller appends after): room for one pair more than the caller had
+/// reserved made the 20 MB result of 10,000 × 6 move at every call, with
+/// 5,000 page faults, 5× the time.
+///
+/// On one thread the tiles append in order, through a block kept per
+/// thread ([`TILE_BLOCK`]): copied from the cache, the block's pairs reach
+/// memory faster than the kernels' own stores would, even into a kept
+/// result (L4Pt 1.05–1.07× the time in place, measured). Where the level is
+/// long enough and rayon has threads, each tile writes into its own stretch
+/// of `out`: over the pairs of a kept result that holds at least the level
+/// and has room for `extra` (as `refine_into` gets it back from the editor,
+/// a fit or the fair normals), otherwise over copies of a placeholder
+/// filled first ([`fill_in_parallel`]). Every pair is written over.
 pub(super) fn by_tiles(
     out: &mut Vec<Pnp>,
     items: usize,
     per: usize,
     levels: u32,
+    extra: usize,
     tile: impl Fn(std::ops::Range<usize>, Sink<'_>) -> Option<()> + Sync,
 ) -> Option<()> {
     let (made, per_tile) = (items << levels, per << levels);
     let tile = |t: usize, sink: Sink<'_>| tile(t * per..((t + 1) * per).min(items), sink);
-    out.clear();
     if made >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        fill_in_parallel(out, made, NO_PAIR);
+        if out.len() >= made && out.capacity() >= made + extra {
+            out.truncate(made);
+        } else {
+            out.clear();
+            out.reserve(made + extra);
+            fill_in_parallel(out, made, NO_PAIR);
+        }
         out.par_chunks_mut(per_tile)
             .enumerate()
             .try_for_each(|(t, chunk)| tile(t, Sink::Slice(chunk)))
     } else {
-        out.reserve(made);
+        out.clear();
+        out.reserve(made + extra);
         with_kept(&TILE_BLOCK, |block| {
             for t in 0..made.div_ceil(per_tile) {
                 tile(t, Sink::Vec(out, block))?;

@@ -5,7 +5,7 @@ use super::kernels::{
     Average, LaneAverage, Lanes, Sink, StretchOut, View, by_tiles, half_into, interleave_lanes,
     with_kept,
 };
-use super::{Pnp, Scheme, StepError};
+use super::{PARALLEL_MIN_PAIRS, Pnp, Scheme, StepError};
 
 /// MLR/LLR with `m = 1` at `levels ≥ 1` in one pass: each edge sampled at
 /// `2^levels` dyadic weights, then (open) the last pair. `Err(index)` names
@@ -31,6 +31,15 @@ fn arcs_arch() -> pulp::Arch {
 }
 
 /// [`sample_edges`] compiled for the instruction set of `arch`.
+///
+/// Where `out` already holds at least the edges' samples, with room for the
+/// last pair (a kept result, as `refine_into` gets it back), each edge
+/// writes over its own stretch in place, and where there are at least
+/// [`PARALLEL_MIN_PAIRS`] samples, rayon's threads take stretches of edges.
+/// Otherwise `out` is emptied and each edge is appended on this thread:
+/// splitting the edges across threads would need the whole output filled
+/// first, which costs more than the threads save here (measured). Every
+/// edge's samples are the same bits either way.
 pub(super) fn sample_edges_on<A: Average>(
     arch: pulp::Arch,
     src: &[Pnp],
@@ -41,25 +50,56 @@ pub(super) fn sample_edges_on<A: Average>(
     let n = src.len();
     let edges = if closed { n } else { n - 1 };
     let count = 1usize << levels;
-    // One thread: splitting the edges across threads needs the whole output
-    // filled first, which costs more than the threads save here (measured).
+    let made = edges * count;
     // Compiled for the widest vector instructions this processor has
     // (pulp's runtime dispatch), so the lanes of `arc_lanes`/`line_lanes`
     // fill whole vector registers. Only exact operations are used (no fused
     // multiply-add), so every processor gets the same bits.
-    arch.dispatch(SampleEdges::<A> {
-        src,
-        edges,
-        levels,
-        count,
-        out,
-        average: std::marker::PhantomData,
-    })?;
+    if out.len() >= made && out.capacity() >= made + usize::from(!closed) {
+        out.truncate(made);
+        let stretch = |first: usize, out: &mut [Pnp]| {
+            arch.dispatch(SampleInPlace::<A> {
+                src,
+                first,
+                levels,
+                out,
+                average: std::marker::PhantomData,
+            })
+        };
+        if made >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+            use rayon::prelude::*;
+            // The first edge with opposite normals, whichever thread met it.
+            if let Some(i) = out
+                .par_chunks_mut(count * EDGES_PER_JOB)
+                .enumerate()
+                .filter_map(|(t, chunk)| stretch(t * EDGES_PER_JOB, chunk).err())
+                .min()
+            {
+                return Err(i);
+            }
+        } else {
+            stretch(0, out)?;
+        }
+    } else {
+        out.clear();
+        out.reserve(made + usize::from(!closed));
+        arch.dispatch(SampleEdges::<A> {
+            src,
+            edges,
+            levels,
+            count,
+            out,
+            average: std::marker::PhantomData,
+        })?;
+    }
     if !closed {
         out.push(src[n - 1]);
     }
     Ok(())
 }
+
+/// Control edges per job of [`sample_edges_on`] on rayon's threads.
+const EDGES_PER_JOB: usize = 256;
 
 /// The edge loop of [`sample_edges`], as a [`pulp::WithSimd`] operation so
 /// that it is compiled once per instruction set and inlined into each.
@@ -84,6 +124,31 @@ impl<A: Average> pulp::WithSimd for SampleEdges<'_, A> {
             let start = self.out.len();
             self.out.resize(start + self.count, *a);
             A::edge_samples(a, b, self.levels, &mut self.out[start..]).ok_or(i)?;
+        }
+        Ok(())
+    }
+}
+
+/// The edge loop of [`sample_edges`] over the samples of the edges `first …`
+/// already in `out` (`2^levels` each), written over in place.
+struct SampleInPlace<'a, A> {
+    src: &'a [Pnp],
+    first: usize,
+    levels: u32,
+    out: &'a mut [Pnp],
+    average: std::marker::PhantomData<A>,
+}
+
+impl<A: Average> pulp::WithSimd for SampleInPlace<'_, A> {
+    type Output = Result<(), usize>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let n = self.src.len();
+        for (k, samples) in self.out.chunks_exact_mut(1 << self.levels).enumerate() {
+            let i = self.first + k;
+            let (a, b) = (&self.src[i], &self.src[if i + 1 == n { 0 } else { i + 1 }]);
+            A::edge_samples(a, b, self.levels, samples).ok_or(i)?;
         }
         Ok(())
     }
@@ -274,7 +339,7 @@ pub(super) fn lane_riesenfeld_tiles<A: LaneAverage>(
 ) -> Option<()> {
     // Control pairs per tile: about `TILE_PAIRS` pairs at the last level.
     let per = (TILE_PAIRS >> levels).max(1);
-    by_tiles(out, src.len(), per, levels, |stretch, sink| {
+    by_tiles(out, src.len(), per, levels, 0, |stretch, sink| {
         with_scratch(|scratch| {
             let mut lanes = std::mem::take(&mut scratch.tile);
             let done = lr_tile::<A>(src, m, levels, stretch, &mut lanes, scratch, sink);
@@ -393,7 +458,7 @@ pub(super) fn lane_riesenfeld_open_tiles<A: LaneAverage>(
         lens[j + 1] = Scheme::mlr(m).level_len(lens[j], false);
     }
     let total = lens[levels as usize];
-    by_tiles(out, total, TILE_PAIRS, 0, |stretch, sink| {
+    by_tiles(out, total, TILE_PAIRS, 0, 0, |stretch, sink| {
         with_scratch(|scratch| {
             let mut lanes = std::mem::take(&mut scratch.tile);
             let done = lr_open_tile::<A>(

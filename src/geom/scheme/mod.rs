@@ -496,8 +496,7 @@ fn refine_into_core(
             } | Scheme::Llr { m: 1 }
         ) {
             // m = 1 needs no level-by-level recursion: see `arc_samples`.
-            out.clear();
-            out.reserve(total);
+            // (It makes its own room in `out`, or writes over a kept one.)
             let result = if scheme.is_linear() {
                 sample_edges::<Linear>(cur, closed, levels, out)
             } else {
@@ -514,16 +513,17 @@ fn refine_into_core(
         );
     }
     // Room for the last level in `out`, and the one before in `spare`
-    // where the levels are made as pairs (tiles need none).
+    // where the levels are made as pairs. Tiles need no level before, and
+    // make their own room in `out` or write over a kept one in place (see
+    // `by_tiles`).
     let before_last = smooth_len(n, closed, scheme, levels - 1);
-    next.clear();
     if in_out {
+        next.clear();
         cur.reserve(total.saturating_sub(cur.len()));
         next.reserve(before_last);
-    } else {
-        if !tiles {
-            cur.reserve(before_last.saturating_sub(cur.len()));
-        }
+    } else if !tiles {
+        next.clear();
+        cur.reserve(before_last.saturating_sub(cur.len()));
         next.reserve(total);
     }
     // The by-level schemes' levels, each through `by_levels` (tile by tile
@@ -669,9 +669,10 @@ fn failed_average(scheme: Scheme, level: u32, step: u32, index: usize) -> GeomEr
 }
 
 /// Levels at least this long are built by several threads when rayon has
-/// more than one: closed MLR/LLR levels with m ≥ 2 and all 4-point levels
-/// (measured faster on 2 cores for both averages). The m = 1 sampling stays
-/// on one thread: it needs its output filled up front to split it, which
+/// more than one: MLR/LLR levels with m ≥ 2 and all 4-point levels
+/// (measured faster on 2 cores for both averages). The m = 1 sampling goes
+/// on threads only into a kept result that it writes over in place: into a
+/// fresh one it would need its output filled up front to split it, which
 /// costs more than the threads save.
 const PARALLEL_MIN_PAIRS: usize = 1 << 16;
 

@@ -1091,6 +1091,89 @@ fn refine_into_reuses_its_buffers_and_gives_refines_pairs() {
     }
 }
 
+/// A kept result at least as long as the refinement, with room for its
+/// last pair, is written over in place where the tiles go on threads and by
+/// the m = 1 sampling (no pair of what it held survives; it is cut to the
+/// refinement's length and not moved), and a shorter one is refilled:
+/// `refine`'s pairs bit for bit, closed and open, on one thread and on two,
+/// with many tiles and levels long enough for the threads (67,200 pairs).
+#[test]
+fn a_kept_result_is_written_over_in_place_bit_for_bit() {
+    use crate::geom::Average as Avg;
+    let data = wobbly(2100, 5);
+    let stale = Pnp {
+        p: DVec2::NAN,
+        n: DVec2::new(f64::NAN, 1.0),
+    };
+    let pools = [1, 2].map(|threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+    });
+    for scheme in [
+        Scheme::m4pt(),
+        Scheme::L4pt,
+        Scheme::mlr(3),
+        Scheme::Llr { m: 2 },
+        Scheme::mlr(1).with_average(Avg::NormalConsistent),
+        // The m = 1 sampling, in place and on the threads too.
+        Scheme::mlr(1),
+        Scheme::Llr { m: 1 },
+    ] {
+        for closed in [true, false] {
+            let polygon = Polygon::new(&data, closed);
+            let expected = refine(polygon, scheme, 5).unwrap().pnps;
+            let len = expected.len();
+            for pool in &pools {
+                // Longer than the result, exactly its length, shorter.
+                for kept in [len + 7, len, len / 3] {
+                    let what = format!(
+                        "{scheme} closed {closed} threads {} kept {kept} of {len}",
+                        pool.current_num_threads()
+                    );
+                    let mut out = Refined {
+                        pnps: vec![stale; kept],
+                        corners: Vec::new(),
+                    };
+                    let mut buffers = RefineBuffers::default();
+                    let (got, fallbacks) = pool.install(|| {
+                        TILE_FALLBACKS.with(|n| n.set(0));
+                        let got = refine_into(polygon, scheme, 5, &mut buffers, &mut out);
+                        (got, TILE_FALLBACKS.with(std::cell::Cell::get))
+                    });
+                    assert_eq!(got, Ok(()), "{what}");
+                    assert_eq!(fallbacks, 0, "{what}: the tiles made it");
+                    assert!(same_bits(&out.pnps, &expected), "{what}");
+                    if kept > len {
+                        assert_eq!(out.pnps.capacity(), kept, "{what}: not moved");
+                    }
+                }
+            }
+        }
+    }
+    // Opposite normals on two edges that different threads take: the
+    // error names the first, as `refine`'s does (the linear average takes
+    // the first pair's normal there, and makes no error).
+    let mut opposite = data.clone();
+    opposite[1501].n = -opposite[1500].n;
+    opposite[401].n = -opposite[400].n;
+    for scheme in [Scheme::mlr(1), Scheme::mlr(3), Scheme::m4pt()] {
+        let polygon = Polygon::new(&opposite, true);
+        let Err(expected) = refine(polygon, scheme, 5) else {
+            panic!("{scheme}: opposite normals refined");
+        };
+        let mut out = Refined {
+            pnps: vec![stale; data.len() << 5],
+            corners: Vec::new(),
+        };
+        let got = pools[1]
+            .install(|| refine_into(polygon, scheme, 5, &mut RefineBuffers::default(), &mut out));
+        assert_eq!(got, Err(expected), "{scheme}");
+        assert!(out.pnps.is_empty(), "{scheme}");
+    }
+}
+
 /// The block kernels' small-angle series (issue 29) with 2, 3 and 6 terms
 /// against the public averages (the half-angle chains of `circle_average`,
 /// `linear_average`): `⊙_{−⅛}` to `4·10⁻¹⁶` relative (a few
