@@ -10,6 +10,9 @@
 //! results alone (what writing their bytes costs without arithmetic);
 //! `PNP_BENCH_OPEN=1` refines the polygon open there, and `PNP_BENCH_KEPT=1`
 //! refines into kept buffers (`refine_into`, the floors' results kept too).
+//! The `floor_ratio_10000/…` benches give issue 29's ratios in criterion
+//! itself: each iteration times a scheme and its floor (or twin) moments
+//! apart, and criterion's statistics work on their ratio (see `Ratio`).
 
 // `criterion_group!` generates an undocumented `pub fn benches`.
 #![allow(missing_docs)]
@@ -599,7 +602,141 @@ fn main() {
     }
     benches();
     rivals_benches();
+    ratio_benches();
     Criterion::default().configure_from_args().final_summary();
+}
+
+/// A measurement whose value is a ratio of two times, not a time (issue
+/// 29's targets read from criterion): each iteration of a
+/// `floor_ratio_10000/…` bench runs a scheme and its reference (a floor,
+/// or its twin) alternately, [`RATIO_ROUNDS`] times each, and yields the
+/// ratio of their minima. Criterion's statistics then work on ratios
+/// measured moments apart, so that the load of this shared machine, which
+/// moved separate benches' medians by 20 % from run to run, falls on both
+/// sides of each ratio alike. Printed as `×`.
+struct Ratio;
+
+impl criterion::measurement::Measurement for Ratio {
+    type Intermediate = ();
+    type Value = f64;
+    fn start(&self) {}
+    fn end(&self, (): ()) -> f64 {
+        0.0
+    }
+    fn add(&self, a: &f64, b: &f64) -> f64 {
+        a + b
+    }
+    fn zero(&self) -> f64 {
+        0.0
+    }
+    fn to_f64(&self, value: &f64) -> f64 {
+        *value
+    }
+    fn formatter(&self) -> &dyn criterion::measurement::ValueFormatter {
+        self
+    }
+}
+
+impl criterion::measurement::ValueFormatter for Ratio {
+    fn scale_values(&self, _typical: f64, _values: &mut [f64]) -> &'static str {
+        "×"
+    }
+    fn scale_throughputs(
+        &self,
+        _typical: f64,
+        _: &Throughput,
+        _values: &mut [f64],
+    ) -> &'static str {
+        "×"
+    }
+    fn scale_for_machines(&self, _values: &mut [f64]) -> &'static str {
+        "×"
+    }
+}
+
+/// Alternations of a scheme and its reference in one iteration of a ratio
+/// bench (see [`Ratio`]).
+const RATIO_ROUNDS: usize = 3;
+
+/// Issue 29's targets in criterion (`cargo bench --bench schemes
+/// --no-default-features -- floor_ratio`; `RAYON_NUM_THREADS=1` for one
+/// core): each scheme's time over its points-only floor's or its twin's,
+/// 10,000 closed vertices × 6 levels, as [`Ratio`]s.
+fn floor_ratios(c: &mut Criterion<Ratio>) {
+    use std::time::Instant;
+    let data = polygon(10_000);
+    let points: Vec<DVec2> = data.iter().map(|q| q.p).collect();
+    let mut spare = Vec::new();
+    let mut group = c.benchmark_group("floor_ratio_10000");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    #[derive(Clone, Copy)]
+    enum Run {
+        Points4pt,
+        PointsBspline3,
+        Pairs(Scheme),
+    }
+    let mut time = |run: Run| {
+        let start = Instant::now();
+        let len = match run {
+            Run::Points4pt => four_point_points(black_box(&points), LEVELS, &mut spare).len(),
+            Run::PointsBspline3 => bspline3_points(black_box(&points), LEVELS, &mut spare).len(),
+            Run::Pairs(s) => {
+                refine(Polygon::new(black_box(&data), true), s, LEVELS).map_or(0, |r| r.pnps.len())
+            }
+        };
+        black_box(len);
+        start.elapsed().as_secs_f64()
+    };
+    for (name, scheme, reference) in [
+        ("m4pt_over_points_4pt", Scheme::m4pt(), Run::Points4pt),
+        ("l4pt_over_points_4pt", Scheme::L4pt, Run::Points4pt),
+        (
+            "mlr3_over_points_bspline3",
+            Scheme::mlr(3),
+            Run::PointsBspline3,
+        ),
+        (
+            "llr3_over_points_bspline3",
+            Scheme::Llr { m: 3 },
+            Run::PointsBspline3,
+        ),
+        ("m4pt_over_l4pt", Scheme::m4pt(), Run::Pairs(Scheme::L4pt)),
+        (
+            "mlr3_over_llr3",
+            Scheme::mlr(3),
+            Run::Pairs(Scheme::Llr { m: 3 }),
+        ),
+        (
+            "mlr1_over_llr1",
+            Scheme::mlr(1),
+            Run::Pairs(Scheme::Llr { m: 1 }),
+        ),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let mut sum = 0.0;
+                for _ in 0..iters {
+                    let mut best = [f64::INFINITY; 2];
+                    for _ in 0..RATIO_ROUNDS {
+                        best[0] = best[0].min(time(Run::Pairs(scheme)));
+                        best[1] = best[1].min(time(reference));
+                    }
+                    sum += best[0] / best[1];
+                }
+                sum
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group! {
+    name = ratio_benches;
+    config = Criterion::default().with_measurement(Ratio).configure_from_args();
+    targets = floor_ratios
 }
 
 // Issue 31: Yang's point-normal schemes beside their linear twins, 10,000
