@@ -417,6 +417,7 @@ fn floors(rounds: usize) {
         "mlr3nc",
         "m4ptnc",
         "mlr1nc",
+        "ds4pt",
     ];
     // `PNP_BENCH_KEPT=1`: every run writes into memory of its own kept
     // from its run before, as the editor, fits and fair normals refine
@@ -486,6 +487,7 @@ fn floors(rounds: usize) {
         ("mlr3nc", "llr3"),
         ("m4ptnc", "l4pt"),
         ("mlr1nc", "llr1"),
+        ("ds4pt", "l4pt"),
         ("mlr3nc", "mlr3"),
         ("m4ptnc", "m4pt"),
     ] {

@@ -428,7 +428,6 @@ fn circle_normals(
     levels: u32,
     out: &mut Vec<Pnp>,
 ) -> Result<(), Coincident> {
-    out.clear();
     let n = pts.len();
     let nc = control.len();
     let half = (1usize << levels) >> 1;
@@ -449,6 +448,7 @@ fn circle_normals(
             return Err((0, 1));
         }
         let rho = DVec2::new(d.y, -d.x) / len;
+        out.clear();
         out.extend((0..n).map(|j| side(j, rho)));
         return Ok(());
     }
@@ -506,15 +506,16 @@ fn circle_normals(
         }
         failed
     };
-    let failed = if n >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
+    // Every pair is written over, so a kept result is not filled first.
+    let parallel = n >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1;
+    super::kernels::room_to_write_over(out, n, 0, control[0], parallel);
+    let failed = if parallel {
         use rayon::prelude::*;
-        super::kernels::fill_in_parallel(out, n, control[0]);
         out.par_chunks_mut(BLOCK)
             .enumerate()
             .map(|(b, chunk)| block(b, chunk))
             .reduce(|| false, |a, b| a || b)
     } else {
-        out.resize(n, control[0]);
         out.chunks_mut(BLOCK)
             .enumerate()
             .fold(false, |failed, (b, chunk)| block(b, chunk) || failed)

@@ -1573,13 +1573,7 @@ pub(super) fn by_tiles(
     let tile = |t: usize, sink: Sink<'_>| tile(t * per..((t + 1) * per).min(items), sink);
     if made >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        if out.len() >= made && out.capacity() >= made + extra {
-            out.truncate(made);
-        } else {
-            out.clear();
-            out.reserve(made + extra);
-            fill_in_parallel(out, made, NO_PAIR);
-        }
+        room_to_write_over(out, made, extra, NO_PAIR, true);
         out.par_chunks_mut(per_tile)
             .enumerate()
             .try_for_each(|(t, chunk)| tile(t, Sink::Slice(chunk)))
@@ -1599,6 +1593,31 @@ thread_local! {
     /// The block of pairs [`by_tiles`] appends through on one thread, kept
     /// so that a refinement into kept buffers allocates nothing.
     static TILE_BLOCK: std::cell::RefCell<Vec<Pnp>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// `out` made `len` pairs long, for a caller that writes over every one of
+/// them (with room for `extra` more, which it appends after): a kept result
+/// that long already (as `refine_into` gets it back) is cut to length as it
+/// is, anything else holds `len` copies of `q`, written by rayon's threads
+/// where `parallel` (see [`fill_in_parallel`]).
+pub(super) fn room_to_write_over(
+    out: &mut Vec<Pnp>,
+    len: usize,
+    extra: usize,
+    q: Pnp,
+    parallel: bool,
+) {
+    if out.len() >= len && out.capacity() >= len + extra {
+        out.truncate(len);
+    } else {
+        out.clear();
+        out.reserve(len + extra);
+        if parallel {
+            fill_in_parallel(out, len, q);
+        } else {
+            out.resize(len, q);
+        }
+    }
 }
 
 /// `out` made `len` copies of `q` (it is empty), both threads writing: the

@@ -1092,9 +1092,10 @@ fn refine_into_reuses_its_buffers_and_gives_refines_pairs() {
 }
 
 /// A kept result at least as long as the refinement, with room for its
-/// last pair, is written over in place where the tiles go on threads and by
-/// the m = 1 sampling (no pair of what it held survives; it is cut to the
-/// refinement's length and not moved), and a shorter one is refilled:
+/// last pair, is written over in place where the tiles go on threads, by
+/// the m = 1 sampling and by Dodgson–Sabin's normals (no pair of what it
+/// held survives; it is cut to the refinement's length and not moved), and
+/// a shorter one is refilled:
 /// `refine`'s pairs bit for bit, closed and open, on one thread and on two,
 /// with many tiles and levels long enough for the threads (67,200 pairs).
 #[test]
@@ -1120,6 +1121,8 @@ fn a_kept_result_is_written_over_in_place_bit_for_bit() {
         // The m = 1 sampling, in place and on the threads too.
         Scheme::mlr(1),
         Scheme::Llr { m: 1 },
+        // Dodgson–Sabin's normals, written over in place.
+        Scheme::Ds4pt,
     ] {
         for closed in [true, false] {
             let polygon = Polygon::new(&data, closed);
