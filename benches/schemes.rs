@@ -432,22 +432,21 @@ fn floors(rounds: usize) {
         for (k, name) in names.iter().enumerate() {
             let start = Instant::now();
             let scheme = SCHEMES.iter().find(|&&s| id(s) == *name);
+            // The floors' result: a fresh one unless kept.
+            let mut fresh = Vec::new();
+            let points_out = if kept {
+                &mut kept_points[k]
+            } else {
+                &mut fresh
+            };
             let len = match (*name, kept, scheme) {
-                ("points_4pt", false, _) => {
-                    four_point_points(black_box(&points), levels, &mut spare).len()
+                ("points_4pt", ..) => {
+                    four_point_points_into(black_box(&points), levels, &mut spare, points_out);
+                    points_out.len()
                 }
-                ("points_4pt", true, _) => {
-                    let out = &mut kept_points[k];
-                    four_point_points_into(black_box(&points), levels, &mut spare, out);
-                    out.len()
-                }
-                ("points_bspline3", false, _) => {
-                    bspline3_points(black_box(&points), levels, &mut spare).len()
-                }
-                ("points_bspline3", true, _) => {
-                    let out = &mut kept_points[k];
-                    bspline3_points_into(black_box(&points), levels, &mut spare, out);
-                    out.len()
+                ("points_bspline3", ..) => {
+                    bspline3_points_into(black_box(&points), levels, &mut spare, points_out);
+                    points_out.len()
                 }
                 ("stores_points", ..) => stores_only(points[0], points.len() << levels).len(),
                 ("stores_pairs", ..) => stores_only(data[0], data.len() << levels).len(),
@@ -460,6 +459,8 @@ fn floors(rounds: usize) {
                 }
                 (_, _, None) => 0,
             };
+            // A fresh result is freed inside the time, as `refine`'s is.
+            drop(fresh);
             best[k] = best[k].min(start.elapsed().as_secs_f64());
             black_box(len);
         }

@@ -1595,6 +1595,13 @@ thread_local! {
     static TILE_BLOCK: std::cell::RefCell<Vec<Pnp>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
+/// Whether `out` is a kept result that can be written over in place for a
+/// result of `len` pairs and `extra` appended after: it holds at least `len`
+/// pairs, with room for `extra` more.
+pub(super) fn holds_room(out: &Vec<Pnp>, len: usize, extra: usize) -> bool {
+    out.len() >= len && out.capacity() >= len + extra
+}
+
 /// `out` made `len` pairs long, for a caller that writes over every one of
 /// them (with room for `extra` more, which it appends after): a kept result
 /// that long already (as `refine_into` gets it back) is cut to length as it
@@ -1607,7 +1614,7 @@ pub(super) fn room_to_write_over(
     q: Pnp,
     parallel: bool,
 ) {
-    if out.len() >= len && out.capacity() >= len + extra {
+    if holds_room(out, len, extra) {
         out.truncate(len);
     } else {
         out.clear();

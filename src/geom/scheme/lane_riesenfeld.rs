@@ -2,8 +2,8 @@
 //! `m = 1`, the fused single-pass level and the multi-pass reference level.
 
 use super::kernels::{
-    Average, LaneAverage, Lanes, Sink, StretchOut, View, by_tiles, half_into, interleave_lanes,
-    with_kept,
+    Average, LaneAverage, Lanes, Sink, StretchOut, View, by_tiles, half_into, holds_room,
+    interleave_lanes, with_kept,
 };
 use super::{PARALLEL_MIN_PAIRS, Pnp, Scheme, StepError};
 
@@ -55,7 +55,7 @@ pub(super) fn sample_edges_on<A: Average>(
     // (pulp's runtime dispatch), so the lanes of `arc_lanes`/`line_lanes`
     // fill whole vector registers. Only exact operations are used (no fused
     // multiply-add), so every processor gets the same bits.
-    if out.len() >= made && out.capacity() >= made + usize::from(!closed) {
+    if holds_room(out, made, usize::from(!closed)) {
         out.truncate(made);
         let stretch = |first: usize, out: &mut [Pnp]| {
             arch.dispatch(SampleInPlace::<A> {
