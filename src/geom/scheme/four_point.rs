@@ -7,6 +7,7 @@ use super::kernels::{
     series_max, two, vectors, vectors_mut, with_kept,
 };
 
+use super::numbers::Numbers;
 use super::{PARALLEL_MIN_PAIRS, Pnp, Put, StepError};
 
 /// One level of M4Pt/L4Pt from `src` (at least 2 pairs) into `out`, with
@@ -44,10 +45,10 @@ const BLOCK: usize = 128;
 /// [`ChainLane`]).
 #[derive(Default)]
 struct ChainLanes {
-    cx: Vec<f64>,
-    cy: Vec<f64>,
-    nrx: Vec<f64>,
-    nry: Vec<f64>,
+    cx: Numbers,
+    cy: Numbers,
+    nrx: Numbers,
+    nry: Numbers,
     /// The series tier the last block took (see [`block_chains`]), or `0`.
     terms: usize,
 }

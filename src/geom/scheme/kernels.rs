@@ -5,6 +5,7 @@
 use super::super::average::{
     circle_half_with, circle_minus_one_with, conj, geodesic_with, half_angle, rotation_between,
 };
+use super::numbers::Numbers;
 use super::{PARALLEL_MIN_PAIRS, Pnp};
 
 /// The binary averages a scheme is built from; `None` means opposite normals.
@@ -401,10 +402,10 @@ impl Average for Linear {
 /// the loops over it work on several pairs at once in vector registers.
 #[derive(Default, Clone, Debug)]
 pub(super) struct Lanes {
-    pub(super) x: Vec<f64>,
-    pub(super) y: Vec<f64>,
-    pub(super) nx: Vec<f64>,
-    pub(super) ny: Vec<f64>,
+    pub(super) x: Numbers,
+    pub(super) y: Numbers,
+    pub(super) nx: Numbers,
+    pub(super) ny: Numbers,
 }
 
 impl Lanes {

@@ -22,6 +22,7 @@ mod dodgson_sabin;
 mod four_point;
 mod kernels;
 mod lane_riesenfeld;
+mod numbers;
 #[cfg(test)]
 mod tests;
 mod yang;
