@@ -2,17 +2,18 @@
 //! it on a cache line of its own.
 //!
 //! The kernels read and write their lanes (`x, y, nx, ny` of many pairs,
-//! and the 4-point chains) as whole vectors of up to eight numbers. In a
-//! `Vec<f64>` a lane starts wherever the allocator puts it, 16 bytes apart
-//! from a cache line's start at best, so that every eight-wide vector the
-//! loops load or store from a lane's start on straddles two lines. Here a
-//! lane's memory is a vector of 64-byte [`Line`]s: number `8k` starts a
-//! line, and the loops' vectors that start at a multiple of eight do not
-//! straddle one. (Measured, 10,000 × 6, one thread: MLR m = 3 took 0.89–0.92×
-//! and LLR m = 3 0.83–0.89× the time of `Vec<f64>` lanes; M4Pt and L4Pt,
-//! whose four-pair stencil reads three vectors of four unaligned whatever
-//! the start, 0.99–1.04×. Lanes whose every number sat 8 bytes past a
-//! line's start made MLR m = 3 1.1× slower.)
+//! and the 4-point chains) as whole vectors of up to eight numbers. A
+//! `Vec<f64>` starts wherever the allocator puts it, on a 16-byte boundary
+//! but mostly not on a line's start (the four lanes of one tile sat 48, 0,
+//! 16 and 32 bytes past theirs), so that most eight-wide vectors the loops
+//! load or store from a lane's start on straddled two lines. Here a lane's
+//! memory is a vector of 64-byte [`Line`]s: number `8k` starts a line, and
+//! the loops' vectors that start at a multiple of eight straddle none.
+//! (Measured, 10,000 × 6, one thread: MLR m = 3 took 0.81–0.92× and LLR
+//! m = 3 0.81–0.89× the time of `Vec<f64>` lanes; M4Pt and L4Pt, whose
+//! four-pair stencil loads three vectors of four unaligned whatever the
+//! start, 0.91–1.12×, within the noise. Lanes that started 8 bytes before
+//! a line made MLR m = 3 1.1× slower than `Vec<f64>` lanes.)
 //!
 //! It is a slice of `f64` ([`Deref`](std::ops::Deref)), and grows as a
 //! `Vec<f64>` does, with the few `Vec` methods the lanes use.
