@@ -17,7 +17,20 @@ use super::GeomError;
 /// assert!(Pnp::new(DVec2::ZERO, DVec2::ZERO).is_err());
 /// # Ok::<(), pnp_sketch::geom::GeomError>(())
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+///
+/// In memory a pair is its four numbers `p.x, p.y, n.x, n.y` (`repr(C)`,
+/// [`bytemuck::Pod`]), which the kernels write as whole vectors.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    serde::Serialize,
+    serde::Deserialize,
+    bytemuck::Pod,
+    bytemuck::Zeroable,
+)]
+#[repr(C)]
 pub struct Pnp {
     /// The point's position, in the caller's coordinate space.
     pub p: DVec2,

@@ -1425,11 +1425,32 @@ impl Sink<'_> {
     }
 }
 
-/// `out = even[0], odd[0], even[1], odd[1], …` as pairs, compiled for
-/// AVX2 at most: for AVX-512 the compiler makes it of scatter
-/// instructions, with which M4Pt took 1.15× the time (measured).
+/// `out = even[0], odd[0], even[1], odd[1], …` as pairs: with AVX-512 in
+/// whole registers ([`interleave_v4`]; M4Pt and L4Pt 0.94×, MLR m = 3
+/// 0.97× the time of the AVX2 loop on one thread, both paths measured in
+/// one binary), else compiled for AVX2 at most (for AVX-512 the compiler
+/// makes the plain loop of scatter instructions, with which M4Pt took
+/// 1.15× the time: measured).
 #[inline(always)]
 fn interleave(even: View<'_>, odd: View<'_>, out: &mut [Pnp]) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(v4) = pulp::x86::V4::try_new() {
+        struct Interleave<'a, 'b> {
+            v4: pulp::x86::V4,
+            even: View<'a>,
+            odd: View<'a>,
+            out: &'b mut [Pnp],
+        }
+        impl pulp::NullaryFnOnce for Interleave<'_, '_> {
+            type Output = ();
+            #[inline(always)]
+            fn call(self) {
+                // `vectorize` compiles this for `v4`'s instructions.
+                interleave_v4(self.v4, self.even, self.odd, self.out);
+            }
+        }
+        return v4.vectorize(Interleave { v4, even, odd, out });
+    }
     #[cfg(target_arch = "x86_64")]
     if let Some(v3) = pulp::x86::V3::try_new() {
         struct Interleave<'a, 'b> {
@@ -1447,6 +1468,67 @@ fn interleave(even: View<'_>, odd: View<'_>, out: &mut [Pnp]) {
         return pulp::Simd::vectorize(v3, Interleave { even, odd, out });
     }
     interleave_pairs(even, odd, out);
+}
+
+/// [`interleave`] with AVX-512: eight even and eight odd pairs at a time,
+/// from their coordinates' eight registers to the sixteen pairs' eight
+/// (each register two pairs, `e_k, o_k`), in 24 shuffles, the rest as
+/// [`interleave_pairs`] does. The same numbers in the same places as
+/// [`interleave_pairs`]: only moved.
+///
+/// With `x₀…x₇` a register of even `x`s (`X` odd) and `[a, b]` the 128-bit
+/// halves of pair `k`, `a = (x, y)` and `b = (n_x, n_y)`: `unpacklo(x, y)`
+/// holds the `a` of the even pairs `0, 2, 4, 6`, `unpackhi` of `1, 3, 5,
+/// 7`; two 128-bit shuffles of `a`s and `b`s give `[a₀, a₂, b₀, b₂]`, and
+/// two of those (even, odd) give `[a₀, b₀, A₀, B₀] = e₀, o₀`.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn interleave_v4(v4: pulp::x86::V4, even: View<'_>, odd: View<'_>, out: &mut [Pnp]) {
+    let avx = v4.avx512f;
+    let half = out.len() / 2;
+    let blocks = half / 8;
+    let (e, o) = (even.view_to(half + out.len() % 2), odd.view_to(half));
+    let numbers: &mut [f64] = bytemuck::cast_slice_mut(&mut out[..16 * blocks]);
+    let regs = vectors_mut::<pulp::x86::V4>(numbers);
+    for (b, to) in regs.chunks_exact_mut(8).enumerate() {
+        let (ev, od) = (quads_v4(v4, &e, b), quads_v4(v4, &o, b));
+        // `ev[0] = [a₀, a₂, b₀, b₂]` of the even pairs 0 and 2, `ev[2]`
+        // the same of 1 and 3, and so on.
+        for (q, (ev, od)) in ev.into_iter().zip(od).enumerate() {
+            // Pairs `k` and `k + 2` of the eight (`k` = 0, 4, 1, 5).
+            let k = [0, 4, 1, 5][q];
+            to[k] = pulp::cast(avx._mm512_shuffle_f64x2::<0b10_00_10_00>(ev, od));
+            to[k + 2] = pulp::cast(avx._mm512_shuffle_f64x2::<0b11_01_11_01>(ev, od));
+        }
+    }
+    let done = 8 * blocks;
+    interleave_pairs(e.skip(done), o.skip(done), &mut out[2 * done..]);
+}
+
+/// The halves `a`, `b` of the pairs `8·block + (0, 2, 4, 6)` and `+ (1, 3,
+/// 5, 7)` of `v` as `[a₀, a₂, b₀, b₂]`, `[a₄, a₆, b₄, b₆]`, `[a₁, a₃, b₁,
+/// b₃]`, `[a₅, a₇, b₅, b₇]` (see [`interleave_v4`]; a function, not a
+/// closure, so that it is compiled for AVX-512).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn quads_v4(v4: pulp::x86::V4, v: &View<'_>, block: usize) -> [core::arch::x86_64::__m512d; 4] {
+    let avx = v4.avx512f;
+    let at = 8 * block..8 * block + 8;
+    let load = |v: &[f64]| -> core::arch::x86_64::__m512d {
+        pulp::cast(vectors::<pulp::x86::V4>(&v[at.clone()])[0])
+    };
+    let (x, y, nx, ny) = (load(v.x), load(v.y), load(v.nx), load(v.ny));
+    let (a_lo, a_hi) = (avx._mm512_unpacklo_pd(x, y), avx._mm512_unpackhi_pd(x, y));
+    let (b_lo, b_hi) = (
+        avx._mm512_unpacklo_pd(nx, ny),
+        avx._mm512_unpackhi_pd(nx, ny),
+    );
+    [
+        avx._mm512_shuffle_f64x2::<0b01_00_01_00>(a_lo, b_lo),
+        avx._mm512_shuffle_f64x2::<0b11_10_11_10>(a_lo, b_lo),
+        avx._mm512_shuffle_f64x2::<0b01_00_01_00>(a_hi, b_hi),
+        avx._mm512_shuffle_f64x2::<0b11_10_11_10>(a_hi, b_hi),
+    ]
 }
 
 /// [`interleave`] for the instruction set of its caller.

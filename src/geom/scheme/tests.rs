@@ -3,7 +3,7 @@
 
 use super::consistent::NormalConsistent;
 use super::four_point::{four_point_level, four_point_pairs};
-use super::kernels::{Average, Circle, LaneAverage, Linear};
+use super::kernels::{Average, Circle, LaneAverage, Lanes, Linear, Sink};
 use super::lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_level, sample_edges_on};
 use super::*;
 use crate::geom::pnp::validated;
@@ -1510,3 +1510,67 @@ fn vector_averages_equal_their_lane_functions_bit_for_bit() {
     check::<Linear>();
     check::<NormalConsistent>();
 }
+
+/// The last level's pairs reach the result in order, `even[0], odd[0],
+/// even[1], …`, whatever the length and the lanes' offsets: the vector
+/// paths (sixteen pairs at a time with AVX-512, eight with AVX2) and their
+/// remainders, through a vector (appended to) and a slice (written at).
+#[test]
+fn interleaving_puts_every_pair_in_its_place() {
+    // Every number of the lanes distinct: pair `k` of `lanes(base)` holds
+    // `base + 4k + c` in coordinate `c`.
+    let lanes = |base: f64, len: usize| {
+        let mut l = Lanes::default();
+        let pairs: Vec<Pnp> = (0..len)
+            .map(|k| {
+                let v = |c: usize| base + (4 * k + c) as f64;
+                Pnp {
+                    p: DVec2::new(v(0), v(1)),
+                    n: DVec2::new(v(2), v(3)),
+                }
+            })
+            .collect();
+        l.extend_from(&pairs);
+        (l, pairs)
+    };
+    for count in 0..75 {
+        for skip in [0, 1, 3] {
+            let (even, e) = lanes(0.0, count / 2 + count % 2 + skip);
+            let (odd, o) = lanes(1e6, count / 2 + skip);
+            let expected: Vec<Pnp> = (0..count)
+                .map(|i| {
+                    if i % 2 == 0 {
+                        e[skip + i / 2]
+                    } else {
+                        o[skip + i / 2]
+                    }
+                })
+                .collect();
+            let (ev, ov) = (even.view(0, even.len()), odd.view(0, odd.len()));
+            let (ev, ov) = (ev.skip(skip), ov.skip(skip));
+            // Appended after three pairs already there, which stay.
+            let (mut appended, mut block) = (vec![NO_PAIR_FOR_TESTS; 3], vec![]);
+            Sink::Vec(&mut appended, &mut block).put(ev.skip(0), ov.skip(0), 3, count);
+            assert_eq!(
+                appended[3..],
+                expected[..],
+                "appended, {count} pairs, lanes from {skip}"
+            );
+            assert!(appended[..3].iter().all(|q| *q == NO_PAIR_FOR_TESTS));
+            let mut slice = vec![NO_PAIR_FOR_TESTS; count + 5];
+            Sink::Slice(&mut slice).put(ev, ov, 5, count);
+            assert_eq!(
+                slice[5..],
+                expected[..],
+                "at 5, {count} pairs, lanes from {skip}"
+            );
+            assert!(slice[..5].iter().all(|q| *q == NO_PAIR_FOR_TESTS));
+        }
+    }
+}
+
+/// A pair no lane holds.
+const NO_PAIR_FOR_TESTS: Pnp = Pnp {
+    p: DVec2::new(-1.0, -1.0),
+    n: DVec2::new(-1.0, -1.0),
+};
