@@ -85,6 +85,23 @@ async function frames(page, n, timeout = 20000) {
 const attr = (page, name) =>
   page.evaluate((n) => document.querySelector("#pnp_sketch_canvas").getAttribute(n), name);
 
+/// The first point's place on the screen (`data-point0`, CSS pixels) once
+/// it has stopped moving: the same over three reads 300 ms apart, or the
+/// last read after 15 s. On a loaded machine the editor's first frames (the
+/// fonts, the fit to the drawing) can come after the page has settled by
+/// its frame count, and a drag aimed at an earlier place misses the point.
+async function settledPoint0(page) {
+  let last = "";
+  let same = 0;
+  for (let i = 0; i < 50 && same < 2; i++) {
+    const now = (await attr(page, "data-point0")) || "0 0";
+    same = now === last ? same + 1 : 0;
+    last = now;
+    await sleep(300);
+  }
+  return last.split(" ").map(Number);
+}
+
 /// A screenshot of the page, saved as OUT_DIR/NAME.png, and its pixels'
 /// summary: the count of distinct colours (quantised) and a 64×40 grid of
 /// grey levels to compare screenshots by.
@@ -193,10 +210,11 @@ try {
   // 4. The drag frame rate on Mickey (a measurement, not asserted): the
   //    page itself drags the first point of the head around a circle for
   //    3 s, one mouse move per animation frame (as a browser delivers a real
-  //    mouse's moves), and counts the frames the editor drew.
+  //    mouse's moves), and counts the frames the editor drew; the drag ends
+  //    30 px from where it began.
   {
     const p = mickey.page;
-    const [x0, y0] = ((await attr(p, "data-point0")) || "0 0").split(" ").map(Number);
+    const [x0, y0] = await settledPoint0(p);
     const m = await p.evaluate(
       ([x0, y0]) =>
         new Promise((resolve) => {
@@ -222,7 +240,10 @@ try {
               requestAnimationFrame(tick);
             } else {
               const after = at();
-              ev("pointerup", x0, y0, 0);
+              // The circle ends where it began: the drag ends 30 px off it,
+              // so that the point has surely moved.
+              mv(x0 + 30, y0 + 30);
+              ev("pointerup", x0 + 30, y0 + 30, 0);
               resolve({ seconds: t / 1000, ticks, frames: after[0] - before[0], cpu: after[1] - before[1] });
             }
           }
