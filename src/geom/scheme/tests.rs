@@ -1550,7 +1550,7 @@ fn interleaving_puts_every_pair_in_its_place() {
             let (ev, ov) = (ev.skip(skip), ov.skip(skip));
             // Appended after three pairs already there, which stay.
             let (mut appended, mut block) = (vec![NO_PAIR_FOR_TESTS; 3], vec![]);
-            Sink::Vec(&mut appended, &mut block).put(ev.skip(0), ov.skip(0), 3, count);
+            Sink::Vec(&mut appended, &mut block).put(ev, ov, 3, count);
             assert_eq!(
                 appended[3..],
                 expected[..],
