@@ -1382,13 +1382,44 @@ const NO_PAIR: Pnp = Pnp {
     n: glam::DVec2::ZERO,
 };
 
-/// Where a block kernel writes: appended to a vector (through a block of
-/// pairs in the cache, so that the interleaving loop is compiled with the
-/// kernel's vector instructions and the vector grows by one copy), or into
-/// a slice (one thread's stretch of a level made in parallel).
+/// Where a block kernel writes: appended to a vector through a [`Gather`],
+/// or into a slice (one thread's stretch of a level made in parallel).
+///
+/// Appending, each [`put`](Self::put) interleaves its pairs into the
+/// gather's block, in the cache (so that the interleaving loop is compiled
+/// with the kernel's vector instructions), and the block goes to the
+/// vector in one copy: when it would grow past [`GATHER_PAIRS`], before
+/// pairs [`put_pairs`](Self::put_pairs) appends as they are, and at
+/// [`flush`](Self::flush), which the sink's maker calls once it is done.
 pub(super) enum Sink<'a> {
-    Vec(&'a mut Vec<Pnp>, &'a mut Vec<Pnp>),
+    Vec(&'a mut Vec<Pnp>, &'a mut Gather),
     Slice(&'a mut [Pnp]),
+}
+
+/// The block of pairs a [`Sink::Vec`] gathers its pairs in, `fill` of them,
+/// kept from call to call so that appending allocates nothing.
+#[derive(Default)]
+pub(super) struct Gather {
+    pairs: Vec<Pnp>,
+    fill: usize,
+}
+
+/// The most pairs a [`Gather`] holds before they go to the vector: 256 KB,
+/// in the second-level cache, a Lane–Riesenfeld tile's last level
+/// (`TILE_PAIRS`; [`by_tiles`] appends after each tile, so a 4-point tile's
+/// 4,096 pairs go in one copy too). One copy a 4-point block (256 pairs,
+/// 8 KB) took M4Pt 1.10×, L4Pt 1.09×, MLR m = 3 1.04× the time of one a
+/// tile on one thread; one copy every two 4-point tiles took the same as
+/// one a tile, and one every four 1.02–1.03× (each measured in one
+/// binary, 10,000 × 6: docs/benchmarks.md, tenth pass).
+pub(super) const GATHER_PAIRS: usize = 8192;
+
+impl<'a> Sink<'a> {
+    /// Appends to `out` through `gather`, whatever it held before.
+    pub(super) fn append_to(out: &'a mut Vec<Pnp>, gather: &'a mut Gather) -> Self {
+        gather.fill = 0;
+        Self::Vec(out, gather)
+    }
 }
 
 impl Sink<'_> {
@@ -1397,12 +1428,27 @@ impl Sink<'_> {
     #[inline(always)]
     pub(super) fn put(&mut self, even: View<'_>, odd: View<'_>, at: usize, count: usize) {
         match self {
-            Self::Vec(v, block) => {
-                block.resize(count, NO_PAIR);
-                interleave(even, odd, &mut block[..count]);
-                v.extend_from_slice(&block[..count]);
+            Self::Vec(v, gather) => {
+                if gather.fill + count > GATHER_PAIRS {
+                    gather.flush_into(v);
+                }
+                let (from, to) = (gather.fill, gather.fill + count);
+                if gather.pairs.len() < to {
+                    gather.pairs.resize(to, NO_PAIR);
+                }
+                interleave(even, odd, &mut gather.pairs[from..to]);
+                gather.fill = to;
             }
             Self::Slice(s) => interleave(even, odd, &mut s[at..at + count]),
+        }
+    }
+
+    /// Appends what an appending sink has gathered (a slice is written
+    /// already).
+    #[inline]
+    pub(super) fn flush(&mut self) {
+        if let Self::Vec(v, gather) = self {
+            gather.flush_into(v);
         }
     }
 
@@ -1410,7 +1456,10 @@ impl Sink<'_> {
     #[inline]
     pub(super) fn put_pairs(&mut self, pairs: &[Pnp], at: usize) {
         match self {
-            Self::Vec(v, _) => v.extend_from_slice(pairs),
+            Self::Vec(v, gather) => {
+                gather.flush_into(v);
+                v.extend_from_slice(pairs);
+            }
             Self::Slice(s) => s[at..at + pairs.len()].copy_from_slice(pairs),
         }
     }
@@ -1419,9 +1468,24 @@ impl Sink<'_> {
     #[inline]
     pub(super) fn reborrow(&mut self) -> Sink<'_> {
         match self {
-            Self::Vec(v, block) => Sink::Vec(v, block),
+            Self::Vec(v, gather) => Sink::Vec(v, gather),
             Self::Slice(s) => Sink::Slice(s),
         }
+    }
+}
+
+impl Gather {
+    /// The pairs its block has room for.
+    #[cfg(test)]
+    pub(super) fn held(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// The gathered pairs appended to `out`, and none left.
+    #[inline]
+    fn flush_into(&mut self, out: &mut Vec<Pnp>) {
+        out.extend_from_slice(&self.pairs[..self.fill]);
+        self.fill = 0;
     }
 }
 
@@ -1657,15 +1721,32 @@ pub(super) fn by_tiles(
     if made >= PARALLEL_MIN_PAIRS && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
         room_to_write_over(out, made, extra, NO_PAIR, true);
+        // Each tile made in the thread's block and copied into its stretch
+        // at once (written in place, M4Pt took 1.12×, L4Pt 1.09×, MLR
+        // m = 3 1.07× the time on two threads: measured in one binary).
         out.par_chunks_mut(per_tile)
             .enumerate()
-            .try_for_each(|(t, chunk)| tile(t, Sink::Slice(chunk)))
+            .try_for_each(|(t, chunk)| {
+                with_kept(&TILE_BLOCK, |gather| {
+                    let block = &mut gather.pairs;
+                    if block.len() < chunk.len() {
+                        block.resize(chunk.len(), NO_PAIR);
+                    }
+                    let block = &mut block[..chunk.len()];
+                    tile(t, Sink::Slice(block))?;
+                    chunk.copy_from_slice(block);
+                    Some(())
+                })
+            })
     } else {
         out.clear();
         out.reserve(made + extra);
-        with_kept(&TILE_BLOCK, |block| {
+        with_kept(&TILE_BLOCK, |gather| {
+            // One copy a tile.
+            let mut sink = Sink::append_to(out, gather);
             for t in 0..made.div_ceil(per_tile) {
-                tile(t, Sink::Vec(out, block))?;
+                tile(t, sink.reborrow())?;
+                sink.flush();
             }
             Some(())
         })
@@ -1673,9 +1754,9 @@ pub(super) fn by_tiles(
 }
 
 thread_local! {
-    /// The block of pairs [`by_tiles`] appends through on one thread, kept
+    /// The block of pairs [`by_tiles`] writes through on each thread, kept
     /// so that a refinement into kept buffers allocates nothing.
-    static TILE_BLOCK: std::cell::RefCell<Vec<Pnp>> = const { std::cell::RefCell::new(Vec::new()) };
+    static TILE_BLOCK: std::cell::RefCell<Gather> = std::cell::RefCell::new(Gather::default());
 }
 
 /// Whether `out` is a kept result that can be written over in place for a

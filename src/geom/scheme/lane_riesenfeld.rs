@@ -2,7 +2,7 @@
 //! `m = 1`, the fused single-pass level and the multi-pass reference level.
 
 use super::kernels::{
-    Average, LaneAverage, Lanes, Sink, StretchOut, View, by_tiles, half_into, holds_room,
+    Average, Gather, LaneAverage, Lanes, Sink, StretchOut, View, by_tiles, half_into, holds_room,
     interleave_lanes, with_kept,
 };
 use super::{PARALLEL_MIN_PAIRS, Pnp, Scheme, StepError};
@@ -203,7 +203,7 @@ pub(super) struct LrScratch {
     /// The pairs those are made from, in an open tile.
     end_src: Vec<Pnp>,
     /// A block's output pairs, on their way to the level (see [`Sink`]).
-    pairs: Vec<Pnp>,
+    pairs: Gather,
     /// A tile's levels, one after the other (see [`lane_riesenfeld_tiles`]).
     tile: [Lanes; 2],
 }
@@ -727,7 +727,7 @@ impl<A: LaneAverage> pulp::WithSimd for LrOpen<'_, A> {
         // Windows 0 … 2n − m − 1 of Q⁰ (2n − 1 pairs), output j + m − 1.
         let windows = 2 * n - m as usize;
         let mut pairs = std::mem::take(&mut scratch.pairs);
-        let mut sink = Sink::Vec(out, &mut pairs);
+        let mut sink = Sink::append_to(out, &mut pairs);
         let mut s = 0;
         while 2 * s < windows {
             let w = (2 * BLOCK).min(windows - 2 * s);
@@ -738,6 +738,7 @@ impl<A: LaneAverage> pulp::WithSimd for LrOpen<'_, A> {
             lr_block_put::<S, A>(simd, scratch, m, w, &mut sink, 0)?;
             s += BLOCK;
         }
+        sink.flush();
         scratch.pairs = pairs;
         lane_riesenfeld_level::<A>(&src[n - ends..], false, m, &mut end_pairs).ok()?;
         out.extend_from_slice(&end_pairs[end_pairs.len() - reach..]);

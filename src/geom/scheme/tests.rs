@@ -3,7 +3,7 @@
 
 use super::consistent::NormalConsistent;
 use super::four_point::{four_point_level, four_point_pairs};
-use super::kernels::{Average, Circle, LaneAverage, Lanes, Linear, Sink};
+use super::kernels::{Average, Circle, GATHER_PAIRS, Gather, LaneAverage, Lanes, Linear, Sink};
 use super::lane_riesenfeld::{lane_riesenfeld_fused, lane_riesenfeld_level, sample_edges_on};
 use super::*;
 use crate::geom::pnp::validated;
@@ -1549,8 +1549,10 @@ fn interleaving_puts_every_pair_in_its_place() {
             let (ev, ov) = (even.view(0, even.len()), odd.view(0, odd.len()));
             let (ev, ov) = (ev.skip(skip), ov.skip(skip));
             // Appended after three pairs already there, which stay.
-            let (mut appended, mut block) = (vec![NO_PAIR_FOR_TESTS; 3], vec![]);
-            Sink::Vec(&mut appended, &mut block).put(ev, ov, 3, count);
+            let (mut appended, mut gather) = (vec![NO_PAIR_FOR_TESTS; 3], Gather::default());
+            let mut sink = Sink::append_to(&mut appended, &mut gather);
+            sink.put(ev, ov, 3, count);
+            sink.flush();
             assert_eq!(
                 appended[3..],
                 expected[..],
@@ -1567,6 +1569,68 @@ fn interleaving_puts_every_pair_in_its_place() {
             assert!(slice[..5].iter().all(|q| *q == NO_PAIR_FOR_TESTS));
         }
     }
+}
+
+/// An appending sink gathers its pairs and appends them in the order they
+/// were put, over many gathers' worth, with pairs put as they are in
+/// between, and with a gather left holding pairs by a sink before it (a
+/// refinement given up halfway): what the vector had stays, the block
+/// never holds much more than [`GATHER_PAIRS`], and nothing is appended
+/// twice or lost.
+#[test]
+fn appending_keeps_the_order_across_gathers() {
+    let pair = |k: usize| Pnp {
+        p: DVec2::new(k as f64, 0.5),
+        n: DVec2::new(-(k as f64), 0.25),
+    };
+    // The even and odd pairs of `count` pairs from `from` on.
+    let lanes = |from: usize, count: usize| {
+        let (mut even, mut odd) = (Lanes::default(), Lanes::default());
+        let e: Vec<Pnp> = (from..from + count).step_by(2).map(pair).collect();
+        let o: Vec<Pnp> = (from + 1..from + count).step_by(2).map(pair).collect();
+        even.extend_from(&e);
+        odd.extend_from(&o);
+        (even, odd)
+    };
+    let mut gather = Gather::default();
+    // Left holding pairs by a sink given up before it flushed.
+    let mut lost = Vec::new();
+    let (even, odd) = lanes(1_000_000, 100);
+    Sink::append_to(&mut lost, &mut gather).put(
+        even.view(0, even.x.len()),
+        odd.view(0, odd.x.len()),
+        0,
+        100,
+    );
+    let mut out = vec![pair(usize::MAX)];
+    let mut sink = Sink::append_to(&mut out, &mut gather);
+    let mut next = 0;
+    for (k, count) in [256, 300, 2, 0, 4096, 8192, 8190, 6, 1000, 256, 8300]
+        .into_iter()
+        .enumerate()
+    {
+        if k % 4 == 3 {
+            let pairs: Vec<Pnp> = (next..next + 5).map(pair).collect();
+            sink.put_pairs(&pairs, 0);
+            next += 5;
+        }
+        let (even, odd) = lanes(next, count);
+        sink.put(
+            even.view(0, even.x.len()),
+            odd.view(0, odd.x.len()),
+            0,
+            count,
+        );
+        next += count;
+    }
+    sink.flush();
+    assert!(lost.is_empty());
+    assert_eq!(out.len(), 1 + next);
+    assert_eq!(out[0], pair(usize::MAX));
+    for (k, q) in out[1..].iter().enumerate() {
+        assert_eq!(*q, pair(k), "pair {k}");
+    }
+    assert!(gather.held() <= GATHER_PAIRS + 8300, "{}", gather.held());
 }
 
 /// A pair no lane holds.
