@@ -701,6 +701,13 @@ fn interleaved() {
 }
 
 fn main() {
+    if let Some(n) = std::env::var("FRAME_DRAG")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        drag_frames(n);
+        return;
+    }
     if std::env::var("FRAME_INTERLEAVED").is_ok() {
         interleaved();
         return;
@@ -782,4 +789,46 @@ fn count_kinds() {
             eprintln!("  {k}: {n} shapes, {v} vertices");
         }
     }
+}
+
+/// `FRAME_DRAG=N`: N drag frames of the 100,000-vertex polygon (MLR m = 3),
+/// each timed alone (`FRAME_GAP_MS=16`: with 16 ms between them, as a
+/// window's frames come); prints the minimum and median frame, the
+/// vertices a frame tessellates to and the page faults a frame.
+fn drag_frames(n: usize) {
+    fn minflt() -> u64 {
+        let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+        let rest = s.rsplit_once(')').map_or("", |(_, r)| r);
+        rest.split_whitespace()
+            .nth(7)
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0)
+    }
+    let drawing = Drawing {
+        curves: vec![big_polygon(Scheme::mlr(3))],
+        ..Drawing::default()
+    };
+    let gap: u64 = std::env::var("FRAME_GAP_MS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    let mut h = Headless::new(drawing);
+    let at = h.start_drag(0, 3);
+    let mut times = Vec::with_capacity(n);
+    let mut verts = 0;
+    let f0 = minflt();
+    for k in 0..n {
+        let d = Vec2::new((k as f32 * 0.2).sin() * 6.0, (k as f32 * 0.13).cos() * 4.0);
+        let t = std::time::Instant::now();
+        verts = h.frame(vec![Event::PointerMoved(at + d)]);
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        std::thread::sleep(std::time::Duration::from_millis(gap));
+    }
+    let faults = (minflt() - f0) as f64 / n as f64;
+    times.sort_by(f64::total_cmp);
+    println!(
+        "drag big_100000: min {:.3} ms, median {:.3} ms, {verts} vertices, {faults:.0} faults a frame",
+        times[0],
+        times[n / 2]
+    );
 }

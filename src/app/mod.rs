@@ -121,6 +121,7 @@ impl EditorApp {
     /// An editor on `drawing`, bound to `path` if it came from a file.
     #[must_use]
     pub fn new(drawing: Drawing, path: Option<PathBuf>, options: AppOptions) -> Self {
+        platform::keep_freed_memory();
         let mut app = Self {
             doc: Document::new(drawing, path),
             history: History::default(),

@@ -12,6 +12,33 @@ use crate::format::{self, LoadError, SaveError};
 /// path: never here.
 pub const WRITES_DOWNLOAD: bool = false;
 
+/// The most bytes [`keep_freed_memory`] has glibc keep for reuse: 31 MiB,
+/// under glibc's cap on its dynamic mmap threshold (32 MiB on 64-bit).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+const KEPT_BLOCK_BYTES: usize = 31 << 20;
+
+/// Has the C allocator keep the memory a frame frees for the frames after
+/// it, instead of giving it back to the system and faulting it in again.
+///
+/// Every frame allocates its meshes afresh (egui's tessellation: about
+/// 5 MB for a 100,000-vertex polygon being dragged) and frees them.
+/// glibc serves a block above its mmap threshold with fresh pages and
+/// gives back the heap's top beyond twice that threshold, which starts at
+/// 128 KiB; it raises both to the size of a mapped block when one is freed
+/// (up to 32 MiB: mallopt(3), "dynamic mmap threshold"). A refinement's
+/// fresh result used to be such a block, freed at the first edit; the
+/// caches now refine into results they keep, so none was freed, and a drag
+/// frame of that polygon faulted in 1,235 pages and took 1.5× its time
+/// (`FRAME_DRAG=600 cargo bench --bench frame`: medians 8.4–8.7 ms against
+/// 5.4–5.7 ms). So the editor frees one block of [`KEPT_BLOCK_BYTES`] at
+/// its start, mapped and never touched: blocks up to that size then come
+/// from the heap, and the heap keeps up to twice that free at its top.
+/// With another C library it does nothing.
+pub fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    drop(std::hint::black_box(vec![0_u8; KEPT_BLOCK_BYTES]));
+}
+
 /// The drawing at `path`, and what an SVG import left out
 /// ([`format::load_path_noted`], with the default import options).
 ///

@@ -478,6 +478,11 @@ fn show_start_error(document: &web_sys::Document, message: &str) {
     web_sys::console::error_1(&message.into());
 }
 
+/// Nothing to do in the page: a wasm module's memory never shrinks, so
+/// what a frame frees stays for the next (see the native side's
+/// `keep_freed_memory`).
+pub fn keep_freed_memory() {}
+
 /// Starts the editor in the page's canvas (`#pnp_sketch_canvas`) with
 /// eframe's `WebRunner` and the glow (WebGL2) renderer. A failure to
 /// start is shown in the page (`#pnp_sketch_message`) and on the console.
