@@ -1699,11 +1699,12 @@ pub(super) fn with_kept<T: Default + 'static, R>(
 /// reserved made the 20 MB result of 10,000 × 6 move at every call, with
 /// 5,000 page faults, 5× the time.
 ///
-/// On one thread the tiles append in order, through a block kept per
-/// thread ([`TILE_BLOCK`]): copied from the cache, the block's pairs reach
-/// memory faster than the kernels' own stores would, even into a kept
-/// result (L4Pt 1.05–1.07× the time in place, measured). Where the level is
-/// long enough and rayon has threads, each tile writes into its own stretch
+/// On one thread the tiles append in order, each gathered in a block kept
+/// per thread ([`TILE_BLOCK`]) and appended in one copy: copied from the
+/// cache, the block's pairs reach memory faster than the kernels' own
+/// stores would, even into a kept result (L4Pt 1.05–1.07× the time in
+/// place, measured). Where the level is long enough and rayon has threads,
+/// each tile is made in its thread's block and copied into its own stretch
 /// of `out`: over the pairs of a kept result that holds at least the level
 /// and has room for `extra` (as `refine_into` gets it back from the editor,
 /// a fit or the fair normals), otherwise over copies of a placeholder

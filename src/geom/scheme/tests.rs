@@ -1575,8 +1575,8 @@ fn interleaving_puts_every_pair_in_its_place() {
 /// were put, over many gathers' worth, with pairs put as they are in
 /// between, and with a gather left holding pairs by a sink before it (a
 /// refinement given up halfway): what the vector had stays, the block
-/// never holds much more than [`GATHER_PAIRS`], and nothing is appended
-/// twice or lost.
+/// grows past [`GATHER_PAIRS`] only for a longer put, and nothing is
+/// appended twice or lost.
 #[test]
 fn appending_keeps_the_order_across_gathers() {
     let pair = |k: usize| Pnp {
@@ -1630,7 +1630,8 @@ fn appending_keeps_the_order_across_gathers() {
     for (k, q) in out[1..].iter().enumerate() {
         assert_eq!(*q, pair(k), "pair {k}");
     }
-    assert!(gather.held() <= GATHER_PAIRS + 8300, "{}", gather.held());
+    // Room for the cap, or for the longest put alone.
+    assert!(gather.held() <= GATHER_PAIRS.max(8300), "{}", gather.held());
 }
 
 /// A pair no lane holds.
