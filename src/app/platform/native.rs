@@ -30,7 +30,7 @@ const KEPT_BLOCK_BYTES: usize = 31 << 20;
 /// caches now refine into results they keep, so none was freed, and a drag
 /// frame of that polygon faulted in 1,235 pages and took 1.5× its time
 /// (`FRAME_DRAG=600 cargo bench --bench frame`: medians 8.4–8.7 ms against
-/// 5.4–5.7 ms). So the editor frees one block of [`KEPT_BLOCK_BYTES`] at
+/// 5.4–5.7 ms). So the editor frees one block of 31 MiB (`KEPT_BLOCK_BYTES`) at
 /// its start, mapped and never touched: blocks up to that size then come
 /// from the heap, and the heap keeps up to twice that free at its top.
 /// With another C library it does nothing.
