@@ -7,88 +7,24 @@
 //! `docs/benchmarks-frame.md`.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
+#[path = "../tests/common/faults.rs"]
+mod faults;
+#[path = "../tests/common/headless.rs"]
+mod headless;
+
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BatchSize, Criterion, criterion_group};
-use egui::{Event, Modifiers, PointerButton, Pos2, RawInput, Rect, Vec2};
+use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
+use faults::minor_faults;
+use headless::{Headless, big_polygon};
 use pnp_sketch::app::cache::{Change, resolve_levels};
 use pnp_sketch::app::example::stress_drawing;
 use pnp_sketch::app::view::BottomTab;
 use pnp_sketch::app::{AppOptions, CurveCache, Edit, EditorApp};
 use pnp_sketch::drawing::{Curve, Drawing};
 use pnp_sketch::geom::{DVec2, Pnp, Scheme};
-
-const SIZE: Vec2 = Vec2::new(1280.0, 800.0);
-
-/// The editor with its egui context, stepped frame by frame.
-struct Headless {
-    ctx: egui::Context,
-    app: EditorApp,
-    time: f64,
-}
-
-impl Headless {
-    fn new(drawing: Drawing) -> Self {
-        let mut h = Self {
-            ctx: egui::Context::default(),
-            app: EditorApp::new(drawing, None, AppOptions::default()),
-            time: 0.0,
-        };
-        // Lay out, fit the view, load the fonts.
-        for _ in 0..3 {
-            h.frame(Vec::new());
-        }
-        h
-    }
-
-    /// The editor's UI for one frame 1/60 s after the last, with `events`;
-    /// not tessellated.
-    fn run_ui(&mut self, events: Vec<Event>) -> egui::FullOutput {
-        self.time += 1.0 / 60.0;
-        let input = RawInput {
-            screen_rect: Some(Rect::from_min_size(Pos2::ZERO, SIZE)),
-            time: Some(self.time),
-            predicted_dt: 1.0 / 60.0,
-            events,
-            ..RawInput::default()
-        };
-        let app = &mut self.app;
-        self.ctx.run_ui(input, |ui| app.show(ui))
-    }
-
-    /// One frame with `events`, tessellated; returns the number of vertices.
-    fn frame(&mut self, events: Vec<Event>) -> usize {
-        let out = self.run_ui(events);
-        let prims = self.ctx.tessellate(out.shapes, out.pixels_per_point);
-        prims
-            .iter()
-            .map(|p| match &p.primitive {
-                egui::epaint::Primitive::Mesh(m) => m.vertices.len(),
-                egui::epaint::Primitive::Callback(_) => 0,
-            })
-            .sum()
-    }
-
-    /// Presses on point `index` of curve `curve_ix` and starts dragging it;
-    /// returns where.
-    fn start_drag(&mut self, curve_ix: usize, index: usize) -> Pos2 {
-        let at = self
-            .app
-            .screen_from_canvas(self.app.document().curves[curve_ix].pnps[index].p);
-        self.frame(vec![Event::PointerMoved(at)]);
-        self.frame(vec![Event::PointerButton {
-            pos: at,
-            button: PointerButton::Primary,
-            pressed: true,
-            modifiers: Modifiers::NONE,
-        }]);
-        for k in 1..=4 {
-            self.frame(vec![Event::PointerMoved(at + Vec2::splat(k as f32))]);
-        }
-        at
-    }
-}
 
 fn bench_frames(c: &mut Criterion) {
     let mut g = c.benchmark_group("frame");
@@ -236,21 +172,6 @@ fn bench_background_fit(c: &mut Criterion) {
         eprintln!("frame_job: the last fit was still running, cancelled");
     }
     g.finish();
-}
-
-/// A closed 100,000-vertex polygon (a wobbly circle of radius 100).
-fn big_polygon(scheme: Scheme) -> Curve {
-    let n = 100_000;
-    let pnps = (0..n)
-        .map(|i| {
-            let t = i as f64 / n as f64 * std::f64::consts::TAU;
-            let r = 100.0 + 0.5 * (40.0 * t).sin();
-            Pnp::new(r * DVec2::from_angle(t), DVec2::from_angle(t)).unwrap()
-        })
-        .collect();
-    let mut c = Curve::new(true, pnps);
-    c.scheme = scheme;
-    c
 }
 
 /// The analysis overlays on the stress drawing: combs on all 50 polygons and
@@ -796,14 +717,7 @@ fn count_kinds() {
 /// window's frames come); prints the minimum and median frame, the
 /// vertices a frame tessellates to and the page faults a frame.
 fn drag_frames(n: usize) {
-    fn minflt() -> u64 {
-        let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-        let rest = s.rsplit_once(')').map_or("", |(_, r)| r);
-        rest.split_whitespace()
-            .nth(7)
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(0)
-    }
+    let minflt = || minor_faults().unwrap_or(0);
     let drawing = Drawing {
         curves: vec![big_polygon(Scheme::mlr(3))],
         ..Drawing::default()

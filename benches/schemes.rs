@@ -17,10 +17,14 @@
 // `criterion_group!` generates an undocumented `pub fn benches`.
 #![allow(missing_docs)]
 
+#[path = "../tests/common/faults.rs"]
+mod faults;
+
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group};
+use faults::minor_faults;
 use pnp_sketch::geom::{
     Average, DVec2, Pnp, Polygon, RefineBuffers, Refined, Scheme, circle_average, linear_average,
     refine, refine_into, refine_update, refine_visiting,
@@ -499,14 +503,6 @@ fn floors(rounds: usize) {
             ms(a) / ms(b)
         );
     }
-}
-
-/// The minor page faults of this process so far (`/proc/self/stat`, field
-/// 10); `None` where that cannot be read.
-fn minor_faults() -> Option<u64> {
-    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
-    let rest = stat.get(stat.rfind(')')? + 2..)?;
-    rest.split(' ').nth(7)?.parse().ok()
 }
 
 /// `PNP_BENCH_FAULTS=1`: DS4Pt, L4Pt and M4Pt on 10,000 vertices × 6
