@@ -6,8 +6,11 @@
 //! `PNP_BENCH_INTERLEAVED=ROUNDS` set, the bench instead prints the minimum
 //! time of `ROUNDS` interleaved runs of each scheme and its twin, and with
 //! `PNP_BENCH_FLOORS=ROUNDS` those of the by-level schemes and the
-//! points-only floors, with their ratios (issue 29), and the stores of the
-//! results alone (what writing their bytes costs without arithmetic);
+//! points-only floors, with their ratios (issue 29), the stores of the
+//! results alone (what writing their bytes costs without arithmetic), and
+//! `pairs_4pt`, the points-only 4-point loop on a pair's four numbers (a
+//! pair scheme's bytes with the points' arithmetic: the floor of a pair
+//! scheme's memory);
 //! `PNP_BENCH_OPEN=1` refines the polygon open there, and `PNP_BENCH_KEPT=1`
 //! refines into kept buffers (`refine_into`, the floors' results kept too).
 //! The `floor_ratio_10000/…` benches give issue 29's ratios in criterion
@@ -25,6 +28,7 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group};
 use faults::minor_faults;
+use glam::DVec4;
 use pnp_sketch::geom::{
     Average, DVec2, Pnp, Polygon, RefineBuffers, Refined, Scheme, circle_average, linear_average,
     refine, refine_into, refine_update, refine_visiting,
@@ -126,21 +130,48 @@ fn id(scheme: Scheme) -> String {
 /// points, closed, `levels` levels, as plainly as it vectorises. Like
 /// [`refine`], it allocates its result and keeps the other level buffer
 /// (`spare`) from call to call, so that neither side pays for fresh pages.
-fn four_point_points(src: &[DVec2], levels: u32, spare: &mut Vec<DVec2>) -> Vec<DVec2> {
+///
+/// On `DVec4`s (a pair's four numbers, `pairs_4pt`) it is the floor of a
+/// pair scheme's memory: the bytes of a pair scheme, the arithmetic of the
+/// points-only loop.
+fn four_point_points<T: Coordinates>(src: &[T], levels: u32, spare: &mut Vec<T>) -> Vec<T> {
     let mut out = Vec::new();
     four_point_points_into(src, levels, spare, &mut out);
     out
 }
 
+/// What the points-only floors compute with: `DVec2` (points) and `DVec4`
+/// (a pair's four numbers, as plain numbers).
+trait Coordinates:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<f64, Output = Self>
+{
+}
+
+impl<T> Coordinates for T where
+    T: Copy
+        + std::ops::Add<Output = T>
+        + std::ops::Sub<Output = T>
+        + std::ops::Mul<f64, Output = T>
+{
+}
+
+/// A pair's four numbers `(p.x, p.y, n.x, n.y)`, for the `pairs_4pt` floor.
+fn numbers_of(q: &Pnp) -> DVec4 {
+    DVec4::new(q.p.x, q.p.y, q.n.x, q.n.y)
+}
+
 /// [`four_point_points`] into `out`, whose memory is kept (the floor of
 /// `refine_into` with kept buffers).
-fn four_point_points_into(
-    src: &[DVec2],
+fn four_point_points_into<T: Coordinates>(
+    src: &[T],
     levels: u32,
-    spare: &mut Vec<DVec2>,
-    out: &mut Vec<DVec2>,
+    spare: &mut Vec<T>,
+    out: &mut Vec<T>,
 ) {
-    let rule = |a: DVec2, b: DVec2, c: DVec2, d: DVec2| 0.5625 * (b + c) - 0.0625 * (a + d);
+    let rule = |a: T, b: T, c: T, d: T| (b + c) * 0.5625 - (a + d) * 0.0625;
     ping_pong(src, levels, spare, out, |cur, next| {
         let n = cur.len();
         next.clear();
@@ -202,12 +233,12 @@ fn stores_only<T: Copy>(q: T, len: usize) -> Vec<T> {
 
 /// `levels` doubling levels of `level` from `src`, alternating between
 /// `out` (emptied first) and `spare` so that the last level ends in `out`.
-fn ping_pong(
-    src: &[DVec2],
+fn ping_pong<T: Copy>(
+    src: &[T],
     levels: u32,
-    spare: &mut Vec<DVec2>,
-    out: &mut Vec<DVec2>,
-    level: impl Fn(&[DVec2], &mut Vec<DVec2>),
+    spare: &mut Vec<T>,
+    out: &mut Vec<T>,
+    level: impl Fn(&[T], &mut Vec<T>),
 ) {
     out.clear();
     out.reserve(src.len() << levels);
@@ -393,7 +424,13 @@ fn interleaved(rounds: usize) {
 /// per round in turn, `ROUNDS` rounds; prints each one's minimum time and
 /// the ratios to its floor and its twin. The minimum of interleaved runs is
 /// the steadiest figure on a shared machine (see [`interleaved`]); set
-/// `RAYON_NUM_THREADS=1` for one core's figures.
+/// `RAYON_NUM_THREADS=1` for one core's figures. Each run follows the one
+/// before it in `names` and may find that one's freed memory still in the
+/// cache, so the order moves a ratio: M4Pt after `stores_pairs` (a freed 20
+/// MB result) read 2.5–2.8× `points_4pt`, after `stores_points` 2.9–3.2×
+/// (docs/benchmarks.md, eleventh pass). The `floor_ratio_10000/…` benches,
+/// which alternate a scheme with its floor, are the ones the targets are
+/// read from.
 fn floors(rounds: usize) {
     use std::time::Instant;
     // `PNP_BENCH_LEVELS=L` for another depth than six levels.
@@ -406,9 +443,11 @@ fn floors(rounds: usize) {
     let closed = std::env::var_os("PNP_BENCH_OPEN").is_none();
     let data = polygon(10_000);
     let points: Vec<DVec2> = data.iter().map(|q| q.p).collect();
-    let mut spare = Vec::new();
+    let numbers: Vec<DVec4> = data.iter().map(numbers_of).collect();
+    let (mut spare, mut spare4) = (Vec::new(), Vec::new());
     let names = [
         "points_4pt",
+        "pairs_4pt",
         "points_bspline3",
         "stores_points",
         "stores_pairs",
@@ -428,6 +467,7 @@ fn floors(rounds: usize) {
     // (`refine_into` with kept buffers; the floors' results kept too).
     let kept = std::env::var_os("PNP_BENCH_KEPT").is_some();
     let mut kept_points: Vec<Vec<DVec2>> = vec![Vec::new(); names.len()];
+    let mut kept_numbers: Vec<DVec4> = Vec::new();
     let mut kept_pairs: Vec<(RefineBuffers, Refined)> = (0..names.len())
         .map(|_| (RefineBuffers::default(), Refined::default()))
         .collect();
@@ -447,6 +487,12 @@ fn floors(rounds: usize) {
                 ("points_4pt", ..) => {
                     four_point_points_into(black_box(&points), levels, &mut spare, points_out);
                     points_out.len()
+                }
+                ("pairs_4pt", ..) => {
+                    let mut fresh = Vec::new();
+                    let out = if kept { &mut kept_numbers } else { &mut fresh };
+                    four_point_points_into(black_box(&numbers), levels, &mut spare4, out);
+                    out.len()
                 }
                 ("points_bspline3", ..) => {
                     bspline3_points_into(black_box(&points), levels, &mut spare, points_out);
@@ -480,6 +526,10 @@ fn floors(rounds: usize) {
     for (a, b) in [
         ("m4pt", "points_4pt"),
         ("l4pt", "points_4pt"),
+        ("pairs_4pt", "points_4pt"),
+        ("m4pt", "pairs_4pt"),
+        ("l4pt", "pairs_4pt"),
+        ("pairs_4pt", "stores_pairs"),
         ("stores_pairs", "stores_points"),
         ("points_4pt", "stores_points"),
         ("l4pt", "stores_pairs"),
@@ -665,7 +715,8 @@ fn floor_ratios(c: &mut Criterion<Ratio>) {
     use std::time::Instant;
     let data = polygon(10_000);
     let points: Vec<DVec2> = data.iter().map(|q| q.p).collect();
-    let mut spare = Vec::new();
+    let numbers: Vec<DVec4> = data.iter().map(numbers_of).collect();
+    let (mut spare, mut spare4) = (Vec::new(), Vec::new());
     let mut group = c.benchmark_group("floor_ratio_10000");
     group
         .sample_size(10)
@@ -674,6 +725,7 @@ fn floor_ratios(c: &mut Criterion<Ratio>) {
     #[derive(Clone, Copy)]
     enum Run {
         Points4pt,
+        Pairs4pt,
         PointsBspline3,
         Pairs(Scheme),
     }
@@ -681,6 +733,7 @@ fn floor_ratios(c: &mut Criterion<Ratio>) {
         let start = Instant::now();
         let len = match run {
             Run::Points4pt => four_point_points(black_box(&points), LEVELS, &mut spare).len(),
+            Run::Pairs4pt => four_point_points(black_box(&numbers), LEVELS, &mut spare4).len(),
             Run::PointsBspline3 => bspline3_points(black_box(&points), LEVELS, &mut spare).len(),
             Run::Pairs(s) => {
                 refine(Polygon::new(black_box(&data), true), s, LEVELS).map_or(0, |r| r.pnps.len())
@@ -692,6 +745,8 @@ fn floor_ratios(c: &mut Criterion<Ratio>) {
     for (name, scheme, reference) in [
         ("m4pt_over_points_4pt", Scheme::m4pt(), Run::Points4pt),
         ("l4pt_over_points_4pt", Scheme::L4pt, Run::Points4pt),
+        ("m4pt_over_pairs_4pt", Scheme::m4pt(), Run::Pairs4pt),
+        ("l4pt_over_pairs_4pt", Scheme::L4pt, Run::Pairs4pt),
         (
             "mlr3_over_points_bspline3",
             Scheme::mlr(3),
