@@ -9,8 +9,7 @@
 //! points-only floors, with their ratios (issue 29), the stores of the
 //! results alone (what writing their bytes costs without arithmetic), and
 //! `pairs_4pt`, the points-only 4-point loop on a pair's four numbers (a
-//! pair scheme's bytes with the points' arithmetic: the floor of a pair
-//! scheme's memory);
+//! pair scheme's bytes with the points' arithmetic, level by level);
 //! `PNP_BENCH_OPEN=1` refines the polygon open there, and `PNP_BENCH_KEPT=1`
 //! refines into kept buffers (`refine_into`, the floors' results kept too).
 //! The `floor_ratio_10000/…` benches give issue 29's ratios in criterion
@@ -131,9 +130,10 @@ fn id(scheme: Scheme) -> String {
 /// [`refine`], it allocates its result and keeps the other level buffer
 /// (`spare`) from call to call, so that neither side pays for fresh pages.
 ///
-/// On `DVec4`s (a pair's four numbers, `pairs_4pt`) it is the floor of a
-/// pair scheme's memory: the bytes of a pair scheme, the arithmetic of the
-/// points-only loop.
+/// On `DVec4`s (a pair's four numbers, `pairs_4pt`) it is the points-only
+/// loop on a pair scheme's bytes: what "twice a point's bytes" costs when
+/// every level is written, as here (the kernels' tiles write only the
+/// last).
 fn four_point_points<T: Coordinates>(src: &[T], levels: u32, spare: &mut Vec<T>) -> Vec<T> {
     let mut out = Vec::new();
     four_point_points_into(src, levels, spare, &mut out);
