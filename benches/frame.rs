@@ -18,7 +18,7 @@ use std::time::Duration;
 use criterion::{BatchSize, Criterion, criterion_group};
 use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
 use faults::minor_faults;
-use headless::{Headless, big_polygon};
+use headless::{Headless, big_polygon, wobble};
 use pnp_sketch::app::cache::{Change, resolve_levels};
 use pnp_sketch::app::example::stress_drawing;
 use pnp_sketch::app::view::BottomTab;
@@ -732,9 +732,8 @@ fn drag_frames(n: usize) {
     let mut verts = 0;
     let f0 = minflt();
     for k in 0..n {
-        let d = Vec2::new((k as f32 * 0.2).sin() * 6.0, (k as f32 * 0.13).cos() * 4.0);
         let t = std::time::Instant::now();
-        verts = h.frame(vec![Event::PointerMoved(at + d)]);
+        verts = h.frame(vec![Event::PointerMoved(at + wobble(k as u32))]);
         times.push(t.elapsed().as_secs_f64() * 1e3);
         std::thread::sleep(std::time::Duration::from_millis(gap));
     }

@@ -16,7 +16,7 @@ mod headless;
 
 use egui::{Event, Vec2};
 use faults::minor_faults;
-use headless::{Headless, big_polygon};
+use headless::{Headless, big_polygon, wobble};
 use pnp_sketch::drawing::Drawing;
 use pnp_sketch::geom::Scheme;
 
@@ -30,8 +30,7 @@ fn a_drag_frame_of_a_big_polygon_faults_in_no_fresh_memory() {
     let start = h.app.document().curves[0].pnps[3].p;
     let at = h.start_drag(0, 3);
     let drag = |h: &mut Headless, k: u32| {
-        let d = Vec2::new((k as f32 * 0.2).sin() * 6.0, (k as f32 * 0.13).cos() * 4.0);
-        h.frame(vec![Event::PointerMoved(at + Vec2::splat(8.0) + d)])
+        h.frame(vec![Event::PointerMoved(at + Vec2::splat(8.0) + wobble(k))])
     };
     // The first moves grow what the drag keeps (caches, egui's memory).
     for k in 0..10 {

@@ -86,6 +86,12 @@ impl Headless {
     }
 }
 
+/// Where drag frame `k` moves the pointer, off where the drag started: a
+/// slow wobble of a few points, so that every frame moves the point.
+pub fn wobble(k: u32) -> Vec2 {
+    Vec2::new((k as f32 * 0.2).sin() * 6.0, (k as f32 * 0.13).cos() * 4.0)
+}
+
 /// A closed 100,000-vertex polygon (a wobbly circle of radius 100).
 pub fn big_polygon(scheme: Scheme) -> Curve {
     let n = 100_000;

@@ -1433,10 +1433,7 @@ impl Sink<'_> {
                     gather.flush_into(v);
                 }
                 let (from, to) = (gather.fill, gather.fill + count);
-                if gather.pairs.len() < to {
-                    gather.pairs.resize(to, NO_PAIR);
-                }
-                interleave(even, odd, &mut gather.pairs[from..to]);
+                interleave(even, odd, &mut gather.room(to)[from..]);
                 gather.fill = to;
             }
             Self::Slice(s) => interleave(even, odd, &mut s[at..at + count]),
@@ -1475,6 +1472,24 @@ impl Sink<'_> {
 }
 
 impl Gather {
+    /// An empty gather (for the thread-local block).
+    const fn new() -> Self {
+        Self {
+            pairs: Vec::new(),
+            fill: 0,
+        }
+    }
+
+    /// The block's first `len` pairs, the block grown to `len` where it is
+    /// shorter.
+    #[inline]
+    fn room(&mut self, len: usize) -> &mut [Pnp] {
+        if self.pairs.len() < len {
+            self.pairs.resize(len, NO_PAIR);
+        }
+        &mut self.pairs[..len]
+    }
+
     /// The pairs its block has room for.
     #[cfg(test)]
     pub(super) fn held(&self) -> usize {
@@ -1729,11 +1744,7 @@ pub(super) fn by_tiles(
             .enumerate()
             .try_for_each(|(t, chunk)| {
                 with_kept(&TILE_BLOCK, |gather| {
-                    let block = &mut gather.pairs;
-                    if block.len() < chunk.len() {
-                        block.resize(chunk.len(), NO_PAIR);
-                    }
-                    let block = &mut block[..chunk.len()];
+                    let block = gather.room(chunk.len());
                     tile(t, Sink::Slice(block))?;
                     chunk.copy_from_slice(block);
                     Some(())
@@ -1757,7 +1768,7 @@ pub(super) fn by_tiles(
 thread_local! {
     /// The block of pairs [`by_tiles`] writes through on each thread, kept
     /// so that a refinement into kept buffers allocates nothing.
-    static TILE_BLOCK: std::cell::RefCell<Gather> = std::cell::RefCell::new(Gather::default());
+    static TILE_BLOCK: std::cell::RefCell<Gather> = const { std::cell::RefCell::new(Gather::new()) };
 }
 
 /// Whether `out` is a kept result that can be written over in place for a
