@@ -14,7 +14,8 @@
 //! refines into kept buffers (`refine_into`, the floors' results kept too).
 //! The `floor_ratio_10000/…` benches give issue 29's ratios in criterion
 //! itself: each iteration times a scheme and its floor (or twin) moments
-//! apart, and criterion's statistics work on their ratio (see `Ratio`).
+//! apart, and criterion's statistics work on their ratio (see `Ratio`);
+//! `PNP_BENCH_KEPT=1` refines into kept buffers there too.
 
 // `criterion_group!` generates an undocumented `pub fn benches`.
 #![allow(missing_docs)]
@@ -588,13 +589,18 @@ fn faults() {
 /// `SCHEMES`, or `points_4pt`/`points_bspline3`; `visit:NAME` refines
 /// through `refine_visiting`, level by level), and nothing else: the run
 /// to put under `valgrind --tool=callgrind`. `PNP_BENCH_OPEN=1` refines the
-/// polygon open.
+/// polygon open, and `PNP_BENCH_N=N` takes `N` vertices (100: everything in
+/// the cache).
 fn profile(spec: &str) {
     let (name, rounds) = spec.split_once(',').unwrap_or((spec, "3"));
     let rounds: usize = rounds.parse().unwrap_or(3);
     // `PNP_BENCH_OPEN=1`: the schemes on the open polygon.
     let closed = std::env::var_os("PNP_BENCH_OPEN").is_none();
-    let data = polygon(10_000);
+    let n = std::env::var("PNP_BENCH_N")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(10_000);
+    let data = polygon(n);
     let points: Vec<DVec2> = data.iter().map(|q| q.p).collect();
     let mut spare = Vec::new();
     for _ in 0..rounds {
@@ -710,7 +716,10 @@ const RATIO_ROUNDS: usize = 3;
 /// Issue 29's targets in criterion (`cargo bench --bench schemes
 /// --no-default-features -- floor_ratio`; `RAYON_NUM_THREADS=1` for one
 /// core): each scheme's time over its points-only floor's or its twin's,
-/// 10,000 closed vertices × 6 levels, as [`Ratio`]s.
+/// 10,000 closed vertices × 6 levels, as [`Ratio`]s. With
+/// `PNP_BENCH_KEPT=1` each side refines into buffers of its own kept from
+/// its run before (`refine_into`; the floors' results kept too), as the
+/// editor's cache, the fits and the fair normals refine.
 fn floor_ratios(c: &mut Criterion<Ratio>) {
     use std::time::Instant;
     let data = polygon(10_000);
@@ -729,14 +738,48 @@ fn floor_ratios(c: &mut Criterion<Ratio>) {
         PointsBspline3,
         Pairs(Scheme),
     }
+    let kept = std::env::var_os("PNP_BENCH_KEPT").is_some();
+    let (mut points_out, mut numbers_out) = (Vec::new(), Vec::new());
+    let mut kept_pairs: Vec<(String, RefineBuffers, Refined)> = Vec::new();
     let mut time = |run: Run| {
         let start = Instant::now();
-        let len = match run {
-            Run::Points4pt => four_point_points(black_box(&points), LEVELS, &mut spare).len(),
-            Run::Pairs4pt => four_point_points(black_box(&numbers), LEVELS, &mut spare4).len(),
-            Run::PointsBspline3 => bspline3_points(black_box(&points), LEVELS, &mut spare).len(),
-            Run::Pairs(s) => {
+        let len = match (run, kept) {
+            (Run::Points4pt, false) => {
+                four_point_points(black_box(&points), LEVELS, &mut spare).len()
+            }
+            (Run::Pairs4pt, false) => {
+                four_point_points(black_box(&numbers), LEVELS, &mut spare4).len()
+            }
+            (Run::PointsBspline3, false) => {
+                bspline3_points(black_box(&points), LEVELS, &mut spare).len()
+            }
+            (Run::Pairs(s), false) => {
                 refine(Polygon::new(black_box(&data), true), s, LEVELS).map_or(0, |r| r.pnps.len())
+            }
+            (Run::Points4pt, true) => {
+                four_point_points_into(black_box(&points), LEVELS, &mut spare, &mut points_out);
+                points_out.len()
+            }
+            (Run::Pairs4pt, true) => {
+                four_point_points_into(black_box(&numbers), LEVELS, &mut spare4, &mut numbers_out);
+                numbers_out.len()
+            }
+            (Run::PointsBspline3, true) => {
+                bspline3_points_into(black_box(&points), LEVELS, &mut spare, &mut points_out);
+                points_out.len()
+            }
+            (Run::Pairs(s), true) => {
+                let name = id(s);
+                let k = match kept_pairs.iter().position(|(n, ..)| *n == name) {
+                    Some(k) => k,
+                    None => {
+                        kept_pairs.push((name, RefineBuffers::default(), Refined::default()));
+                        kept_pairs.len() - 1
+                    }
+                };
+                let (_, buffers, out) = &mut kept_pairs[k];
+                let polygon = Polygon::new(black_box(&data), true);
+                refine_into(polygon, s, LEVELS, buffers, out).map_or(0, |()| out.pnps.len())
             }
         };
         black_box(len);
