@@ -739,49 +739,48 @@ fn floor_ratios(c: &mut Criterion<Ratio>) {
         Pairs(Scheme),
     }
     let kept = std::env::var_os("PNP_BENCH_KEPT").is_some();
-    let (mut points_out, mut numbers_out) = (Vec::new(), Vec::new());
-    let mut kept_pairs: Vec<(String, RefineBuffers, Refined)> = Vec::new();
+    let (mut kept_points, mut kept_numbers) = (Vec::new(), Vec::new());
+    // Each scheme's own kept buffers, as each curve in the editor has its own.
+    let mut kept_pairs: Vec<(Scheme, RefineBuffers, Refined)> = Vec::new();
     let mut time = |run: Run| {
         let start = Instant::now();
-        let len = match (run, kept) {
-            (Run::Points4pt, false) => {
-                four_point_points(black_box(&points), LEVELS, &mut spare).len()
-            }
-            (Run::Pairs4pt, false) => {
-                four_point_points(black_box(&numbers), LEVELS, &mut spare4).len()
-            }
-            (Run::PointsBspline3, false) => {
-                bspline3_points(black_box(&points), LEVELS, &mut spare).len()
-            }
-            (Run::Pairs(s), false) => {
-                refine(Polygon::new(black_box(&data), true), s, LEVELS).map_or(0, |r| r.pnps.len())
-            }
-            (Run::Points4pt, true) => {
-                four_point_points_into(black_box(&points), LEVELS, &mut spare, &mut points_out);
+        let (mut fresh_points, mut fresh_numbers) = (Vec::new(), Vec::new());
+        let (points_out, numbers_out) = if kept {
+            (&mut kept_points, &mut kept_numbers)
+        } else {
+            (&mut fresh_points, &mut fresh_numbers)
+        };
+        let len = match run {
+            Run::Points4pt => {
+                four_point_points_into(black_box(&points), LEVELS, &mut spare, points_out);
                 points_out.len()
             }
-            (Run::Pairs4pt, true) => {
-                four_point_points_into(black_box(&numbers), LEVELS, &mut spare4, &mut numbers_out);
+            Run::Pairs4pt => {
+                four_point_points_into(black_box(&numbers), LEVELS, &mut spare4, numbers_out);
                 numbers_out.len()
             }
-            (Run::PointsBspline3, true) => {
-                bspline3_points_into(black_box(&points), LEVELS, &mut spare, &mut points_out);
+            Run::PointsBspline3 => {
+                bspline3_points_into(black_box(&points), LEVELS, &mut spare, points_out);
                 points_out.len()
             }
-            (Run::Pairs(s), true) => {
-                let name = id(s);
-                let k = match kept_pairs.iter().position(|(n, ..)| *n == name) {
-                    Some(k) => k,
-                    None => {
-                        kept_pairs.push((name, RefineBuffers::default(), Refined::default()));
+            Run::Pairs(s) if kept => {
+                let k = kept_pairs
+                    .iter()
+                    .position(|(t, ..)| *t == s)
+                    .unwrap_or_else(|| {
+                        kept_pairs.push((s, RefineBuffers::default(), Refined::default()));
                         kept_pairs.len() - 1
-                    }
-                };
+                    });
                 let (_, buffers, out) = &mut kept_pairs[k];
                 let polygon = Polygon::new(black_box(&data), true);
                 refine_into(polygon, s, LEVELS, buffers, out).map_or(0, |()| out.pnps.len())
             }
+            Run::Pairs(s) => {
+                refine(Polygon::new(black_box(&data), true), s, LEVELS).map_or(0, |r| r.pnps.len())
+            }
         };
+        // A fresh result is freed inside the time, as `refine`'s is.
+        drop((fresh_points, fresh_numbers));
         black_box(len);
         start.elapsed().as_secs_f64()
     };
