@@ -9,7 +9,9 @@
 //! points-only floors, with their ratios (issue 29), the stores of the
 //! results alone (what writing their bytes costs without arithmetic), and
 //! `pairs_4pt`, the points-only 4-point loop on a pair's four numbers (a
-//! pair scheme's bytes with the points' arithmetic, level by level);
+//! pair scheme's bytes with the points' arithmetic, level by level), and
+//! `tiles_4pt`, the same rule through M4Pt's and L4Pt's own tiles, blocks
+//! and copies (`four_point_floor`: their pipeline without the averages);
 //! `PNP_BENCH_OPEN=1` refines the polygon open there, and `PNP_BENCH_KEPT=1`
 //! refines into kept buffers (`refine_into`, the floors' results kept too).
 //! The `floor_ratio_10000/…` benches give issue 29's ratios in criterion
@@ -30,8 +32,8 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group};
 use faults::minor_faults;
 use glam::DVec4;
 use pnp_sketch::geom::{
-    Average, DVec2, Pnp, Polygon, RefineBuffers, Refined, Scheme, circle_average, linear_average,
-    refine, refine_into, refine_update, refine_visiting,
+    Average, DVec2, Pnp, Polygon, RefineBuffers, Refined, Scheme, circle_average, four_point_floor,
+    linear_average, refine, refine_into, refine_update, refine_visiting,
 };
 
 /// A closed, irregular star-ish polygon of `n` pairs with smooth-ish normals:
@@ -449,6 +451,7 @@ fn floors(rounds: usize) {
     let names = [
         "points_4pt",
         "pairs_4pt",
+        "tiles_4pt",
         "points_bspline3",
         "stores_points",
         "stores_pairs",
@@ -469,6 +472,7 @@ fn floors(rounds: usize) {
     let kept = std::env::var_os("PNP_BENCH_KEPT").is_some();
     let mut kept_points: Vec<Vec<DVec2>> = vec![Vec::new(); names.len()];
     let mut kept_numbers: Vec<DVec4> = Vec::new();
+    let mut kept_tiles: Vec<Pnp> = Vec::new();
     let mut kept_pairs: Vec<(RefineBuffers, Refined)> = (0..names.len())
         .map(|_| (RefineBuffers::default(), Refined::default()))
         .collect();
@@ -494,6 +498,11 @@ fn floors(rounds: usize) {
                     let out = if kept { &mut kept_numbers } else { &mut fresh };
                     four_point_points_into(black_box(&numbers), levels, &mut spare4, out);
                     out.len()
+                }
+                ("tiles_4pt", ..) => {
+                    let mut fresh = Vec::new();
+                    let out = if kept { &mut kept_tiles } else { &mut fresh };
+                    four_point_floor(black_box(&data), true, levels, out).map_or(0, |()| out.len())
                 }
                 ("points_bspline3", ..) => {
                     bspline3_points_into(black_box(&points), levels, &mut spare, points_out);
@@ -530,6 +539,10 @@ fn floors(rounds: usize) {
         ("pairs_4pt", "points_4pt"),
         ("m4pt", "pairs_4pt"),
         ("l4pt", "pairs_4pt"),
+        ("tiles_4pt", "points_4pt"),
+        ("tiles_4pt", "pairs_4pt"),
+        ("m4pt", "tiles_4pt"),
+        ("l4pt", "tiles_4pt"),
         ("pairs_4pt", "stores_pairs"),
         ("stores_pairs", "stores_points"),
         ("points_4pt", "stores_points"),
@@ -716,7 +729,9 @@ const RATIO_ROUNDS: usize = 3;
 /// Issue 29's targets in criterion (`cargo bench --bench schemes
 /// --no-default-features -- floor_ratio`; `RAYON_NUM_THREADS=1` for one
 /// core): each scheme's time over its points-only floor's or its twin's,
-/// 10,000 closed vertices × 6 levels, as [`Ratio`]s. With
+/// 10,000 closed vertices × 6 levels, as [`Ratio`]s; and the 4-point
+/// schemes' over their own pipeline without the averages (`tiles_4pt`,
+/// [`four_point_floor`]), which is itself timed against the points' loop. With
 /// `PNP_BENCH_KEPT=1` each side refines into buffers of its own kept from
 /// its run before (`refine_into`; the floors' results kept too), as the
 /// editor's cache, the fits and the fair normals refine.
@@ -735,20 +750,23 @@ fn floor_ratios(c: &mut Criterion<Ratio>) {
     enum Run {
         Points4pt,
         Pairs4pt,
+        Tiles4pt,
         PointsBspline3,
         Pairs(Scheme),
     }
     let kept = std::env::var_os("PNP_BENCH_KEPT").is_some();
     let (mut kept_points, mut kept_numbers) = (Vec::new(), Vec::new());
+    let mut kept_tiles = Vec::new();
     // Each scheme's own kept buffers, as each curve in the editor has its own.
     let mut kept_pairs: Vec<(Scheme, RefineBuffers, Refined)> = Vec::new();
     let mut time = |run: Run| {
         let start = Instant::now();
-        let (mut fresh_points, mut fresh_numbers) = (Vec::new(), Vec::new());
-        let (points_out, numbers_out) = if kept {
-            (&mut kept_points, &mut kept_numbers)
+        let (mut fresh_points, mut fresh_numbers, mut fresh_tiles) =
+            (Vec::new(), Vec::new(), Vec::new());
+        let (points_out, numbers_out, tiles_out) = if kept {
+            (&mut kept_points, &mut kept_numbers, &mut kept_tiles)
         } else {
-            (&mut fresh_points, &mut fresh_numbers)
+            (&mut fresh_points, &mut fresh_numbers, &mut fresh_tiles)
         };
         let len = match run {
             Run::Points4pt => {
@@ -759,6 +777,8 @@ fn floor_ratios(c: &mut Criterion<Ratio>) {
                 four_point_points_into(black_box(&numbers), LEVELS, &mut spare4, numbers_out);
                 numbers_out.len()
             }
+            Run::Tiles4pt => four_point_floor(black_box(&data), true, LEVELS, tiles_out)
+                .map_or(0, |()| tiles_out.len()),
             Run::PointsBspline3 => {
                 bspline3_points_into(black_box(&points), LEVELS, &mut spare, points_out);
                 points_out.len()
@@ -780,36 +800,30 @@ fn floor_ratios(c: &mut Criterion<Ratio>) {
             }
         };
         // A fresh result is freed inside the time, as `refine`'s is.
-        drop((fresh_points, fresh_numbers));
+        drop((fresh_points, fresh_numbers, fresh_tiles));
         black_box(len);
         start.elapsed().as_secs_f64()
     };
-    for (name, scheme, reference) in [
-        ("m4pt_over_points_4pt", Scheme::m4pt(), Run::Points4pt),
-        ("l4pt_over_points_4pt", Scheme::L4pt, Run::Points4pt),
-        ("m4pt_over_pairs_4pt", Scheme::m4pt(), Run::Pairs4pt),
-        ("l4pt_over_pairs_4pt", Scheme::L4pt, Run::Pairs4pt),
-        (
-            "mlr3_over_points_bspline3",
-            Scheme::mlr(3),
-            Run::PointsBspline3,
-        ),
-        (
-            "llr3_over_points_bspline3",
-            Scheme::Llr { m: 3 },
-            Run::PointsBspline3,
-        ),
-        ("m4pt_over_l4pt", Scheme::m4pt(), Run::Pairs(Scheme::L4pt)),
-        (
-            "mlr3_over_llr3",
-            Scheme::mlr(3),
-            Run::Pairs(Scheme::Llr { m: 3 }),
-        ),
-        (
-            "mlr1_over_llr1",
-            Scheme::mlr(1),
-            Run::Pairs(Scheme::Llr { m: 1 }),
-        ),
+    use Run::{Pairs, Pairs4pt, Points4pt, PointsBspline3, Tiles4pt};
+    const M4PT: Scheme = Scheme::m4pt();
+    const L4PT: Scheme = Scheme::L4pt;
+    const MLR3: Scheme = Scheme::mlr(3);
+    const LLR3: Scheme = Scheme::Llr { m: 3 };
+    const MLR1: Scheme = Scheme::mlr(1);
+    const LLR1: Scheme = Scheme::Llr { m: 1 };
+    for (name, first, reference) in [
+        ("m4pt_over_points_4pt", Pairs(M4PT), Points4pt),
+        ("l4pt_over_points_4pt", Pairs(L4PT), Points4pt),
+        ("m4pt_over_pairs_4pt", Pairs(M4PT), Pairs4pt),
+        ("l4pt_over_pairs_4pt", Pairs(L4PT), Pairs4pt),
+        ("tiles_4pt_over_points_4pt", Tiles4pt, Points4pt),
+        ("m4pt_over_tiles_4pt", Pairs(M4PT), Tiles4pt),
+        ("l4pt_over_tiles_4pt", Pairs(L4PT), Tiles4pt),
+        ("mlr3_over_points_bspline3", Pairs(MLR3), PointsBspline3),
+        ("llr3_over_points_bspline3", Pairs(LLR3), PointsBspline3),
+        ("m4pt_over_l4pt", Pairs(M4PT), Pairs(L4PT)),
+        ("mlr3_over_llr3", Pairs(MLR3), Pairs(LLR3)),
+        ("mlr1_over_llr1", Pairs(MLR1), Pairs(LLR1)),
     ] {
         group.bench_function(name, |b| {
             b.iter_custom(|iters| {
@@ -817,7 +831,7 @@ fn floor_ratios(c: &mut Criterion<Ratio>) {
                 for _ in 0..iters {
                     let mut best = [f64::INFINITY; 2];
                     for _ in 0..RATIO_ROUNDS {
-                        best[0] = best[0].min(time(Run::Pairs(scheme)));
+                        best[0] = best[0].min(time(first));
                         best[1] = best[1].min(time(reference));
                     }
                     sum += best[0] / best[1];

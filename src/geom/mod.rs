@@ -130,7 +130,7 @@ pub use scheme::conic::{EdgeConic, EdgeConicError, EdgeRule, Fallback, ImplicitC
 /// [`refined_len`] from a count of pairs alone, for the auto levels.
 pub(crate) use scheme::smooth_len;
 pub use scheme::{
-    MAX_REFINED_PAIRS, RefineBuffers, Scheme, YangArc, YangConstruction, YangFailure, yang_average,
-    yang_edge_construction,
+    MAX_REFINED_PAIRS, RefineBuffers, Scheme, YangArc, YangConstruction, YangFailure,
+    four_point_floor, yang_average, yang_edge_construction,
 };
 pub use segment::{SegmentFoot, segment_foot};

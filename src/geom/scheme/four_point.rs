@@ -453,7 +453,12 @@ impl<A: LaneAverage> pulp::WithSimd for LaneEdges<'_, A> {
             let w = BLOCK.min(end - s);
             // P_{s−1} … P_{s+w+1}, where they are.
             let pairs = src.view(s, w + 3);
-            let found = block_chains::<S, A>(simd, pairs.nx, pairs.ny, &mut scratch.chain, w + 2);
+            let found = if A::CHAINS {
+                block_chains::<S, A>(simd, pairs.nx, pairs.ny, &mut scratch.chain, w + 2)
+            } else {
+                scratch.chain.resize(w + 2);
+                0
+            };
             if found & OPPOSITE != 0 {
                 return None;
             }

@@ -47,6 +47,13 @@ pub(super) struct EighthChain {
 }
 
 impl EighthChain {
+    /// No chain: a zero chord map, the normal kept (for averages that need
+    /// none).
+    pub(super) const NONE: Self = Self {
+        chord: glam::DVec2::ZERO,
+        normal_rot: None,
+    };
+
     #[inline]
     fn of(e: glam::DVec2) -> Self {
         let e1 = half_angle(e);
@@ -552,7 +559,7 @@ pub(super) struct VectorFlags<S: pulp::Simd> {
 
 /// A mask of `S`'s vectors with no lane set.
 #[inline(always)]
-fn no_lanes<S: pulp::Simd>(simd: S) -> S::m64s {
+pub(super) fn no_lanes<S: pulp::Simd>(simd: S) -> S::m64s {
     let zero = simd.splat_f64s(0.0);
     simd.less_than_f64s(zero, zero)
 }
@@ -921,6 +928,11 @@ pub(super) trait LaneAverage: Average {
     /// [`ChainLane`]) are read; where not (the linear average's are 0), the
     /// chain loops do not store them.
     const CHAIN_POINTS: bool = true;
+    /// Whether the 4-point kernels work out the edges' chains at all
+    /// (where not, the chains' lanes are only given room, and the
+    /// average's lane functions do not read them: the pipeline's floor,
+    /// `floor.rs`).
+    const CHAINS: bool = true;
     /// [`LaneAverage::half_lane`] on `S::F64_LANES` pairs at once in
     /// `simd`'s explicit vectors (coordinates apart), with the same
     /// operations in the same order, so with the same bits; and the masks of

@@ -7,7 +7,8 @@
 //! averages (circle and linear) with their lanes, `consistent` the
 //! normal-consistent average's kernel, `lane_riesenfeld` the
 //! MLR/LLR levels, `four_point` the 4-point levels, `conic` the conic
-//! scheme's level.
+//! scheme's level, `floor` the 4-point pipeline without the averages (a
+//! benchmark's floor).
 //!
 //! Each scheme's level is in the docs of [`Scheme`], the rule at the ends of
 //! an open polygon and the limits in those of [`refine`], which render (this
@@ -19,6 +20,7 @@ use std::fmt;
 pub mod conic;
 mod consistent;
 mod dodgson_sabin;
+mod floor;
 mod four_point;
 mod kernels;
 mod lane_riesenfeld;
@@ -32,6 +34,7 @@ use super::{Average, GeomError, Pnp};
 use conic::conic_level;
 use consistent::NormalConsistent;
 use dodgson_sabin::dodgson_sabin;
+pub use floor::four_point_floor;
 use four_point::{four_point_level, four_point_tiles};
 use kernels::{Circle, Linear};
 use lane_riesenfeld::{
