@@ -213,6 +213,39 @@ mod tests {
         }
     }
 
+    /// The pair-by-pair forms of the rule (what a level takes where its
+    /// tiles cannot, in the schemes) give the tiles' level, and the edge's
+    /// samples lie evenly along the straight line.
+    #[test]
+    fn the_pair_forms_are_the_same_rule() {
+        for closed in [true, false] {
+            let pairs = star(9);
+            let (mut by_pairs, mut by_tiles) = (Vec::new(), Vec::new());
+            assert!(
+                super::super::four_point::four_point_pairs::<FourNumbers>(
+                    &pairs,
+                    closed,
+                    &mut by_pairs
+                )
+                .is_ok()
+            );
+            assert_eq!(four_point_floor(&pairs, closed, 1, &mut by_tiles), Some(()));
+            assert_eq!(by_pairs.len(), by_tiles.len(), "closed {closed}");
+            for (k, (q, r)) in by_pairs.iter().zip(&by_tiles).enumerate() {
+                let off = (numbers(q) - numbers(r)).abs().max_element();
+                assert!(off < 1e-13, "closed {closed}, pair {k}: {off:e}");
+            }
+        }
+        let (a, b) = (star(4)[0], star(4)[1]);
+        let mut samples = [a; 4];
+        assert_eq!(FourNumbers::edge_samples(&a, &b, 2, &mut samples), Some(()));
+        for (k, q) in samples.iter().enumerate() {
+            let w = k as f64 / 4.0;
+            let e = (1.0 - w) * numbers(&a) + w * numbers(&b);
+            assert!((numbers(q) - e).abs().max_element() < 1e-15, "sample {k}");
+        }
+    }
+
     #[test]
     fn the_floor_declines_what_its_tiles_cannot_make() {
         let pairs = star(10);
