@@ -126,11 +126,8 @@ pub fn four_point_floor(
     if n < 3 || levels == 0 {
         return None;
     }
-    let edges = if closed { n } else { n - 1 };
-    let fits = edges.checked_shl(levels).is_some_and(|made| {
-        made >> levels == edges && made + usize::from(!closed) <= MAX_REFINED_PAIRS
-    });
-    if !fits {
+    // The 4-point schemes' own count, as `refine` limits it.
+    if super::smooth_len(n, closed, super::Scheme::L4pt, levels) > MAX_REFINED_PAIRS {
         return None;
     }
     super::four_point::four_point_tiles::<FourNumbers>(pairs, closed, levels, out)
